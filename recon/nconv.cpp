@@ -6,6 +6,7 @@
 #include "recon/oiio_api.h"
 #include "recon/parallel.h"
 #include "rtrace_core/error.h"
+#include "rtrace_core/guide.h"
 
 #include <algorithm>
 #include <cmath>
@@ -210,6 +211,9 @@ void guide_distances(const GBuffer& g, const NconvOptions& o, double sigma, std:
                 d += std::fabs(g.albedo[3 * i + k] - g.albedo[3 * j + k]);
             if (std::isfinite(d)) s += d / o.albedo_tolerance;
         }
+        if (!g.edges.empty() &&
+            (g.edges[i] > o.edge_threshold) != (g.edges[j] > o.edge_threshold))
+            s += o.edge_weight;
         return 1.0 + sigma * s;
     };
     const size_t n = static_cast<size_t>(W) * H;
@@ -252,6 +256,19 @@ double mean_spacing(size_t pixels, size_t samples) {
 
 GBuffer read_gbuffer(const std::string& path) {
     return oiio_api().read_gbuffer(path);
+}
+
+void add_edge_map(GBuffer& g, const std::string& path) {
+    Guide e = read_guide(path); // its errors name the file
+    if (g.width == 0 && g.height == 0) {
+        g.width = e.width;
+        g.height = e.height;
+    } else if (e.width != g.width || e.height != g.height) {
+        throw user_error(path + ": edge map size " + std::to_string(e.width) + "x" +
+                         std::to_string(e.height) + " does not match the G-buffer's " +
+                         std::to_string(g.width) + "x" + std::to_string(g.height));
+    }
+    g.edges = std::move(e.v);
 }
 
 Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer* gbuffer,

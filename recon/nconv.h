@@ -27,10 +27,15 @@ struct GBuffer {
     std::vector<float> normal; // 3 per pixel, or empty
     std::vector<float> id;     // 1 per pixel, or empty (compared for equality only)
     std::vector<float> albedo; // 3 per pixel, or empty
+    std::vector<float> edges;  // 1 per pixel (an edge map, e.g. snapshot -E), or empty
 };
 // Reads a G-buffer through OpenImageIO; throws rt::Error (User) naming the file when it cannot be
 // read or has none of the channels.
 GBuffer read_gbuffer(const std::string& path);
+// Adds an edge map (any guide image rt::read_guide reads: Radiance, PGM/PFM natively, the rest
+// through OpenImageIO) to `g`; an empty `g` takes the map's size. Throws rt::Error (User) naming
+// the file when it cannot be read or its size differs from g's.
+void add_edge_map(GBuffer& g, const std::string& path);
 
 struct NconvOptions {
     Method method = Method::Plain;
@@ -49,6 +54,10 @@ struct NconvOptions {
     // depth, normal (sum of absolute component differences) and albedo; a change of id is an
     // edge that nothing crosses.
     double depth_tolerance = 0.05, normal_tolerance = 0.3, albedo_tolerance = 0.1;
+    // Edge map: a pixel is an edge where the map exceeds edge_threshold (qsrpict's -Et default);
+    // a step onto or off an edge pixel costs edge_weight Gaussian widths, so the samples on an
+    // edge (the quadtree traces every edge pixel) and those on either side of it stay apart.
+    double edge_threshold = 0.1, edge_weight = 20.0;
     int dt_iterations = 3;
     // Filter log(1 + value / s), s the samples' median luminance, instead of the values: a
     // bright light's samples then no longer bleed far into dim surroundings (convex
@@ -70,7 +79,8 @@ double mean_spacing(size_t pixels, size_t samples);
 // sampled pixels are returned exactly, every other pixel gets a finite, non-negative value within
 // the range of the samples. The result's header is the input's without SAMPLED_PIXELS= (the
 // caller adds its command);
-// `gbuffer` is required for EdgeAware and must match the picture's size.
+// `gbuffer` (G-buffer channels, an edge map or both) is required for EdgeAware and must match
+// the picture's size.
 Picture reconstruct(const Picture& sparse, const NconvOptions& options,
                     const GBuffer* gbuffer = nullptr, NconvReport* report = nullptr);
 

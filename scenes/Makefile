@@ -32,13 +32,16 @@ QSR_SWEEP ?= 0.05:8:1 0.1:16:1 0.2:16:1 0.4:32:1 0.8:32:2 1.6:64:2
 SRP_SWEEP ?= 0.05 0.1 0.2 0.4 0.8 1.6
 PS_SWEEP  ?= 2 4 8 16
 # nconv variants for qsrpict's samples (docs/recon.md): nc is the paper's method; ncL filters
-# log values; vnc varies the scale; ea is edge-aware with snapshot's G-buffer; pp is OIIO's push-pull.
-NCONV_VARIANTS ?= nc ncL vnc ea pp
+# log values; vnc varies the scale; ea is edge-aware, guided by snapshot's edge map (its threshold the
+# quadtree's, so the edge band it keeps apart is the band traced at full density); eag adds the
+# G-buffer to it; pp is OIIO's push-pull.
+NCONV_VARIANTS ?= nc ncL vnc ea eag pp
 SWEEP_VARIANTS ?= nc ea
 NCONV_nc  = -M nc
 NCONV_ncL = -M nc -L
 NCONV_vnc = -M vnc
-NCONV_ea  = -M ea -g $(@D)/gbuffer.exr
+NCONV_ea  = -M ea -e $(@D)/edges.hdr
+NCONV_eag = -M ea -e $(@D)/edges.hdr -g $(@D)/gbuffer.exr
 NCONV_pp  = -M pp
 # The main job (README's first command): the Cornell box at this size and setting.
 MAIN_RES ?= 256
@@ -124,7 +127,8 @@ sweep_opts = $(subst _n, -En ,$(subst _x, -Ex ,$(patsubst t%,-Et %,$(1))))
 # A sweep point reconstructed with nconv variant $(2) (scene $(1)).
 define sweep_recon_rule
 $(O)/$(1)/rc$(2)_%.hdr $(O)/$(1)/rc$(2)_%.rec: $(O)/$(1)/sw_%.hdr $(O)/$(1)/gbuffer.exr $(NCONV)
-	$(TIMED) $(O)/$(1)/rc$(2)_$$*.rec $(O)/$(1)/rc$(2)_$$*.hdr $(LOCK) -- $(NCONV) -t $$(NCONV_$(2)) $(O)/$(1)/sw_$$*.hdr
+	$(TIMED) $(O)/$(1)/rc$(2)_$$*.rec $(O)/$(1)/rc$(2)_$$*.hdr $(LOCK) -- $(NCONV) -t $$(NCONV_$(2)) \
+	    $(if $(filter ea eag,$(2)),-et $$(patsubst t%,%,$$(word 1,$$(subst _, ,$$*)))) $(O)/$(1)/sw_$$*.hdr
 
 endef
 

@@ -40,7 +40,8 @@ NCONV_LABELS = {
     "nc": "normalized convolution (the paper's)",
     "ncL": "normalized convolution on log values",
     "vnc": "variable-scale normalized convolution",
-    "ea": "edge-aware normalized convolution (G-buffer)",
+    "ea": "edge-aware normalized convolution (edge map)",
+    "eag": "edge-aware normalized convolution (edge map and G-buffer)",
     "pp": "OpenImageIO push-pull",
 }
 

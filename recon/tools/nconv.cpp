@@ -19,6 +19,7 @@ struct Options {
     rt::recon::NconvOptions nc;
     std::string input; // empty: standard input
     std::string gbuffer;
+    std::string edges; // -e: an edge map for -M ea
     std::string output; // empty: RGBE on standard output
     bool overwrite = false;
     bool defaults = false;
@@ -35,7 +36,7 @@ bool is_radiance_name(const std::string& path) {
 
 [[noreturn]] void usage_error(const std::string& what) {
     throw rt::user_error(what + " (usage: nconv [-M nc|vnc|ea|pp][-G sigma][-C frac][-E dz dn da]"
-                                "[-L][-g gbuffer.exr][-n threads][-o out.ext [-ow]][-t][-defaults] "
+                                "[-L][-g gbuffer.exr][-e edges][-et t][-ew w][-n threads][-o out.ext [-ow]][-t][-defaults] "
                                 "[sparse.hdr])");
 }
 
@@ -71,6 +72,15 @@ Options parse(const std::vector<std::string>& a) {
         } else if (s == "-g") {
             if (i + 1 >= a.size()) usage_error("option -g needs a file");
             o.gbuffer = a[++i];
+        } else if (s == "-e") {
+            if (i + 1 >= a.size()) usage_error("option -e needs a file");
+            o.edges = a[++i];
+        } else if (s == "-et") {
+            o.nc.edge_threshold = number(a, i, s);
+            if (!(o.nc.edge_threshold >= 0)) usage_error("-et must not be negative");
+        } else if (s == "-ew") {
+            o.nc.edge_weight = number(a, i, s);
+            if (!(o.nc.edge_weight >= 0)) usage_error("-ew must not be negative");
         } else if (s == "-n") {
             double n = number(a, i, s);
             if (n < 1 || n != static_cast<int>(n)) usage_error("-n needs a positive whole number");
@@ -103,8 +113,14 @@ Options parse(const std::vector<std::string>& a) {
             o.nc.min_certainty = o.certainty;
     }
     // Options against each other, before any work.
-    if (o.nc.method == rt::recon::Method::EdgeAware && o.gbuffer.empty())
-        usage_error("-M ea needs a G-buffer (-g file.exr)");
+    if (o.nc.method == rt::recon::Method::EdgeAware && o.gbuffer.empty() && o.edges.empty())
+        usage_error("-M ea needs a G-buffer (-g file.exr), an edge map (-e file) or both");
+    if (o.nc.method != rt::recon::Method::EdgeAware && !(o.gbuffer.empty() && o.edges.empty())) {
+        std::fprintf(stderr, "%s: warning - -g and -e guide -M ea only: not read for -M %s\n", kTool,
+                     rt::recon::method_name(o.nc.method));
+        o.gbuffer.clear();
+        o.edges.clear();
+    }
     if (!o.output.empty() && !o.overwrite && rt::recon::file_exists(o.output))
         throw rt::user_error(o.output + ": output exists (use -ow to replace it)");
     return o;
@@ -114,7 +130,7 @@ void print_defaults(const Options& o) {
     const auto& n = o.nc;
     std::printf(
         "-M %-12s# method: nc (normalized convolution), vnc (variable scale), ea (edge-aware,"
-        " needs -g), pp (OIIO push-pull)\n",
+        " needs -g or -e), pp (OIIO push-pull)\n",
         rt::recon::method_name(n.method));
     std::printf("-G %-12g# Gaussian sigma in pixels (0: %g x mean sample spacing)\n", n.sigma,
                 n.density_scale);
@@ -124,6 +140,9 @@ void print_defaults(const Options& o) {
                 n.min_certainty, n.vs_samples);
     std::printf("-E %g %g %-6g# edge-aware tolerances: relative depth, normal, albedo\n",
                 n.depth_tolerance, n.normal_tolerance, n.albedo_tolerance);
+    std::printf("-et %-11g# edge map (-e): an edge where it exceeds this\n", n.edge_threshold);
+    std::printf("-ew %-11g# edge map: a step onto or off an edge costs this many widths\n",
+                n.edge_weight);
     std::printf("%-15s# filter log(1 + value / median) instead of the values (-L- linear)\n",
                 n.log_domain ? "-L" : "-L-");
     std::printf("-n %-12d# threads (0: every core)\n", n.threads);
@@ -151,19 +170,20 @@ int run(const std::vector<std::string>& args) {
     if (!in.header.is_sparse())
         throw rt::user_error(name + ": not a sparse sample picture (no SAMPLED_PIXELS= line)");
     rt::recon::GBuffer gb;
-    if (!o.gbuffer.empty()) {
-        gb = rt::recon::read_gbuffer(o.gbuffer);
-        if (gb.width != in.width || gb.height != in.height)
-            throw rt::user_error(o.gbuffer + ": G-buffer size " + std::to_string(gb.width) + "x" +
-                                 std::to_string(gb.height) + " does not match the picture's " +
-                                 std::to_string(in.width) + "x" + std::to_string(in.height));
-    }
+    if (!o.gbuffer.empty()) gb = rt::recon::read_gbuffer(o.gbuffer);
+    if (!o.edges.empty()) rt::recon::add_edge_map(gb, o.edges);
+    const bool guided = !o.gbuffer.empty() || !o.edges.empty();
+    if (guided && (gb.width != in.width || gb.height != in.height))
+        throw rt::user_error((o.gbuffer.empty() ? o.edges : o.gbuffer) + ": guide size " +
+                             std::to_string(gb.width) + "x" + std::to_string(gb.height) +
+                             " does not match the picture's " + std::to_string(in.width) + "x" +
+                             std::to_string(in.height));
     const double t_read = since(t0);
     const auto t1 = Clock::now();
     rt::recon::NconvReport rep;
     rt::Picture out;
     try {
-        out = rt::recon::reconstruct(in, o.nc, o.gbuffer.empty() ? nullptr : &gb, &rep);
+        out = rt::recon::reconstruct(in, o.nc, guided ? &gb : nullptr, &rep);
     } catch (const rt::Error& e) {
         if (e.kind() == rt::ErrorKind::User) throw rt::user_error(name + ": " + e.what());
         throw;

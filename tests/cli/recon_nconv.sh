@@ -31,7 +31,7 @@ SMALL=$DATA/reference/cornell/cornell_128_ab1_converged.hdr
 oiiotool --pattern constant:color=5,0,0,1,1 128x128 5 --chnames Z,N.X,N.Y,N.Z,id -d float \
     -o "$T/g128.exr" || fail "oiiotool G-buffer"
 for m in nc vnc ea pp; do
-    "$BIN/nconv" -M $m -g "$T/g128.exr" "$T/q.hdr" > "$T/$m.hdr" || fail "nconv -M $m"
+    "$BIN/nconv" -M $m -g "$T/g128.exr" "$T/q.hdr" > "$T/$m.hdr" 2>/dev/null || fail "nconv -M $m"
 done
 "$BIN/imgcmp" -j "$SMALL" "$T/q.hdr" "$T/nc.hdr" "$T/vnc.hdr" "$T/ea.hdr" "$T/pp.hdr" > "$T/m.json" ||
     fail "imgcmp"
@@ -41,6 +41,18 @@ r = json.load(open(sys.argv[1]))["results"]
 sparse = r[0]["flip_mean"]
 for x in r[1:]:
     assert x["flip_mean"] < 0.8 * sparse, (x["test"], x["flip_mean"], sparse)
+PY
+
+# -M ea with an edge map alone (no G-buffer; a Radiance picture, read natively): an edge map of the picture's
+# own edges (the reference's absolute Laplacian) keeps the sides of each edge apart, and the
+# result is closer to the reference than plain NC.
+oiiotool "$SMALL" --ch R,G,B --laplacian --abs -o "$T/lap.hdr" || fail "oiiotool edge map"
+"$BIN/nconv" -M ea -e "$T/lap.hdr" "$T/q.hdr" > "$T/eae.hdr" || fail "nconv -M ea -e"
+"$BIN/imgcmp" -j "$SMALL" "$T/nc.hdr" "$T/eae.hdr" > "$T/m2.json" || fail "imgcmp (edge map)"
+python3 - "$T/m2.json" <<'PY' || fail "edge-map reconstruction not better than plain NC"
+import json, sys
+r = json.load(open(sys.argv[1]))["results"]
+assert r[1]["flip_mean"] < r[0]["flip_mean"], (r[1]["flip_mean"], r[0]["flip_mean"])
 PY
 
 # -o through OIIO keeps the header in ImageDescription; RGBE and EXR agree.
@@ -69,10 +81,17 @@ IN=$T/cut.hdr
 expect_error "nconv: fatal - standard input: truncated picture: 219 of 512 scanlines" "$BIN/nconv"
 IN=/dev/null
 oiiotool --pattern constant:color=5,0,0,1,1 256x256 5 --chnames Z,N.X,N.Y,N.Z,id -d float -o "$T/g2.exr"
-expect_error "nconv: fatal - $T/g2.exr: G-buffer size 256x256 does not match the picture's 512x512" \
+expect_error "nconv: fatal - $T/g2.exr: guide size 256x256 does not match the picture's 512x512" \
     "$BIN/nconv" -M ea -g "$T/g2.exr" "$T/s.hdr"
-expect_error "nconv: fatal - -M ea needs a G-buffer (-g file.exr) (usage: nconv [-M nc|vnc|ea|pp][-G sigma][-C frac][-E dz dn da][-L][-g gbuffer.exr][-n threads][-o out.ext [-ow]][-t][-defaults] [sparse.hdr])" \
+expect_error "nconv: fatal - -M ea needs a G-buffer (-g file.exr), an edge map (-e file) or both (usage: nconv [-M nc|vnc|ea|pp][-G sigma][-C frac][-E dz dn da][-L][-g gbuffer.exr][-e edges][-et t][-ew w][-n threads][-o out.ext [-ow]][-t][-defaults] [sparse.hdr])" \
     "$BIN/nconv" -M ea "$T/s.hdr"
+printf 'P2\n3 2\n255\n0 0 0 0 0 0\n' > "$T/e2.pgm"
+expect_error "nconv: fatal - $T/e2.pgm: guide size 3x2 does not match the picture's 512x512" \
+    "$BIN/nconv" -M ea -e "$T/e2.pgm" "$T/s.hdr"
+expect_error "nconv: fatal - $T/e2.pgm: edge map size 3x2 does not match the G-buffer's 512x512" \
+    "$BIN/nconv" -M ea -g "$T/g.exr" -e "$T/e2.pgm" "$T/s.hdr"
+"$BIN/nconv" -e "$T/e2.pgm" "$T/s.hdr" 2>&1 >/dev/null | grep -q "^nconv: warning - -g and -e guide -M ea only: not read for -M nc$" ||
+    fail "no warning for -e without -M ea"
 expect_error "nconv: fatal - $T/g.exr: not a Radiance picture" "$BIN/nconv" "$T/g.exr"
 
 # An existing -o file is never replaced without -ow, and is left untouched by a failed run.

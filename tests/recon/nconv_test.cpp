@@ -258,6 +258,48 @@ TEST_CASE("edge-aware reconstruction does not leak across an object boundary", "
     CHECK(leak_nc > 100); // plain normalized convolution smears the step
 }
 
+TEST_CASE("edge-aware with an edge map alone keeps the sides of an edge apart", "[nconv]") {
+    // A step at x = 64 and an edge map marking the two columns beside it, every one of whose
+    // pixels is a sample (as the quadtree traces every edge pixel).
+    const int W = 128, H = 64;
+    Picture full = full_picture(
+        W, H, [](int x, int, float* c) { c[0] = c[1] = c[2] = x < 64 ? 1.0f : 100.0f; });
+    std::vector<uint8_t> mask = random_mask(W, H, 0.08, 21);
+    GBuffer g;
+    g.width = W;
+    g.height = H;
+    g.edges.assign(static_cast<size_t>(W) * H, 0.0f);
+    for (int y = 0; y < H; ++y)
+        for (int x = 63; x <= 64; ++x) {
+            g.edges[static_cast<size_t>(y) * W + x] = 0.8f;
+            mask[static_cast<size_t>(y) * W + x] = 1;
+        }
+    Picture sparse = make_sparse(full, mask);
+    Picture ea = run(sparse, Method::EdgeAware, &g), nc = run(sparse, Method::Plain);
+    check_sane(sparse, ea);
+    size_t leak_ea = 0, leak_nc = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            float want = x < 64 ? 1.0f : 100.0f;
+            leak_ea += std::fabs(ea.px(x, y)[0] - want) > 1e-3f * want;
+            leak_nc += std::fabs(nc.px(x, y)[0] - want) > 1e-3f * want;
+        }
+    CHECK(leak_ea == 0);
+    CHECK(leak_nc > 100);
+    // Below the threshold (-et) the same map is no edge at all: the step smears again.
+    NconvOptions o;
+    o.method = Method::EdgeAware;
+    o.edge_threshold = 0.9;
+    Picture off = reconstruct(sparse, o, &g);
+    size_t leak_off = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            float want = x < 64 ? 1.0f : 100.0f;
+            leak_off += std::fabs(off.px(x, y)[0] - want) > 1e-3f * want;
+        }
+    CHECK(leak_off > 100);
+}
+
 TEST_CASE("edge-aware: a surface with no samples inside its edges is still filled", "[nconv]") {
     const int W = 96, H = 64;
     Picture full = full_picture(W, H, [](int x, int y, float* c) {
