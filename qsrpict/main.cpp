@@ -78,8 +78,9 @@ std::string selective_defaults(const qsr::SelectiveOptions& s) {
                   "-Et %-22g# guide threshold: a guide value above it is an edge\n"
                   "-En %-22d# smallest quadtree leaf (pixels, a power of two)\n"
                   "-Ex %-22d# largest quadtree leaf (pixels, a power of two)\n"
-                  "-Ea %-22d# ambient anchors this many pixels apart for sparse samples (0 = none)\n",
-                  qsr::mode_name(s.mode), s.qt.threshold, s.qt.min_leaf, s.qt.max_leaf, s.anchors);
+                  "-Ea %-22d# ambient anchors this many pixels apart for sparse samples (0 = none)\n"
+                  "-Ed %-22g# split quadtree leaves whose sample differs from a neighbour's by this (0 = off)\n",
+                  qsr::mode_name(s.mode), s.qt.threshold, s.qt.min_leaf, s.qt.max_leaf, s.anchors, s.refine);
     return b;
 }
 
@@ -161,6 +162,13 @@ Options parse(const std::vector<std::string>& args, bool& done) {
                 o.sel.qt.threshold = std::strtod(need(1).c_str(), &end);
                 if (*end || need(1).empty() || !std::isfinite(o.sel.qt.threshold))
                     usage_error(std::string(kTool) + ": bad number \"" + need(1) + "\" for option -Et");
+                o.sel.any_given = true;
+                n = 1;
+            } else if (a == "-Ed") {
+                char* end;
+                o.sel.refine = std::strtod(need(1).c_str(), &end);
+                if (*end || need(1).empty() || !std::isfinite(o.sel.refine) || o.sel.refine < 0)
+                    usage_error(std::string(kTool) + ": bad contrast \"" + need(1) + "\" for option -Ed");
                 o.sel.any_given = true;
                 n = 1;
             } else if (a == "-Ea") {
@@ -286,6 +294,10 @@ int run(int argc, char** argv) {
         usage_error(std::string(kTool) + ": -Er writes rays, not a picture: do not also give -o, -r or -ro");
     if (!o.colours_in.empty() && !o.recover.empty())
         usage_error(std::string(kTool) + ": -Ec with -r or -ro is not supported yet");
+    if (external && o.sel.refine > 0)
+        usage_error(std::string(kTool) + ": -Ed refines the plan by the traced values: not with -Er or -Ec");
+    if (selective && o.sel.refine > 0 && o.sel.mode != qsr::Mode::Quadtree)
+        usage_error(std::string(kTool) + ": -Ed refines quadtree leaves: it needs -Em quadtree");
     if (o.rays_out != "" && o.rays_out != "-" && file_exists(o.rays_out))
         usage_error(std::string(kTool) + ": output file \"" + o.rays_out + "\" exists (qsrpict never overwrites)");
     for (const std::string& f : {o.sel.quadtree_image, o.sel.samples_image}) {
@@ -373,6 +385,16 @@ int run(int argc, char** argv) {
     }
     const double plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_plan).count();
     const uint64_t npix = static_cast<uint64_t>(xres) * yres;
+    // -Ed: every sample is traced now, before the header (which holds the refined sample count).
+    const uint64_t planned_samples = plan.samples;
+    double refine_s = 0, refine_cpu = 0;
+    if (selective && !external && o.sel.refine > 0) {
+        const auto t_ref = std::chrono::steady_clock::now();
+        const double c_ref = cpu_seconds();
+        qsr::refine_plan(frame, plan, o.sel.refine, o.sel.qt.min_leaf, o.pic.pj, fo.seed, fo.threads, hook);
+        refine_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_ref).count();
+        refine_cpu = cpu_seconds() - c_ref;
+    }
     if (!o.rays_out.empty()) {
         // The rays instead of a picture (external.h); the plan's pictures as in a render.
         std::ofstream rf;
@@ -429,11 +451,13 @@ int run(int argc, char** argv) {
             std::string name = o.sel.guide; // one header line, whatever the file is called
             std::replace(name.begin(), name.end(), '\n', ' ');
             header.lines.push_back("GUIDE= " + name);
-            if (o.sel.mode == qsr::Mode::Quadtree)
-                std::snprintf(b, sizeof b, "SAMPLING= quadtree -Et %g -En %d -Ex %d%s", o.sel.qt.threshold,
+            if (o.sel.mode == qsr::Mode::Quadtree) {
+                char ed[64] = "";
+                if (o.sel.refine > 0) std::snprintf(ed, sizeof ed, " -Ed %g", o.sel.refine);
+                std::snprintf(b, sizeof b, "SAMPLING= quadtree -Et %g -En %d -Ex %d%s%s", o.sel.qt.threshold,
                               o.sel.qt.min_leaf, o.sel.qt.max_leaf,
-                              anchored ? (" -Ea " + std::to_string(o.sel.anchors)).c_str() : "");
-            else if (o.sel.mode == qsr::Mode::Adaptive)
+                              anchored ? (" -Ea " + std::to_string(o.sel.anchors)).c_str() : "", ed);
+            } else if (o.sel.mode == qsr::Mode::Adaptive)
                 std::snprintf(b, sizeof b, "SAMPLING= adaptive -Et %g (4x4 blocks)", o.sel.qt.threshold);
             else
                 std::snprintf(b, sizeof b, "SAMPLING= full");
@@ -512,8 +536,13 @@ int run(int argc, char** argv) {
         std::fprintf(stderr, "%s: %s; %dx%d, %d threads\n", kTool, ren.engaged().c_str(), xres, yres, fo.threads);
         if (selective)
             std::fprintf(stderr, "%s: %s plan from %s: %llu samples, %.2f%% of %llu pixels, %.3f s\n", kTool,
-                         qsr::mode_name(plan.mode), o.sel.guide.c_str(), static_cast<unsigned long long>(plan.samples),
-                         100.0 * plan.fraction(), static_cast<unsigned long long>(npix), plan_s);
+                         qsr::mode_name(plan.mode), o.sel.guide.c_str(), static_cast<unsigned long long>(planned_samples),
+                         100.0 * planned_samples / static_cast<double>(npix), static_cast<unsigned long long>(npix), plan_s);
+        if (selective && o.sel.refine > 0)
+            std::fprintf(stderr, "%s: -Ed %g: %d passes added %llu samples where neighbours differ: %llu samples, "
+                         "%.2f%% of pixels, traced in %.3f s\n", kTool, o.sel.refine, plan.refine_passes,
+                         static_cast<unsigned long long>(plan.refined_samples),
+                         static_cast<unsigned long long>(plan.samples), 100.0 * plan.fraction(), refine_s);
         reporter = std::thread([&] {
             auto next = std::chrono::steady_clock::now();
             while (!finished.load()) {
@@ -565,8 +594,8 @@ int run(int argc, char** argv) {
             throw rt::system_error(std::string(kTool) + ": cannot replace \"" + o.recover + "\"");
     }
     const auto t_end = std::chrono::steady_clock::now();
-    const double render_s = std::chrono::duration<double>(t_end - t0).count();
-    const double render_cpu = cpu_seconds() - cpu0;
+    const double render_s = std::chrono::duration<double>(t_end - t0).count() + refine_s;
+    const double render_cpu = cpu_seconds() - cpu0 + refine_cpu;
     const double wall = std::chrono::duration<double>(t_end - t_start).count();
     char stats[256] = "";
     if (!o.colours_in.empty()) {

@@ -19,6 +19,7 @@ struct SelectiveOptions {
     Mode mode = Mode::Quadtree; // -Em
     rt::QuadtreeOptions qt;     // -Et -En -Ex (the threshold also drives the adaptive mode)
     int anchors = 16;           // -Ea: ambient anchor spacing in pixels (0 = the cache at every sample)
+    double refine = 0.0;        // -Ed: split leaves whose sample differs from a neighbour's (0 = off)
     std::string quadtree_image; // -Eq: leaf outlines (Figure 3 of the paper)
     std::string samples_image;  // -Ep: 1 where a ray was traced
     bool any_given = false;     // an -E* option other than -E was given
@@ -38,6 +39,11 @@ struct Plan {
     std::vector<std::vector<uint8_t>> unit_first;
     uint64_t first_samples = 0;
     uint64_t samples = 0;
+    // Set by refine_plan: every sample's value, already traced (3 floats per pixel, row 0 at the
+    // top; unsampled pixels 0), the samples the refinement added and its passes.
+    std::vector<float> traced_rgb;
+    uint64_t refined_samples = 0;
+    int refine_passes = 0;
     // A unit's rows are final once the next unit is traced too (adaptive: interpolation reads
     // the corner row below).
     bool needs_next() const { return mode == Mode::Adaptive; }
@@ -52,6 +58,19 @@ Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_
 // equals). They are traced in a first pass over the whole picture.
 void choose_anchors(Plan& plan, int spacing);
 
+class SampleHook;
+
+// Beyond the paper (qsrpict -Ed): the guide can miss what the render shows (a soft shadow's true
+// edge, light that the preview does not model), so after the quadtree's samples are traced, a
+// leaf larger than min_leaf whose sample differs from the sample of a leaf it borders by more
+// than `contrast` (rpict's -pt test, bigdiff) is split into its quadrants, each with its own
+// sample, and the test is repeated on the new leaves until none splits. Traces every sample
+// (the anchors first, as render_plan does) and leaves the values in plan.traced_rgb; the plan's
+// leaves, samples and units are those of the refined tree. The result depends on the guide, the
+// options and the traced values only (not on the thread count, where the values do not).
+void refine_plan(const rt::FrameRenderer& frame, Plan& plan, double contrast, int min_leaf, double pj,
+                 uint64_t frame_seed, int threads, SampleHook* hook = nullptr);
+
 // Told which sample a thread traces, around each trace (sparse_ambient.h).
 class SampleHook {
   public:
@@ -61,7 +80,8 @@ class SampleHook {
 };
 
 // Traces the plan on `threads` threads and calls emit(row, rgb, sampled) for rows first_row ..
-// height-1 in order from the calling thread; sampled is null for full pictures. The picture does
+// height-1 in order from the calling thread; sampled is null for full pictures. A plan that
+// refine_plan has traced is emitted from plan.traced_rgb. The picture does
 // not depend on the number of threads. `stop` (may be null) ends it early between units.
 struct PlanProgress {
     std::atomic<int> rows_done{0};

@@ -52,6 +52,87 @@ bool SparseAmbient::primary_hit(const rt::Ray& r) const {
     return !(m && excluded_[m->index]);
 }
 
+namespace {
+
+// The symmetric 4x4 system of a first-order weighted fit, solved by Gaussian elimination with
+// partial pivoting; false when it is singular.
+bool solve4(double m[4][5]) {
+    for (int c = 0; c < 4; ++c) {
+        int piv = c;
+        for (int r = c + 1; r < 4; ++r)
+            if (std::fabs(m[r][c]) > std::fabs(m[piv][c])) piv = r;
+        if (!(std::fabs(m[piv][c]) > 1e-300)) return false;
+        if (piv != c)
+            for (int k = 0; k < 5; ++k) std::swap(m[c][k], m[piv][k]);
+        for (int r = c + 1; r < 4; ++r) {
+            const double f = m[r][c] / m[c][c];
+            for (int k = c; k < 5; ++k) m[r][k] -= f * m[c][k];
+        }
+    }
+    for (int c = 3; c >= 0; --c) {
+        for (int k = c + 1; k < 4; ++k) m[c][4] -= m[c][k] * m[k][4];
+        m[c][4] /= m[c][c];
+    }
+    return std::isfinite(m[0][4]);
+}
+
+} // namespace
+
+SparseAmbient::Anchors SparseAmbient::gather(const rt::Vec3& p, const rt::Vec3& normal, int surf, int cx,
+                                             int cy) const {
+    Anchors a;
+    a.at = p;
+    for (int y = std::max(0, cy - 1); y <= std::min(ch_ - 1, cy + 1); ++y)
+        for (int x = std::max(0, cx - 1); x <= std::min(cw_ - 1, cx + 1); ++x)
+            for (const Value& v : cells_[static_cast<size_t>(y) * cw_ + x]) {
+                if (v.surf != surf || rt::dot(v.n, normal) < cos_max_) continue;
+                const rt::Vec3 d = v.p - p;
+                const double d2 = rt::dot(d, d);
+                if (d2 > max_dist_ * max_dist_) continue;
+                if (a.count == kMaxAnchors) break;
+                a.d[a.count] = d;
+                a.v[a.count] = v.v;
+                a.w[a.count] = 1.0 / (d2 + 1e-12 * max_dist_ * max_dist_);
+                ++a.count;
+            }
+    return a;
+}
+
+rt::Color SparseAmbient::Anchors::fit() const {
+    rt::Color mean, lo(1e300), hi(-1e300);
+    double wsum = 0;
+    for (int i = 0; i < count; ++i) {
+        mean += v[i] * w[i];
+        wsum += w[i];
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[i][k]), hi[k] = std::max(hi[k], v[i][k]);
+    }
+    mean = mean * (1.0 / wsum); // Shepard's value: the fallback
+    if (count < 3) return mean;
+    // Normal equations of sum w (v - a - g.d)^2, with a small ridge on g: the anchors of one
+    // surface span a plane (or a line), so g is fixed only within it.
+    double A[4][4] = {}, trace = 0;
+    for (int i = 0; i < count; ++i) {
+        const double e[4] = {1.0, d[i].x, d[i].y, d[i].z};
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) A[r][c] += w[i] * e[r] * e[c];
+    }
+    trace = A[1][1] + A[2][2] + A[3][3];
+    rt::Color out;
+    for (int k = 0; k < 3; ++k) {
+        double m[4][5];
+        for (int r = 0; r < 4; ++r) {
+            for (int c = 0; c < 4; ++c) m[r][c] = A[r][c] + (r == c && r > 0 ? 1e-3 * trace : 0.0);
+            m[r][4] = 0;
+        }
+        for (int i = 0; i < count; ++i) {
+            const double e[4] = {1.0, d[i].x, d[i].y, d[i].z};
+            for (int r = 0; r < 4; ++r) m[r][4] += w[i] * e[r] * v[i][k];
+        }
+        out[k] = solve4(m) ? std::min(hi[k], std::max(lo[k], m[0][4])) : mean[k];
+    }
+    return out;
+}
+
 rt::Color SparseAmbient::multambient(rt::Ray& r, const rt::Vec3& normal, const rt::Color& coef) {
     if (!primary_hit(r)) return inner_->multambient(r, normal, coef);
     const int cx = t_current.x / spacing_, cy = t_current.row / spacing_;
@@ -71,23 +152,14 @@ rt::Color SparseAmbient::multambient(rt::Ray& r, const rt::Vec3& normal, const r
         return coef * (v * (1.0 / w));
     }
     // Else the anchors of the cells around, on the same surface, facing the same way, within the
-    // cache's largest radius: Shepard's inverse-square weights.
-    rt::Color sum;
-    double wsum = 0;
-    for (int y = std::max(0, cy - 1); y <= std::min(ch_ - 1, cy + 1); ++y)
-        for (int x = std::max(0, cx - 1); x <= std::min(cw_ - 1, cx + 1); ++x)
-            for (const Value& a : cells_[static_cast<size_t>(y) * cw_ + x]) {
-                if (a.surf != r.hit.surf || rt::dot(a.n, normal) < cos_max_) continue;
-                const rt::Vec3 d = r.hit.point - a.p;
-                const double d2 = rt::dot(d, d);
-                if (d2 > max_dist_ * max_dist_) continue;
-                const double wt = 1.0 / (d2 + 1e-12 * max_dist_ * max_dist_);
-                sum += a.v * wt;
-                wsum += wt;
-            }
-    if (wsum > 0) {
+    // cache's largest radius, fitted by a plane (moving least squares with Shepard's inverse-square
+    // weights): v(p) = a + g.(p - x), and the value here is a. A first-order fit follows the
+    // irradiance's slope between anchors, where Shepard's weighted mean alone would hold each
+    // anchor's value flat around it; it is clamped to the anchors' range, so it never overshoots.
+    const Anchors near = gather(r.hit.point, normal, r.hit.surf, cx, cy);
+    if (near.count > 0) {
         n_interp_.fetch_add(1, std::memory_order_relaxed);
-        return coef * (sum * (1.0 / wsum));
+        return coef * near.fit();
     }
     n_own_.fetch_add(1, std::memory_order_relaxed);
     return inner_->multambient(r, normal, coef);

@@ -47,6 +47,19 @@ class SparseAmbient : public rt::Ambient, public SampleHook {
     double cos_max_ = 0, max_dist_ = 0;
     std::atomic<uint64_t> n_anchor_{0}, n_exact_{0}, n_interp_{0}, n_own_{0};
 
+    // The anchors usable at a point (offsets from it, values, inverse-square weights) and their
+    // first-order fit there.
+    static constexpr int kMaxAnchors = 64;
+    struct Anchors {
+        rt::Vec3 at;
+        int count = 0;
+        rt::Vec3 d[kMaxAnchors];
+        rt::Color v[kMaxAnchors];
+        double w[kMaxAnchors];
+        rt::Color fit() const;
+    };
+    Anchors gather(const rt::Vec3& p, const rt::Vec3& normal, int surf, int cx, int cy) const;
+
     bool primary_hit(const rt::Ray& r) const;
 };
 

@@ -17,6 +17,8 @@ namespace rt::recon {
 namespace {
 
 constexpr double kEdge = 1e12; // transformed distance across an id change: nothing crosses it
+// First-order correction: the largest change, relative to the estimate, taken for a slope.
+constexpr double kMaxCorrection = 0.25;
 
 Plane4 certainty_planes(const Picture& p) {
     Plane4 q(p.width, p.height);
@@ -227,6 +229,71 @@ void guide_distances(const GBuffer& g, const NconvOptions& o, double sigma, std:
         }
 }
 
+// The first-order correction of a zeroth-order (normalized convolution) estimate R0: where the
+// samples that a pixel's window holds sit off-centre (beside an edge, where the leaves change
+// size), R0 is the value at their weighted mean position m rather than at the pixel x, so
+// R1 = R0 - grad(R0) . (m - x). m comes from the same filter applied to the sample positions;
+// the gradient is a central difference of R0 between neighbours on the same side of every edge
+// (one-sided beside an edge, none across one), and the result stays within the estimates of the
+// pixel and those neighbours. Only where the pixel's own window was used (certainty at least tau).
+void first_order_correction(const Picture& work, const std::vector<double>& dx,
+                            const std::vector<double>& dy, double sigma, double tau,
+                            const NconvOptions& o, std::vector<float>& rgb) {
+    const int W = work.width, H = work.height;
+    Plane4 q(W, H);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const size_t i = static_cast<size_t>(y) * W + x;
+            if (!work.sampled[i]) continue;
+            float* d = &q.v[4 * i];
+            // Positions relative to the picture's centre keep float rounding small.
+            d[0] = static_cast<float>(x - W / 2);
+            d[1] = static_cast<float>(y - H / 2);
+            d[3] = 1.0f;
+        }
+    domain_transform_blur(q, dx, dy, sigma, o.dt_iterations, o.threads);
+    const double same = 1.0 + sigma; // neighbours closer than one tolerance unit: one surface
+    const std::vector<float> r0 = rgb;
+    parallel_for(
+        H, o.threads,
+        [&](long y0, long y1) {
+            for (long y = y0; y < y1; ++y)
+                for (int x = 0; x < W; ++x) {
+                    const size_t i = static_cast<size_t>(y) * W + x;
+                    const float* m = &q.v[4 * i];
+                    if (work.sampled[i] || !(m[3] >= tau)) continue;
+                    const double ox = m[0] / m[3] - (x - W / 2), oy = m[1] / m[3] - (y - H / 2);
+                    const bool l = x > 0 && dx[i] <= same, r = x + 1 < W && dx[i + 1] <= same;
+                    const bool u = y > 0 && dy[i] <= same, d = y + 1 < H && dy[i + W] <= same;
+                    for (int k = 0; k < 3; ++k) {
+                        const double c = r0[3 * i + k];
+                        double gx = 0, gy = 0;
+                        if (l && r) gx = 0.5 * (r0[3 * (i + 1) + k] - r0[3 * (i - 1) + k]);
+                        else if (l) gx = c - r0[3 * (i - 1) + k];
+                        else if (r) gx = r0[3 * (i + 1) + k] - c;
+                        if (u && d) gy = 0.5 * (r0[3 * (i + W) + k] - r0[3 * (i - W) + k]);
+                        else if (u) gy = c - r0[3 * (i - W) + k];
+                        else if (d) gy = r0[3 * (i + W) + k] - c;
+                        // Within the range of this pixel's and its used neighbours' estimates:
+                        // beside a light, a steep slope times an offset would overshoot.
+                        double lo = c, hi = c;
+                        auto see = [&](bool use, size_t j) {
+                            if (!use) return;
+                            lo = std::min(lo, static_cast<double>(r0[3 * j + k]));
+                            hi = std::max(hi, static_cast<double>(r0[3 * j + k]));
+                        };
+                        see(l, i - 1), see(r, i + 1), see(u, i - W), see(d, i + W);
+                        // A correction as large as the value itself is no small slope but a
+                        // neighbour across an unmarked edge: left alone.
+                        const double delta = gx * ox + gy * oy;
+                        if (std::fabs(delta) > kMaxCorrection * c) continue;
+                        rgb[3 * i + k] = static_cast<float>(std::min(hi, std::max(lo, c - delta)));
+                    }
+                }
+        },
+        16);
+}
+
 } // namespace
 
 const char* method_name(Method m) {
@@ -351,6 +418,7 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
             if (fallback) // regions no sample reaches inside their edges: variable scale there
                 rgb = pyramid_nc(*work, o.vs_sigma, o.vs_samples, o.threads, &rep.levels);
             blend_level(p, tau, rgb);
+            if (o.first_order) first_order_correction(*work, dx, dy, sigma, tau, o, rgb);
         }
     }
 

@@ -59,6 +59,9 @@ struct NconvOptions {
     // edge (the quadtree traces every edge pixel) and those on either side of it stay apart.
     double edge_threshold = 0.1, edge_weight = 20.0;
     int dt_iterations = 3;
+    // Edge-aware: correct the estimate to first order where its samples sit off-centre (beside
+    // edges and changes of sample density; see nconv.cpp, first_order_correction).
+    bool first_order = true;
     // Filter log(1 + value / s), s the samples' median luminance, instead of the values: a
     // bright light's samples then no longer bleed far into dim surroundings (convex
     // combinations in that domain still stay within the samples' range).

@@ -44,17 +44,6 @@ Color FrameRenderer::pixel(int x, int y) const {
     return trace_point(x + 0.5 + jx, y + 0.5 + jy, seed);
 }
 
-namespace {
-
-// rpict's bigdiff(): any channel differs by more than md relative to the other.
-inline bool bigdiff(const float* a, const float* b, double md) {
-    for (int i = 0; i < 3; ++i)
-        if (a[i] - b[i] > md * b[i] || b[i] - a[i] > md * a[i]) return true;
-    return false;
-}
-
-} // namespace
-
 // Renders file rows r0..rlast inclusive (r0 and rlast are sampled grid rows) into out, which holds
 // (rlast - r0 + 1) rows.
 void FrameRenderer::render_band(int r0, int r1, int rlast, std::vector<float>& out) const {

@@ -11,6 +11,14 @@
 
 namespace rt {
 
+// rpict's bigdiff(): any channel of a differs from b's by more than md relative to the other.
+inline bool bigdiff(const float* a, const float* b, double md) {
+    for (int i = 0; i < 3; ++i)
+        if (a[i] - b[i] > md * b[i] || b[i] - a[i] > md * a[i]) return true;
+    return false;
+}
+
+
 struct FrameOptions {
     int xres = 512, yres = 512; // after normaspect()
     double pj = 0.67;

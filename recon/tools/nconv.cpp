@@ -36,7 +36,7 @@ bool is_radiance_name(const std::string& path) {
 
 [[noreturn]] void usage_error(const std::string& what) {
     throw rt::user_error(what + " (usage: nconv [-M nc|vnc|ea|pp][-G sigma][-C frac][-E dz dn da]"
-                                "[-L][-g gbuffer.exr][-e edges][-et t][-ew w][-n threads][-o out.ext [-ow]][-t][-defaults] "
+                                "[-L][-F][-g gbuffer.exr][-e edges][-et t][-ew w][-n threads][-o out.ext [-ow]][-t][-defaults] "
                                 "[sparse.hdr])");
 }
 
@@ -92,6 +92,10 @@ Options parse(const std::vector<std::string>& a) {
             o.overwrite = true;
         } else if (s == "-L") {
             o.nc.log_domain = true;
+        } else if (s == "-F") {
+            o.nc.first_order = true;
+        } else if (s == "-F-") {
+            o.nc.first_order = false;
         } else if (s == "-L-") {
             o.nc.log_domain = false;
         } else if (s == "-t") {
@@ -143,6 +147,8 @@ void print_defaults(const Options& o) {
     std::printf("-et %-11g# edge map (-e): an edge where it exceeds this\n", n.edge_threshold);
     std::printf("-ew %-11g# edge map: a step onto or off an edge costs this many widths\n",
                 n.edge_weight);
+    std::printf("%-15s# edge-aware: first-order correction where samples sit off-centre (-F- off)\n",
+                n.first_order ? "-F" : "-F-");
     std::printf("%-15s# filter log(1 + value / median) instead of the values (-L- linear)\n",
                 n.log_domain ? "-L" : "-L-");
     std::printf("-n %-12d# threads (0: every core)\n", n.threads);

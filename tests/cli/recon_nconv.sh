@@ -83,7 +83,7 @@ IN=/dev/null
 oiiotool --pattern constant:color=5,0,0,1,1 256x256 5 --chnames Z,N.X,N.Y,N.Z,id -d float -o "$T/g2.exr"
 expect_error "nconv: fatal - $T/g2.exr: guide size 256x256 does not match the picture's 512x512" \
     "$BIN/nconv" -M ea -g "$T/g2.exr" "$T/s.hdr"
-expect_error "nconv: fatal - -M ea needs a G-buffer (-g file.exr), an edge map (-e file) or both (usage: nconv [-M nc|vnc|ea|pp][-G sigma][-C frac][-E dz dn da][-L][-g gbuffer.exr][-e edges][-et t][-ew w][-n threads][-o out.ext [-ow]][-t][-defaults] [sparse.hdr])" \
+expect_error "nconv: fatal - -M ea needs a G-buffer (-g file.exr), an edge map (-e file) or both (usage: nconv [-M nc|vnc|ea|pp][-G sigma][-C frac][-E dz dn da][-L][-F][-g gbuffer.exr][-e edges][-et t][-ew w][-n threads][-o out.ext [-ow]][-t][-defaults] [sparse.hdr])" \
     "$BIN/nconv" -M ea "$T/s.hdr"
 printf 'P2\n3 2\n255\n0 0 0 0 0 0\n' > "$T/e2.pgm"
 expect_error "nconv: fatal - $T/e2.pgm: guide size 3x2 does not match the picture's 512x512" \

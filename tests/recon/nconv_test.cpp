@@ -300,6 +300,45 @@ TEST_CASE("edge-aware with an edge map alone keeps the sides of an edge apart", 
     CHECK(leak_off > 100);
 }
 
+TEST_CASE("edge-aware: the first-order correction follows a slope up to an edge", "[nconv]") {
+    // A ramp on the left of an edge at x = 64, a bright flat surface on the right; sparse
+    // samples, every edge pixel sampled. Beside the edge the window holds samples on one side
+    // only, so the zeroth-order estimate lags the ramp; the correction takes the slope out.
+    const int W = 128, H = 64;
+    Picture full = full_picture(W, H, [](int x, int, float* c) {
+        c[0] = c[1] = c[2] = x < 64 ? 1.0f + 0.05f * static_cast<float>(x) : 50.0f;
+    });
+    std::vector<uint8_t> mask = random_mask(W, H, 0.04, 8);
+    GBuffer g;
+    g.width = W;
+    g.height = H;
+    g.edges.assign(static_cast<size_t>(W) * H, 0.0f);
+    for (int y = 0; y < H; ++y)
+        for (int x = 63; x <= 64; ++x) {
+            g.edges[static_cast<size_t>(y) * W + x] = 1.0f;
+            mask[static_cast<size_t>(y) * W + x] = 1;
+        }
+    Picture sparse = make_sparse(full, mask);
+    NconvOptions first, zeroth;
+    first.method = zeroth.method = Method::EdgeAware;
+    first.sigma = zeroth.sigma = 4.0;
+    zeroth.first_order = false;
+    Picture a = reconstruct(sparse, first, &g), b = reconstruct(sparse, zeroth, &g);
+    check_sane(sparse, a);
+    double ea = 0, eb = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 4; x < 60; ++x) {
+            const float want = 1.0f + 0.05f * static_cast<float>(x);
+            ea += std::fabs(a.px(x, y)[0] - want);
+            eb += std::fabs(b.px(x, y)[0] - want);
+        }
+    INFO("first-order " << ea << ", zeroth-order " << eb);
+    CHECK(ea < 0.7 * eb);
+    // The bright side never leaks into the ramp.
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < 63; ++x) CHECK(a.px(x, y)[0] < 5.0f);
+}
+
 TEST_CASE("edge-aware: a surface with no samples inside its edges is still filled", "[nconv]") {
     const int W = 96, H = 64;
     Picture full = full_picture(W, H, [](int x, int y, float* c) {
