@@ -27,8 +27,9 @@ IMGCMP_OPTS ?=
 # The guide: snapshot's edge map with edge magnitudes (-Et 0), so that each selective run picks its
 # own budget with qsrpict -Et (qsrpict's default -Et 0.1 gives the same edges as snapshot's default).
 # Budget sweeps for the error-against-time curves. qsrpict: guide threshold:largest leaf:smallest
-# leaf; srpict: guide threshold; rpict -ps: pixel sampling step.
-QSR_SWEEP ?= 0.05:8:1 0.1:16:1 0.2:16:1 0.4:32:1 0.8:32:2 1.6:64:2
+# leaf[:ambient anchor spacing (-Ea)[:refinement contrast (-Ed)]]; srpict: guide threshold; rpict
+# -ps: pixel sampling step.
+QSR_SWEEP ?= 0.05:8:1 0.1:16:1 0.2:16:1 0.4:32:1 0.8:32:2 1.6:64:2 0.05:4:1:8 0.05:4:1:8:0.1 0.05:2:1:4
 SRP_SWEEP ?= 0.05 0.1 0.2 0.4 0.8 1.6
 PS_SWEEP  ?= 2 4 8 16
 # nconv variants for qsrpict's samples (docs/recon.md): nc is the paper's method; ncL filters
@@ -47,7 +48,7 @@ NCONV_pp  = -M pp
 MAIN_RES ?= 256
 MAIN_AB  ?= 1
 MAIN_REPEAT ?= 1
-MAIN_QSR_SWEEP ?= 0.05:8:1 0.4:32:1 1.6:64:2
+MAIN_QSR_SWEEP ?= 0.05:8:1 0.4:32:1 1.6:64:2 0.05:4:1:8 0.05:4:1:8:0.1 0.05:2:1:0
 MAIN_SRP_SWEEP ?= 0.05 0.4
 MAIN_PS_SWEEP  ?= 4 16
 MAIN_NCONV_VARIANTS ?= nc ea
@@ -76,7 +77,7 @@ SHELL := /bin/bash
 common = -vf $(1)/$(1).vf -x $(RES) -y $(RES) -pj $(PJ) -ab $(AB) -n $(THREADS) -t 100000 $(RPICT_OPTS)
 scene_files = $(1)/$(1).rad $(1)/$(1).vf
 
-sweep_id   = t$(word 1,$(subst :, ,$(1)))_x$(word 2,$(subst :, ,$(1)))_n$(word 3,$(subst :, ,$(1)))
+sweep_id   = t$(word 1,$(subst :, ,$(1)))_x$(word 2,$(subst :, ,$(1)))_n$(word 3,$(subst :, ,$(1)))$(if $(word 4,$(subst :, ,$(1))),_a$(word 4,$(subst :, ,$(1))))$(if $(word 5,$(subst :, ,$(1))),_d$(word 5,$(subst :, ,$(1))))
 qsr_points = $(foreach v,$(SWEEP_VARIANTS),$(foreach p,$(QSR_SWEEP),rc$(v)_$(call sweep_id,$(p))))
 srp_points = $(foreach t,$(SRP_SWEEP),srpict_t$(t))
 ps_points  = $(foreach s,$(PS_SWEEP),ps$(s))
@@ -121,8 +122,8 @@ $(O)/.dir:
 $(O)/%/.dir:
 	@mkdir -p $(@D) && touch $@
 
-# "t0.1_x16_n1" -> -Et 0.1 -Ex 16 -En 1
-sweep_opts = $(subst _n, -En ,$(subst _x, -Ex ,$(patsubst t%,-Et %,$(1))))
+# "t0.1_x16_n1" -> -Et 0.1 -Ex 16 -En 1; "t0.1_x4_n1_a8_d0.1" adds -Ea 8 -Ed 0.1
+sweep_opts = $(subst _d, -Ed ,$(subst _a, -Ea ,$(subst _n, -En ,$(subst _x, -Ex ,$(patsubst t%,-Et %,$(1))))))
 
 # A sweep point reconstructed with nconv variant $(2) (scene $(1)).
 define sweep_recon_rule
