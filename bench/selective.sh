@@ -1,8 +1,9 @@
 #!/bin/bash
 # selective.sh: the paper's selective pipeline against full rendering, side by side in one run, on
-# the Cornell box at 512x512: full mode (-ps 1), the quadtree (snapshot + qsrpict -E + nconv), the
-# quadtree with the cache at every sample (-Ea 0; the default anchors are -Ea 16), and srpict's adaptive mode (snapshot + qsrpict
-# -Em adaptive), at -ab 0 and -ab 1. Prints each stage's time (best of the repeats), the speed-ups,
+# the Cornell box at 512x512: full mode (-ps 1), the quadtree (snapshot + qsrpict -E + nconv, the
+# paper's -M nc and the edge-aware -M ea -e on the same edge map), the quadtree refined by -Ed 0.1,
+# the quadtree with the cache at every sample (-Ea 0; the default anchors are -Ea 16), and srpict's
+# adaptive mode (snapshot + qsrpict -Em adaptive), at -ab 0 and -ab 1. Prints each stage's time (best of the repeats), the speed-ups,
 # samples, ambient records, the split of qsrpict's time, and the error against the full picture.
 #   bench/selective.sh [-r repeats] [-n threads] [-x size] [-b bindir] [-a "ab values"]
 set -u
@@ -61,44 +62,51 @@ for ab in $abs; do
 	run full "$bin/qsrpict" $V $A -ps 1 -t 1000 -o full.hdr cornell.rad
 	run qt "$bin/qsrpict" $V $A -E guide.pgm -t 1000 -o qt.hdr cornell.rad
 	run qt0 "$bin/qsrpict" $V $A -E guide.pgm -Ea 0 -t 1000 -o qt0.hdr cornell.rad
+	run qtd "$bin/qsrpict" $V $A -E guide.pgm -Ed 0.1 -t 1000 -o qtd.hdr cornell.rad
 	run ad "$bin/qsrpict" $V $A -E guide.pgm -Em adaptive -t 1000 -o ad.hdr cornell.rad
 	if have nconv; then
+		# The paper's normalized convolution, and the edge-aware one guided by the same edge map.
 		run nc "$bin/nconv" -n "$threads" -o nc.hdr qt.hdr
-		cp nc.hdr qt_recon.hdr
-		"$bin/nconv" -n "$threads" qt0.hdr > qt0_recon.hdr 2> /dev/null
+		run ea "$bin/nconv" -n "$threads" -M ea -e guide.pgm -o ea.hdr qt.hdr
+		cp nc.hdr qt_nc.hdr
+		cp ea.hdr qt_ea.hdr
+		"$bin/nconv" -n "$threads" -M ea -e guide.pgm qt0.hdr > qt0_ea.hdr 2> /dev/null
+		"$bin/nconv" -n "$threads" -M ea -e guide.pgm qtd.hdr > qtd_ea.hdr 2> /dev/null
 	fi
 	printf "%-24s %8s %8s %8s %8s %9s %9s %9s %9s %8s %7s\n" mode snapshot qsrpict nconv total "total-cpu" \
 		"qsrpict-x" "whole-x" "cpu-x" samples records
 	fw=$(val full.wall) fc=$(val full.cpu)
-	row() { # name label has_snapshot has_nconv
+	row() { # name label has_snapshot nconv-run (nc, ea or 0)
 		local s=0 n=0 sc=0 nc=0 q qc; q=$(val "$1".wall) qc=$(val "$1".cpu)
 		[ "$3" = 1 ] && s=$(val snap.wall) sc=$(val snap.cpu)
-		[ "$4" = 1 ] && have nconv && n=$(val nc.wall) nc=$(val nc.cpu)
+		[ "$4" != 0 ] && have nconv && n=$(val "$4".wall) nc=$(val "$4".cpu)
 		local tot totc; tot=$(add "$s" "$q" "$n") totc=$(add "$sc" "$qc" "$nc")
 		local frac; frac=$(hval "$1".hdr SAMPLED_FRACTION); [ -n "$frac" ] || frac=1
 		local rec; rec=$(sed -n 's/^qsrpict: ambient: \([0-9]*\) records.*/\1/p' "$1".err); [ -n "$rec" ] || rec=-
 		printf "%-24s %8s %8s %8s %8s %9s %9s %9s %9s %7.2f%% %7s\n" "$2" "$([ "$3" = 1 ] && echo "$s" || echo -)" "$q" \
-			"$([ "$4" = 1 ] && have nconv && echo "$n" || echo -)" "$tot" "$totc" "$(ratio "$fw" "$q")" "$(ratio "$fw" "$tot")" \
+			"$([ "$4" != 0 ] && have nconv && echo "$n" || echo -)" "$tot" "$totc" "$(ratio "$fw" "$q")" "$(ratio "$fw" "$tot")" \
 			"$(ratio "$fc" "$totc")" "$(awk -v f="$frac" 'BEGIN { print 100 * f }')" "$rec"
 	}
 	row full "full (-ps 1)" 0 0
-	row qt "quadtree" 1 1
-	row qt0 "quadtree -Ea 0" 1 1
+	row qt "quadtree + nc" 1 nc
+	row qt "quadtree + ea" 1 ea
+	row qtd "quadtree -Ed 0.1 + ea" 1 ea
+	row qt0 "quadtree -Ea 0 + ea" 1 ea
 	row ad "adaptive (srpict)" 1 0
 	echo "(seconds; snapshot, qsrpict, nconv: wall time of each stage run alone; total: their sum;"
 	echo " qsrpict-x and whole-x: full mode's wall time over qsrpict's and over the total; cpu-x: the same in CPU time)"
 	echo "where qsrpict's time went (-t; thread-seconds of the render, CPU seconds of the process):"
-	for m in full qt qt0 ad; do
+	for m in full qt qtd qt0 ad; do
 		printf "  %-5s %s\n" "$m" "$(sed -n 's/^qsrpict: time //p' "$m".err)"
 	done
-	for m in full qt qt0; do
+	for m in full qt qtd qt0; do
 		a=$(sed -n 's/^qsrpict: \(ambient: .*\)/\1/p' "$m".err)
 		[ -n "$a" ] && printf "  %-5s %s\n" "$m" "$a"
 	done
 	if have imgcmp; then
 		echo "error against the full picture (imgcmp: FLIP mean, Yee % of pixels):"
 		list="ad.hdr"
-		have nconv && list="qt_recon.hdr qt0_recon.hdr ad.hdr"
+		have nconv && list="qt_nc.hdr qt_ea.hdr qtd_ea.hdr qt0_ea.hdr ad.hdr"
 		"$bin/imgcmp" -n "$threads" full.hdr $list 2> /dev/null | awk 'NR > 2 { printf "  %-16s FLIP %s  Yee %s\n", $1, $6, $9 }'
 	fi
 done
