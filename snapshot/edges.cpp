@@ -13,15 +13,17 @@ std::vector<float> log_luminance_gradient(const Frame& f) {
     std::vector<float> lum(n);
     double sum = 0;
     for (size_t i = 0; i < n; ++i) {
-        double l = bright(Color(f.color[3 * i], f.color[3 * i + 1], f.color[3 * i + 2]));
-        lum[i] = static_cast<float>(std::max(l, 0.0));
+        // Radiance's bright(), in float: the Sobel threshold is a 10% step, far above rounding.
+        float l = 0.265f * f.color[3 * i] + 0.670f * f.color[3 * i + 1] +
+                  0.065f * f.color[3 * i + 2];
+        lum[i] = std::max(l, 0.f);
         sum += lum[i];
     }
     // ln(L + c) with c a tenth of the mean: relative steps count where the picture is bright, and
     // the smooth fall of light toward grazing angles (L -> 0) does not read as an edge.
-    double c = std::max(0.1 * sum / std::max<size_t>(n, 1), 1e-30);
+    const float c = static_cast<float>(std::max(0.1 * sum / std::max<size_t>(n, 1), 1e-30));
     for (auto& l : lum)
-        l = static_cast<float>(std::log(l + c));
+        l = std::log(l + c);
     std::vector<float> g(n, 0.f);
     // Rows padded by one pixel on each side (edge pixels repeated), so the 3x3 stencil needs no
     // bounds checks.
@@ -61,28 +63,27 @@ std::vector<float> edge_map(const Frame& f, const EdgeOptions& opt) {
     }
     if (opt.geometry) {
         // A pixel whose 3x3 neighbourhood (the Sobel footprint) holds another surface, or the
-        // same surface turned more than 60 degrees away (a cup's rim, a cone's apex).
+        // same surface turned more than 60 degrees away (a cup's rim, a cone's apex). The test
+        // is symmetric, so each pair of neighbours is tested once (right, down-left, down,
+        // down-right) and marks both.
+        auto apart = [&](size_t i, size_t j) {
+            if (f.id[i] != f.id[j]) return true;
+            const float *a = &f.normal[3 * i], *b = &f.normal[3 * j];
+            return f.id[i] != 0 && a[0] * b[0] + a[1] * b[1] + a[2] * b[2] < 0.5f;
+        };
+        std::vector<unsigned char> mark(n, 0);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
                 size_t i = static_cast<size_t>(y) * w + x;
-                uint32_t id = f.id[i];
-                const float* ni = &f.normal[3 * i];
-                bool edge = false;
-                for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1) && !edge; ++yy)
-                    for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) {
-                        size_t j = static_cast<size_t>(yy) * w + xx;
-                        if (f.id[j] != id) {
-                            edge = true;
-                            break;
-                        }
-                        const float* nj = &f.normal[3 * j];
-                        if (id != 0 && ni[0] * nj[0] + ni[1] * nj[1] + ni[2] * nj[2] < 0.5f) {
-                            edge = true;
-                            break;
-                        }
-                    }
-                if (edge) e[i] = std::max(e[i], 1.f);
+                if (x + 1 < w && apart(i, i + 1)) mark[i] = mark[i + 1] = 1;
+                if (y + 1 == h) continue;
+                size_t d = i + w;
+                if (apart(i, d)) mark[i] = mark[d] = 1;
+                if (x > 0 && apart(i, d - 1)) mark[i] = mark[d - 1] = 1;
+                if (x + 1 < w && apart(i, d + 1)) mark[i] = mark[d + 1] = 1;
             }
+        for (size_t i = 0; i < n; ++i)
+            if (mark[i]) e[i] = std::max(e[i], 1.f);
     }
     return e;
 }

@@ -85,13 +85,22 @@ Picture to_picture(const std::vector<float>& rgb, int w, int h, const OutputInfo
     return p;
 }
 
-void write_exr(const std::string& path, const std::vector<float>& px, int w, int h,
-               const std::vector<std::string>& channels, const OutputInfo& info, bool zip) {
+// One channel of an EXR file: its name, and where its float values lie (`stride` floats apart,
+// rows of `width * stride`).
+struct ExrChannel {
+    std::string name;
+    const float* data;
+    size_t stride;
+};
+
+void write_exr(const std::string& path, const std::vector<ExrChannel>& channels, int w, int h,
+               const OutputInfo& info, bool zip) {
     std::string tmp = temp_name(path);
-    const size_t nch = channels.size();
     try {
+        // Threads only pay for compression: uncompressed lines are copies, and starting the pool
+        // costs more than they would save.
         Imf::setGlobalThreadCount(
-            static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+            zip ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : 0);
         Imf::Header hdr(w, h);
         hdr.compression() = zip ? Imf::ZIP_COMPRESSION : Imf::NO_COMPRESSION;
         hdr.pixelAspectRatio() = static_cast<float>(info.pixel_aspect);
@@ -99,12 +108,11 @@ void write_exr(const std::string& path, const std::vector<float>& px, int w, int
         hdr.insert("view", Imf::StringAttribute(info.view));
         hdr.insert("Software", Imf::StringAttribute(software()));
         Imf::FrameBuffer fb;
-        for (size_t c = 0; c < nch; ++c) {
-            hdr.channels().insert(channels[c], Imf::Channel(Imf::FLOAT));
-            fb.insert(channels[c],
-                      Imf::Slice(Imf::FLOAT,
-                                 const_cast<char*>(reinterpret_cast<const char*>(px.data() + c)),
-                                 sizeof(float) * nch, sizeof(float) * nch * w));
+        for (const auto& c : channels) {
+            hdr.channels().insert(c.name, Imf::Channel(Imf::FLOAT));
+            fb.insert(c.name,
+                      Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(c.data)),
+                                 sizeof(float) * c.stride, sizeof(float) * c.stride * w));
         }
         Imf::OutputFile file(tmp.c_str(), hdr);
         file.setFrameBuffer(fb);
@@ -114,6 +122,14 @@ void write_exr(const std::string& path, const std::vector<float>& px, int w, int
         throw Error(ErrorKind::System, "cannot write \"" + path + "\": " + e.what());
     }
     finish(tmp, path);
+}
+
+void write_exr(const std::string& path, const std::vector<float>& px, int w, int h,
+               const std::vector<std::string>& names, const OutputInfo& info, bool zip) {
+    std::vector<ExrChannel> channels;
+    for (size_t c = 0; c < names.size(); ++c)
+        channels.push_back({names[c], px.data() + c, names.size()});
+    write_exr(path, channels, w, h, info, zip);
 }
 
 void write_png(const std::string& path, const std::vector<float>& px, int w, int h, int nch,
@@ -291,20 +307,15 @@ const std::vector<std::string>& gbuffer_channels() {
 void write_gbuffer(const std::string& path, const Frame& f, const OutputInfo& info, bool zip) {
     if (extension(path) != "exr")
         throw user_error("G-buffer \"" + path + "\" must be an OpenEXR file (.exr)");
-    size_t n = static_cast<size_t>(f.width) * f.height;
-    std::vector<float> px(8 * n);
-    for (size_t i = 0; i < n; ++i) {
-        float* p = &px[8 * i];
-        p[0] = f.depth[i];
-        p[1] = f.normal[3 * i];
-        p[2] = f.normal[3 * i + 1];
-        p[3] = f.normal[3 * i + 2];
-        p[4] = static_cast<float>(f.id[i]);
-        p[5] = f.albedo[3 * i];
-        p[6] = f.albedo[3 * i + 1];
-        p[7] = f.albedo[3 * i + 2];
-    }
-    write_exr(path, px, f.width, f.height, gbuffer_channels(), info, zip);
+    // OpenEXR reads the frame's own arrays; only the ids need a float copy.
+    std::vector<float> id(f.id.begin(), f.id.end());
+    const auto& names = gbuffer_channels();
+    std::vector<ExrChannel> channels = {
+        {names[0], f.depth.data(), 1},      {names[1], f.normal.data(), 3},
+        {names[2], f.normal.data() + 1, 3}, {names[3], f.normal.data() + 2, 3},
+        {names[4], id.data(), 1},           {names[5], f.albedo.data(), 3},
+        {names[6], f.albedo.data() + 1, 3}, {names[7], f.albedo.data() + 2, 3}};
+    write_exr(path, channels, f.width, f.height, info, zip);
 }
 
 } // namespace snap
