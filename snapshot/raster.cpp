@@ -204,6 +204,9 @@ struct Renderer::Impl {
 
     // Frame buffers: the G-buffer target, the mirror target, the cube-face targets.
     GLuint fbo = 0, rb[5] = {0, 0, 0, 0, 0};
+    // Colour attachments of the G-buffer target: colour, normal + depth, albedo + id, and the
+    // weight of the planar mirror images only when the scene has planar reflectors.
+    int gbuffer_attachments() const { return planar_reflectors.empty() ? 3 : 4; }
     int fbo_w = 0, fbo_h = 0;
     GLuint mfbo = 0, mrb[2] = {0, 0};
     int mfbo_w = 0, mfbo_h = 0;
@@ -965,7 +968,7 @@ struct Renderer::Impl {
             set_depth_uniforms(depth[k], s);
             draw_range(opaque[k]);
         }
-        glDrawBuffers(gbuffer ? 4 : 1, all);
+        glDrawBuffers(gbuffer ? gbuffer_attachments() : 1, all);
         glDepthMask(GL_FALSE);
         for (int k = 0; k < nk; ++k) {
             set_main_uniforms(main[k], s);
@@ -975,7 +978,8 @@ struct Renderer::Impl {
         }
         glDepthMask(GL_TRUE);
         glDepthFunc(GL_GREATER);
-        draw_background(s);
+        // Without distant sources the background is nothing, which the targets were cleared to.
+        if (!lightset.background.empty()) draw_background(s);
         if (trans[0].id) {
             glDrawBuffers(1, all);
             glEnable(GL_BLEND);
@@ -990,7 +994,7 @@ struct Renderer::Impl {
             glDisable(GL_BLEND);
             glDepthMask(GL_TRUE);
             if (gbuffer) {
-                glDrawBuffers(4, gb_only);
+                glDrawBuffers(gbuffer_attachments(), gb_only);
                 for (int k = 0; k < nk; ++k) {
                     set_main_uniforms(main[k], s);
                     draw_range(clear[k]);
@@ -1008,7 +1012,7 @@ struct Renderer::Impl {
             glGenRenderbuffers(5, rb);
         }
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-        for (int i = 0; i < 4; ++i) {
+        for (int i = 0; i < gbuffer_attachments(); ++i) {
             glBindRenderbuffer(GL_RENDERBUFFER, rb[i]);
             glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, w, h);
             glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_RENDERBUFFER,
@@ -1080,19 +1084,20 @@ struct Renderer::Impl {
         glDisable(GL_SCISSOR_TEST);
         static const GLenum all[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1,
                                       GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
-        glDrawBuffers(4, all);
-        // Colour attachments need no clear: the background pass writes every pixel left uncovered.
+        glDrawBuffers(gbuffer_attachments(), all);
+        // Colour attachments need no clear when the background pass writes every pixel left
+        // uncovered; without distant sources it is skipped and they start as "nothing".
+        if (lightset.background.empty()) {
+            const float zero[4] = {0, 0, 0, 0}, nothing_nz[4] = {0, 0, 0, 1e10f};
+            for (int i = 0; i < gbuffer_attachments(); ++i)
+                glClearBufferfv(GL_COLOR, i, i == 1 ? nothing_nz : zero);
+        }
         glClearDepth(0.0);
         glClear(GL_DEPTH_BUFFER_BIT);
         PassSetup s = main_setup(v, w, h, zmode);
         draw_passes(s, true);
         check_gl("drawing the view");
 
-        std::vector<float> c, nz, aid, refl;
-        read_attachment(0, w, h, c);
-        read_attachment(1, w, h, nz);
-        read_attachment(2, w, h, aid);
-        if (!planar_reflectors.empty()) read_attachment(3, w, h, refl);
         Frame f;
         f.width = w;
         f.height = h;
@@ -1102,20 +1107,27 @@ struct Renderer::Impl {
         f.depth.resize(n);
         f.albedo.resize(3 * n);
         f.id.resize(n);
-        for (int row = 0; row < h; ++row) {
-            int gl_row = h - 1 - row; // GL reads bottom row first; frames store the top first
-            for (int x = 0; x < w; ++x) {
-                size_t src = static_cast<size_t>(gl_row) * w + x,
-                       dst = static_cast<size_t>(row) * w + x;
-                for (int k = 0; k < 3; ++k) {
-                    f.color[3 * dst + k] = c[4 * src + k];
-                    f.normal[3 * dst + k] = nz[4 * src + k];
-                    f.albedo[3 * dst + k] = aid[4 * src + k];
+        // One attachment at a time through one buffer: GL reads the bottom row first, frames
+        // store the top first.
+        std::vector<float> px, refl;
+        auto unpack = [&](int attachment, std::vector<float>& rgb, auto&& fourth) {
+            read_attachment(attachment, w, h, px);
+            for (int row = 0; row < h; ++row) {
+                const float* src = &px[4 * static_cast<size_t>(h - 1 - row) * w];
+                size_t dst = static_cast<size_t>(row) * w;
+                float* out = &rgb[3 * dst];
+                for (int x = 0; x < w; ++x) {
+                    out[3 * x] = src[4 * x];
+                    out[3 * x + 1] = src[4 * x + 1];
+                    out[3 * x + 2] = src[4 * x + 2];
+                    fourth(dst + x, src[4 * x + 3]);
                 }
-                f.depth[dst] = nz[4 * src + 3];
-                f.id[dst] = static_cast<uint32_t>(std::lround(aid[4 * src + 3]));
             }
-        }
+        };
+        unpack(0, f.color, [](size_t, float) {});
+        unpack(1, f.normal, [&](size_t i, float z) { f.depth[i] = z; });
+        unpack(2, f.albedo, [&](size_t i, float id) { f.id[i] = static_cast<uint32_t>(id + 0.5f); });
+        if (!planar_reflectors.empty()) read_attachment(3, w, h, refl);
         if (!planar_reflectors.empty()) add_mirror_images(v, s, f, refl);
         return f;
     }
