@@ -238,7 +238,9 @@ bool Renderer::spawn(Ray& c, const Ray& p, unsigned type, const Color& coef) con
     c.rng = p.rng;
     c.rtype = type;
     c.crtype = p.crtype | type;
-    c.level = p.level + ((type & (kReflected | kRefracted | kAmbientRay | kSpecular)) ? 1 : 0);
+    // Reflection depth as Radiance's rayorigin() counts it (RAYREFL: shadow, reflected, ambient and
+    // specular rays): refracted and transmitted rays keep their parent's level.
+    c.level = p.level + ((type & (kShadow | kReflected | kAmbientRay | kSpecular)) ? 1 : 0);
     c.amb_level = p.amb_level;
     c.depth = p.depth + 1;
     c.coef = coef;
