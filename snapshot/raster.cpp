@@ -319,18 +319,23 @@ struct Renderer::Impl {
                                (view.type == 'v' || view.type == 'l' ? "" : "#define RADIAL 1\n") +
                                (k ? "#define CURVED 1\n" : "");
             std::string tag = k ? " (curved)" : "";
-            depth[k].id = build_program("depth" + tag, shaders::kMainVertex,
+            const std::string vertex = std::string(shaders::kCommon) + shaders::kMainVertex;
+            depth[k].id = build_program("depth" + tag, vertex,
                                         head + shaders::kFragmentCommon + shaders::kDepthFragment);
-            main[k].id = build_program("main" + tag, shaders::kMainVertex,
+            main[k].id = build_program("main" + tag, vertex,
                                        head + shaders::kFragmentCommon + shaders::kMainFragment);
             if (transparent)
-                trans[k].id = build_program("transparent" + tag, shaders::kMainVertex,
+                trans[k].id = build_program("transparent" + tag, vertex,
                                             head + "#define TRANSPARENT 1\n" +
                                                 shaders::kFragmentCommon + shaders::kMainFragment);
-            shadow[k].id = build_program(
-                "shadow" + tag, std::string(shaders::kCommon) + shaders::kShadowVertex,
-                std::string(shaders::kCommon) + (k ? "#define CURVED 1\n" : "") +
-                    shaders::kShadowFragment);
+            shadow[k].id = build_program("shadow" + tag, vertex, head + shaders::kShadowFragment);
+            // The shadow passes' fixed vertex uniforms: no reflection, no clip planes, casters only.
+            float id4[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+            Prog& sp = shadow[k];
+            glProgramUniformMatrix4fv(sp.id, sp["u_model"], 1, GL_TRUE, id4);
+            glProgramUniform4f(sp.id, sp["u_clip0"], 0, 0, 0, 1);
+            glProgramUniform4f(sp.id, sp["u_clip1"], 0, 0, 0, 1);
+            glProgramUniform1i(sp.id, sp["u_casters"], 1);
         }
         // Always built: it also fills the pixels no surface covers, so no colour clears are needed.
         bg.id =

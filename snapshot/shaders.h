@@ -85,8 +85,10 @@ float exact_offset(int si, mat4 model, vec3 p, vec3 d) {
 )";
 
 // The vertex stage shared by the depth pre-pass and the shading passes: `invariant` makes their
-// depths bit-identical, so shading can test GL_EQUAL and run once per pixel.
-inline const char* const kMainVertex = R"(#version 450 core
+// depths bit-identical, so shading can test GL_EQUAL and run once per pixel. The shadow passes use
+// it too (u_casters), so that all passes feed llvmpipe's triangle setup the same vertices.
+// Follows kCommon.
+inline const char* const kMainVertex = R"(
 invariant gl_Position;
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_nrm;
@@ -96,6 +98,7 @@ uniform mat4 u_model;  // mirror passes: reflection about the mirror plane
 uniform vec4 u_clip0;  // keep dot(xyz, position) + w >= 0 (mirror passes: the viewer's side)
 uniform vec4 u_clip1;  // same in raster space (the aft clipping plane)
 uniform int u_exclude; // a surface left out (a mirror in its own image): clipped away whole
+uniform int u_casters; // shadow passes: surfaces that let shadow rays through are clipped too
 out vec3 v_pos;
 out vec3 v_rpos;
 out vec3 v_nrm;
@@ -107,7 +110,10 @@ void main() {
     v_surf = a_surf;
     vec4 r = u_model * vec4(a_pos, 1.0);
     v_rpos = r.xyz;
-    gl_ClipDistance[0] = int(a_surf) == u_exclude ? -1.0 : dot(u_clip0.xyz, a_pos) + u_clip0.w;
+    int si = int(a_surf);
+    gl_ClipDistance[0] = si == u_exclude || (u_casters != 0 && (surfs[si].flags.w & NOSHADOW) != 0)
+                             ? -1.0
+                             : dot(u_clip0.xyz, a_pos) + u_clip0.w;
     gl_ClipDistance[1] = dot(u_clip1.xyz, r.xyz) + u_clip1.w;
     gl_Position = u_proj * r;
 }
@@ -151,8 +157,19 @@ void fragment_point() {
 }
 )";
 
+// The sink reads what the shading pass reads, component for component, and goes to no draw
+// buffer: llvmpipe keys its triangle-setup code (compiled anew in every process, unlike shaders,
+// which Mesa's cache keeps) on the fragment inputs, so both passes then share one.
 inline const char* const kDepthFragment = R"(
-void main() { fragment_point(); }
+layout(location = 0) out vec4 o_sink;
+void main() {
+    fragment_point();
+#ifdef CURVED
+    o_sink = vec4(v_rpos + v_nrm, float(v_surf));
+#else
+    o_sink = vec4(v_pos + v_nrm, float(v_surf));
+#endif
+}
 )";
 
 // The shading pass; compiled once as is and once with TRANSPARENT defined (dual-source blending:
@@ -471,42 +488,39 @@ void main() {
 }
 )";
 
-// Surfaces that let shadow rays through, and the source itself, are clipped away whole.
-inline const char* const kShadowVertex = R"(
-layout(location = 0) in vec3 a_pos;
-layout(location = 2) in uint a_surf;
-uniform mat4 u_proj;
-uniform int u_exclude;
-out vec3 v_pos;
-flat out uint v_surf;
-out float gl_ClipDistance[1];
-void main() {
-    v_pos = a_pos;
-    v_surf = a_surf;
-    int si = int(a_surf);
-    gl_ClipDistance[0] = (si == u_exclude || (surfs[si].flags.w & NOSHADOW) != 0) ? -1.0 : 1.0;
-    gl_Position = u_proj * vec4(a_pos, 1.0);
-}
-)";
-
 // Shadow maps hold distance / far: radial from a point light, along the direction of a distant one.
+// Drawn with kMainVertex (u_model the identity, so v_rpos is v_pos); the sink, as in the depth
+// pass, reads what the shading pass reads and goes to no draw buffer.
 inline const char* const kShadowFragment = R"(
 uniform vec3 u_centre;
 uniform vec3 u_dir;
 uniform float u_far;
 uniform int u_mode; // 0: radial, 1: along u_dir
 in vec3 v_pos;
+in vec3 v_rpos;
+in vec3 v_nrm;
 flat in uint v_surf;
+layout(location = 0) out vec4 o_sink;
 void main() {
-    vec3 p = v_pos;
 #ifdef CURVED
-    vec3 d = u_mode == 0 ? normalize(v_pos - u_centre) : u_dir;
-    float t = exact_offset(int(v_surf), mat4(1.0), v_pos, d);
+    vec3 p = v_rpos;
+    vec3 d = u_mode == 0 ? normalize(p - u_centre) : u_dir;
+    float t = exact_offset(int(v_surf), mat4(1.0), p, d);
     if (t > 1e29) discard;
     p += d * t;
+#else
+    vec3 p = v_pos;
 #endif
     float dd = u_mode == 0 ? length(p - u_centre) : dot(p - u_centre, u_dir);
     gl_FragDepth = clamp(dd / u_far, 0.0, 1.0);
+#ifdef CURVED
+    o_sink = vec4(v_nrm, float(v_surf));
+#ifdef RADIAL
+    o_sink.xyz += v_pos;
+#endif
+#else
+    o_sink = vec4(v_nrm, float(v_surf));
+#endif
 }
 )";
 
