@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
+#include <future>
 #include <sstream>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -349,11 +351,25 @@ void write_outputs(const SnapshotOptions& opt, SnapshotResult& r) {
     info.view = opt.view.str();
     info.pixel_aspect = opt.pixel_aspect;
     bool any = !opt.preview.empty() || !opt.edge_map.empty() || !opt.gbuffer.empty();
-    if (!opt.preview.empty()) write_preview(opt.preview, r.frame, info);
-    if (!opt.edge_map.empty())
-        write_edge_map(opt.edge_map, r.edges, r.frame.width, r.frame.height, opt.edge_bits, info);
-    if (!opt.gbuffer.empty()) write_gbuffer(opt.gbuffer, r.frame, info, opt.gbuffer_zip);
-    if (!any) write_preview("-", r.frame, info);
+    // The G-buffer (the largest file) is written on a second thread beside the preview and the
+    // edge map: the renderer's threads are idle by now. Both finish before any error is thrown.
+    std::future<void> gbuffer;
+    if (!opt.gbuffer.empty())
+        gbuffer = std::async(std::launch::async,
+                             [&] { write_gbuffer(opt.gbuffer, r.frame, info, opt.gbuffer_zip); });
+    std::exception_ptr failed;
+    try {
+        if (!opt.preview.empty()) write_preview(opt.preview, r.frame, info);
+        if (!opt.edge_map.empty())
+            write_edge_map(opt.edge_map, r.edges, r.frame.width, r.frame.height, opt.edge_bits,
+                           info);
+        if (!any) write_preview("-", r.frame, info);
+    } catch (...) {
+        failed = std::current_exception();
+    }
+    if (gbuffer.valid()) gbuffer.wait();
+    if (failed) std::rethrow_exception(failed);
+    if (gbuffer.valid()) gbuffer.get();
     r.times.write = now() - t0;
 }
 
