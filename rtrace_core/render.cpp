@@ -239,8 +239,14 @@ bool Renderer::spawn(Ray& c, const Ray& p, unsigned type, const Color& coef) con
     c.rtype = type;
     c.crtype = p.crtype | type;
     // Reflection depth as Radiance's rayorigin() counts it (RAYREFL: shadow, reflected, ambient and
-    // specular rays): refracted and transmitted rays keep their parent's level.
-    c.level = p.level + ((type & (kShadow | kReflected | kAmbientRay | kSpecular)) ? 1 : 0);
+    // specular rays): refracted and transmitted rays keep their parent's level, and the falling
+    // weight of a physical material ends their chains. A straight-through transmission whose
+    // coefficient is above 1 (a non-physical colour, which the scene reader warns of) keeps its
+    // parent's weight, so a stack of such surfaces would branch without end, millions of rays a
+    // pixel: it counts as a reflection, so that -lr bounds it. Stock rpict has no such bound.
+    const bool amplifying = type == kTransmitted && intens(coef) > 1;
+    const unsigned counted = kShadow | kReflected | kAmbientRay | kSpecular;
+    c.level = p.level + ((type & counted) || amplifying ? 1 : 0);
     c.amb_level = p.amb_level;
     c.depth = p.depth + 1;
     c.coef = coef;

@@ -72,6 +72,49 @@ std::string did_you_mean(const std::string& t) {
     return best.empty() ? "" : " (did you mean \"" + best + "\"?)";
 }
 
+// A reflectance or transmittance above 1 (a material that gives out more light than it receives):
+// which real argument is the first such, for the scene warning. Emitters may have any radiance.
+struct NonPhysical {
+    size_t arg;
+    const char* what;
+};
+const NonPhysical* non_physical(MatType t, const std::vector<double>& a) {
+    static const NonPhysical kColour[] = {{0, "colour"}, {1, "colour"}, {2, "colour"}};
+    static const NonPhysical kSpec = {3, "specularity"};
+    static const NonPhysical kTrans[] = {{5, "transmissivity"},
+                                         {6, "transmitted specular fraction"}};
+    static const NonPhysical kOutside[] = {
+        {4, "outside colour"}, {5, "outside colour"}, {6, "outside colour"}};
+    std::vector<const NonPhysical*> checks;
+    switch (t) {
+    case MatType::Plastic:
+    case MatType::Metal:
+    case MatType::Trans:
+        for (auto& c : kColour)
+            checks.push_back(&c);
+        checks.push_back(&kSpec);
+        if (t == MatType::Trans)
+            for (auto& c : kTrans)
+                checks.push_back(&c);
+        break;
+    case MatType::Mirror:
+    case MatType::Glass:
+    case MatType::Dielectric:
+    case MatType::Interface:
+        for (auto& c : kColour)
+            checks.push_back(&c);
+        if (t == MatType::Interface)
+            for (auto& c : kOutside)
+                checks.push_back(&c);
+        break;
+    default:
+        break;
+    }
+    for (const NonPhysical* c : checks)
+        if (c->arg < a.size() && a[c->arg] > 1) return c;
+    return nullptr;
+}
+
 class Builder {
   public:
     explicit Builder(Scene& s) : scene_(s) {}
@@ -210,6 +253,11 @@ class Builder {
             if (m->color[c] < 0 && t != MatType::Light && t != MatType::Glow)
                 scene_.warnings.push_back(r.loc.str() + ": " + r.type + " \"" + r.id +
                                           "\": negative colour");
+        if (const NonPhysical* np = non_physical(t, a))
+            scene_.warnings.push_back(r.loc.str() + ": " + r.type + " \"" + r.id +
+                                      "\": " + np->what + " " + r.rarg_text[np->arg] +
+                                      " is above 1, non-physical (light grows at every bounce; "
+                                      "the render may be slow)");
         m->index = static_cast<int>(scene_.materials.size());
         mods_[r.id] = m.get();
         scene_.materials.push_back(std::move(m));

@@ -307,3 +307,66 @@ TEST_CASE("polygon sources that are not quadrilaterals give their full light") {
                       "0.5 0.5 1 1 0.5 1 1 0 1\n";
     CHECK(floor_value(ell, 0.02) == Approx(floor_value(two, 0.02)).epsilon(0.02));
 }
+
+namespace {
+
+// A stack of 40 parallel trans panes 1 mm apart in front of the view, above a grey floor, lit by a
+// sphere: `colour` is the panes' colour.
+std::string pane_stack(const std::string& colour) {
+    std::string s = "void trans pane_mat\n0\n0\n7 " + colour + " " + colour + " " + colour +
+                    " 0.05 0 0.6 0.5\n"
+                    "void light lamp 0 0 3 10 10 10\nlamp sphere bulb 0 0 4 0.5 0.5 3 0.2\n"
+                    "void plastic grey 0 0 5 .5 .5 .5 0 0\n"
+                    "grey polygon floor 0 0 12 -5 -5 -1 5 -5 -1 5 5 -1 -5 5 -1\n";
+    for (int j = 0; j < 40; ++j) {
+        std::string y = std::to_string(0.5 + j * 1e-3);
+        s += "pane_mat polygon p" + std::to_string(j) + " 0 0 12 -1 " + y + " -1  1 " + y +
+             " -1  1 " + y + " 1  -1 " + y + " 1\n";
+    }
+    return s;
+}
+
+// Rays traced for a 4x4 picture of scene text at -lr lr.
+uint64_t rays_for(const std::string& text, int lr, bool& finite) {
+    rt::Scene scene = rt::read_scene_text(text, "stack.rad");
+    rt::RenderOptions ro;
+    ro.lr = lr;
+    rt::View v = make_view("-vtv -vp 0 -3 0 -vd 0 1 0 -vu 0 0 1 -vh 30 -vv 30");
+    rt::Renderer ren(scene, ro);
+    rt::FrameOptions fo;
+    fo.xres = fo.yres = 4;
+    fo.ps = 1;
+    fo.pj = 0;
+    fo.threads = 1;
+    rt::FrameRenderer fr(ren, v, fo);
+    finite = true;
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) {
+            rt::Color c = fr.pixel(x, y);
+            for (int k = 0; k < 3; ++k)
+                if (!(c[k] >= 0 && std::isfinite(c[k]))) finite = false;
+        }
+    return ren.stats().rays.load();
+}
+
+} // namespace
+
+TEST_CASE("the -lr limit bounds the ray tree of a non-physical trans colour (9.8)") {
+    // Transmission does not count as a reflection and a coefficient above 1 keeps the ray's weight,
+    // so without the bound every pane spawns a reflection and a transmission and the 16 pixels
+    // took 43 million rays. Amplifying transmissions count toward -lr: the tree is 2^lr at most.
+    bool finite = false;
+    const uint64_t hot7 = rays_for(pane_stack("9.8"), 7, finite);
+    CHECK(finite);
+    CHECK(hot7 < 16 * 16 * (1 << 7)); // 2284 when written
+    const uint64_t hot3 = rays_for(pane_stack("9.8"), 3, finite);
+    CHECK(finite);
+    CHECK(hot3 < hot7 / 4);
+    const uint64_t hot1 = rays_for(pane_stack("9.8"), 1, finite);
+    CHECK(hot1 < hot3);
+    // A physical colour is ended by its weight (-lw), as before, and -lr 3 changes nothing.
+    const uint64_t cool7 = rays_for(pane_stack("0.8"), 7, finite);
+    CHECK(finite);
+    CHECK(cool7 < 16 * 64);
+    CHECK(rays_for(pane_stack("0.8"), 3, finite) == cool7);
+}

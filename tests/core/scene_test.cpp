@@ -109,3 +109,39 @@ TEST_CASE("a missing scene file is a clear error") {
         CHECK(e.exit_code() == 1);
     }
 }
+
+TEST_CASE("a reflectance or transmittance above 1 is warned of, once, with file and line") {
+    auto s = read_scene_text(
+        std::string(kPlastic) + "void trans hot\n0\n0\n7 9.8 9.8 9.8 0.05 0 0.6 0.5\n", "t.rad");
+    REQUIRE(s.warnings.size() == 1);
+    CHECK(s.warnings[0] == "t.rad:5: trans \"hot\": colour 9.8 is above 1, non-physical (light "
+                           "grows at every bounce; the render may be slow)");
+    // The first argument above 1 is named, for each material type that reflects or transmits.
+    CHECK(read_scene_text("void plastic p 0 0 5 .5 .5 .5 1.5 0\n", "t.rad").warnings.at(0) ==
+          "t.rad:1: plastic \"p\": specularity 1.5 is above 1, non-physical (light grows at "
+          "every bounce; the render may be slow)");
+    CHECK(read_scene_text("void trans t 0 0 7 .5 .5 .5 0 0 .6 625\n", "t.rad")
+              .warnings.at(0)
+              .find("transmitted specular fraction 625 is above 1") != std::string::npos);
+    CHECK(read_scene_text("void mirror m 0 0 3 .9 1.2 .9\n", "t.rad")
+              .warnings.at(0)
+              .find("mirror \"m\": colour 1.2 is above 1") != std::string::npos);
+    CHECK(read_scene_text("void glass g 0 0 3 2 2 2\n", "t.rad").warnings.size() == 1);
+    CHECK(read_scene_text("void interface i 0 0 8 1 1 1 1.5 .9 1.1 .9 1\n", "t.rad")
+              .warnings.at(0)
+              .find("outside colour 1.1") != std::string::npos);
+}
+
+TEST_CASE("physical materials and bright emitters give no warning") {
+    auto s =
+        read_scene_text(std::string(kPlastic) + "void metal chrome 0 0 5 1 1 1 1 0.02\n"
+                                                "void trans frosted 0 0 7 1 .9 .8 .05 .1 1 1\n"
+                                                "void mirror silver 0 0 3 1 1 1\n"
+                                                "void glass pane 0 0 4 .96 .96 .96 1.52\n"
+                                                "void dielectric crystal 0 0 5 .98 .98 .98 1.5 0\n"
+                                                "void light lamp 0 0 3 100 100 100\n"
+                                                "void glow sky 0 0 4 2 2 2 0\n"
+                                                "void spotlight spot 0 0 7 50 50 50 40 0 0 -1\n",
+                        "t.rad");
+    CHECK(s.warnings.empty());
+}
