@@ -49,6 +49,15 @@ GlContext::GlContext() {
     version_ = v ? v : "?";
 }
 
+void GlContext::release() {
+    OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+}
+
+void GlContext::make_current() {
+    if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(ctx_), pixel_, GL_UNSIGNED_BYTE, 1, 1))
+        throw Error(ErrorKind::System, "cannot make the OSMesa context current");
+}
+
 GlContext::~GlContext() {
     if (ctx_) OSMesaDestroyContext(static_cast<OSMesaContext>(ctx_));
 }

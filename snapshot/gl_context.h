@@ -22,6 +22,10 @@ class GlContext {
     GlContext(const GlContext&) = delete;
     GlContext& operator=(const GlContext&) = delete;
     const std::string& renderer() const { return renderer_; }
+    // Moves the context between threads: release() on the thread where it is current, then
+    // make_current() on the one that will use it (or destroy it) next.
+    void release();
+    void make_current();
     const std::string& version() const { return version_; }
 
   private:

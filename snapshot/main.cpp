@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
         if (opt.preview.empty() && opt.edge_map.empty() && opt.gbuffer.empty() &&
             isatty(STDOUT_FILENO))
             throw rt::user_error("no output named (-o, -E, -G) and standard output is a terminal");
-        SnapshotResult r = render_snapshot(opt);
+        SnapshotResult r = render_snapshot(opt, false, true);
         if (opt.warnings)
             for (auto& w : r.warnings)
                 std::fprintf(stderr, "snapshot: warning - %s\n", w.c_str());

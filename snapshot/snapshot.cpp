@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <exception>
 #include <future>
 #include <sstream>
@@ -273,7 +274,8 @@ std::string defaults_text(const SnapshotOptions& o) {
     return s.str();
 }
 
-SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges) {
+SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges,
+                               bool background_teardown) {
     SnapshotResult r;
     double t0 = now();
     SceneReadOptions so;
@@ -292,8 +294,8 @@ SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges) {
     double t1 = now();
     r.times.read = t1 - t0;
 
-    GlContext gl;
-    r.renderer = gl.renderer();
+    auto gl = std::make_unique<GlContext>();
+    r.renderer = gl->renderer();
     double t2 = now();
     r.times.context = t2 - t1;
 
@@ -302,17 +304,30 @@ SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges) {
     if (lights.lights.empty() && opt.render.ambient.is_black())
         r.warnings.push_back(
             "the scene has no light sources and -av is 0: only emitters will show in the preview");
-    Renderer ren(scene, lights, opt.view, opt.xres, opt.yres, opt.render);
+    auto ren = std::make_unique<Renderer>(scene, lights, opt.view, opt.xres, opt.yres, opt.render);
     double t3 = now();
     r.times.setup = t3 - t2;
-    ren.render_shadow_maps();
+    ren->render_shadow_maps();
     double t4 = now();
     r.times.shadows = t4 - t3;
-    ren.render_environment_maps();
+    ren->render_environment_maps();
     double t5 = now();
     r.times.env = t5 - t4;
-    r.frame = ren.render();
-    r.stats = ren.stats();
+    r.frame = ren->render();
+    r.stats = ren->stats();
+    // Nothing below needs GL. The renderer goes first (its GL objects), then the context.
+    if (background_teardown) {
+        gl->release();
+        r.teardown =
+            std::async(std::launch::async, [gl = std::move(gl), ren = std::move(ren)]() mutable {
+                gl->make_current();
+                ren.reset();
+                gl.reset();
+            });
+    } else {
+        ren.reset();
+        gl.reset();
+    }
     double t6 = now();
     r.times.draw = t6 - t5;
     r.xres = opt.xres;

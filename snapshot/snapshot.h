@@ -5,6 +5,7 @@
 #include "snapshot/edges.h"
 #include "snapshot/raster.h"
 
+#include <future>
 #include <string>
 #include <vector>
 
@@ -51,11 +52,17 @@ struct SnapshotResult {
     std::vector<std::string> warnings;
     std::vector<std::string> notes; // for -t reports
     int xres = 0, yres = 0;
+    // With background_teardown: the renderer's and GL context's teardown (~5 ms), which the
+    // result's destruction waits for.
+    std::future<void> teardown;
 };
 
 // Reads the scene, renders the view and computes the edge map (when asked or always_edges),
-// without writing anything. Throws rt::Error.
-SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges = false);
+// without writing anything. Throws rt::Error. With background_teardown the GL context is
+// destroyed on a thread of its own (result.teardown), overlapping the edge map and the writing:
+// for a tool that makes one context; others should not have two contexts alive at once.
+SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges = false,
+                               bool background_teardown = false);
 // Writes the outputs that opt names (the preview on stdout when none is named).
 void write_outputs(const SnapshotOptions& opt, SnapshotResult& r);
 

@@ -540,3 +540,20 @@ TEST_CASE("Bad input: empty scene, unsupported type, a view that sees nothing",
           "the scene has no light sources and -av is 0: only emitters will show in the preview");
     CHECK(r2.warnings[1] == "the preview is black everywhere: no light reaches what the view sees");
 }
+
+TEST_CASE("Background teardown: the context is destroyed on its own thread, and the frame is the "
+          "same",
+          "[render]") {
+    std::string d = ref_dir() + "/cornell/";
+    auto o = options({"-vf", d + "cornell.vf", "-x", "64", "-y", "64", d + "cornell.rad"});
+    SnapshotResult a = render_snapshot(o, true, true);
+    REQUIRE(a.teardown.valid());
+    a.teardown.get(); // rethrows what the teardown thread threw (no context to make current)
+    // A new context after the old one went on another thread, and the same picture.
+    SnapshotResult b = render_snapshot(o, true);
+    CHECK_FALSE(b.teardown.valid());
+    REQUIRE(a.frame.color.size() == b.frame.color.size());
+    CHECK(a.frame.color == b.frame.color);
+    CHECK(a.frame.id == b.frame.id);
+    CHECK(a.edges == b.edges);
+}
