@@ -394,6 +394,15 @@ void Renderer::pass_through(Ray& r) const {
     r.col = tr.col;
 }
 
+// What an illum or mirror shows where it is not the source a ray aims at: its alternate material,
+// or nothing ("void", and an illum without one) so that the ray passes through.
+void Renderer::shade_alternate(Ray& r, const Material& m) const {
+    if (m.alt)
+        shade_with(r, *m.alt);
+    else
+        pass_through(r);
+}
+
 void Renderer::shade_light(Ray& r, const Material& m) const {
     const int surf = r.hit.surf;
     const double rod = -dot(r.dir, r.hit.normal);
@@ -410,10 +419,7 @@ void Renderer::shade_light(Ray& r, const Material& m) const {
     // An illum is invisible (or its alternate material) except to rays aimed at it.
     if (m.type == MatType::Illum && (r.src < 0 || sources_[r.src].surf != surf ||
                                      (sources_[r.src].flags & LightSource::kVirtual))) {
-        if (m.has_alt && m.alt)
-            shade_with(r, *m.alt);
-        else
-            pass_through(r);
+        shade_alternate(r, m);
         return;
     }
     if (!(opt_.dv || (r.crtype & kShadow) || distglow(r.primary_dist()))) return;
@@ -429,10 +435,7 @@ void Renderer::shade_mirror(Ray& r, const Material& m) const {
     const int surf = r.hit.surf;
     const bool aimed = r.src >= 0 && sources_[r.src].surf == surf;
     if (m.has_alt && !aimed) {
-        if (m.alt)
-            shade_with(r, *m.alt);
-        else
-            pass_through(r);
+        shade_alternate(r, m);
         return;
     }
     r.col = Color();
@@ -694,21 +697,25 @@ void Renderer::shade_dielectric(Ray& r, const Material& m) const {
     const bool iface = m.type == MatType::Interface;
     double nratio =
         iface ? m.rindex / m.rindex2 : m.rindex + m.hartmann / 550.0; // MLAMBDA = 550 nm
-    auto mylog = [](double x) { return x <= 1e-12 ? 27.6 : -std::log(x); };
+    // Extinction coefficients of a medium from its transmission per unit length.
+    auto extinction = [](const Color& c) {
+        auto mylog = [](double x) { return x <= 1e-12 ? 27.6 : -std::log(x); };
+        return Color(mylog(c.r), mylog(c.g), mylog(c.b));
+    };
     Color ctrans, rext = r.ext;
     if (cos1 < 0) { // inside, leaving
         cos1 = -cos1;
         dnorm = -dnorm;
         // The reflected ray stays inside: its medium is this one.
-        rext = Color(mylog(m.color.r), mylog(m.color.g), mylog(m.color.b));
+        rext = extinction(m.color);
         if (iface)
-            ctrans = Color(mylog(m.color2.r), mylog(m.color2.g), mylog(m.color2.b));
+            ctrans = extinction(m.color2);
         else
             ctrans = Color(); // back to the (clear) outside medium
     } else {                  // outside, entering
         nratio = 1.0 / nratio;
-        ctrans = Color(mylog(m.color.r), mylog(m.color.g), mylog(m.color.b));
-        if (iface) rext = Color(mylog(m.color2.r), mylog(m.color2.g), mylog(m.color2.b));
+        ctrans = extinction(m.color);
+        if (iface) rext = extinction(m.color2);
     }
     r.col = Color();
     double d1 = cos1 * cos1;

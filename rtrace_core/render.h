@@ -177,6 +177,8 @@ class Renderer {
     void shade_dielectric(Ray& r, const Material& m) const;
     void shade_with(Ray& r, const Material& m) const;
     void pass_through(Ray& r) const; // Radiance's raytrans()
+    // An illum's or mirror's alternate material, or pass_through() for void.
+    void shade_alternate(Ray& r, const Material& m) const;
 };
 
 } // namespace rt
