@@ -224,22 +224,23 @@ float atan2_pos(float y, float x) {
     if (x < 0.0) r = 3.14159274 - r;
     return r;
 }
+// An edge's term of Lambert's formula: the angle it subtends times the cosine of its plane's
+// normal with n. Both are independent of the lengths of a and b, so they need no normalising.
 float edge_term(vec3 a, vec3 b, vec3 n) {
-    vec3 r0 = normalize(a), r1 = normalize(b);
-    vec3 cr = cross(r0, r1);
-    float l = length(cr);
-    return l > 1e-12 ? atan2_pos(l, dot(r0, r1)) * dot(cr, n) / l : 0.0;
+    vec3 cr = cross(a, b);
+    float l2 = dot(cr, cr);
+    float l = sqrt(l2);
+    return l2 > 1e-24 * dot(a, a) * dot(b, b) ? atan2_pos(l, dot(a, b)) * dot(cr, n) / l : 0.0;
 }
+// The edge a-b clipped to the hemisphere (h: heights above it). One edge_term for the three
+// cases: llvmpipe runs every side of a branch under lane masks, so three calls cost three.
 void clipped_edge(vec3 a, vec3 b, float ha, float hb, vec3 n, inout float sum, inout vec3 exitp, inout vec3 entryp) {
-    if (ha >= 0.0 && hb >= 0.0) {
-        sum += edge_term(a, b, n);
-    } else if (ha >= 0.0) {
-        exitp = a + (b - a) * (ha / (ha - hb));
-        sum += edge_term(a, exitp, n);
-    } else if (hb >= 0.0) {
-        entryp = a + (b - a) * (ha / (ha - hb));
-        sum += edge_term(entryp, b, n);
-    }
+    bool ina = ha >= 0.0, inb = hb >= 0.0;
+    vec3 x = a + (b - a) * (ha / (ha - hb)); // where it crosses the horizon, when it does
+    if (ina && !inb) exitp = x;
+    if (inb && !ina) entryp = x;
+    float t = edge_term(ina ? a : x, inb ? b : x, n);
+    if (ina || inb) sum += t;
 }
 // Lambert's formula: the cosine-weighted solid angle of a convex polygon (3 or 4 corners of
 // piece pi; a triangle repeats its first corner) seen from q on a surface with normal n, after
@@ -451,8 +452,11 @@ void main() {
                     // diffuse light exactly, reflected on the front, transmitted from the back.
                     if (lrdiff > FTINY)
                         lsum += mcolor * (lrdiff / PI * projected_solid_angle(pi, Q, nf));
+#ifdef HAS_TRANS
+                    // Only trans transmits diffusely (llvmpipe would run this on every pixel).
                     if (ltdiff > FTINY)
                         lsum += mcolor * (ltdiff / PI * projected_solid_angle(pi, Q, -nf));
+#endif
                 } else
 #endif
                 {
