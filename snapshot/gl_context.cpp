@@ -69,9 +69,7 @@ void gl_clip_control(GLenum origin, GLenum depth) {
     fn(origin, depth);
 }
 
-namespace {
-
-GLuint compile(const std::string& name, GLenum kind, const std::string& src) {
+GLuint compile_shader(const std::string& name, GLenum kind, const std::string& src) {
     GLuint sh = glCreateShader(kind);
     const char* p = src.c_str();
     glShaderSource(sh, 1, &p, nullptr);
@@ -91,18 +89,13 @@ GLuint compile(const std::string& name, GLenum kind, const std::string& src) {
     return sh;
 }
 
-} // namespace
-
-GLuint build_program(const std::string& name, const std::string& vertex,
-                     const std::string& fragment) {
-    GLuint vs = compile(name, GL_VERTEX_SHADER, vertex);
-    GLuint fs = compile(name, GL_FRAGMENT_SHADER, fragment);
+GLuint link_program(const std::string& name, GLuint vs, GLuint fs) {
     GLuint prog = glCreateProgram();
     glAttachShader(prog, vs);
     glAttachShader(prog, fs);
     glLinkProgram(prog);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
+    glDetachShader(prog, vs);
+    glDetachShader(prog, fs);
     GLint ok = 0;
     glGetProgramiv(prog, GL_LINK_STATUS, &ok);
     if (!ok) {
@@ -114,6 +107,23 @@ GLuint build_program(const std::string& name, const std::string& vertex,
         throw Error(ErrorKind::Internal, "shader " + name + " does not link: " + log.data());
     }
     return prog;
+}
+
+GLuint build_program(const std::string& name, const std::string& vertex,
+                     const std::string& fragment) {
+    GLuint vs = compile_shader(name, GL_VERTEX_SHADER, vertex);
+    GLuint fs = 0;
+    try {
+        fs = compile_shader(name, GL_FRAGMENT_SHADER, fragment);
+        GLuint prog = link_program(name, vs, fs);
+        glDeleteShader(vs);
+        glDeleteShader(fs);
+        return prog;
+    } catch (...) {
+        glDeleteShader(vs);
+        if (fs) glDeleteShader(fs);
+        throw;
+    }
 }
 
 void check_gl(const char* where) {

@@ -40,6 +40,10 @@ void gl_clip_control(GLenum origin, GLenum depth);
 // Compiles and links a program; throws rt::Error (internal, exit 3) with the driver's log.
 GLuint build_program(const std::string& name, const std::string& vertex,
                      const std::string& fragment);
+// The same in two steps, for a vertex stage shared by several programs (Mesa preprocesses and
+// hashes a shader's source on every compile, even when its cache has the result).
+GLuint compile_shader(const std::string& name, GLenum kind, const std::string& source);
+GLuint link_program(const std::string& name, GLuint vertex, GLuint fragment);
 // Throws rt::Error (system) when GL reports an error, naming `where`.
 void check_gl(const char* where);
 

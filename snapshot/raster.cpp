@@ -314,21 +314,26 @@ struct Renderer::Impl {
         bool transparent =
             mesh.count(Mesh::TransparentFlat) + mesh.count(Mesh::TransparentCurved) > 0;
         const std::string features = shader_features();
+        GLuint vs = compile_shader("vertex", GL_VERTEX_SHADER,
+                                   std::string(shaders::kCommon) + shaders::kMainVertex);
+        auto program = [&](const std::string& name, const std::string& fragment) {
+            GLuint fs = compile_shader(name, GL_FRAGMENT_SHADER, fragment);
+            GLuint p = link_program(name, vs, fs);
+            glDeleteShader(fs);
+            return p;
+        };
         for (int k = 0; k < (curved ? 2 : 1); ++k) {
             std::string head = std::string(shaders::kCommon) + features +
                                (view.type == 'v' || view.type == 'l' ? "" : "#define RADIAL 1\n") +
-                               (k ? "#define CURVED 1\n" : "");
+                               (k ? std::string("#define CURVED 1\n") + shaders::kExactOffset : "");
             std::string tag = k ? " (curved)" : "";
-            const std::string vertex = std::string(shaders::kCommon) + shaders::kMainVertex;
-            depth[k].id = build_program("depth" + tag, vertex,
-                                        head + shaders::kFragmentCommon + shaders::kDepthFragment);
-            main[k].id = build_program("main" + tag, vertex,
-                                       head + shaders::kFragmentCommon + shaders::kMainFragment);
+            depth[k].id = program("depth" + tag, head + shaders::kFragmentCommon + shaders::kDepthFragment);
+            main[k].id = program("main" + tag, head + shaders::kFragmentCommon + shaders::kMainFragment);
             if (transparent)
-                trans[k].id = build_program("transparent" + tag, vertex,
-                                            head + "#define TRANSPARENT 1\n" +
-                                                shaders::kFragmentCommon + shaders::kMainFragment);
-            shadow[k].id = build_program("shadow" + tag, vertex, head + shaders::kShadowFragment);
+                trans[k].id = program("transparent" + tag, head + "#define TRANSPARENT 1\n" +
+                                                               shaders::kFragmentCommon +
+                                                               shaders::kMainFragment);
+            shadow[k].id = program("shadow" + tag, head + shaders::kShadowFragment);
             // The shadow passes' fixed vertex uniforms: no reflection, no clip planes, casters only.
             float id4[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
             Prog& sp = shadow[k];
@@ -337,6 +342,7 @@ struct Renderer::Impl {
             glProgramUniform4f(sp.id, sp["u_clip1"], 0, 0, 0, 1);
             glProgramUniform1i(sp.id, sp["u_casters"], 1);
         }
+        glDeleteShader(vs);
         // Always built: it also fills the pixels no surface covers, so no colour clears are needed.
         bg.id =
             build_program("background", shaders::kBackgroundVertex, shaders::kBackgroundFragment);

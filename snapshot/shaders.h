@@ -27,7 +27,10 @@ struct Surf {
     vec4 albedo; // G-buffer albedo (rgb); w: cone length
 };
 layout(std430, binding = 0) readonly buffer Surfs { Surf surfs[]; };
+)";
 
+// Follows kCommon in the fragment stages of curved surfaces (CURVED).
+inline const char* const kExactOffset = R"(
 // The true curved surface along the ray through mesh point p (unit direction d), in the space
 // `model` maps the surface into: the parameter t of the root nearest p, or 1e30 where the ray
 // misses (the mesh encloses the surface, so it covers a little more). Solving from p, which lies
@@ -87,7 +90,7 @@ float exact_offset(int si, mat4 model, vec3 p, vec3 d) {
 // The vertex stage shared by the depth pre-pass and the shading passes: `invariant` makes their
 // depths bit-identical, so shading can test GL_EQUAL and run once per pixel. The shadow passes use
 // it too (u_casters), so that all passes feed llvmpipe's triangle setup the same vertices.
-// Follows kCommon.
+// Follows kCommon; compiled once for every program.
 inline const char* const kMainVertex = R"(
 invariant gl_Position;
 layout(location = 0) in vec3 a_pos;
