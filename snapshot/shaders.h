@@ -293,8 +293,9 @@ void main() {
     vec3 Q = g_pos;
     Surf s = surfs[si];
     vec3 rdir = u_parallel != 0 ? u_vdir : normalize(Q - u_eye);
-    int shape = s.flags.x;
     vec3 n;
+#ifdef CURVED
+    int shape = s.flags.x;
     if (shape == 1) {
         n = normalize(Q - s.geo.xyz);
     } else if (shape == 2) {
@@ -306,6 +307,9 @@ void main() {
     } else {
         n = normalize(v_nrm);
     }
+#else
+    n = normalize(v_nrm); // polygons only (is_curved)
+#endif
     if ((s.flags.w & FLAT) == 0 && dot(n, v_nrm) < 0.0) n = -n; // inward surfaces
     float rod = -dot(rdir, n);
     vec3 nf = rod < 0.0 ? -n : n;
