@@ -18,8 +18,20 @@ for i in $(seq $runs); do
 		-o "$tmp/p.hdr" -E "$tmp/e.png" -G "$tmp/g.exr" cornell.rad; } 2>&1)
 	walls+=("$(echo "$t" | tail -1 | awk '{print $1}')")
 	cpus+=("$(echo "$t" | tail -1 | awk '{print $2+$3}')")
-	[ "$i" -eq "$runs" ] && echo "$t" | grep '^snapshot:' | sed 's/^/  /'
+	[ "$i" -eq "$runs" ] && echo "$t" | grep '^snapshot:' | grep -v 'times (s)' | sed 's/^/  /'
+	echo "$t" | grep 'times (s)' >> "$tmp/times"
 done
+# Each step's best and median over the runs (one run's figures swing with other load).
+awk '{ sub(/.*times \(s\): /, ""); gsub(/shadow maps/, "shadow_maps"); gsub(/env maps/, "env_maps");
+       gsub(/edge map/, "edge_map"); n = split($0, f, /  */)
+       for (k = 1; k + 1 <= n; k += 2) { name[k] = f[k]; v[k, NR] = f[k + 1] } nf = n }
+     END { line = "  steps (ms, best/median of " NR "):"
+           for (k = 1; k + 1 <= nf; k += 2) {
+               m = 0; for (r = 1; r <= NR; ++r) a[++m] = v[k, r]
+               for (i = 1; i <= m; ++i) for (j = i + 1; j <= m; ++j) if (a[j] < a[i]) { x = a[i]; a[i] = a[j]; a[j] = x }
+               nm = name[k]; gsub(/_/, " ", nm)
+               line = line sprintf(" %s %.1f/%.1f", nm, 1000 * a[1], 1000 * a[int((m + 1) / 2)]) }
+           print line }' "$tmp/times"
 sorted=$(printf '%s\n' "${walls[@]}" | sort -g)
 best=$(echo "$sorted" | head -1); median=$(echo "$sorted" | sed -n "$(( (runs + 1) / 2 ))p")
 cpu=$(printf '%s\n' "${cpus[@]}" | sort -g | sed -n "$(( (runs + 1) / 2 ))p")
