@@ -343,9 +343,10 @@ struct Renderer::Impl {
             glProgramUniform1i(sp.id, sp["u_casters"], 1);
         }
         glDeleteShader(vs);
-        // Always built: it also fills the pixels no surface covers, so no colour clears are needed.
-        bg.id =
-            build_program("background", shaders::kBackgroundVertex, shaders::kBackgroundFragment);
+        // The distant sources seen where no surface is; without them the targets are cleared.
+        if (!lightset.background.empty())
+            bg.id = build_program("background", shaders::kBackgroundVertex,
+                                  shaders::kBackgroundFragment);
 
         // Placeholder textures so every sampler is complete even when a scene has no use for it.
         cube_shadow = make_depth_cube_array(1, 1);
