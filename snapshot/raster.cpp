@@ -1108,6 +1108,9 @@ struct Renderer::Impl {
         glClear(GL_DEPTH_BUFFER_BIT);
         PassSetup s = main_setup(v, w, h, zmode);
         draw_passes(s, true);
+        // llvmpipe's threads start rasterising at a flush: the frame's memory is then allocated
+        // while they draw, not before.
+        glFlush();
         check_gl("drawing the view");
 
         Frame f;
