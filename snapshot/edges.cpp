@@ -14,8 +14,8 @@ std::vector<float> log_luminance_gradient(const Frame& f) {
     double sum = 0;
     for (size_t i = 0; i < n; ++i) {
         // Radiance's bright(), in float: the Sobel threshold is a 10% step, far above rounding.
-        float l = 0.265f * f.color[3 * i] + 0.670f * f.color[3 * i + 1] +
-                  0.065f * f.color[3 * i + 2];
+        float l =
+            0.265f * f.color[3 * i] + 0.670f * f.color[3 * i + 1] + 0.065f * f.color[3 * i + 2];
         lum[i] = std::max(l, 0.f);
         sum += lum[i];
     }

@@ -110,9 +110,9 @@ void write_exr(const std::string& path, const std::vector<ExrChannel>& channels,
         Imf::FrameBuffer fb;
         for (const auto& c : channels) {
             hdr.channels().insert(c.name, Imf::Channel(Imf::FLOAT));
-            fb.insert(c.name,
-                      Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(c.data)),
-                                 sizeof(float) * c.stride, sizeof(float) * c.stride * w));
+            fb.insert(c.name, Imf::Slice(Imf::FLOAT,
+                                         const_cast<char*>(reinterpret_cast<const char*>(c.data)),
+                                         sizeof(float) * c.stride, sizeof(float) * c.stride * w));
         }
         Imf::OutputFile file(tmp.c_str(), hdr);
         file.setFrameBuffer(fb);

@@ -327,14 +327,17 @@ struct Renderer::Impl {
                                (view.type == 'v' || view.type == 'l' ? "" : "#define RADIAL 1\n") +
                                (k ? std::string("#define CURVED 1\n") + shaders::kExactOffset : "");
             std::string tag = k ? " (curved)" : "";
-            depth[k].id = program("depth" + tag, head + shaders::kFragmentCommon + shaders::kDepthFragment);
-            main[k].id = program("main" + tag, head + shaders::kFragmentCommon + shaders::kMainFragment);
+            depth[k].id =
+                program("depth" + tag, head + shaders::kFragmentCommon + shaders::kDepthFragment);
+            main[k].id =
+                program("main" + tag, head + shaders::kFragmentCommon + shaders::kMainFragment);
             if (transparent)
                 trans[k].id = program("transparent" + tag, head + "#define TRANSPARENT 1\n" +
                                                                shaders::kFragmentCommon +
                                                                shaders::kMainFragment);
             shadow[k].id = program("shadow" + tag, head + shaders::kShadowFragment);
-            // The shadow passes' fixed vertex uniforms: no reflection, no clip planes, casters only.
+            // The shadow passes' fixed vertex uniforms: no reflection, no clip planes, casters
+            // only.
             float id4[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
             Prog& sp = shadow[k];
             glProgramUniformMatrix4fv(sp.id, sp["u_model"], 1, GL_TRUE, id4);
@@ -1141,7 +1144,8 @@ struct Renderer::Impl {
         };
         unpack(0, f.color, [](size_t, float) {});
         unpack(1, f.normal, [&](size_t i, float z) { f.depth[i] = z; });
-        unpack(2, f.albedo, [&](size_t i, float id) { f.id[i] = static_cast<uint32_t>(id + 0.5f); });
+        unpack(2, f.albedo,
+               [&](size_t i, float id) { f.id[i] = static_cast<uint32_t>(id + 0.5f); });
         if (!planar_reflectors.empty()) read_attachment(3, w, h, refl);
         if (!planar_reflectors.empty()) add_mirror_images(v, s, f, refl);
         return f;

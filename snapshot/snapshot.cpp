@@ -13,9 +13,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <memory>
 #include <exception>
 #include <future>
+#include <memory>
 #include <sstream>
 #include <sys/stat.h>
 #include <unistd.h>
