@@ -1,14 +1,11 @@
-// selective.cpp: the selective modes' plans, their rendering in row units on a thread pool (rows
-// handed out in order as soon as they are final), and the quadtree and sample pictures.
+// selective.cpp: the selective modes' plans, their rendering in row units split into chunks on a
+// thread pool (FrameRenderer::run_chunks: rows handed out in order as soon as they are final, and
+// the same picture for every thread count), and the quadtree and sample pictures.
 #include "qsrpict/selective.h"
 
 #include "rtrace_core/error.h"
 
 #include <algorithm>
-#include <condition_variable>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 namespace qsr {
 
@@ -23,14 +20,18 @@ const char* mode_name(Mode m) {
 
 namespace {
 
-// Rows per work unit where the plan has no structure of its own: enough units for any thread
-// count on ordinary pictures, few enough that handing them out costs nothing.
-constexpr int kUnitRows = 8;
+// Rows per work unit where the plan has no structure of its own: units are split into chunks of
+// rt::kChunkWidth columns, the ambient cache's unit of sharing (FrameRenderer::run_chunks). The
+// full mode's units are -ps 1's bands, so that it traces what -ps 1 traces in the same chunks and
+// gives the same picture, the cache's values included.
+constexpr int kUnitRows = 8, kFullUnitRows = 4;
 
-void even_units(Plan& p) {
-    for (int r = 0; r < p.height; r += kUnitRows) p.unit_row.push_back(r);
+void even_units(Plan& p, int rows) {
+    for (int r = 0; r < p.height; r += rows) p.unit_row.push_back(r);
     p.unit_row.push_back(p.height);
 }
+
+int chunks_across(int width) { return (width + rt::kChunkWidth - 1) / rt::kChunkWidth; }
 
 size_t unit_of(const Plan& p, int row) {
     auto it = std::upper_bound(p.unit_row.begin(), p.unit_row.end(), row);
@@ -64,7 +65,7 @@ Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_
         p.leaves = rt::quadtree_leaves(g, o.qt);
         all.reserve(p.leaves.size());
         for (const auto& leaf : p.leaves) all.push_back(rt::leaf_sample(leaf, H, pj, frame_seed));
-        even_units(p);
+        even_units(p, kUnitRows);
         break;
     }
     case Mode::Adaptive: {
@@ -83,7 +84,7 @@ Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_
         all.reserve(static_cast<size_t>(W) * H);
         for (int r = 0; r < H; ++r)
             for (int x = 0; x < W; ++x) all.push_back(rt::pixel_sample(x, r, H, pj, frame_seed));
-        even_units(p);
+        even_units(p, kFullUnitRows);
         break;
     }
     }
@@ -149,15 +150,7 @@ void render_plan(const rt::FrameRenderer& frame, const Plan& plan, int threads, 
     size_t u0 = unit_of(plan, first_row);
     if (plan.needs_next() && u0 > 0) --u0;
     std::vector<float> rgb(static_cast<size_t>(3) * W * H, 0.0f);
-    std::vector<char> ready(nu, 0);
-    std::mutex mu;
-    std::condition_variable cv;
-    std::atomic<size_t> next{u0};
-    std::atomic<bool> abort{false};
-    std::exception_ptr failure;
-    const int nt = std::max(1, threads);
-    int workers_left = nt;
-    auto stopped = [&] { return abort.load() || (stop && stop->load()); };
+    const int waves = static_cast<int>(nu - u0), per_wave = chunks_across(W);
     auto trace = [&](const rt::Sample& s, bool first) {
         if (hook) hook->begin(s, first);
         rt::Color c = frame.trace_point(s.px, s.py, s.seed);
@@ -167,133 +160,81 @@ void render_plan(const rt::FrameRenderer& frame, const Plan& plan, int threads, 
         px[1] = static_cast<float>(c.g);
         px[2] = static_cast<float>(c.b);
     };
-    const bool two_pass = !plan.unit_first.empty();
-    if (two_pass) {
-        // The first pass: every unit's first samples, on all threads, before anything is emitted.
-        std::atomic<size_t> next1{u0};
-        std::vector<std::thread> pool1;
-        std::exception_ptr fail1;
-        std::mutex mu1;
-        for (int i = 0; i < std::max(1, threads); ++i)
-            pool1.emplace_back([&] {
-                try {
-                    for (size_t u; (u = next1.fetch_add(1)) < nu && !(stop && stop->load());) {
-                        const auto& ss = plan.unit_samples[u];
-                        for (size_t k = 0; k < ss.size(); ++k)
-                            if (plan.unit_first[u][k]) trace(ss[k], true);
-                    }
-                } catch (...) {
-                    std::lock_guard<std::mutex> lk(mu1);
-                    if (!fail1) fail1 = std::current_exception();
-                    next1 = nu;
-                }
-            });
-        for (auto& t : pool1) t.join();
-        if (fail1) std::rethrow_exception(fail1);
-    }
-    auto worker = [&]() {
-        try {
-            for (;;) {
-                const size_t u = stopped() ? nu : next.fetch_add(1);
-                if (u >= nu) break;
-                const auto& ss = plan.unit_samples[u];
-                for (size_t k = 0; k < ss.size(); ++k) {
-                    if (two_pass && plan.unit_first[u][k]) continue;
-                    trace(ss[k], false);
-                }
-                {
-                    std::lock_guard<std::mutex> lk(mu);
-                    ready[u] = 1;
-                }
-                cv.notify_all();
-            }
-        } catch (...) {
-            std::lock_guard<std::mutex> lk(mu);
-            if (!failure) failure = std::current_exception();
-            abort = true;
+    // A chunk: its unit's samples in its span of columns, in the unit's order. Each pass traces
+    // its own chunks, so the second sees everything the first made.
+    auto chunk = [&](int w, int k, bool first_pass) {
+        const size_t u = u0 + static_cast<size_t>(w);
+        const auto& ss = plan.unit_samples[u];
+        for (size_t i = 0; i < ss.size(); ++i) {
+            if (ss[i].x / rt::kChunkWidth != k) continue;
+            const bool first = !plan.unit_first.empty() && plan.unit_first[u][i];
+            if (first == first_pass) trace(ss[i], first);
         }
-        std::lock_guard<std::mutex> lk(mu);
-        --workers_left;
-        cv.notify_all();
     };
-    std::vector<std::thread> pool;
-    for (int i = 0; i < nt; ++i) pool.emplace_back(worker);
-    auto finish = [&] {
-        abort = true;
-        for (auto& t : pool) t.join();
-    };
-    try {
-        const auto& ap = plan.adaptive;
-        for (size_t u = u0; u < nu; ++u) {
-            const size_t need = plan.needs_next() ? std::min(nu - 1, u + 1) : u;
-            {
-                std::unique_lock<std::mutex> lk(mu);
-                cv.wait(lk, [&] { return ready[need] || failure || stopped() || workers_left == 0; });
-                if (failure || !ready[need]) break;
-            }
-            for (int r = std::max(plan.unit_row[u], first_row); r < plan.unit_row[u + 1]; ++r) {
-                float* row = &rgb[3 * static_cast<size_t>(r) * W];
-                if (plan.mode == Mode::Adaptive) {
-                    for (int x = 0; x < W; ++x) {
-                        const int32_t k = ap.owner[static_cast<size_t>(r) * W + x];
-                        if (k < 0) continue;
-                        const auto& c = ap.cells[k];
-                        double w[4];
-                        ap.weights(c, x, r, w);
-                        const float* c00 = &rgb[3 * (static_cast<size_t>(c.ra) * W + c.xa)];
-                        const float* c10 = &rgb[3 * (static_cast<size_t>(c.ra) * W + c.xb)];
-                        const float* c01 = &rgb[3 * (static_cast<size_t>(c.rb) * W + c.xa)];
-                        const float* c11 = &rgb[3 * (static_cast<size_t>(c.rb) * W + c.xb)];
-                        for (int i = 0; i < 3; ++i)
-                            row[3 * x + i] = static_cast<float>(w[0] * c00[i] + w[1] * c10[i] +
-                                                                w[2] * c01[i] + w[3] * c11[i]);
-                    }
+    frame.warm_up(threads); // -ab 2 and up: secondary bounces' records first (frame.h)
+    if (!plan.unit_first.empty()) // the first pass: every unit's first samples, before any row is out
+        frame.run_chunks(waves, per_wave, threads, [&](int w, int k) { chunk(w, k, true); }, nullptr, stop);
+    const auto& ap = plan.adaptive;
+    auto emit_unit = [&](size_t u) {
+        for (int r = std::max(plan.unit_row[u], first_row); r < plan.unit_row[u + 1]; ++r) {
+            float* row = &rgb[3 * static_cast<size_t>(r) * W];
+            if (plan.mode == Mode::Adaptive) {
+                for (int x = 0; x < W; ++x) {
+                    const int32_t k = ap.owner[static_cast<size_t>(r) * W + x];
+                    if (k < 0) continue;
+                    const auto& c = ap.cells[k];
+                    double w[4];
+                    ap.weights(c, x, r, w);
+                    const float* c00 = &rgb[3 * (static_cast<size_t>(c.ra) * W + c.xa)];
+                    const float* c10 = &rgb[3 * (static_cast<size_t>(c.ra) * W + c.xb)];
+                    const float* c01 = &rgb[3 * (static_cast<size_t>(c.rb) * W + c.xa)];
+                    const float* c11 = &rgb[3 * (static_cast<size_t>(c.rb) * W + c.xb)];
+                    for (int i = 0; i < 3; ++i)
+                        row[3 * x + i] = static_cast<float>(w[0] * c00[i] + w[1] * c10[i] + w[2] * c01[i] +
+                                                            w[3] * c11[i]);
                 }
-                emit(r, row, plan.sparse() ? &plan.sampled[static_cast<size_t>(r) * W] : nullptr);
-                if (progress) progress->rows_done.fetch_add(1);
             }
+            emit(r, row, plan.sparse() ? &plan.sampled[static_cast<size_t>(r) * W] : nullptr);
+            if (progress) progress->rows_done.fetch_add(1);
         }
-    } catch (...) {
-        finish();
-        throw;
-    }
-    finish();
-    if (failure) std::rethrow_exception(failure);
+    };
+    // A unit's rows go out once it is traced; the adaptive mode's once the next is too.
+    int done = 0;
+    frame.run_chunks(waves, per_wave, threads, [&](int w, int k) { chunk(w, k, false); },
+                     [&](int w) {
+                         ++done;
+                         const size_t u = u0 + static_cast<size_t>(w);
+                         if (!plan.needs_next())
+                             emit_unit(u);
+                         else if (u > u0)
+                             emit_unit(u - 1);
+                     },
+                     stop);
+    if (plan.needs_next() && done == waves && !(stop && stop->load())) emit_unit(nu - 1);
 }
 
 namespace {
 
-// Traces `samples` on `threads` threads into rgb (3 floats per pixel of a width-W picture).
-void trace_all(const rt::FrameRenderer& frame, const std::vector<rt::Sample>& samples, int W, int threads,
+// Traces `samples` (sorted by row, then column) into rgb (3 floats per pixel of a W x H
+// picture) on `threads` threads, in chunks of rows and columns as render_plan traces a plan.
+void trace_all(const rt::FrameRenderer& frame, const std::vector<rt::Sample>& samples, int W, int H, int threads,
                SampleHook* hook, std::vector<float>& rgb) {
-    std::atomic<size_t> next{0};
-    std::exception_ptr failure;
-    std::mutex mu;
-    constexpr size_t kChunk = 64;
-    auto work = [&] {
-        try {
-            for (size_t b; (b = next.fetch_add(kChunk)) < samples.size();)
-                for (size_t k = b; k < std::min(samples.size(), b + kChunk); ++k) {
-                    const rt::Sample& s = samples[k];
-                    if (hook) hook->begin(s, false);
-                    rt::Color c = frame.trace_point(s.px, s.py, s.seed);
-                    if (hook) hook->end();
-                    float* px = &rgb[3 * (static_cast<size_t>(s.row) * W + s.x)];
-                    px[0] = static_cast<float>(c.r);
-                    px[1] = static_cast<float>(c.g);
-                    px[2] = static_cast<float>(c.b);
-                }
-        } catch (...) {
-            std::lock_guard<std::mutex> lk(mu);
-            if (!failure) failure = std::current_exception();
-            next = samples.size();
+    const int per_wave = chunks_across(W), waves = (H + kUnitRows - 1) / kUnitRows;
+    std::vector<std::vector<size_t>> in(static_cast<size_t>(waves) * per_wave);
+    for (size_t i = 0; i < samples.size(); ++i)
+        in[static_cast<size_t>(samples[i].row / kUnitRows) * per_wave + samples[i].x / rt::kChunkWidth].push_back(i);
+    frame.run_chunks(waves, per_wave, threads, [&](int w, int k) {
+        for (size_t i : in[static_cast<size_t>(w) * per_wave + k]) {
+            const rt::Sample& s = samples[i];
+            if (hook) hook->begin(s, false);
+            rt::Color c = frame.trace_point(s.px, s.py, s.seed);
+            if (hook) hook->end();
+            float* px = &rgb[3 * (static_cast<size_t>(s.row) * W + s.x)];
+            px[0] = static_cast<float>(c.r);
+            px[1] = static_cast<float>(c.g);
+            px[2] = static_cast<float>(c.b);
         }
-    };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < std::max(1, threads); ++i) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
+    }, nullptr, nullptr);
 }
 
 } // namespace
@@ -365,7 +306,7 @@ void refine_plan(const rt::FrameRenderer& frame, Plan& plan, double contrast, in
             std::sort(fresh.begin(), fresh.end(), [](const rt::Sample& a, const rt::Sample& b) {
                 return a.row != b.row ? a.row < b.row : a.x < b.x;
             });
-            trace_all(frame, fresh, W, threads, hook, rgb);
+            trace_all(frame, fresh, W, H, threads, hook, rgb);
             plan.refined_samples += fresh.size();
         }
         // The refined plan: its leaves and every sampled pixel, in units as make_plan puts them.

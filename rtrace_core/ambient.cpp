@@ -18,7 +18,7 @@ namespace {
 
 constexpr double kAvgRefl = 0.5;        // Radiance's AVGREFL: assumed reflectance for ray weights
 constexpr size_t kSyncEvery = 128;      // -af: records per append, about stock's BUFSIZ/AMBVALSIZ
-constexpr size_t kMaxRecords = 1 << 20; // memory bound: 80 MB of records, 96 MB of nodes
+constexpr size_t kMaxRecords = 1 << 20; // memory bound: 96 MB of records, 96 MB of nodes
 constexpr int kMinDivCached = 7;        // at least 7 x 7 cells for a cached value
 constexpr double kOutlier = 3;          // see the radius limit for outliers in sample_hemisphere()
 
@@ -41,7 +41,50 @@ std::string fmt_g(double v) {
     return b;
 }
 
+// The chunk this thread works for (AmbientChunkScope), the records it has made so far, and the
+// -aw sums it uses (computed once per chunk).
+struct ChunkState {
+    AmbientChunk c;
+    bool on = false;
+    uint32_t seq = 0;
+    const void* aw_owner = nullptr;
+    double aw_sum = 0;
+    uint64_t aw_n = 0;
+};
+thread_local ChunkState t_chunk;
+
+// Whether a chunk sees a record: its past cone (ambient.h), itself, earlier runs, and every
+// record made outside chunks.
+bool sees(const ChunkState& s, const AmbientRecord& r) {
+    if (!s.on || r.wave < s.c.first_wave) return true;
+    const uint32_t w = s.c.wave, k = s.c.index;
+    if (r.wave >= w) return r.wave == w && r.chunk == k;
+    const uint32_t dk = r.chunk > k ? r.chunk - k : k - r.chunk;
+    return dk <= w - r.wave;
+}
+
+// Reading order of records: by chunk, then as the chunk made them.
+bool made_before(const AmbientRecord& a, const AmbientRecord& b) {
+    const uint64_t ka = chunk_key(a.wave, a.chunk), kb = chunk_key(b.wave, b.chunk);
+    return ka != kb ? ka < kb : a.seq < b.seq;
+}
+
 } // namespace
+
+struct AmbientChunkScope::Saved {
+    ChunkState prev;
+};
+
+AmbientChunkScope::AmbientChunkScope(const AmbientChunk& c) : saved_(new Saved{t_chunk}) {
+    t_chunk = ChunkState();
+    t_chunk.c = c;
+    t_chunk.on = c.wave > 0;
+}
+
+AmbientChunkScope::~AmbientChunkScope() {
+    t_chunk = saved_->prev;
+    delete saved_;
+}
 
 Ambient::Ambient(const Renderer& r) : ren_(r) {}
 Ambient::~Ambient() = default;
@@ -109,8 +152,10 @@ IrradianceCache::IrradianceCache(const Renderer& r) : Ambient(r), opt_(r.options
             std::snprintf(cube, sizeof(cube), "%.9g %.9g %.9g %.9g", sc.cube_min.x, sc.cube_min.y,
                           sc.cube_min.z, cs);
             file_ = std::make_unique<AmbientFile>(opt_.af, cmd, options_string(opt_), cube);
-            for (const AmbientRecord& rec : file_->take_loaded())
+            for (AmbientRecord rec : file_->take_loaded()) {
+                rec.seq = seq0_.fetch_add(1, std::memory_order_relaxed);
                 store(rec, true);
+            }
             n_loaded_ = cache_->size();
             if (file_->read_only())
                 warnings_.push_back("loaded " + std::to_string(n_loaded_.load()) +
@@ -164,9 +209,21 @@ std::string IrradianceCache::report() const {
 }
 
 Color IrradianceCache::dumb(const Color& coef) const {
-    const uint64_t n = navsum_.load(std::memory_order_relaxed);
-    if (opt_.aw <= 0 || n == 0) return coef * opt_.av;
-    const double sum = avsum_.load(std::memory_order_relaxed);
+    if (opt_.aw <= 0) return coef * opt_.av;
+    uint64_t n = navsum_.load(std::memory_order_relaxed);
+    double sum = avsum_.load(std::memory_order_relaxed);
+    ChunkState& cs = t_chunk;
+    if (cs.on) {
+        if (cs.aw_owner != this) {
+            cs.aw_owner = this;
+            const auto s = aw_sums(cs.c);
+            cs.aw_sum = s.first;
+            cs.aw_n = s.second;
+        }
+        sum += cs.aw_sum;
+        n += cs.aw_n;
+    }
+    if (n == 0) return coef * opt_.av;
     const double l = bright(opt_.av);
     if (l > kFtiny) {
         double d = std::exp((std::log(l) * opt_.aw + sum) / (opt_.aw + static_cast<double>(n))) / l;
@@ -210,8 +267,19 @@ double IrradianceCache::lookup(const Ray& r, const Vec3& n, Color& value) const 
     const Vec3 p = r.hit.point;
     double wsum = 0;
     Color acc;
+    // In a chunk, what it sees is added up in reading order (the octree's order is the order of
+    // inserts, which depends on timing). Few records reach a point: sorting them costs nothing.
+    const ChunkState& cs = t_chunk;
+    struct Term {
+        const AmbientRecord* rec;
+        double fw, w;
+    };
+    constexpr int kSmall = 32;
+    Term small[kSmall];
+    std::vector<Term> big;
+    int nsmall = 0;
     cache_->visit(p, lvl, [&](const AmbientRecord& rec) {
-        if (rec.level != lvl || rec.weight < 0.9 * r.weight) return;
+        if (rec.level != lvl || rec.weight < 0.9 * r.weight || !sees(cs, rec)) return;
         const Vec3 rn = rec.n();
         const double d = dot(rn, n);
         if (d <= 0) return;
@@ -227,9 +295,27 @@ double IrradianceCache::lookup(const Ray& r, const Vec3& n, Color& value) const 
         if (f < 0.05) return; // extrapolated too far to trust
         if (f > 20) f = 20;
         const double w = (1 - std::sqrt(dr2) / maxangle) * (1 - std::sqrt(dt2) / aa);
-        acc += rec.val() * (f * w);
-        wsum += w;
+        if (!cs.on) {
+            acc += rec.val() * (f * w);
+            wsum += w;
+        } else if (big.empty() && nsmall < kSmall) {
+            small[nsmall++] = Term{&rec, f * w, w};
+        } else {
+            if (big.empty()) big.assign(small, small + nsmall);
+            big.push_back(Term{&rec, f * w, w});
+        }
     });
+    if (cs.on) {
+        Term* t = big.empty() ? small : big.data();
+        const size_t count = big.empty() ? static_cast<size_t>(nsmall) : big.size();
+        for (size_t i = 1; i < count; ++i) // insertion sort: stable, and there are few
+            for (size_t j = i; j > 0 && made_before(*t[j].rec, *t[j - 1].rec); --j)
+                std::swap(t[j], t[j - 1]);
+        for (size_t i = 0; i < count; ++i) {
+            acc += t[i].rec->val() * t[i].fw;
+            wsum += t[i].w;
+        }
+    }
     value = acc;
     return wsum;
 }
@@ -418,6 +504,14 @@ bool IrradianceCache::make_record(Ray& r, const Vec3& n, Color& value) {
     rec.weight = static_cast<float>(wt);
     rec.level = static_cast<uint8_t>(std::min(al, 255));
     if (!rec.valid()) return true;
+    ChunkState& cs = t_chunk;
+    if (cs.on) {
+        rec.wave = cs.c.wave;
+        rec.chunk = cs.c.index;
+        rec.seq = cs.seq++;
+    } else {
+        rec.seq = seq0_.fetch_add(1, std::memory_order_relaxed);
+    }
     n_made_.fetch_add(1, std::memory_order_relaxed);
     store(rec, false);
     return true;
@@ -429,18 +523,52 @@ void IrradianceCache::store(const AmbientRecord& rec, bool from_file) {
         return;
     }
     const double b = bright(rec.val());
-    if (b > kFtiny) { // -aw's log average
-        atomic_add(avsum_, std::log(b));
-        navsum_.fetch_add(1, std::memory_order_relaxed);
+    if (b > kFtiny && opt_.aw > 0) { // -aw's log average
+        if (rec.wave == 0) {
+            atomic_add(avsum_, std::log(b));
+            navsum_.fetch_add(1, std::memory_order_relaxed);
+        } else {
+            std::lock_guard<std::mutex> lk(aw_mu_);
+            if (aw_wave_.size() <= rec.wave) aw_wave_.resize(rec.wave + 1);
+            aw_wave_[rec.wave].push_back({chunk_key(rec.wave, rec.chunk), rec.seq, std::log(b)});
+        }
     }
     if (from_file || !file_ || file_->read_only()) return;
     bool due;
     {
         std::lock_guard<std::mutex> lk(pend_mu_);
         pending_.push_back(rec);
-        due = pending_.size() >= kSyncEvery;
+        due = pending_.size() >= pending_kept_ + kSyncEvery;
     }
     if (due) sync_file(false);
+}
+
+std::pair<double, uint64_t> IrradianceCache::aw_sums(const AmbientChunk& c) const {
+    // The waves whose every chunk is in c's cone: its chunks (w - j, k - j..k + j) cover a whole
+    // wave once j reaches per_wave - 1 (and j = 1 at least: c's own wave is not done).
+    // Earlier runs are done.
+    const uint32_t lag = std::max<uint32_t>(1, c.per_wave - 1);
+    const uint32_t last = std::max(c.wave > lag ? c.wave - lag : 0, c.first_wave - 1);
+    if (last == 0) return {0.0, 0};
+    std::lock_guard<std::mutex> lk(aw_mu_);
+    if (aw_sum_.empty()) aw_sum_.push_back({0.0, 0}); // wave 0: in avsum_
+    while (aw_sum_.size() <= last) {
+        const size_t v = aw_sum_.size();
+        std::pair<double, uint64_t> s = aw_sum_.back();
+        if (v < aw_wave_.size()) {
+            std::vector<LogValue>& vals = aw_wave_[v];
+            std::sort(vals.begin(), vals.end(), [](const LogValue& a, const LogValue& b) {
+                return a.key != b.key ? a.key < b.key : a.seq < b.seq;
+            });
+            for (const LogValue& l : vals) {
+                s.first += l.log;
+                ++s.second;
+            }
+            std::vector<LogValue>().swap(vals);
+        }
+        aw_sum_.push_back(s);
+    }
+    return aw_sum_[last];
 }
 
 void IrradianceCache::sync_file(bool wait) {
@@ -449,12 +577,26 @@ void IrradianceCache::sync_file(bool wait) {
         lk.lock();
     else if (!lk.try_lock())
         return; // another thread is writing; ours go with the next batch
+    // The file holds the records in reading order: an append takes those of the chunks that are
+    // all done (every later record comes from a later chunk), sorted; at the end, all of them.
     std::vector<AmbientRecord> mine;
     {
         std::lock_guard<std::mutex> pl(pend_mu_);
-        mine.swap(pending_);
+        const ChunkState& cs = t_chunk;
+        if (wait || !cs.on || !cs.c.done_before) {
+            mine.swap(pending_);
+        } else {
+            const uint64_t done = cs.c.done_before->load(std::memory_order_acquire);
+            std::vector<AmbientRecord> keep;
+            for (const AmbientRecord& rec : pending_)
+                (rec.wave == 0 || chunk_key(rec.wave, rec.chunk) < done ? mine : keep).push_back(rec);
+            pending_.swap(keep);
+        }
+        pending_kept_ = pending_.size();
     }
-    for (const AmbientRecord& rec : file_->sync(mine)) {
+    std::sort(mine.begin(), mine.end(), made_before);
+    for (AmbientRecord rec : file_->sync(mine)) {
+        rec.seq = seq0_.fetch_add(1, std::memory_order_relaxed);
         store(rec, true);
         n_shared_.fetch_add(1, std::memory_order_relaxed);
     }

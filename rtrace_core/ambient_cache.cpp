@@ -40,7 +40,9 @@ const AmbientRecord* AmbientCache::insert(const AmbientRecord& rec) {
     const double off = length(p - p0);
     const bool inside = off <= 1e-4 * s;
     reach += off;
-    const float freach = static_cast<float>(reach);
+    // Rounded up, with room for the lookup's own rounding: a node's reach must never cut off a
+    // record that reaches the point, or whether it is found would depend on what else is there.
+    const float freach = std::nextafter(static_cast<float>(reach * (1 + 1e-6)), HUGE_VALF);
     // Radiance's avinsert(): descend while half the cell is larger than the record's reach.
     for (int depth = 0; inside && depth < kMaxDepth && 0.5 * s > reach; ++depth) {
         if (node->reach.load(std::memory_order_relaxed) < freach)

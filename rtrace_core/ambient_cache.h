@@ -24,6 +24,10 @@ struct AmbientRecord {
     float radius = 0;            // validity radius: at distance radius*aa the estimated error is aa
     float weight = 1;            // ray weight the value was computed for (0.5^level as a rule)
     uint8_t level = 0;           // ambient bounces above it (0 = seen from a primary hit)
+    // The work chunk that made it (ambient.h, AmbientChunk; wave 0: none, from a file or another
+    // process) and its place among that chunk's records: who may see it, and the order in which
+    // lookups add up what they see, so that neither depends on thread timing.
+    uint32_t wave = 0, chunk = 0, seq = 0;
     const AmbientRecord* next = nullptr; // next record in the same octree node
 
     Vec3 p() const { return {pos[0], pos[1], pos[2]}; }
@@ -54,7 +58,8 @@ class AmbientCache {
 
     // Calls f(const AmbientRecord&) for every record of this level that may reach point p (and
     // some that do not). Safe against concurrent inserts; sees every record inserted before the
-    // call began.
+    // call began. A record that reaches p is visited whatever else was inserted (node reaches are
+    // rounded up), so a lookup that takes only some records gets the same ones every time.
     template <class F> void visit(const Vec3& p, int level, F&& f) const;
 
     // Calls f(const AmbientRecord&) for every record (takes the insert lock: not for lookups).

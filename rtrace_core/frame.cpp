@@ -1,9 +1,13 @@
 // frame.cpp: pixels, rpict's adaptive sampling (-ps spacing, -pt threshold: bisect where samples
-// differ, interpolate where they agree) and in-order scanline output from a thread pool.
+// differ, interpolate where they agree), the chunks that threads share deterministically, and
+// in-order scanline output.
 #include "rtrace_core/frame.h"
+
+#include "rtrace_core/ambient.h"
 
 #include <algorithm>
 #include <condition_variable>
+#include <exception>
 #include <mutex>
 #include <thread>
 
@@ -44,16 +48,20 @@ Color FrameRenderer::pixel(int x, int y) const {
     return trace_point(x + 0.5 + jx, y + 0.5 + jy, seed);
 }
 
-// Renders file rows r0..rlast inclusive (r0 and rlast are sampled grid rows) into out, which holds
-// (rlast - r0 + 1) rows.
-void FrameRenderer::render_band(int r0, int r1, int rlast, std::vector<float>& out) const {
-    const int W = fo_.xres, H = fo_.yres;
-    const int nrows = rlast - r0 + 1;
-    out.assign(static_cast<size_t>(3) * W * nrows, 0.0f);
+// Traces the chunk's grid into a buffer of rows r0..rlast and columns x0..xend, then keeps rows
+// r0..r1 and columns [x0, x1) (the next band and the next chunk trace their own first grid row
+// and column).
+void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int xend,
+                                 std::vector<float>& out) const {
+    const int H = fo_.yres;
+    const int W = xend - x0 + 1, nrows = rlast - r0 + 1;
+    std::vector<float> buf(static_cast<size_t>(3) * W * nrows, 0.0f);
     std::vector<uint8_t> state(static_cast<size_t>(W) * nrows,
                                0); // 0 unset, 1 interpolated, 2 traced
-    auto at = [&](int x, int r) { return &out[3 * (static_cast<size_t>(r - r0) * W + x)]; };
-    auto st = [&](int x, int r) -> uint8_t& { return state[static_cast<size_t>(r - r0) * W + x]; };
+    auto at = [&](int x, int r) { return &buf[3 * (static_cast<size_t>(r - r0) * W + x - x0)]; };
+    auto st = [&](int x, int r) -> uint8_t& {
+        return state[static_cast<size_t>(r - r0) * W + x - x0];
+    };
     uint64_t n = 0;
     auto sample = [&](int x, int r) {
         if (st(x, r) == 2) return;
@@ -68,68 +76,195 @@ void FrameRenderer::render_band(int r0, int r1, int rlast, std::vector<float>& o
     const int step = std::max(1, fo_.ps);
     if (step == 1) {
         for (int r = r0; r <= r1; ++r)
-            for (int x = 0; x < W; ++x)
+            for (int x = x0; x <= xend; ++x)
                 sample(x, r);
-        traced_.fetch_add(n);
-        return;
-    }
-    std::vector<int> cols;
-    for (int x = 0; x < W; x += step)
-        cols.push_back(x);
-    if (cols.back() != W - 1) cols.push_back(W - 1);
-    for (int x : cols) {
-        sample(x, r0);
-        sample(x, rlast);
-    }
-    const double md = fo_.pt;
-    std::function<void(int, int, int, int)> fill = [&](int xa, int xb, int ra, int rb) {
-        if (xb - xa <= 1 && rb - ra <= 1) return;
-        const float *c00 = at(xa, ra), *c10 = at(xb, ra), *c01 = at(xa, rb), *c11 = at(xb, rb);
-        // As rpict: only samples next to each other along a row or a column are compared.
-        bool split = bigdiff(c00, c10, md) || bigdiff(c01, c11, md) || bigdiff(c00, c01, md) ||
-                     bigdiff(c10, c11, md);
-        if (split) {
-            int xm = (xa + xb) / 2, rm = (ra + rb) / 2;
-            if (xb - xa > 1 && rb - ra > 1) {
-                sample(xm, ra);
-                sample(xm, rb);
-                sample(xa, rm);
-                sample(xb, rm);
-                sample(xm, rm);
-                fill(xa, xm, ra, rm);
-                fill(xm, xb, ra, rm);
-                fill(xa, xm, rm, rb);
-                fill(xm, xb, rm, rb);
-            } else if (xb - xa > 1) {
-                sample(xm, ra);
-                sample(xm, rb);
-                fill(xa, xm, ra, rb);
-                fill(xm, xb, ra, rb);
-            } else {
-                sample(xa, rm);
-                sample(xb, rm);
-                fill(xa, xb, ra, rm);
-                fill(xa, xb, rm, rb);
-            }
-            return;
+    } else {
+        std::vector<int> cols;
+        for (int x = x0; x < xend; x += step)
+            cols.push_back(x);
+        cols.push_back(xend);
+        for (int x : cols) {
+            sample(x, r0);
+            sample(x, rlast);
         }
-        // Bilinear interpolation of every pixel of the cell not traced.
-        for (int r = ra; r <= rb; ++r) {
-            double v = rb > ra ? static_cast<double>(r - ra) / (rb - ra) : 0.0;
-            for (int x = xa; x <= xb; ++x) {
-                if (st(x, r) != 0) continue;
-                double u = xb > xa ? static_cast<double>(x - xa) / (xb - xa) : 0.0;
-                float* p = at(x, r);
-                for (int i = 0; i < 3; ++i)
-                    p[i] = static_cast<float>((1 - u) * (1 - v) * c00[i] + u * (1 - v) * c10[i] +
-                                              (1 - u) * v * c01[i] + u * v * c11[i]);
-                st(x, r) = 1;
+        const double md = fo_.pt;
+        std::function<void(int, int, int, int)> fill = [&](int xa, int xb, int ra, int rb) {
+            if (xb - xa <= 1 && rb - ra <= 1) return;
+            const float *c00 = at(xa, ra), *c10 = at(xb, ra), *c01 = at(xa, rb),
+                        *c11 = at(xb, rb);
+            // As rpict: only samples next to each other along a row or a column are compared.
+            bool split = bigdiff(c00, c10, md) || bigdiff(c01, c11, md) ||
+                         bigdiff(c00, c01, md) || bigdiff(c10, c11, md);
+            if (split) {
+                int xm = (xa + xb) / 2, rm = (ra + rb) / 2;
+                if (xb - xa > 1 && rb - ra > 1) {
+                    sample(xm, ra);
+                    sample(xm, rb);
+                    sample(xa, rm);
+                    sample(xb, rm);
+                    sample(xm, rm);
+                    fill(xa, xm, ra, rm);
+                    fill(xm, xb, ra, rm);
+                    fill(xa, xm, rm, rb);
+                    fill(xm, xb, rm, rb);
+                } else if (xb - xa > 1) {
+                    sample(xm, ra);
+                    sample(xm, rb);
+                    fill(xa, xm, ra, rb);
+                    fill(xm, xb, ra, rb);
+                } else {
+                    sample(xa, rm);
+                    sample(xb, rm);
+                    fill(xa, xb, ra, rm);
+                    fill(xa, xb, rm, rb);
+                }
+                return;
             }
-        }
-    };
-    for (size_t k = 0; k + 1 < cols.size(); ++k)
-        fill(cols[k], cols[k + 1], r0, rlast);
+            // Bilinear interpolation of every pixel of the cell not traced.
+            for (int r = ra; r <= rb; ++r) {
+                double v = rb > ra ? static_cast<double>(r - ra) / (rb - ra) : 0.0;
+                for (int x = xa; x <= xb; ++x) {
+                    if (st(x, r) != 0) continue;
+                    double u = xb > xa ? static_cast<double>(x - xa) / (xb - xa) : 0.0;
+                    float* p = at(x, r);
+                    for (int i = 0; i < 3; ++i)
+                        p[i] = static_cast<float>((1 - u) * (1 - v) * c00[i] +
+                                                  u * (1 - v) * c10[i] + (1 - u) * v * c01[i] +
+                                                  u * v * c11[i]);
+                    st(x, r) = 1;
+                }
+            }
+        };
+        for (size_t k = 0; k + 1 < cols.size(); ++k)
+            fill(cols[k], cols[k + 1], r0, rlast);
+    }
     traced_.fetch_add(n);
+    const int w = x1 - x0;
+    out.resize(static_cast<size_t>(3) * w * (r1 - r0 + 1));
+    for (int r = r0; r <= r1; ++r)
+        std::copy(at(x0, r), at(x0, r) + 3 * w, &out[3 * static_cast<size_t>(r - r0) * w]);
+}
+
+void FrameRenderer::run_chunks(int waves, int per_wave, int threads,
+                               const std::function<void(int, int)>& work,
+                               const std::function<void(int)>& wave_done,
+                               const std::atomic<bool>* stop) const {
+    if (waves <= 0 || per_wave <= 0) return;
+    const uint32_t base = next_wave_;
+    next_wave_ = base + static_cast<uint32_t>(waves);
+    const size_t pw = static_cast<size_t>(per_wave), total = static_cast<size_t>(waves) * pw;
+    auto key = [&](size_t i) {
+        return i < total ? chunk_key(base + static_cast<uint32_t>(i / pw), static_cast<uint32_t>(i % pw))
+                         : chunk_key(next_wave_, 0);
+    };
+    done_before_.store(key(0), std::memory_order_release);
+    std::vector<uint8_t> state(total, 0); // 0 waiting, 1 running, 2 done
+    std::vector<size_t> left(static_cast<size_t>(waves), pw);
+    size_t first_todo = 0, first_undone = 0;
+    std::mutex mu;
+    std::condition_variable cv;
+    bool failed = false;
+    std::exception_ptr failure;
+    const int nt = std::max(1, threads);
+    int workers_left = nt;
+    // Chunk i may start once the three chunks above it are done: then its whole cone is.
+    auto ready = [&](size_t i) {
+        if (i < pw) return true;
+        const size_t w = i / pw, k = i % pw, row = (w - 1) * pw;
+        for (size_t j = row + (k > 0 ? k - 1 : 0); j <= row + std::min(pw - 1, k + 1); ++j)
+            if (state[j] != 2) return false;
+        return true;
+    };
+    auto worker = [&] {
+        std::unique_lock<std::mutex> lk(mu);
+        while (!failed && !(stop && stop->load()) && first_todo < total) {
+            // Chunks per_wave - 1 waves or more below the first one not done have it in their cone.
+            const size_t limit = std::min(total, (first_undone / pw + pw) * pw);
+            size_t pick = total;
+            for (size_t i = first_todo; i < limit && pick == total; ++i)
+                if (state[i] == 0 && ready(i)) pick = i;
+            if (pick == total) { // a running chunk will finish and wake us
+                cv.wait(lk);
+                continue;
+            }
+            state[pick] = 1;
+            while (first_todo < total && state[first_todo] != 0)
+                ++first_todo;
+            lk.unlock();
+            try {
+                AmbientChunk c;
+                c.wave = base + static_cast<uint32_t>(pick / pw);
+                c.index = static_cast<uint32_t>(pick % pw);
+                c.per_wave = static_cast<uint32_t>(pw);
+                c.first_wave = base;
+                c.done_before = &done_before_;
+                AmbientChunkScope scope(c);
+                work(static_cast<int>(pick / pw), static_cast<int>(pick % pw));
+            } catch (...) {
+                lk.lock();
+                if (!failure) failure = std::current_exception();
+                failed = true;
+                break;
+            }
+            lk.lock();
+            state[pick] = 2;
+            --left[pick / pw];
+            while (first_undone < total && state[first_undone] == 2)
+                ++first_undone;
+            done_before_.store(key(first_undone), std::memory_order_release);
+            cv.notify_all();
+        }
+        --workers_left;
+        cv.notify_all();
+    };
+    std::vector<std::thread> pool;
+    for (int i = 0; i < nt; ++i)
+        pool.emplace_back(worker);
+    auto finish = [&] {
+        {
+            std::lock_guard<std::mutex> lk(mu);
+            failed = true;
+        }
+        cv.notify_all();
+        for (auto& t : pool)
+            t.join();
+    };
+    try {
+        for (size_t w = 0; w < left.size(); ++w) {
+            {
+                std::unique_lock<std::mutex> lk(mu);
+                cv.wait(lk, [&] { return left[w] == 0 || failed || workers_left == 0; });
+                if (left[w] != 0) break;
+            }
+            if (wave_done) wave_done(static_cast<int>(w));
+        }
+    } catch (...) {
+        finish();
+        throw;
+    }
+    {
+        std::unique_lock<std::mutex> lk(mu);
+        cv.wait(lk, [&] { return workers_left == 0; });
+    }
+    for (auto& t : pool)
+        t.join();
+    if (failure) std::rethrow_exception(failure);
+}
+
+void FrameRenderer::warm_up(int threads) const {
+    const RenderOptions& o = ren_.options();
+    if (warm_ || o.ab < 2 || !(o.aa > kFtiny)) return;
+    warm_ = true;
+    constexpr int kGrid = 8;
+    const int W = fo_.xres, H = fo_.yres;
+    run_chunks(
+        1, 1, threads,
+        [&](int, int) {
+            for (int j = 0; j < kGrid; ++j)
+                for (int i = 0; i < kGrid; ++i)
+                    pixel((2 * i + 1) * W / (2 * kGrid), H - 1 - (2 * j + 1) * H / (2 * kGrid));
+        },
+        nullptr, nullptr);
 }
 
 void FrameRenderer::render(int first_row, const std::function<void(int, const float*)>& emit,
@@ -137,71 +272,55 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
     const int H = fo_.yres, W = fo_.xres;
     const int step = std::max(1, fo_.ps);
     // Bands: rows [b*step, (b+1)*step) with the next grid row as their lower sampled edge.
-    // With -ps 1 a band is a few rows, enough work per task.
+    // With -ps 1 a band is a few rows. Chunks: spans of a band about kChunkWidth wide; with -ps a
+    // whole number of grid cells each, sharing their edge columns.
     const int band_rows = step == 1 ? 4 : step;
-    int start = (first_row / band_rows) * band_rows;
-    std::vector<int> starts;
-    for (int r = start; r < H; r += band_rows)
-        starts.push_back(r);
-    const size_t nb = starts.size();
-    std::vector<std::vector<float>> results(nb);
-    std::vector<char> ready(nb, 0);
+    const int start = (first_row / band_rows) * band_rows;
+    if (start >= H || W <= 0) return;
+    const int nb = (H - start + band_rows - 1) / band_rows;
+    const int span = step == 1 ? kChunkWidth : step * std::max(1, kChunkWidth / step);
+    const int per_wave =
+        step == 1 ? (W + span - 1) / span : std::max(1, (W - 1 + span - 1) / span);
+    std::vector<std::vector<float>> bands(static_cast<size_t>(nb));
     std::mutex mu;
-    std::condition_variable cv;
-    std::atomic<size_t> next{0};
-    std::atomic<bool> abort{false};
-    int nt = std::max(1, fo_.threads);
-    int workers_left = nt;
-    auto worker = [&]() {
-        for (;;) {
-            size_t b = (abort.load() || (stop && stop->load())) ? nb : next.fetch_add(1);
-            if (b >= nb) {
-                std::lock_guard<std::mutex> lk(mu);
-                --workers_left;
-                cv.notify_all();
-                return;
-            }
-            int r0 = starts[b];
-            int r1 = std::min(H - 1, r0 + band_rows - 1);
-            int rlast = step == 1 ? r1 : std::min(H - 1, r0 + band_rows);
+    warm_up(fo_.threads);
+    run_chunks(
+        nb, per_wave, fo_.threads,
+        [&](int b, int k) {
+            const int r0 = start + b * band_rows;
+            const int r1 = std::min(H - 1, r0 + band_rows - 1);
+            const int rlast = step == 1 ? r1 : std::min(H - 1, r0 + band_rows);
+            const int x0 = k * span, x1 = k + 1 == per_wave ? W : (k + 1) * span;
+            const int xend = step == 1 || k + 1 == per_wave ? x1 - 1 : x1;
             std::vector<float> out;
-            render_band(r0, r1, rlast, out);
+            render_chunk(r0, r1, rlast, x0, x1, xend, out);
+            float* band;
             {
                 std::lock_guard<std::mutex> lk(mu);
-                results[b] = std::move(out);
-                ready[b] = 1;
+                std::vector<float>& v = bands[static_cast<size_t>(b)];
+                if (v.empty()) v.assign(static_cast<size_t>(3) * W * (r1 - r0 + 1), 0.0f);
+                band = v.data();
             }
-            cv.notify_all();
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int i = 0; i < nt; ++i)
-        pool.emplace_back(worker);
-    try {
-        for (size_t b = 0; b < nb; ++b) {
+            const int w = x1 - x0;
+            for (int r = r0; r <= r1; ++r)
+                std::copy(&out[3 * static_cast<size_t>(r - r0) * w],
+                          &out[3 * static_cast<size_t>(r - r0 + 1) * w],
+                          band + 3 * (static_cast<size_t>(r - r0) * W + x0));
+        },
+        [&](int b) {
+            const int r0 = start + b * band_rows;
+            const int r1 = std::min(H - 1, r0 + band_rows - 1);
             std::vector<float> band;
             {
-                std::unique_lock<std::mutex> lk(mu);
-                cv.wait(lk,
-                        [&] { return ready[b] || (stop && stop->load()) || workers_left == 0; });
-                if (!ready[b]) break;
-                band = std::move(results[b]);
+                std::lock_guard<std::mutex> lk(mu);
+                band.swap(bands[static_cast<size_t>(b)]);
             }
-            int r0 = starts[b];
-            int r1 = std::min(H - 1, r0 + band_rows - 1);
             for (int r = std::max(r0, first_row); r <= r1; ++r) {
                 emit(r, &band[3 * static_cast<size_t>(r - r0) * W]);
                 rows_done_.fetch_add(1);
             }
-        }
-    } catch (...) {
-        abort = true;
-        for (auto& t : pool)
-            t.join();
-        throw;
-    }
-    for (auto& t : pool)
-        t.join();
+        },
+        stop);
 }
 
 } // namespace rt

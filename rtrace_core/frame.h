@@ -31,6 +31,10 @@ struct FrameOptions {
 // 64-bit mix of pixel coordinates and a seed: the pixel's own random stream.
 uint64_t pixel_seed(int x, int y, uint64_t seed);
 
+// Pixels across a work chunk (run_chunks): fixed, so that the chunks, and what the ambient
+// cache's records each chunk sees, do not depend on the thread count.
+constexpr int kChunkWidth = 64;
+
 class FrameRenderer {
   public:
     FrameRenderer(const Renderer& ren, const View& view, const FrameOptions& fo);
@@ -44,9 +48,31 @@ class FrameRenderer {
     // every row in order from the calling thread. `stop` (may be null) aborts between bands.
     void render(int first_row, const std::function<void(int row, const float* rgb)>& emit,
                 const std::atomic<bool>* stop = nullptr);
-    // Pixels traced so far (each traced once; -ps interpolates the rest).
+    // Pixels traced so far (-ps interpolates the rest; a chunk traces the grid pixels on its
+    // edges again, as the next chunk or band does).
     uint64_t pixels_traced() const { return traced_.load(); }
     double progress() const { return static_cast<double>(rows_done_.load()) / fo_.yres; }
+
+    // Runs work(wave, index) for every chunk of `waves` waves of `per_wave` chunks on `threads`
+    // threads, each inside an AmbientChunkScope and only once chunks (wave-1, index-1..index+1)
+    // are done (ambient.h: then so is the chunk's whole cone, and the records it sees, and so the
+    // picture, depend neither on the thread count nor on timing). The first ready chunk in
+    // reading order goes first, so one thread works in reading order, and at most per_wave chunks
+    // run at once (a chunk waits for the one above it). Calls wave_done(wave) (may be empty) from
+    // the calling thread for every wave in order once its chunks are done; `stop` (may be null)
+    // keeps further chunks from starting. A call numbers its waves after the previous call's,
+    // and its chunks see every record made in earlier calls. One call at a time.
+    void run_chunks(int waves, int per_wave, int threads,
+                    const std::function<void(int wave, int index)>& work,
+                    const std::function<void(int wave)>& wave_done,
+                    const std::atomic<bool>* stop) const;
+
+    // With secondary bounces cached (-ab 2 and up, -aa > 0), traces an 8 x 8 grid of the
+    // picture's pixels in one chunk first, keeping only the ambient records they make (once per
+    // renderer; render() calls it). A secondary bounce's records lie all over the scene: without
+    // them the first band's chunks would each make their own set (the Cornell box at 512: 5000
+    // records where one chunk alone makes 700).
+    void warm_up(int threads) const;
 
   private:
     const Renderer& ren_;
@@ -54,8 +80,14 @@ class FrameRenderer {
     FrameOptions fo_;
     mutable std::atomic<uint64_t> traced_{0};
     std::atomic<int> rows_done_{0};
+    mutable uint32_t next_wave_ = 1;                // run_chunks: the next call's first wave
+    mutable bool warm_ = false;                      // warm_up() has run
+    mutable std::atomic<uint64_t> done_before_{0}; // run_chunks: chunks below this key are done
 
-    void render_band(int r0, int r1, int rlast, std::vector<float>& out) const;
+    // Traces rows r0..r1 (rlast: the band's lower grid row) and columns [x0, x1) with the -ps
+    // plan; xend is the chunk's right grid column (x1 - 1 or x1). out: rows r0..r1, x0..x1-1.
+    void render_chunk(int r0, int r1, int rlast, int x0, int x1, int xend,
+                      std::vector<float>& out) const;
 };
 
 } // namespace rt

@@ -56,9 +56,9 @@ struct Render {
     double minarad = 0;
 };
 
-// Renders like qsrpict -x res -y res -ps 1 (jitter -pj, seed 0 = -u-).
+// Renders like qsrpict -x res -y res -ps ps (jitter -pj, seed 0 = -u-).
 Render render(const Scene& sc, const View& v, const RenderOptions& ro, int res, int threads,
-              uint64_t seed = 0, double pj = 0.67) {
+              uint64_t seed = 0, double pj = 0.67, int ps = 1) {
     Renderer ren(sc, ro);
     FrameOptions fo;
     int x = res, y = res;
@@ -67,7 +67,7 @@ Render render(const Scene& sc, const View& v, const RenderOptions& ro, int res, 
     fo.xres = x;
     fo.yres = y;
     fo.pj = pj;
-    fo.ps = 1;
+    fo.ps = ps;
     fo.threads = threads;
     fo.seed = seed;
     FrameRenderer fr(ren, v, fo);
@@ -484,9 +484,7 @@ TEST_CASE("ambient: -aa 0 against the uncached stock pictures: mean within 2%",
     CHECK(n == 2);
 }
 
-TEST_CASE("ambient: the error figures hold for 1 and 3 threads and -n 1 gives the same picture "
-          "every time",
-          "[ambient][reference]") {
+TEST_CASE("ambient: the error figures hold for 1 and 3 threads", "[ambient][reference]") {
     Scene sc = ref_scene("indirect");
     View v = ref_view("indirect");
     RenderOptions ro;
@@ -500,9 +498,38 @@ TEST_CASE("ambient: the error figures hold for 1 and 3 threads and -n 1 gives th
             CHECK(std::fabs(c.mean_rel_diff[k]) <= 0.03);
         CHECK(c.rrms4_clamped <= 0.08);
     }
-    ro.ab = 2;
-    Picture a = render(sc, v, ro, 48, 1).pic, b = render(sc, v, ro, 48, 1).pic;
-    CHECK(a.rgb == b.rgb);
+}
+
+TEST_CASE("ambient: with the cache, 1, 2 and 3 threads give the same picture, and so does every "
+          "run (-ab 1 and 2, -ps 1 and 4, -aw)",
+          "[ambient]") {
+    // 136 pixels across: three chunks a band (64, 64, 8), so chunks share the cache sideways.
+    Scene sc = ref_scene("indirect");
+    View v = ref_view("indirect");
+    struct Case {
+        const char* what;
+        int ab, ps, aw;
+    };
+    for (const Case& c : {Case{"-ab 1 -ps 1", 1, 1, 0}, Case{"-ab 1 -ps 4", 1, 4, 0},
+                          Case{"-ab 2 -ps 1", 2, 1, 0}, Case{"-ab 2 -ps 4", 2, 4, 0},
+                          Case{"-ab 1 -ps 1 -aw 10", 1, 1, 10}}) {
+        RenderOptions ro;
+        ro.ab = c.ab;
+        ro.aw = c.aw;
+        ro.ad = 128; // fewer rays: the same cache, sooner
+        ro.as = 32;
+        INFO(c.what);
+        const Render one = render(sc, v, ro, 136, 1, 0, 0.67, c.ps);
+        REQUIRE(one.pic.width == 136);
+        REQUIRE(one.records > 100);
+        REQUIRE(sane(one.pic));
+        for (int threads : {2, 3, 2}) {
+            const Render more = render(sc, v, ro, 136, threads, 0, 0.67, c.ps);
+            INFO(threads << " threads: " << more.records << " records against " << one.records);
+            CHECK(more.records == one.records);
+            CHECK(more.pic.rgb == one.pic.rgb);
+        }
+    }
 }
 
 TEST_CASE("ambient: a closed furnace of albedo 0.9 gives the geometric series of bounces",
