@@ -127,6 +127,7 @@ sweep_opts = $(subst _d, -Ed ,$(subst _a, -Ea ,$(subst _n, -En ,$(subst _x, -Ex 
 
 # A sweep point reconstructed with nconv variant $(2) (scene $(1)).
 define sweep_recon_rule
+.PRECIOUS: $(O)/$(1)/rc$(2)_%.hdr $(O)/$(1)/rc$(2)_%.rec
 $(O)/$(1)/rc$(2)_%.hdr $(O)/$(1)/rc$(2)_%.rec: $(O)/$(1)/sw_%.hdr $(O)/$(1)/gbuffer.exr $(NCONV)
 	$(TIMED) $(O)/$(1)/rc$(2)_$$*.rec $(O)/$(1)/rc$(2)_$$*.hdr $(LOCK) -- $(NCONV) -t $$(NCONV_$(2)) \
 	    $(if $(filter ea eag,$(2)),-et $$(patsubst t%,%,$$(word 1,$$(subst _, ,$$*)))) $(O)/$(1)/sw_$$*.hdr
@@ -135,6 +136,10 @@ endef
 
 # Rules per scene: $(1) = scene name.
 define scene_rules
+# Make keeps the intermediate files of a pattern chain only when the rule's own target pattern is
+# precious (a bare %.hdr does not match these).
+.PRECIOUS: $(O)/$(1)/ps%.hdr $(O)/$(1)/ps%.rec $(O)/$(1)/srpict_t%.hdr $(O)/$(1)/srpict_t%.rec \
+    $(O)/$(1)/qsr_%.hdr $(O)/$(1)/qsr_%.rec $(O)/$(1)/sw_%.hdr $(O)/$(1)/sw_%.rec $(O)/$(1)/%.json
 # Full reference: every pixel traced (rpict -ps 1).
 $(O)/$(1)/ref.hdr $(O)/$(1)/ref.rec &: $(call scene_files,$(1)) $(QSRPICT) | $(O)/$(1)/.dir
 	$(TIMED) $(O)/$(1)/ref.rec $(O)/$(1)/ref.hdr $(LOCK) -- $(QSRPICT) $(call common,$(1)) -ps 1 $(1)/$(1).rad
