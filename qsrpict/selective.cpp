@@ -51,6 +51,18 @@ void distribute(Plan& p, std::vector<rt::Sample>&& all) {
     for (auto& u : p.unit_samples) p.samples += u.size();
 }
 
+// Traces one sample (told to the hook around it) into rgb, 3 floats per pixel of a width-W picture.
+void trace_sample(const rt::FrameRenderer& frame, const rt::Sample& s, bool first, int W, SampleHook* hook,
+                  std::vector<float>& rgb) {
+    if (hook) hook->begin(s, first);
+    const rt::Color c = frame.trace_point(s.px, s.py, s.seed);
+    if (hook) hook->end();
+    float* px = &rgb[3 * (static_cast<size_t>(s.row) * W + s.x)];
+    px[0] = static_cast<float>(c.r);
+    px[1] = static_cast<float>(c.g);
+    px[2] = static_cast<float>(c.b);
+}
+
 } // namespace
 
 Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_t frame_seed) {
@@ -151,15 +163,7 @@ void render_plan(const rt::FrameRenderer& frame, const Plan& plan, int threads, 
     if (plan.needs_next() && u0 > 0) --u0;
     std::vector<float> rgb(static_cast<size_t>(3) * W * H, 0.0f);
     const int waves = static_cast<int>(nu - u0), per_wave = chunks_across(W);
-    auto trace = [&](const rt::Sample& s, bool first) {
-        if (hook) hook->begin(s, first);
-        rt::Color c = frame.trace_point(s.px, s.py, s.seed);
-        if (hook) hook->end();
-        float* px = &rgb[3 * (static_cast<size_t>(s.row) * W + s.x)];
-        px[0] = static_cast<float>(c.r);
-        px[1] = static_cast<float>(c.g);
-        px[2] = static_cast<float>(c.b);
-    };
+    auto trace = [&](const rt::Sample& s, bool first) { trace_sample(frame, s, first, W, hook, rgb); };
     // A chunk: its unit's samples in its span of columns, in the unit's order. Each pass traces
     // its own chunks, so the second sees everything the first made.
     auto chunk = [&](int w, int k, bool first_pass) {
@@ -224,16 +228,7 @@ void trace_all(const rt::FrameRenderer& frame, const std::vector<rt::Sample>& sa
     for (size_t i = 0; i < samples.size(); ++i)
         in[static_cast<size_t>(samples[i].row / kUnitRows) * per_wave + samples[i].x / rt::kChunkWidth].push_back(i);
     frame.run_chunks(waves, per_wave, threads, [&](int w, int k) {
-        for (size_t i : in[static_cast<size_t>(w) * per_wave + k]) {
-            const rt::Sample& s = samples[i];
-            if (hook) hook->begin(s, false);
-            rt::Color c = frame.trace_point(s.px, s.py, s.seed);
-            if (hook) hook->end();
-            float* px = &rgb[3 * (static_cast<size_t>(s.row) * W + s.x)];
-            px[0] = static_cast<float>(c.r);
-            px[1] = static_cast<float>(c.g);
-            px[2] = static_cast<float>(c.b);
-        }
+        for (size_t i : in[static_cast<size_t>(w) * per_wave + k]) trace_sample(frame, samples[i], false, W, hook, rgb);
     }, nullptr, nullptr);
 }
 

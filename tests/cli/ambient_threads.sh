@@ -6,14 +6,7 @@
 # -af files made with -n 1 and -n 3 hold the same records in the same order, and a render that
 # starts from such a file gives the same picture for every -n.
 set -u
-bin=${QSR_BIN:?}; data=${QSR_DATA:?}
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fail=1; }
-cp "$data/reference/cornell/cornell.rad" "$data/reference/cornell/cornell.vf" .
-q="$bin/qsrpict"
+. "$(dirname "$0")/lib/qsrpict_test.sh"
 body() { sed '1,/^$/d' "$1"; } # pixels (and the resolution line), or an -af file's records
 # 144 pixels across: three chunks a band (64, 64, 16). A guide with lines and a circle.
 awk 'BEGIN{w=144;h=144;print "P2"; print w, h; print 255; for(r=0;r<h;r++){l=""; for(x=0;x<w;x++){v=0;

@@ -2,14 +2,7 @@
 # core_qsrpict.sh: qsrpict as a drop-in rpict: header, options, stdin and several scene files, -o that never
 # clobbers, -r/-ro recovery, -vf from a picture, and a one-line error with exit status for each bad input.
 set -u
-bin=${QSR_BIN:?}; data=${QSR_DATA:?}
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fail=1; }
-cp "$data/reference/cornell/cornell.rad" "$data/reference/cornell/cornell.vf" .
-q="$bin/qsrpict"
+. "$(dirname "$0")/lib/qsrpict_test.sh"
 
 # expect STATUS "MESSAGE" command...: exit status and the exact one-line message on stderr
 expect() {

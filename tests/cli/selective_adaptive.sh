@@ -3,17 +3,7 @@
 # the corners of 4x4 blocks, interpolation where the guide is quiet, every pixel where it is not;
 # a full picture, the same for every thread count; the plan pictures.
 set -u
-bin=${QSR_BIN:?}; data=${QSR_DATA:?}
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fail=1; }
-cp "$data/reference/cornell/cornell.rad" "$data/reference/cornell/cornell.vf" .
-q="$bin/qsrpict"
-body() { sed '1,/^$/d' "$1"; }
-hval() { sed '/^$/q' "$1" | sed -n "s/^$2= *//p" | tail -n 1; }
-pgm() { printf 'P5\n%d %d\n255\n' "$1" "$2"; head -c $(($1 * $2)) /dev/zero | tr '\0' "\\$(printf %03o "$3")"; }
+. "$(dirname "$0")/lib/qsrpict_test.sh"
 awk 'BEGIN{w=64;h=64;print "P2"; print w, h; print 255; for(r=0;r<h;r++){l=""; for(x=0;x<w;x++){v=0;
 	if (x==int(r*0.9)) v=255; dx=x-40;dy=r-22; d=sqrt(dx*dx+dy*dy); if (d>9.5&&d<10.5) v=200; l=l" "v}; print l}}' > pat.pgm
 pgm 64 64 0 > zero.pgm

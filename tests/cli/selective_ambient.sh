@@ -3,16 +3,7 @@
 # the cache at every sample, the same picture run to run, -af files shared between selective and
 # full renders both ways, and the -t report of where the time went.
 set -u
-bin=${QSR_BIN:?}; data=${QSR_DATA:?}
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fail=1; }
-cp "$data/reference/cornell/cornell.rad" "$data/reference/cornell/cornell.vf" .
-q="$bin/qsrpict"
-body() { sed '1,/^$/d' "$1"; }
-hval() { sed '/^$/q' "$1" | sed -n "s/^$2= *//p" | tail -n 1; }
+. "$(dirname "$0")/lib/qsrpict_test.sh"
 # mean relative difference of channel means, largest of the three, in percent
 meandiff() { "$bin/pcompare" "$1" "$2" | sed -n 's/^mean diff *//p' | tr -d '%+-' | tr ' ' '\n' | sort -g | tail -n 1; }
 within() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a <= b) }'; }

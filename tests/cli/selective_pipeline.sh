@@ -3,15 +3,7 @@
 # as the guide samples 6-15% of pixels, and the sparse sample picture streams through a pipe into
 # nconv, which keeps its header. Parts whose tools are not built say so and are skipped.
 set -u
-bin=${QSR_BIN:?}; data=${QSR_DATA:?}
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fail=1; }
-cp "$data/reference/cornell/cornell.rad" "$data/reference/cornell/cornell.vf" .
-q="$bin/qsrpict"
-hval() { sed '/^$/q' "$1" | sed -n "s/^$2= *//p" | tail -n 1; }
+. "$(dirname "$0")/lib/qsrpict_test.sh"
 V="-vf cornell.vf -x 512 -y 512 -w-"
 
 if [ -x "$bin/snapshot" ]; then

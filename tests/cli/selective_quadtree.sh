@@ -3,17 +3,7 @@
 # one-pixel guides, the sparse sample picture and its header, the same picture for every thread
 # count and run, recovery, the plan pictures, and the errors (guide size, options, no clobbering).
 set -u
-bin=${QSR_BIN:?}; data=${QSR_DATA:?}
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fail=1; }
-cp "$data/reference/cornell/cornell.rad" "$data/reference/cornell/cornell.vf" .
-q="$bin/qsrpict"
-body() { sed '1,/^$/d' "$1"; }
-hdr() { sed '/^$/q' "$1"; }
-hval() { hdr "$1" | sed -n "s/^$2= *//p" | tail -n 1; }
+. "$(dirname "$0")/lib/qsrpict_test.sh"
 
 # Guides as binary PGM: pgm W H VALUE (0-255) > file; pixel W H X ROW > file (one 255 pixel).
 pgm() { printf 'P5\n%d %d\n255\n' "$1" "$2"; head -c $(($1 * $2)) /dev/zero | tr '\0' "\\$(printf %03o "$3")"; }

@@ -4,18 +4,7 @@
 # changes, keeps every unrefined sample, lowers the reconstruction error, counts its samples
 # truly in the header, gives the same picture for every thread count, and refuses bad uses.
 set -u
-bin=${QSR_BIN:?}; data=${QSR_DATA:?}
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fail=1; }
-cp "$data/reference/cornell/cornell.rad" "$data/reference/cornell/cornell.vf" .
-q="$bin/qsrpict"
-body() { sed '1,/^$/d' "$1"; }
-hdr() { sed '/^$/q' "$1"; }
-hval() { hdr "$1" | sed -n "s/^$2= *//p" | tail -n 1; }
-pgm() { printf 'P5\n%d %d\n255\n' "$1" "$2"; head -c $(($1 * $2)) /dev/zero | tr '\0' "\\$(printf %03o "$3")"; }
+. "$(dirname "$0")/lib/qsrpict_test.sh"
 pgm 128 128 0 > zero.pgm
 V="-vf cornell.vf -x 128 -y 128 -pj 0 -w-"
 

@@ -239,65 +239,67 @@ TEST_CASE("the log domain keeps a light's samples from bleeding", "[nconv]") {
     CHECK(eb < 0.5 * ea);
 }
 
+namespace {
+
+// The step picture of the leak tests: 1 left of x = 64, 100 from there on.
+Picture step_picture(int w, int h) {
+    return full_picture(w, h, [](int x, int, float* c) { c[0] = c[1] = c[2] = x < 64 ? 1.0f : 100.0f; });
+}
+
+// Pixels of a reconstruction of step_picture() further than rel (relative) from the step's value.
+size_t step_leaks(const Picture& p, float rel) {
+    size_t n = 0;
+    for (int y = 0; y < p.height; ++y)
+        for (int x = 0; x < p.width; ++x) {
+            const float want = x < 64 ? 1.0f : 100.0f;
+            n += std::fabs(p.px(x, y)[0] - want) > rel * want;
+        }
+    return n;
+}
+
+// An edge map (alone, no G-buffer) of value v on columns 63 and 64, whose pixels are all marked
+// sampled in mask (as the quadtree traces every edge pixel).
+GBuffer edge_columns(int w, int h, float v, std::vector<uint8_t>& mask) {
+    GBuffer g;
+    g.width = w;
+    g.height = h;
+    g.edges.assign(static_cast<size_t>(w) * h, 0.0f);
+    for (int y = 0; y < h; ++y)
+        for (int x = 63; x <= 64; ++x) {
+            g.edges[static_cast<size_t>(y) * w + x] = v;
+            mask[static_cast<size_t>(y) * w + x] = 1;
+        }
+    return g;
+}
+
+} // namespace
+
 TEST_CASE("edge-aware reconstruction does not leak across an object boundary", "[nconv]") {
     const int W = 128, H = 64;
-    Picture full = full_picture(
-        W, H, [](int x, int, float* c) { c[0] = c[1] = c[2] = x < 64 ? 1.0f : 100.0f; });
-    Picture sparse = make_sparse(full, random_mask(W, H, 0.1, 11));
+    Picture sparse = make_sparse(step_picture(W, H), random_mask(W, H, 0.1, 11));
     GBuffer g = flat_gbuffer(W, H, 64);
     Picture ea = run(sparse, Method::EdgeAware, &g), nc = run(sparse, Method::Plain);
     check_sane(sparse, ea);
-    size_t leak_ea = 0, leak_nc = 0;
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            float want = x < 64 ? 1.0f : 100.0f;
-            leak_ea += std::fabs(ea.px(x, y)[0] - want) > 1e-4f * want;
-            leak_nc += std::fabs(nc.px(x, y)[0] - want) > 1e-4f * want;
-        }
-    CHECK(leak_ea == 0);
-    CHECK(leak_nc > 100); // plain normalized convolution smears the step
+    CHECK(step_leaks(ea, 1e-4f) == 0);
+    CHECK(step_leaks(nc, 1e-4f) > 100); // plain normalized convolution smears the step
 }
 
 TEST_CASE("edge-aware with an edge map alone keeps the sides of an edge apart", "[nconv]") {
     // A step at x = 64 and an edge map marking the two columns beside it, every one of whose
     // pixels is a sample (as the quadtree traces every edge pixel).
     const int W = 128, H = 64;
-    Picture full = full_picture(
-        W, H, [](int x, int, float* c) { c[0] = c[1] = c[2] = x < 64 ? 1.0f : 100.0f; });
     std::vector<uint8_t> mask = random_mask(W, H, 0.08, 21);
-    GBuffer g;
-    g.width = W;
-    g.height = H;
-    g.edges.assign(static_cast<size_t>(W) * H, 0.0f);
-    for (int y = 0; y < H; ++y)
-        for (int x = 63; x <= 64; ++x) {
-            g.edges[static_cast<size_t>(y) * W + x] = 0.8f;
-            mask[static_cast<size_t>(y) * W + x] = 1;
-        }
-    Picture sparse = make_sparse(full, mask);
+    GBuffer g = edge_columns(W, H, 0.8f, mask);
+    Picture sparse = make_sparse(step_picture(W, H), mask);
     Picture ea = run(sparse, Method::EdgeAware, &g), nc = run(sparse, Method::Plain);
     check_sane(sparse, ea);
-    size_t leak_ea = 0, leak_nc = 0;
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            float want = x < 64 ? 1.0f : 100.0f;
-            leak_ea += std::fabs(ea.px(x, y)[0] - want) > 1e-3f * want;
-            leak_nc += std::fabs(nc.px(x, y)[0] - want) > 1e-3f * want;
-        }
-    CHECK(leak_ea == 0);
-    CHECK(leak_nc > 100);
+    CHECK(step_leaks(ea, 1e-3f) == 0);
+    CHECK(step_leaks(nc, 1e-3f) > 100);
     // Below the threshold (-et) the same map is no edge at all: the step smears again.
     NconvOptions o;
     o.method = Method::EdgeAware;
     o.edge_threshold = 0.9;
-    Picture off = reconstruct(sparse, o, &g);
-    size_t leak_off = 0;
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            float want = x < 64 ? 1.0f : 100.0f;
-            leak_off += std::fabs(off.px(x, y)[0] - want) > 1e-3f * want;
-        }
-    CHECK(leak_off > 100);
+    CHECK(step_leaks(reconstruct(sparse, o, &g), 1e-3f) > 100);
 }
 
 TEST_CASE("edge-aware: the first-order correction follows a slope up to an edge", "[nconv]") {
@@ -309,15 +311,7 @@ TEST_CASE("edge-aware: the first-order correction follows a slope up to an edge"
         c[0] = c[1] = c[2] = x < 64 ? 1.0f + 0.05f * static_cast<float>(x) : 50.0f;
     });
     std::vector<uint8_t> mask = random_mask(W, H, 0.04, 8);
-    GBuffer g;
-    g.width = W;
-    g.height = H;
-    g.edges.assign(static_cast<size_t>(W) * H, 0.0f);
-    for (int y = 0; y < H; ++y)
-        for (int x = 63; x <= 64; ++x) {
-            g.edges[static_cast<size_t>(y) * W + x] = 1.0f;
-            mask[static_cast<size_t>(y) * W + x] = 1;
-        }
+    GBuffer g = edge_columns(W, H, 1.0f, mask);
     Picture sparse = make_sparse(full, mask);
     NconvOptions first, zeroth;
     first.method = zeroth.method = Method::EdgeAware;
