@@ -71,7 +71,9 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
         p[1] = static_cast<float>(c.g);
         p[2] = static_cast<float>(c.b);
         st(x, r) = 2;
-        ++n;
+        // Counted where it is kept: the next band's first grid row and the next chunk's first
+        // column are traced there again.
+        if (r <= r1 && x < x1) ++n;
     };
     const int step = std::max(1, fo_.ps);
     if (step == 1) {

@@ -92,4 +92,12 @@ grep -a -q '^RENDER_STATS= [0-9]* rays, [0-9]* samples' sel.hdr && ok "RENDER_ST
 # -t reports what was engaged
 "$q" -vf cornell.vf -x 16 -y 16 -t 1 -w- cornell.rad 2> t.txt > /dev/null
 grep -q 'no transmission, no ambient calculation' t.txt && grep -q ' rays, 100.00% after ' t.txt && ok "-t report" || bad "-t report: $(cat t.txt)"
+# -t counts each traced pixel once: a uniform sky at -ps 4 traces the 33 x 33 grid of a 128x128
+# picture (columns and rows 0, 4, ..., 124, 127), though chunks and bands share their edge lines.
+printf 'void glow sky\n0\n0\n4 1 1 1 0\nsky source s\n0\n0\n4 0 0 1 360\n' > sky.rad
+for n in 1 3; do
+	"$q" -vp 0 0 0 -vd 0 1 0 -x 128 -y 128 -ps 4 -n $n -t 100 -w- sky.rad 2> sky.txt > /dev/null
+	grep -q '^qsrpict: -ps 4: 1089 pixels traced (6.65% of pixels)' sky.txt && ok "-ps 4 traced-pixel count (-n $n)" ||
+		bad "-ps 4 traced-pixel count (-n $n): $(grep traced sky.txt)"
+done
 exit $fail
