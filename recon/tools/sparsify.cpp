@@ -3,6 +3,7 @@
 #include "recon/image_io.h"
 #include "recon/sampling.h"
 #include "rtrace_core/error.h"
+#include "rtrace_core/tool_main.h"
 #include "rtrace_core/picture.h"
 
 #include <cstdio>
@@ -90,15 +91,9 @@ int run(const std::vector<std::string>& a) {
 } // namespace
 
 int main(int argc, char** argv) {
-    std::vector<std::string> args(argv, argv + argc);
-    args[0] = kTool;
-    try {
+    return rt::tool_main(kTool, [](int ac, char** av) {
+        std::vector<std::string> args(av, av + ac);
+        args[0] = kTool;
         return run(args);
-    } catch (const rt::Error& e) {
-        std::fprintf(stderr, "%s: fatal - %s\n", kTool, e.what());
-        return e.exit_code();
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "%s: fatal - internal error: %s\n", kTool, e.what());
-        return 3;
-    }
+    }, argc, argv);
 }
