@@ -168,6 +168,7 @@ tac jrays.txt | "$t" -h -w- -dj 0.9 -ds 0.05 -u- jit.rad | tac > jur.txt
 cmp -s ju.txt jur.txt && ! cmp -s ju.txt j1.txt && ok "-u-: a ray's value depends on the ray alone; -u+ on its place" || bad "-u- streams"
 # One ray at a time: the value comes back before the input ends.
 coproc QT { "$t" -h -w- cornell.rad; }
+qt_pid=$QT_PID # bash unsets QT_PID as soon as the coprocess ends
 echo "278 273 -800 0 0 1" >&"${QT[1]}"
 if read -r -t 10 v1 v2 v3 <&"${QT[0]}" && awk -v v="$v1" 'BEGIN { exit !(v > 0.05) }'; then
 	ok "interactive: a value back for each ray as it comes ($v1)"
@@ -175,7 +176,7 @@ else
 	bad "interactive: no value back"
 fi
 qfd=${QT[1]}; exec {qfd}>&-
-wait "$QT_PID" 2> /dev/null
+wait "$qt_pid" 2> /dev/null
 
 # --- errors: one line, file and line, exit 1, nothing written
 V="-vf cornell.vf -x $S -y $S -w- -ab 0 -pj 0"
