@@ -115,26 +115,11 @@ void emit_plan_colours(const Plan& plan, const std::vector<float>& colours, int 
                 px[i] = colours[3 * k + i];
             ++k;
         }
-    // The adaptive mode's interpolated blocks, as render_plan fills them.
+    // The interpolated modes' blocks, as render_plan fills them.
     const auto& ap = plan.adaptive;
     for (int r = first_row; r < H; ++r) {
         float* row = &rgb[3 * static_cast<size_t>(r) * W];
-        if (plan.mode == Mode::Adaptive) {
-            for (int x = 0; x < W; ++x) {
-                const int32_t c = ap.owner[static_cast<size_t>(r) * W + x];
-                if (c < 0) continue;
-                const auto& cell = ap.cells[c];
-                double w[4];
-                ap.weights(cell, x, r, w);
-                const float* c00 = &rgb[3 * (static_cast<size_t>(cell.ra) * W + cell.xa)];
-                const float* c10 = &rgb[3 * (static_cast<size_t>(cell.ra) * W + cell.xb)];
-                const float* c01 = &rgb[3 * (static_cast<size_t>(cell.rb) * W + cell.xa)];
-                const float* c11 = &rgb[3 * (static_cast<size_t>(cell.rb) * W + cell.xb)];
-                for (int i = 0; i < 3; ++i)
-                    row[3 * x + i] = static_cast<float>(w[0] * c00[i] + w[1] * c10[i] +
-                                                        w[2] * c01[i] + w[3] * c11[i]);
-            }
-        }
+        if (plan.interpolated()) ap.fill_row(r, rgb.data(), row);
         emit(r, row, plan.sparse() ? &plan.sampled[static_cast<size_t>(r) * W] : nullptr);
     }
 }

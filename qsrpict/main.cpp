@@ -74,12 +74,12 @@ void print_version() { std::printf("%s %s (qsr selective renderer; RADIANCE 6.1 
 std::string selective_defaults(const qsr::SelectiveOptions& s) {
     char b[1024];
     std::snprintf(b, sizeof b,
-                  "-Em %-22s# selective mode with a guide (-E file): quadtree, adaptive or full\n"
+                  "-Em %-22s# selective mode with a guide (-E file): quadtree, corners, adaptive or full\n"
                   "-Et %-22g# guide threshold: a guide value above it is an edge\n"
                   "-En %-22d# smallest quadtree leaf (pixels, a power of two)\n"
                   "-Ex %-22d# largest quadtree leaf (pixels, a power of two)\n"
                   "-Ea %-22d# ambient anchors this many pixels apart for sparse samples (0 = none)\n"
-                  "-Ed %-22g# split quadtree leaves whose sample differs from a neighbour's by this (0 = off)\n",
+                  "-Ed %-22g# split leaves whose samples differ by this, as rpict's -pt does (0 = off)\n",
                   qsr::mode_name(s.mode), s.qt.threshold, s.qt.min_leaf, s.qt.max_leaf, s.anchors, s.refine);
     return b;
 }
@@ -153,8 +153,10 @@ Options parse(const std::vector<std::string>& args, bool& done) {
                 const std::string& v = need(1);
                 if (v == "quadtree" || v == "q") o.sel.mode = qsr::Mode::Quadtree;
                 else if (v == "adaptive" || v == "a" || v == "srpict") o.sel.mode = qsr::Mode::Adaptive;
+                else if (v == "corners" || v == "c") o.sel.mode = qsr::Mode::Corners;
                 else if (v == "full" || v == "f") o.sel.mode = qsr::Mode::Full;
-                else usage_error(std::string(kTool) + ": bad mode \"" + v + "\" for option -Em (quadtree, adaptive or full)");
+                else usage_error(std::string(kTool) + ": bad mode \"" + v +
+                                 "\" for option -Em (quadtree, corners, adaptive or full)");
                 o.sel.any_given = true;
                 n = 1;
             } else if (a == "-Et") {
@@ -252,6 +254,14 @@ double cpu_seconds() {
     return ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6;
 }
 
+// -Eq and -Ep: the plan's leaves (or blocks) and its traced pixels.
+void write_plan_pictures(const Options& o, const qsr::Plan& plan, int xres, int yres) {
+    if (!o.sel.quadtree_image.empty())
+        rt::write_image_file(o.sel.quadtree_image, xres, yres, 1, qsr::quadtree_picture(plan), o.command_line);
+    if (!o.sel.samples_image.empty())
+        rt::write_image_file(o.sel.samples_image, xres, yres, 1, qsr::samples_picture(plan), o.command_line);
+}
+
 int run(int argc, char** argv) {
     const auto t_start = std::chrono::steady_clock::now();
     bool done = false;
@@ -296,8 +306,8 @@ int run(int argc, char** argv) {
         usage_error(std::string(kTool) + ": -Ec with -r or -ro is not supported yet");
     if (external && o.sel.refine > 0)
         usage_error(std::string(kTool) + ": -Ed refines the plan by the traced values: not with -Er or -Ec");
-    if (selective && o.sel.refine > 0 && o.sel.mode != qsr::Mode::Quadtree)
-        usage_error(std::string(kTool) + ": -Ed refines quadtree leaves: it needs -Em quadtree");
+    if (selective && o.sel.refine > 0 && o.sel.mode != qsr::Mode::Quadtree && o.sel.mode != qsr::Mode::Corners)
+        usage_error(std::string(kTool) + ": -Ed refines quadtree leaves: it needs -Em quadtree or -Em corners");
     if (o.rays_out != "" && o.rays_out != "-" && file_exists(o.rays_out))
         usage_error(std::string(kTool) + ": output file \"" + o.rays_out + "\" exists (qsrpict never overwrites)");
     for (const std::string& f : {o.sel.quadtree_image, o.sel.samples_image}) {
@@ -355,7 +365,23 @@ int run(int argc, char** argv) {
     fo.pt = o.pic.pt;
     fo.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     fo.seed = o.render.uncorrelated ? static_cast<uint64_t>(std::time(nullptr)) ^ (static_cast<uint64_t>(getpid()) << 32) : 0;
+    // The corners mode is rpict's -ps plan with the quadtree's largest leaf as its grid, the guide
+    // splitting every cell that holds an edge (corners included) down to -En, and -Ed as -pt.
+    const bool corners = selective && !external && o.sel.mode == qsr::Mode::Corners;
+    std::unique_ptr<rt::EdgeCount> corner_edges;
+    rt::FrameRecord corner_record;
+    if (corners) {
+        corner_edges = std::make_unique<rt::EdgeCount>(guide, o.sel.qt.threshold);
+        const int min_cell = o.sel.qt.min_leaf;
+        fo.ps = o.sel.qt.max_leaf;
+        fo.pt = o.sel.refine;
+        fo.contrast = o.sel.refine > 0;
+        fo.split = [&edges = *corner_edges, min_cell](int xa, int ra, int xb, int rb) {
+            return (xb - xa > min_cell || rb - ra > min_cell) && edges.any(xa, ra, xb + 1, rb + 1);
+        };
+    }
     rt::FrameRenderer frame(ren, o.pic.view, fo);
+    if (corners) frame.record(&corner_record);
 
     qsr::Plan plan;
     qsr::SampleHook* hook = nullptr;
@@ -388,7 +414,7 @@ int run(int argc, char** argv) {
     // -Ed: every sample is traced now, before the header (which holds the refined sample count).
     const uint64_t planned_samples = plan.samples;
     double refine_s = 0, refine_cpu = 0;
-    if (selective && !external && o.sel.refine > 0) {
+    if (selective && !external && o.sel.refine > 0 && !corners) {
         const auto t_ref = std::chrono::steady_clock::now();
         const double c_ref = cpu_seconds();
         qsr::refine_plan(frame, plan, o.sel.refine, o.sel.qt.min_leaf, o.pic.pj, fo.seed, fo.threads, hook);
@@ -408,10 +434,7 @@ int run(int argc, char** argv) {
         qsr::write_plan_rays(ro, plan, o.pic.view);
         ro.flush();
         if (!ro) throw rt::system_error(std::string(kTool) + ": cannot write rays to \"" + o.rays_out + "\"");
-        if (!o.sel.quadtree_image.empty())
-            rt::write_image_file(o.sel.quadtree_image, xres, yres, 1, qsr::quadtree_picture(plan), o.command_line);
-        if (!o.sel.samples_image.empty())
-            rt::write_image_file(o.sel.samples_image, xres, yres, 1, qsr::samples_picture(plan), o.command_line);
+        write_plan_pictures(o, plan, xres, yres);
         if (o.report_interval > 0)
             std::fprintf(stderr, "%s: %s plan from %s: %llu rays written%s\n", kTool, qsr::mode_name(plan.mode),
                          o.sel.guide.c_str(), static_cast<unsigned long long>(plan.samples),
@@ -457,15 +480,24 @@ int run(int argc, char** argv) {
                 std::snprintf(b, sizeof b, "SAMPLING= quadtree -Et %g -En %d -Ex %d%s%s", o.sel.qt.threshold,
                               o.sel.qt.min_leaf, o.sel.qt.max_leaf,
                               anchored ? (" -Ea " + std::to_string(o.sel.anchors)).c_str() : "", ed);
-            } else if (o.sel.mode == qsr::Mode::Adaptive)
+            } else if (o.sel.mode == qsr::Mode::Adaptive) {
                 std::snprintf(b, sizeof b, "SAMPLING= adaptive -Et %g (4x4 blocks)", o.sel.qt.threshold);
-            else
+            } else if (o.sel.mode == qsr::Mode::Corners) {
+                char ed[64] = "";
+                if (o.sel.refine > 0) std::snprintf(ed, sizeof ed, " -Ed %g", o.sel.refine);
+                std::snprintf(b, sizeof b, "SAMPLING= corners -Et %g -En %d -Ex %d%s", o.sel.qt.threshold,
+                              o.sel.qt.min_leaf, o.sel.qt.max_leaf, ed);
+            } else
                 std::snprintf(b, sizeof b, "SAMPLING= full");
             header.lines.push_back(b);
-            header.lines.push_back(std::string(plan.sparse() ? "SAMPLED_PIXELS= " : "TRACED_PIXELS= ") +
-                                   std::to_string(plan.samples));
-            std::snprintf(b, sizeof b, "SAMPLED_FRACTION= %.4f", plan.fraction());
-            header.lines.push_back(b);
+            // The corners mode decides what it traces as it goes (its chunks' borders, -Ed): the
+            // count is in RENDER_STATS.
+            if (!corners) {
+                header.lines.push_back(std::string(plan.sparse() ? "SAMPLED_PIXELS= " : "TRACED_PIXELS= ") +
+                                       std::to_string(plan.samples));
+                std::snprintf(b, sizeof b, "SAMPLED_FRACTION= %.4f", plan.fraction());
+                header.lines.push_back(b);
+            }
         }
     }
 
@@ -507,10 +539,7 @@ int run(int argc, char** argv) {
     for (int r = 0; r < first_row; ++r)
         writer.write_row(old.px(0, r), old.sampled.empty() ? nullptr : &old.sampled[static_cast<size_t>(r) * xres]);
     out->flush();
-    if (!o.sel.quadtree_image.empty())
-        rt::write_image_file(o.sel.quadtree_image, xres, yres, 1, qsr::quadtree_picture(plan), o.command_line);
-    if (!o.sel.samples_image.empty())
-        rt::write_image_file(o.sel.samples_image, xres, yres, 1, qsr::samples_picture(plan), o.command_line);
+    if (!corners) write_plan_pictures(o, plan, xres, yres);
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
@@ -525,7 +554,7 @@ int run(int argc, char** argv) {
         struct rusage ru;
         getrusage(RUSAGE_SELF, &ru);
         double u = ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6, s = ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6;
-        double done_rows = selective ? plan_progress.rows_done.load() : frame.progress() * yres;
+        double done_rows = selective && !corners ? plan_progress.rows_done.load() : frame.progress() * yres;
         double pct = final_ ? 100.0 : 100.0 * (first_row + done_rows) / yres;
         std::fprintf(stderr, "%s: %llu rays, %4.2f%% after %.3fu %.3fs %.3fr hours on %s (PID %d)\n", kTool,
                      static_cast<unsigned long long>(ren.stats().rays.load()), std::min(pct, 100.0), u / 3600, s / 3600,
@@ -559,7 +588,7 @@ int run(int argc, char** argv) {
                 writer.write_row(rgb, sampled);
                 out->flush();
             });
-        else if (selective)
+        else if (selective && !corners)
             qsr::render_plan(frame, plan, fo.threads, first_row, [&](int, const float* rgb, const uint8_t* sampled) {
                 writer.write_row(rgb, sampled);
                 out->flush();
@@ -592,6 +621,13 @@ int run(int argc, char** argv) {
         fout.close();
         if (std::rename(tmp_path.c_str(), o.recover.c_str()) != 0)
             throw rt::system_error(std::string(kTool) + ": cannot replace \"" + o.recover + "\"");
+    }
+    if (corners) { // what was traced is known now
+        plan.samples = frame.pixels_traced();
+        plan.sampled = corner_record.traced;
+        plan.adaptive.cells = corner_record.cells;
+        plan.adaptive.traced = corner_record.traced;
+        write_plan_pictures(o, plan, xres, yres);
     }
     const auto t_end = std::chrono::steady_clock::now();
     const double render_s = std::chrono::duration<double>(t_end - t0).count() + refine_s;

@@ -13,6 +13,7 @@ const char* mode_name(Mode m) {
     switch (m) {
     case Mode::Quadtree: return "quadtree";
     case Mode::Adaptive: return "adaptive";
+    case Mode::Corners: return "corners";
     case Mode::Full: return "full";
     }
     return "?";
@@ -80,8 +81,11 @@ Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_
         even_units(p, kUnitRows);
         break;
     }
-    case Mode::Adaptive: {
-        p.adaptive = rt::adaptive_plan(g, o.qt.threshold);
+    case Mode::Adaptive:
+    case Mode::Corners: {
+        // srpict's 4x4 blocks; the corners mode's blocks are the quadtree's largest leaves.
+        p.adaptive = o.mode == Mode::Adaptive ? rt::adaptive_plan(g, o.qt.threshold)
+                                              : rt::adaptive_plan(g, o.qt.threshold, o.qt.max_leaf, o.qt.min_leaf);
         for (int r = 0; r < H; ++r)
             for (int x = 0; x < W; ++x)
                 if (p.adaptive.traced[static_cast<size_t>(r) * W + x])
@@ -182,22 +186,7 @@ void render_plan(const rt::FrameRenderer& frame, const Plan& plan, int threads, 
     auto emit_unit = [&](size_t u) {
         for (int r = std::max(plan.unit_row[u], first_row); r < plan.unit_row[u + 1]; ++r) {
             float* row = &rgb[3 * static_cast<size_t>(r) * W];
-            if (plan.mode == Mode::Adaptive) {
-                for (int x = 0; x < W; ++x) {
-                    const int32_t k = ap.owner[static_cast<size_t>(r) * W + x];
-                    if (k < 0) continue;
-                    const auto& c = ap.cells[k];
-                    double w[4];
-                    ap.weights(c, x, r, w);
-                    const float* c00 = &rgb[3 * (static_cast<size_t>(c.ra) * W + c.xa)];
-                    const float* c10 = &rgb[3 * (static_cast<size_t>(c.ra) * W + c.xb)];
-                    const float* c01 = &rgb[3 * (static_cast<size_t>(c.rb) * W + c.xa)];
-                    const float* c11 = &rgb[3 * (static_cast<size_t>(c.rb) * W + c.xb)];
-                    for (int i = 0; i < 3; ++i)
-                        row[3 * x + i] = static_cast<float>(w[0] * c00[i] + w[1] * c10[i] + w[2] * c01[i] +
-                                                            w[3] * c11[i]);
-                }
-            }
+            if (plan.interpolated()) ap.fill_row(r, rgb.data(), row);
             emit(r, row, plan.sparse() ? &plan.sampled[static_cast<size_t>(r) * W] : nullptr);
             if (progress) progress->rows_done.fetch_add(1);
         }
@@ -334,7 +323,7 @@ std::vector<float> quadtree_picture(const Plan& plan) {
             for (int r = l.row; r < l.row + l.h; ++r) set(l.x, r);
         }
         outline(0, 0, W - 1, H - 1);
-    } else if (plan.mode == Mode::Adaptive) {
+    } else if (plan.interpolated()) {
         for (const auto& c : plan.adaptive.cells) outline(c.xa, c.ra, c.xb, c.rb);
         for (size_t i = 0; i < img.size(); ++i)
             if (plan.adaptive.traced[i]) img[i] = 1.0f;

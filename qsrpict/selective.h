@@ -1,5 +1,5 @@
 // selective.h: qsrpict's selective modes: the plan a guide gives (quadtree, srpict's adaptive 4x4,
-// full), its rendering on N threads with rows handed out top down, and its pictures.
+// the quadtree sampled at its leaves' corners, full), its rendering on N threads with rows handed out top down, and its pictures.
 #pragma once
 #include "rtrace_core/frame.h"
 #include "rtrace_core/sampling_plan.h"
@@ -11,7 +11,7 @@
 
 namespace qsr {
 
-enum class Mode { Quadtree, Adaptive, Full };
+enum class Mode { Quadtree, Adaptive, Corners, Full };
 const char* mode_name(Mode m);
 
 struct SelectiveOptions {
@@ -19,7 +19,7 @@ struct SelectiveOptions {
     Mode mode = Mode::Quadtree; // -Em
     rt::QuadtreeOptions qt;     // -Et -En -Ex (the threshold also drives the adaptive mode)
     int anchors = 16;           // -Ea: ambient anchor spacing in pixels (0 = the cache at every sample)
-    double refine = 0.0;        // -Ed: split leaves whose sample differs from a neighbour's (0 = off)
+    double refine = 0.0;        // -Ed: split leaves (corners: cells) whose samples differ (0 = off)
     std::string quadtree_image; // -Eq: leaf outlines (Figure 3 of the paper)
     std::string samples_image;  // -Ep: 1 where a ray was traced
     bool any_given = false;     // an -E* option other than -E was given
@@ -30,7 +30,7 @@ struct Plan {
     Mode mode = Mode::Quadtree;
     int width = 0, height = 0;
     std::vector<rt::Leaf> leaves;      // quadtree
-    rt::AdaptivePlan adaptive;         // adaptive
+    rt::AdaptivePlan adaptive;         // adaptive and corners
     std::vector<uint8_t> sampled;      // width * height: 1 where a sample lands
     std::vector<int> unit_row;         // first row of each unit, then height
     std::vector<std::vector<rt::Sample>> unit_samples;
@@ -44,9 +44,11 @@ struct Plan {
     std::vector<float> traced_rgb;
     uint64_t refined_samples = 0;
     int refine_passes = 0;
-    // A unit's rows are final once the next unit is traced too (adaptive: interpolation reads
-    // the corner row below).
-    bool needs_next() const { return mode == Mode::Adaptive; }
+    // Blocks interpolated from their corners: a full picture (adaptive, corners).
+    bool interpolated() const { return mode == Mode::Adaptive || mode == Mode::Corners; }
+    // A unit's rows are final once the next unit is traced too (interpolation reads the corner
+    // row below).
+    bool needs_next() const { return interpolated(); }
     bool sparse() const { return mode == Mode::Quadtree; }
     double fraction() const { return static_cast<double>(samples) / (static_cast<double>(width) * height); }
 };
@@ -66,7 +68,8 @@ class SampleHook;
 // than `contrast` (rpict's -pt test, bigdiff) is split into its quadrants, each with its own
 // sample, and the test is repeated on the new leaves until none splits. Traces every sample
 // (the anchors first, as render_plan does) and leaves the values in plan.traced_rgb; the plan's
-// leaves, samples and units are those of the refined tree. The result depends on the guide, the
+// leaves, samples and units are those of the refined tree. (The corners mode refines as it
+// traces: FrameOptions::split.) The result depends on the guide, the
 // options and the traced values only (not on the thread count, where the values do not).
 void refine_plan(const rt::FrameRenderer& frame, Plan& plan, double contrast, int min_leaf, double pj,
                  uint64_t frame_seed, int threads, SampleHook* hook = nullptr);

@@ -73,8 +73,12 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
         st(x, r) = 2;
         // Counted where it is kept: the next band's first grid row and the next chunk's first
         // column are traced there again.
-        if (r <= r1 && x < x1) ++n;
+        if (r <= r1 && x < x1) {
+            ++n;
+            if (record_) record_->traced[static_cast<size_t>(r) * fo_.xres + x] = 1; // a pixel of this chunk's alone
+        }
     };
+    std::vector<AdaptivePlan::Cell> cells;
     const int step = std::max(1, fo_.ps);
     if (step == 1) {
         for (int r = r0; r <= r1; ++r)
@@ -95,8 +99,9 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
             const float *c00 = at(xa, ra), *c10 = at(xb, ra), *c01 = at(xa, rb),
                         *c11 = at(xb, rb);
             // As rpict: only samples next to each other along a row or a column are compared.
-            bool split = bigdiff(c00, c10, md) || bigdiff(c01, c11, md) ||
-                         bigdiff(c00, c01, md) || bigdiff(c10, c11, md);
+            bool split = fo_.contrast && (bigdiff(c00, c10, md) || bigdiff(c01, c11, md) ||
+                                          bigdiff(c00, c01, md) || bigdiff(c10, c11, md));
+            if (!split && fo_.split) split = fo_.split(xa, ra, xb, rb);
             if (split) {
                 int xm = (xa + xb) / 2, rm = (ra + rb) / 2;
                 if (xb - xa > 1 && rb - ra > 1) {
@@ -122,6 +127,7 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
                 }
                 return;
             }
+            if (record_) cells.push_back(AdaptivePlan::Cell{xa, ra, xb, rb});
             // Bilinear interpolation of every pixel of the cell not traced.
             for (int r = ra; r <= rb; ++r) {
                 double v = rb > ra ? static_cast<double>(r - ra) / (rb - ra) : 0.0;
@@ -141,6 +147,10 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
             fill(cols[k], cols[k + 1], r0, rlast);
     }
     traced_.fetch_add(n);
+    if (record_ && !cells.empty()) {
+        std::lock_guard<std::mutex> lk(record_mu_);
+        record_->cells.insert(record_->cells.end(), cells.begin(), cells.end());
+    }
     const int w = x1 - x0;
     out.resize(static_cast<size_t>(3) * w * (r1 - r0 + 1));
     for (int r = r0; r <= r1; ++r)
@@ -285,6 +295,10 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
         step == 1 ? (W + span - 1) / span : std::max(1, (W - 1 + span - 1) / span);
     std::vector<std::vector<float>> bands(static_cast<size_t>(nb));
     std::mutex mu;
+    if (record_) {
+        record_->traced.assign(static_cast<size_t>(W) * H, 0);
+        record_->cells.clear();
+    }
     warm_up(fo_.threads);
     run_chunks(
         nb, per_wave, fo_.threads,

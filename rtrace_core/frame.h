@@ -2,11 +2,13 @@
 // sampling plan, and the thread pool that hands finished scanlines out in order.
 #pragma once
 #include "rtrace_core/render.h"
+#include "rtrace_core/sampling_plan.h"
 #include "rtrace_core/view.h"
 
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <vector>
 
 namespace rt {
@@ -26,6 +28,18 @@ struct FrameOptions {
     double pt = 0.05;
     int threads = 1;
     uint64_t seed = 0; // 0 = rpict's -u- (deterministic)
+    // The -ps plan guided (qsrpict -Em corners): a cell between grid corners (closed ranges of
+    // columns xa..xb and rows ra..rb, rows from the top) for which split(xa, ra, xb, rb) is true
+    // is split whatever its corners show; with contrast false only split() splits (no -pt test).
+    std::function<bool(int, int, int, int)> split;
+    bool contrast = true;
+};
+
+// What a guided -ps render traced (FrameRenderer::record): the traced pixels and the cells
+// interpolated from their corners.
+struct FrameRecord {
+    std::vector<uint8_t> traced; // xres * yres, 1 where a ray was traced
+    std::vector<AdaptivePlan::Cell> cells;
 };
 
 // 64-bit mix of pixel coordinates and a seed: the pixel's own random stream.
@@ -51,6 +65,8 @@ class FrameRenderer {
     // Pixels traced so far (-ps interpolates the rest; a chunk traces the grid pixels on its
     // edges again, as the next chunk or band does).
     uint64_t pixels_traced() const { return traced_.load(); }
+    // Keeps what render() traces and interpolates in *rec (null: not kept); call before render().
+    void record(FrameRecord* rec) { record_ = rec; }
     double progress() const { return static_cast<double>(rows_done_.load()) / fo_.yres; }
 
     // Runs work(wave, index) for every chunk of `waves` waves of `per_wave` chunks on `threads`
@@ -83,6 +99,8 @@ class FrameRenderer {
     mutable uint32_t next_wave_ = 1;                // run_chunks: the next call's first wave
     mutable bool warm_ = false;                      // warm_up() has run
     mutable std::atomic<uint64_t> done_before_{0}; // run_chunks: chunks below this key are done
+    FrameRecord* record_ = nullptr;
+    mutable std::mutex record_mu_;
 
     // Traces rows r0..r1 (rlast: the band's lower grid row) and columns [x0, x1) with the -ps
     // plan; xend is the chunk's right grid column (x1 - 1 or x1). out: rows r0..r1, x0..x1-1.

@@ -32,6 +32,11 @@ IMGCMP_OPTS ?=
 QSR_SWEEP ?= 0.05:8:1 0.1:16:1 0.2:16:1 0.4:32:1 0.8:32:2 1.6:64:2 0.05:4:1:8 0.05:4:1:8:0.1 0.05:2:1:4
 SRP_SWEEP ?= 0.05 0.1 0.2 0.4 0.8 1.6
 PS_SWEEP  ?= 2 4 8 16
+# qsrpict -Em corners (the quadtree sampled at its leaves' corners, filled bilinearly as rpict -ps
+# fills its grid, -Ed as rpict's -pt): guide threshold:largest leaf:contrast. CORNERS_OPTS: the
+# tables' corners row.
+CQ_SWEEP  ?= 1.6:16:0.2 0.4:16:0.1 0.4:8:0.1 0.4:8:0.05 0.4:4:0.05 0.4:8:0.03 0.4:4:0.02
+CORNERS_OPTS ?= -Et 0.4 -Ex 8 -Ed 0.1
 # nconv variants for qsrpict's samples (docs/recon.md): nc is the paper's method; ncL filters
 # log values; vnc varies the scale; ea is edge-aware, guided by snapshot's edge map (its threshold the
 # quadtree's, so the edge band it keeps apart is the band traced at full density); eag adds the
@@ -51,6 +56,7 @@ MAIN_REPEAT ?= 1
 MAIN_QSR_SWEEP ?= 0.05:8:1 0.4:32:1 1.6:64:2 0.05:4:1:8 0.05:4:1:8:0.1 0.05:2:1:4 0.05:2:1:0
 MAIN_SRP_SWEEP ?= 0.05 0.4
 MAIN_PS_SWEEP  ?= 4 16
+MAIN_CQ_SWEEP  ?= 0.4:16:0.2 0.4:8:0.1 0.05:8:0
 MAIN_NCONV_VARIANTS ?= nc ea
 MAIN_SWEEP_VARIANTS ?= nc ea
 
@@ -81,8 +87,10 @@ sweep_id   = t$(word 1,$(subst :, ,$(1)))_x$(word 2,$(subst :, ,$(1)))_n$(word 3
 qsr_points = $(foreach v,$(SWEEP_VARIANTS),$(foreach p,$(QSR_SWEEP),rc$(v)_$(call sweep_id,$(p))))
 srp_points = $(foreach t,$(SRP_SWEEP),srpict_t$(t))
 ps_points  = $(foreach s,$(PS_SWEEP),ps$(s))
+cq_id      = cq_t$(word 1,$(subst :, ,$(1)))_x$(word 2,$(subst :, ,$(1)))_d$(word 3,$(subst :, ,$(1)))
+cq_points  = $(foreach p,$(CQ_SWEEP),$(call cq_id,$(p)))
 # Everything measured against the reference, per scene.
-methods = ps4 srpict $(addprefix qsr_,$(NCONV_VARIANTS)) pov $(qsr_points) $(srp_points) $(ps_points)
+methods = ps4 srpict corners $(addprefix qsr_,$(NCONV_VARIANTS)) pov $(qsr_points) $(srp_points) $(ps_points) $(cq_points)
 
 .PHONY: all main report twins check-tools clean-cfg
 all: report
@@ -92,7 +100,7 @@ report: $(O)/report.md
 
 main:
 	@$(MAKE) --no-print-directory SCENES=cornell RES=$(MAIN_RES) AB=$(MAIN_AB) REPEAT=$(MAIN_REPEAT) \
-	    QSR_SWEEP="$(MAIN_QSR_SWEEP)" SRP_SWEEP="$(MAIN_SRP_SWEEP)" PS_SWEEP="$(MAIN_PS_SWEEP)" \
+	    QSR_SWEEP="$(MAIN_QSR_SWEEP)" SRP_SWEEP="$(MAIN_SRP_SWEEP)" PS_SWEEP="$(MAIN_PS_SWEEP)" CQ_SWEEP="$(MAIN_CQ_SWEEP)" \
 	    NCONV_VARIANTS="$(MAIN_NCONV_VARIANTS)" SWEEP_VARIANTS="$(MAIN_SWEEP_VARIANTS)" \
 	    OUTROOT=$(OUTROOT) REPORT_NAME=main report
 	@python3 $(REPORT) --tables-only $(OUTROOT)/res$(MAIN_RES)_ab$(MAIN_AB)_pj$(PJ) cornell
@@ -125,6 +133,9 @@ $(O)/%/.dir:
 # "t0.1_x16_n1" -> -Et 0.1 -Ex 16 -En 1; "t0.1_x4_n1_a8_d0.1" adds -Ea 8 -Ed 0.1
 sweep_opts = $(subst _d, -Ed ,$(subst _a, -Ea ,$(subst _n, -En ,$(subst _x, -Ex ,$(patsubst t%,-Et %,$(1))))))
 
+# "t0.4_x8_d0.1" -> -Et 0.4 -Ex 8 -Ed 0.1
+cq_opts = $(subst _d, -Ed ,$(subst _x, -Ex ,$(patsubst t%,-Et %,$(1))))
+
 # A sweep point reconstructed with nconv variant $(2) (scene $(1)).
 define sweep_recon_rule
 .PRECIOUS: $(O)/$(1)/rc$(2)_%.hdr $(O)/$(1)/rc$(2)_%.rec
@@ -138,7 +149,7 @@ endef
 define scene_rules
 # Make keeps the intermediate files of a pattern chain only when the rule's own target pattern is
 # precious (a bare %.hdr does not match these).
-.PRECIOUS: $(O)/$(1)/ps%.hdr $(O)/$(1)/ps%.rec $(O)/$(1)/srpict_t%.hdr $(O)/$(1)/srpict_t%.rec \
+.PRECIOUS: $(O)/$(1)/ps%.hdr $(O)/$(1)/ps%.rec $(O)/$(1)/srpict_t%.hdr $(O)/$(1)/srpict_t%.rec $(O)/$(1)/cq_%.hdr $(O)/$(1)/cq_%.rec \
     $(O)/$(1)/qsr_%.hdr $(O)/$(1)/qsr_%.rec $(O)/$(1)/sw_%.hdr $(O)/$(1)/sw_%.rec $(O)/$(1)/%.json
 # Full reference: every pixel traced (rpict -ps 1).
 $(O)/$(1)/ref.hdr $(O)/$(1)/ref.rec &: $(call scene_files,$(1)) $(QSRPICT) | $(O)/$(1)/.dir
@@ -160,6 +171,15 @@ $(O)/$(1)/srpict.hdr $(O)/$(1)/srpict.rec &: $(call scene_files,$(1)) $(QSRPICT)
 $(O)/$(1)/srpict_t%.hdr $(O)/$(1)/srpict_t%.rec: $(call scene_files,$(1)) $(QSRPICT) $(O)/$(1)/edges.hdr
 	$(TIMED) $(O)/$(1)/srpict_t$$*.rec $(O)/$(1)/srpict_t$$*.hdr $(LOCK) -- $(QSRPICT) $(call common,$(1)) \
 	    -E $(O)/$(1)/edges.hdr -Em adaptive -Et $$* $(1)/$(1).rad
+
+# qsrpict -Em corners: the quadtree's leaves sampled at their corners and filled in (a full picture).
+$(O)/$(1)/corners.hdr $(O)/$(1)/corners.rec &: $(call scene_files,$(1)) $(QSRPICT) $(O)/$(1)/edges.hdr
+	$(TIMED) $(O)/$(1)/corners.rec $(O)/$(1)/corners.hdr $(LOCK) -- $(QSRPICT) $(call common,$(1)) \
+	    -E $(O)/$(1)/edges.hdr -Em corners $(CORNERS_OPTS) $(1)/$(1).rad
+# Its sweep: cq_tT_xX_dD = guide threshold T, largest leaf X, contrast D.
+$(O)/$(1)/cq_%.hdr $(O)/$(1)/cq_%.rec: $(call scene_files,$(1)) $(QSRPICT) $(O)/$(1)/edges.hdr
+	$(TIMED) $(O)/$(1)/cq_$$*.rec $(O)/$(1)/cq_$$*.hdr $(LOCK) -- $(QSRPICT) $(call common,$(1)) \
+	    -E $(O)/$(1)/edges.hdr -Em corners $$(call cq_opts,$$*) $(1)/$(1).rad
 
 # qsrpict: quadtree samples from the guide (default budget), then each nconv variant.
 $(O)/$(1)/qsr_samples.hdr $(O)/$(1)/qsr_samples.rec &: $(call scene_files,$(1)) $(QSRPICT) $(O)/$(1)/edges.hdr

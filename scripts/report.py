@@ -34,6 +34,7 @@ LABELS = {
     "ps4": "rpict-style adaptive (qsrpict -ps 4, rpict's default)",
     "srpict": "Adaptive srpict (qsrpict -Em adaptive, 4x4 + edges)",
     "qsr_samples": "qsrpict (quadtree on snapshot's edge map)",
+    "corners": "qsrpict -Em corners (the quadtree sampled at its leaves' corners, beyond the paper)",
     "pov": "POV-Ray 3.7 twin (rad2pov, 1 ray per pixel)",
 }
 NCONV_LABELS = {
@@ -154,6 +155,9 @@ def table1(sc, variants, startup):
     add(LABELS["srpict"], sc.wall("srpict"), r.get("samples"), r.get("rays"), "srpict")
     r = sc.rec.get("qsr_samples") or {}
     add(LABELS["qsr_samples"], sc.wall("qsr_samples"), r.get("samples"), r.get("rays"), "qsr")
+    r = sc.rec.get("corners") or {}
+    if r:
+        add(LABELS["corners"], sc.wall("corners"), r.get("samples"), r.get("rays"), None)
     r = sc.rec.get("pov") or {}
     # One camera ray per pixel (antialiasing off); POV-Ray's own pixel count adds radiosity's pretrace.
     add(LABELS["pov"], sc.wall("pov"), sc.pixels if r else None, r.get("rays"), None, start=None)
@@ -196,6 +200,8 @@ def table2(sc, variants):
     add(LABELS["srpict"], "srpict", "srpict")
     for v in variants:
         add("qsrpict + nconv %s" % NCONV_LABELS.get(v, v), "qsr_" + v, "qsr" if v == "nc" else None)
+    if "corners" in sc.met:
+        add(LABELS["corners"], "corners", None)
     add(LABELS["pov"], "pov", None)
     return "\n".join(rows) + "\n"
 
@@ -218,6 +224,8 @@ def curves(sc):
             point("rpict -ps N", mid, sc.wall(mid), mid)
         elif mid.startswith("srpict_t"):
             point("srpict (threshold sweep)", mid, sc.wall(mid), mid)
+        elif mid.startswith("cq_"):
+            point("qsrpict -Em corners (budget sweep)", mid, sc.wall(mid), mid[3:])
         else:
             m = re.fullmatch(r"rc([A-Za-z]+)_(t.*)", mid)
             if m:
@@ -309,28 +317,40 @@ def figure4(sc, outdir):
 
 
 def below_others(sc):
-    """Whether the best qsrpict curve lies below every other curve (at equal or lower time)."""
+    """Whether qsrpict's curves lie below every other curve: for each other method's point, the best
+    qsrpict point (any of its curves) no slower than it, by FLIP and by RMSE. Returns (lines, the
+    number of points, how many of them qsrpict is below on both metrics)."""
     c = curves(sc)
     q = [k for k in c if k.startswith("qsrpict")]
     if not q:
-        return None
+        return None, 0, 0
     lines = []
+    n = below = 0
     for other in c:
         if other.startswith("qsrpict"):
             continue
         for t, fl, rm, lab in c[other]:
-            best = None
-            for k in q:
-                for tq, flq, rmq, labq in c[k]:
-                    if tq <= t and (best is None or flq < best[1]):
-                        best = (tq, flq, labq, k)
-            if best is None:
-                lines.append("%s %s (%.3f s, FLIP %.4f): no qsrpict point is as fast" % (other, lab, t, fl))
-            else:
-                verdict = "below" if best[1] <= fl else "ABOVE"
-                lines.append("%s %s (%.3f s, FLIP %.4f): best qsrpict point no slower is %s %s (%.3f s, FLIP %.4f): %s"
-                             % (other, lab, t, fl, best[3], best[2], best[0], best[1], verdict))
-    return lines
+            n += 1
+            verdicts = []
+            both = True
+            for col, name, val in ((1, "FLIP", fl), (2, "RMSE", rm)):
+                best = None
+                for k in q:
+                    for p in c[k]:
+                        if p[0] <= t and (best is None or p[col] < best[0][col]):
+                            best = (p, k)
+                if best is None:
+                    verdicts.append("%s: no qsrpict point is as fast" % name)
+                    both = False
+                    continue
+                p, k = best
+                ok = p[col] <= val
+                both = both and ok
+                verdicts.append("%s %.4g: best no slower %s %s (%.3f s) %.4g, %s"
+                                % (name, val, k.split(" (")[0], p[3], p[0], p[col], "below" if ok else "ABOVE"))
+            below += both
+            lines.append("%s %s (%.3f s): %s" % (other, lab, t, "; ".join(verdicts)))
+    return lines, n, below
 
 
 def conditions_text(sc):
@@ -438,10 +458,11 @@ def main(argv):
                       % (title, rel, rel, rel))
         else:
             md.append("(%s)\n" % err)
-        lines = below_others(sc)
+        lines, n, below = below_others(sc)
         if lines:
             md.append("Does qsrpict's curve lie below every other? For each point of another method, the best "
-                      "qsrpict point that is no slower:\n")
+                      "qsrpict point (of any of its curves) that is no slower, by FLIP and by RMSE: qsrpict is "
+                      "below on both at **%d of %d** points.\n" % (below, n))
             md.extend("* %s" % l for l in lines)
             md.append("")
         figs = figure4(sc, outdir)

@@ -101,7 +101,7 @@ expect 1 'qsrpict: fatal - output file "tree.png" exists (qsrpict never overwrit
 expect 1 'qsrpict: fatal - the -E* options need a guide (-E file)' $q $V -Et 0.3 cornell.rad
 expect 1 'qsrpict: fatal - maximum leaf size 12 is not a power of two' $q $V -E zero.pgm -Ex 12 cornell.rad
 expect 1 'qsrpict: fatal - maximum leaf size 4 is smaller than the minimum 8' $q $V -E zero.pgm -En 8 -Ex 4 cornell.rad
-expect 1 'qsrpict: fatal - bad mode "tree" for option -Em (quadtree, adaptive or full)' $q $V -E zero.pgm -Em tree cornell.rad
+expect 1 'qsrpict: fatal - bad mode "tree" for option -Em (quadtree, corners, adaptive or full)' $q $V -E zero.pgm -Em tree cornell.rad
 expect 1 'qsrpict: fatal - bad number "x" for option -Et' $q $V -E zero.pgm -Et x cornell.rad
 expect 2 'qsrpict: fatal - nothere.png: cannot open guide: No such file or directory' $q $V -E nothere.png cornell.rad
 echo "not an image" > junk.png
