@@ -386,7 +386,12 @@ int run(int argc, char** argv) {
     qsr::Plan plan;
     qsr::SampleHook* hook = nullptr;
     const auto t_plan = std::chrono::steady_clock::now();
-    if (selective) plan = qsr::make_plan(guide, o.sel, o.pic.pj, fo.seed);
+    if (corners) { // planned as it is traced (FrameOptions::split)
+        plan.mode = o.sel.mode;
+        plan.width = xres, plan.height = yres;
+    } else if (selective) {
+        plan = qsr::make_plan(guide, o.sel, o.pic.pj, fo.seed);
+    }
     // Sparse samples and the ambient cache: anchors first (sparse_ambient.h); and with -t, the
     // time in the ambient calculation. Either wraps a new ambient calculation in place of the
     // renderer's own, which goes first (one -af file open at a time).
@@ -563,11 +568,11 @@ int run(int argc, char** argv) {
     std::thread reporter;
     if (o.report_interval > 0) {
         std::fprintf(stderr, "%s: %s; %dx%d, %d threads\n", kTool, ren.engaged().c_str(), xres, yres, fo.threads);
-        if (selective)
+        if (selective && !corners)
             std::fprintf(stderr, "%s: %s plan from %s: %llu samples, %.2f%% of %llu pixels, %.3f s\n", kTool,
                          qsr::mode_name(plan.mode), o.sel.guide.c_str(), static_cast<unsigned long long>(planned_samples),
                          100.0 * planned_samples / static_cast<double>(npix), static_cast<unsigned long long>(npix), plan_s);
-        if (selective && o.sel.refine > 0)
+        if (selective && o.sel.refine > 0 && !corners)
             std::fprintf(stderr, "%s: -Ed %g: %d passes added %llu samples where neighbours differ: %llu samples, "
                          "%.2f%% of pixels, traced in %.3f s\n", kTool, o.sel.refine, plan.refine_passes,
                          static_cast<unsigned long long>(plan.refined_samples),

@@ -49,10 +49,11 @@ Color FrameRenderer::pixel(int x, int y) const {
 }
 
 // Traces the chunk's grid into a buffer of rows r0..rlast and columns x0..xend, then keeps rows
-// r0..r1 and columns [x0, x1) (the next band and the next chunk trace their own first grid row
-// and column).
-void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int xend,
-                                 std::vector<float>& out) const {
+// r0..r1 and columns [x0, x1) (the next chunk traces its own first column). The band above has
+// traced this band's first grid row already: `top` holds what it traced there (null: nothing, the
+// first band); the pixels this chunk traces on its last grid row go to `bottom` for the band below.
+void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int xend, const EdgeRow* top,
+                                 EdgeRow* bottom, std::vector<float>& out) const {
     const int H = fo_.yres;
     const int W = xend - x0 + 1, nrows = rlast - r0 + 1;
     std::vector<float> buf(static_cast<size_t>(3) * W * nrows, 0.0f);
@@ -79,6 +80,16 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
         }
     };
     std::vector<AdaptivePlan::Cell> cells;
+    if (top) // the band above traced these: they are this chunk's to keep
+        for (int x = x0; x <= xend; ++x) {
+            if (!top->traced[x]) continue;
+            std::copy(&top->rgb[3 * static_cast<size_t>(x)], &top->rgb[3 * static_cast<size_t>(x) + 3], at(x, r0));
+            st(x, r0) = 2;
+            if (x < x1) {
+                ++n;
+                if (record_) record_->traced[static_cast<size_t>(r0) * fo_.xres + x] = 1;
+            }
+        }
     const int step = std::max(1, fo_.ps);
     if (step == 1) {
         for (int r = r0; r <= r1; ++r)
@@ -147,6 +158,11 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
             fill(cols[k], cols[k + 1], r0, rlast);
     }
     traced_.fetch_add(n);
+    if (bottom && rlast > r1) // this chunk's own columns of the band below's first row
+        for (int x = x0; x < x1; ++x) {
+            bottom->traced[x] = st(x, rlast) == 2;
+            if (bottom->traced[x]) std::copy(at(x, rlast), at(x, rlast) + 3, &bottom->rgb[3 * static_cast<size_t>(x)]);
+        }
     if (record_ && !cells.empty()) {
         std::lock_guard<std::mutex> lk(record_mu_);
         record_->cells.insert(record_->cells.end(), cells.begin(), cells.end());
@@ -294,6 +310,10 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
     const int per_wave =
         step == 1 ? (W + span - 1) / span : std::max(1, (W - 1 + span - 1) / span);
     std::vector<std::vector<float>> bands(static_cast<size_t>(nb));
+    // What each band traced on its last grid row, the next band's first (chunk (b, k) starts once
+    // chunks (b-1, k-1..k+1) are done, so the columns it reads are all there).
+    std::vector<EdgeRow> edges(step == 1 ? 0 : static_cast<size_t>(nb));
+    for (auto& e : edges) e.rgb.assign(static_cast<size_t>(3) * W, 0.0f), e.traced.assign(static_cast<size_t>(W), 0);
     std::mutex mu;
     if (record_) {
         record_->traced.assign(static_cast<size_t>(W) * H, 0);
@@ -309,7 +329,9 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
             const int x0 = k * span, x1 = k + 1 == per_wave ? W : (k + 1) * span;
             const int xend = step == 1 || k + 1 == per_wave ? x1 - 1 : x1;
             std::vector<float> out;
-            render_chunk(r0, r1, rlast, x0, x1, xend, out);
+            const EdgeRow* top = step > 1 && b > 0 ? &edges[static_cast<size_t>(b - 1)] : nullptr;
+            EdgeRow* bottom = step > 1 ? &edges[static_cast<size_t>(b)] : nullptr;
+            render_chunk(r0, r1, rlast, x0, x1, xend, top, bottom, out);
             float* band;
             {
                 std::lock_guard<std::mutex> lk(mu);

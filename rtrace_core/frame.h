@@ -102,9 +102,15 @@ class FrameRenderer {
     FrameRecord* record_ = nullptr;
     mutable std::mutex record_mu_;
 
+    // A band's last grid row as it traced it: the pixels traced there, by column.
+    struct EdgeRow {
+        std::vector<float> rgb;      // 3 per column
+        std::vector<uint8_t> traced; // 1 where traced
+    };
     // Traces rows r0..r1 (rlast: the band's lower grid row) and columns [x0, x1) with the -ps
-    // plan; xend is the chunk's right grid column (x1 - 1 or x1). out: rows r0..r1, x0..x1-1.
-    void render_chunk(int r0, int r1, int rlast, int x0, int x1, int xend,
+    // plan; xend is the chunk's right grid column (x1 - 1 or x1). top: the band above's last
+    // row (null for the first band), bottom: this band's. out: rows r0..r1, x0..x1-1.
+    void render_chunk(int r0, int r1, int rlast, int x0, int x1, int xend, const EdgeRow* top, EdgeRow* bottom,
                       std::vector<float>& out) const;
 };
 

@@ -7,8 +7,9 @@
 #   make -C scenes twins            regenerate the committed POV-Ray twins (scene/scene.pov)
 #   make -C scenes check-tools      say which tools each method needs and which are missing
 #
-# Incremental: every output depends on its scene, view, tool and inputs; make -j2 is safe (timed
-# steps take a lock, so they never overlap and their times stay comparable; metrics run beside).
+# Incremental: every output depends on its scene, view, tool and inputs; make -j2 is safe (every
+# step that computes, timed or not, takes one lock, so nothing runs beside a timed step and the
+# times stay comparable).
 
 RES     ?= 512
 AB      ?= 0
@@ -71,6 +72,8 @@ REPORT   := $(abspath ../scripts/report.py)
 CFG      := res$(RES)_ab$(AB)_pj$(PJ)
 O        := $(OUTROOT)/$(CFG)
 LOCK     := $(OUTROOT)/.render.lock
+# Untimed work (metrics, pictures) holds the same lock as the timed steps (tools/timed.sh).
+LOCKED   := flock $(LOCK)
 
 SHELL := /bin/bash
 .DELETE_ON_ERROR:
@@ -89,8 +92,13 @@ srp_points = $(foreach t,$(SRP_SWEEP),srpict_t$(t))
 ps_points  = $(foreach s,$(PS_SWEEP),ps$(s))
 cq_id      = cq_t$(word 1,$(subst :, ,$(1)))_x$(word 2,$(subst :, ,$(1)))_d$(word 3,$(subst :, ,$(1)))
 cq_points  = $(foreach p,$(CQ_SWEEP),$(call cq_id,$(p)))
+# With indirect light the reference has its own noise (the ambient cache's records): FLOOR_OPTS
+# renders every pixel with 4x the ambient rays and half the cache's -aa; its distance from the
+# reference is what any other independent picture of the scene is expected to differ by too.
+FLOOR_OPTS ?= -ps 1 -ad 2048 -as 512 -aa 0.1
+floor_method = $(if $(filter 0,$(AB)),,floor)
 # Everything measured against the reference, per scene.
-methods = ps4 srpict corners $(addprefix qsr_,$(NCONV_VARIANTS)) pov $(qsr_points) $(srp_points) $(ps_points) $(cq_points)
+methods = $(floor_method) ps4 srpict corners $(addprefix qsr_,$(NCONV_VARIANTS)) pov $(qsr_points) $(srp_points) $(ps_points) $(cq_points)
 
 .PHONY: all main report twins check-tools clean-cfg
 all: report
@@ -155,6 +163,10 @@ define scene_rules
 $(O)/$(1)/ref.hdr $(O)/$(1)/ref.rec &: $(call scene_files,$(1)) $(QSRPICT) | $(O)/$(1)/.dir
 	$(TIMED) $(O)/$(1)/ref.rec $(O)/$(1)/ref.hdr $(LOCK) -- $(QSRPICT) $(call common,$(1)) -ps 1 $(1)/$(1).rad
 
+# The reference's noise floor (AB > 0): a better-converged render of every pixel, untimed.
+$(O)/$(1)/floor.hdr: $(call scene_files,$(1)) $(QSRPICT) | $(O)/$(1)/.dir
+	$(LOCKED) $(QSRPICT) $(call common,$(1)) $(FLOOR_OPTS) $(1)/$(1).rad > $$@.tmp 2> $(O)/$(1)/floor.log && mv $$@.tmp $$@
+
 # rpict's own adaptive sampling, -ps N (N = 4 is rpict's default).
 $(O)/$(1)/ps%.hdr $(O)/$(1)/ps%.rec: $(call scene_files,$(1)) $(QSRPICT) | $(O)/$(1)/.dir
 	$(TIMED) $(O)/$(1)/ps$$*.rec $(O)/$(1)/ps$$*.hdr $(LOCK) -- $(QSRPICT) $(call common,$(1)) -ps $$* $(1)/$(1).rad
@@ -190,7 +202,7 @@ $(O)/$(1)/qsr_samples.hdr $(O)/$(1)/qsr_samples.rec &: $(call scene_files,$(1)) 
 # alone, so a direct-only run draws the same one.
 $(O)/$(1)/quadtree.png $(O)/$(1)/samples.png &: $(call scene_files,$(1)) $(QSRPICT) $(O)/$(1)/edges.hdr
 	rm -f $(O)/$(1)/quadtree.png $(O)/$(1)/samples.png
-	$(QSRPICT) $(call common,$(1)) -ab 0 -E $(O)/$(1)/edges.hdr -Em quadtree -Eq $(O)/$(1)/quadtree.png \
+	$(LOCKED) $(QSRPICT) $(call common,$(1)) -ab 0 -E $(O)/$(1)/edges.hdr -Em quadtree -Eq $(O)/$(1)/quadtree.png \
 	    -Ep $(O)/$(1)/samples.png $(1)/$(1).rad > /dev/null 2> $(O)/$(1)/quadtree.log
 $(O)/$(1)/qsr_%.hdr $(O)/$(1)/qsr_%.rec: $(O)/$(1)/qsr_samples.hdr $(O)/$(1)/gbuffer.exr $(NCONV)
 	$(TIMED) $(O)/$(1)/qsr_$$*.rec $(O)/$(1)/qsr_$$*.hdr $(LOCK) -- $(NCONV) -t $$(NCONV_$$*) $(O)/$(1)/qsr_samples.hdr
@@ -214,7 +226,7 @@ $(O)/$(1)/pov.hdr $(O)/$(1)/pov.rec &: $(O)/$(1)/twin.pov $(O)/$(1)/twin.ini
 
 # Metrics of each method against the reference (imgcmp -j: RMSE, FLIP, Yee and more).
 $(O)/$(1)/%.json: $(O)/$(1)/%.hdr $(O)/$(1)/ref.hdr $(IMGCMP)
-	$(IMGCMP) -j -n 1 $(IMGCMP_OPTS) $(O)/$(1)/ref.hdr $$< > $$@.tmp && mv $$@.tmp $$@
+	$(LOCKED) $(IMGCMP) -j -n 1 $(IMGCMP_OPTS) $(O)/$(1)/ref.hdr $$< > $$@.tmp && mv $$@.tmp $$@
 endef
 $(foreach s,$(SCENES),$(eval $(call scene_rules,$(s))))
 

@@ -36,6 +36,7 @@ LABELS = {
     "qsr_samples": "qsrpict (quadtree on snapshot's edge map)",
     "corners": "qsrpict -Em corners (the quadtree sampled at its leaves' corners, beyond the paper)",
     "pov": "POV-Ray 3.7 twin (rad2pov, 1 ray per pixel)",
+    "floor": "*the reference's noise floor: every pixel, 4x the ambient rays, half -aa (untimed, not a method)*",
 }
 NCONV_LABELS = {
     "nc": "normalized convolution (the paper's)",
@@ -203,6 +204,8 @@ def table2(sc, variants):
     if "corners" in sc.met:
         add(LABELS["corners"], "corners", None)
     add(LABELS["pov"], "pov", None)
+    if "floor" in sc.met:
+        add(LABELS["floor"], "floor", None)
     return "\n".join(rows) + "\n"
 
 
@@ -267,9 +270,13 @@ def plot(sc, outdir):
         if ref_t:
             script.append("set arrow 1 from %g, graph 0 to %g, graph 1 nohead dt 2 lc rgb 'black'" % (ref_t, ref_t))
             script.append("set label 1 'reference' at %g, graph 0.95 right offset -0.5,0" % ref_t)
+        fm = sc.met.get("floor")
         for col, ylabel in ((2, "mean HDR-FLIP error"), (3, "RMSE (W/sr/m^2)")):
             script.append("set ylabel '%s'" % ylabel)
             parts = []
+            if fm:  # the reference's own noise, as a line
+                parts.append("%g with lines dt 3 lc rgb 'gray40' title \"reference's noise floor\""
+                             % max(fm["flip_mean" if col == 2 else "rmse"], 1e-9))
             for i, n in enumerate(names):
                 parts.append("'%s' index %d using 1:%d with linespoints pt %d title '%s'" % (dat, i, col, 5 + i, n))
             script.append("plot " + ", ".join(parts))
@@ -464,6 +471,13 @@ def main(argv):
                       "qsrpict point (of any of its curves) that is no slower, by FLIP and by RMSE: qsrpict is "
                       "below on both at **%d of %d** points.\n" % (below, n))
             md.extend("* %s" % l for l in lines)
+            fm = sc.met.get("floor")
+            if fm:
+                md.append("* The reference's noise floor: a render of every pixel with 4x the ambient rays and half "
+                          "the cache's -aa differs from the reference by FLIP %.4f, RMSE %.4g. Every picture made "
+                          "with its own ambient records is expected to differ by about that much; differences "
+                          "between methods below it are the reference's noise, not their accuracy."
+                          % (fm["flip_mean"], fm["rmse"]))
             md.append("")
         figs = figure4(sc, outdir)
         if figs:

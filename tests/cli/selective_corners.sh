@@ -28,6 +28,11 @@ px() { tail -c 16384 "$1" | od -A n -v -t u1 -w1; }
 [ -n "$n" ] && [ -z "$(hval c.hdr TRACED_PIXELS)" ] && [ "$(px s.pgm | grep -c 255)" = "$n" ] &&
 	ok "RENDER_STATS= and -Ep agree: $n" || bad "RENDER_STATS= $n, -Ep $(px s.pgm | grep -c 255)"
 grep -q "^qsrpict: corners: [0-9]* rays, $n samples" c.log && ok "-t counts the same pixels" || bad "-t: $(grep corners: c.log)"
+# A band's last grid row is the next band's first: traced once (only a chunk's right column is
+# traced again by the chunk beside it), so primary rays exceed the pixels kept by under 5%.
+pr=$(sed -n 's/.*rays: \([0-9]*\) primary.*/\1/p' c.log)
+[ -n "$pr" ] && [ $((100 * pr)) -lt $((105 * n)) ] && ok "grid rows traced once: $pr primary rays for $n pixels" ||
+	bad "$pr primary rays for $n pixels"
 [ "$(paste <(px edges.pgm) <(px s.pgm) | awk '$1 > 25 && $2 != 255' | wc -l)" = 0 ] &&
 	ok "every edge pixel is traced" || bad "an edge pixel was interpolated"
 hval c.hdr SAMPLING | grep -q "^corners -Et 0.1 -En 1 -Ex 8$" && ok "SAMPLING= corners" || bad "SAMPLING= $(hval c.hdr SAMPLING)"
