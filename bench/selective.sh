@@ -2,8 +2,9 @@
 # selective.sh: the paper's selective pipeline against full rendering, side by side in one run, on
 # the Cornell box at 512x512: full mode (-ps 1), the quadtree (snapshot + qsrpict -E + nconv, the
 # paper's -M nc and the edge-aware -M ea -e on the same edge map), the quadtree refined by -Ed 0.1,
-# the quadtree with the cache at every sample (-Ea 0; the default anchors are -Ea 16), and srpict's
-# adaptive mode (snapshot + qsrpict -Em adaptive), at -ab 0 and -ab 1. Prints each stage's time (best of the repeats), the speed-ups,
+# the quadtree with the cache at every sample (-Ea 0; the default anchors are -Ea 16), srpict's
+# adaptive mode (snapshot + qsrpict -Em adaptive), the quadtree sampled at its leaves' corners
+# (snapshot + qsrpict -Em corners -Ex 8 -En 2 -Ed 0.1) and rpict's -ps 4, at -ab 0 and -ab 1. Prints each stage's time (best of the repeats), the speed-ups,
 # samples, ambient records, the split of qsrpict's time, and the error against the full picture.
 #   bench/selective.sh [-r repeats] [-n threads] [-x size] [-b bindir] [-a "ab values"]
 set -u
@@ -64,6 +65,8 @@ for ab in $abs; do
 	run qt0 "$bin/qsrpict" $V $A -E guide.pgm -Ea 0 -t 1000 -o qt0.hdr cornell.rad
 	run qtd "$bin/qsrpict" $V $A -E guide.pgm -Ed 0.1 -t 1000 -o qtd.hdr cornell.rad
 	run ad "$bin/qsrpict" $V $A -E guide.pgm -Em adaptive -t 1000 -o ad.hdr cornell.rad
+	run cq "$bin/qsrpict" $V $A -E guide.pgm -Em corners -Ex 8 -En 2 -Ed 0.1 -t 1000 -o cq.hdr cornell.rad
+	run ps4 "$bin/qsrpict" $V $A -ps 4 -t 1000 -o ps4.hdr cornell.rad
 	if have nconv; then
 		# The paper's normalized convolution, and the edge-aware one guided by the same edge map.
 		run nc "$bin/nconv" -n "$threads" -o nc.hdr qt.hdr
@@ -81,7 +84,11 @@ for ab in $abs; do
 		[ "$3" = 1 ] && s=$(val snap.wall) sc=$(val snap.cpu)
 		[ "$4" != 0 ] && have nconv && n=$(val "$4".wall) nc=$(val "$4".cpu)
 		local tot totc; tot=$(add "$s" "$q" "$n") totc=$(add "$sc" "$qc" "$nc")
-		local frac; frac=$(hval "$1".hdr SAMPLED_FRACTION); [ -n "$frac" ] || frac=1
+		# The share traced: the sparse picture's header, else RENDER_STATS= (corners), else -t's -ps line.
+		local frac; frac=$(hval "$1".hdr SAMPLED_FRACTION)
+		[ -n "$frac" ] || frac=$(hval "$1".hdr RENDER_STATS | sed -n 's/.*(\([0-9.]*\)% of pixels).*/\1/p' | awk '{ print $1 / 100 }')
+		[ -n "$frac" ] || frac=$(sed -n 's/^qsrpict: -ps [0-9]*: .*(\([0-9.]*\)% of pixels).*/\1/p' "$1".err | awk '{ print $1 / 100 }')
+		[ -n "$frac" ] || frac=1
 		local rec; rec=$(sed -n 's/^qsrpict: ambient: \([0-9]*\) records.*/\1/p' "$1".err); [ -n "$rec" ] || rec=-
 		printf "%-24s %8s %8s %8s %8s %9s %9s %9s %9s %7.2f%% %7s\n" "$2" "$([ "$3" = 1 ] && echo "$s" || echo -)" "$q" \
 			"$([ "$4" != 0 ] && have nconv && echo "$n" || echo -)" "$tot" "$totc" "$(ratio "$fw" "$q")" "$(ratio "$fw" "$tot")" \
@@ -93,10 +100,12 @@ for ab in $abs; do
 	row qtd "quadtree -Ed 0.1 + ea" 1 ea
 	row qt0 "quadtree -Ea 0 + ea" 1 ea
 	row ad "adaptive (srpict)" 1 0
+	row cq "corners -Ex 8 -En 2 -Ed 0.1" 1 0
+	row ps4 "rpict -ps 4" 0 0
 	echo "(seconds; snapshot, qsrpict, nconv: wall time of each stage run alone; total: their sum;"
 	echo " qsrpict-x and whole-x: full mode's wall time over qsrpict's and over the total; cpu-x: the same in CPU time)"
 	echo "where qsrpict's time went (-t; thread-seconds of the render, CPU seconds of the process):"
-	for m in full qt qtd qt0 ad; do
+	for m in full qt qtd qt0 ad cq ps4; do
 		printf "  %-5s %s\n" "$m" "$(sed -n 's/^qsrpict: time //p' "$m".err)"
 	done
 	for m in full qt qtd qt0; do
@@ -105,8 +114,8 @@ for ab in $abs; do
 	done
 	if have imgcmp; then
 		echo "error against the full picture (imgcmp: FLIP mean, Yee % of pixels):"
-		list="ad.hdr"
-		have nconv && list="qt_nc.hdr qt_ea.hdr qtd_ea.hdr qt0_ea.hdr ad.hdr"
-		"$bin/imgcmp" -n "$threads" full.hdr $list 2> /dev/null | awk 'NR > 2 { printf "  %-16s FLIP %s  Yee %s\n", $1, $6, $9 }'
+		list="ad.hdr cq.hdr ps4.hdr"
+		have nconv && list="qt_nc.hdr qt_ea.hdr qtd_ea.hdr qt0_ea.hdr $list"
+		"$bin/imgcmp" -n "$threads" full.hdr $list 2> /dev/null | awk 'NR > 3 { printf "  %-16s FLIP %s  Yee %s  RMSE %s\n", $1, $6, $9, $2 }'
 	fi
 done

@@ -72,8 +72,8 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
         p[1] = static_cast<float>(c.g);
         p[2] = static_cast<float>(c.b);
         st(x, r) = 2;
-        // Counted where it is kept: the next band's first grid row and the next chunk's first
-        // column are traced there again.
+        // Counted where it is kept: the next chunk traces its first column again, and the next
+        // band takes this band's last row (EdgeRow).
         if (r <= r1 && x < x1) {
             ++n;
             if (record_) record_->traced[static_cast<size_t>(r) * fo_.xres + x] = 1; // a pixel of this chunk's alone

@@ -62,8 +62,8 @@ class FrameRenderer {
     // every row in order from the calling thread. `stop` (may be null) aborts between bands.
     void render(int first_row, const std::function<void(int row, const float* rgb)>& emit,
                 const std::atomic<bool>* stop = nullptr);
-    // Pixels traced so far (-ps interpolates the rest; a chunk traces the grid pixels on its
-    // edges again, as the next chunk or band does).
+    // Pixels traced so far, each counted once (-ps interpolates the rest; a chunk traces its
+    // right grid column again, as the next chunk does, and keeps only its own).
     uint64_t pixels_traced() const { return traced_.load(); }
     // Keeps what render() traces and interpolates in *rec (null: not kept); call before render().
     void record(FrameRecord* rec) { record_ = rec; }

@@ -18,8 +18,9 @@ THREADS ?= $(shell nproc 2>/dev/null || echo 1)
 SCENES  ?= cornell room
 BIN     ?= $(abspath ../build/bin)
 OUTROOT ?= out
-# Each timed step runs REPEAT times and keeps its shortest wall time (the tools are deterministic).
-REPEAT  ?= 3
+# Each timed step runs REPEAT times and keeps its shortest wall time (the tools are deterministic;
+# on this 2-core VM single runs of one command vary by 10-20%, more under load).
+REPEAT  ?= 5
 export REPEAT
 # Extra rpict options given to every qsrpict run and to rad2pov (e.g. RPICT_OPTS="-ad 256").
 RPICT_OPTS ?=
@@ -34,10 +35,11 @@ QSR_SWEEP ?= 0.05:8:1 0.1:16:1 0.2:16:1 0.4:32:1 0.8:32:2 1.6:64:2 0.05:4:1:8 0.
 SRP_SWEEP ?= 0.05 0.1 0.2 0.4 0.8 1.6
 PS_SWEEP  ?= 2 4 8 16
 # qsrpict -Em corners (the quadtree sampled at its leaves' corners, filled bilinearly as rpict -ps
-# fills its grid, -Ed as rpict's -pt): guide threshold:largest leaf:contrast. CORNERS_OPTS: the
-# tables' corners row.
-CQ_SWEEP  ?= 1.6:16:0.2 0.4:16:0.1 0.4:8:0.1 0.4:8:0.05 0.4:4:0.05 0.4:8:0.03 0.4:4:0.02
-CORNERS_OPTS ?= -Et 0.4 -Ex 8 -Ed 0.1
+# fills its grid, -Ed as rpict's -pt): guide threshold:largest leaf:smallest leaf:contrast.
+# CORNERS_OPTS: the tables' corners row.
+CQ_SWEEP  ?= 1.6:8:2:0.4 1.6:8:2:0.2 0.4:8:2:0.2 0.4:8:2:0.1 0.4:4:2:0.1 0.4:4:2:0.05 0.4:4:1:0.05 \
+             0.4:8:1:0.03 0.4:4:1:0.02
+CORNERS_OPTS ?= -Et 0.4 -Ex 8 -En 2 -Ed 0.1
 # nconv variants for qsrpict's samples (docs/recon.md): nc is the paper's method; ncL filters
 # log values; vnc varies the scale; ea is edge-aware, guided by snapshot's edge map (its threshold the
 # quadtree's, so the edge band it keeps apart is the band traced at full density); eag adds the
@@ -57,7 +59,7 @@ MAIN_REPEAT ?= 1
 MAIN_QSR_SWEEP ?= 0.05:8:1 0.4:32:1 1.6:64:2 0.05:4:1:8 0.05:4:1:8:0.1 0.05:2:1:4 0.05:2:1:0
 MAIN_SRP_SWEEP ?= 0.05 0.4
 MAIN_PS_SWEEP  ?= 4 16
-MAIN_CQ_SWEEP  ?= 0.4:16:0.2 0.4:8:0.1 0.05:8:0
+MAIN_CQ_SWEEP  ?= 0.4:16:2:0.2 0.4:8:1:0.1 0.05:8:1:0
 MAIN_NCONV_VARIANTS ?= nc ea
 MAIN_SWEEP_VARIANTS ?= nc ea
 
@@ -90,7 +92,7 @@ sweep_id   = t$(word 1,$(subst :, ,$(1)))_x$(word 2,$(subst :, ,$(1)))_n$(word 3
 qsr_points = $(foreach v,$(SWEEP_VARIANTS),$(foreach p,$(QSR_SWEEP),rc$(v)_$(call sweep_id,$(p))))
 srp_points = $(foreach t,$(SRP_SWEEP),srpict_t$(t))
 ps_points  = $(foreach s,$(PS_SWEEP),ps$(s))
-cq_id      = cq_t$(word 1,$(subst :, ,$(1)))_x$(word 2,$(subst :, ,$(1)))_d$(word 3,$(subst :, ,$(1)))
+cq_id      = cq_t$(word 1,$(subst :, ,$(1)))_x$(word 2,$(subst :, ,$(1)))_n$(word 3,$(subst :, ,$(1)))_d$(word 4,$(subst :, ,$(1)))
 cq_points  = $(foreach p,$(CQ_SWEEP),$(call cq_id,$(p)))
 # With indirect light the reference has its own noise (the ambient cache's records): FLOOR_OPTS
 # renders every pixel with 4x the ambient rays and half the cache's -aa; its distance from the
@@ -141,8 +143,8 @@ $(O)/%/.dir:
 # "t0.1_x16_n1" -> -Et 0.1 -Ex 16 -En 1; "t0.1_x4_n1_a8_d0.1" adds -Ea 8 -Ed 0.1
 sweep_opts = $(subst _d, -Ed ,$(subst _a, -Ea ,$(subst _n, -En ,$(subst _x, -Ex ,$(patsubst t%,-Et %,$(1))))))
 
-# "t0.4_x8_d0.1" -> -Et 0.4 -Ex 8 -Ed 0.1
-cq_opts = $(subst _d, -Ed ,$(subst _x, -Ex ,$(patsubst t%,-Et %,$(1))))
+# "t0.4_x8_n2_d0.1" -> -Et 0.4 -Ex 8 -En 2 -Ed 0.1
+cq_opts = $(subst _d, -Ed ,$(subst _n, -En ,$(subst _x, -Ex ,$(patsubst t%,-Et %,$(1)))))
 
 # A sweep point reconstructed with nconv variant $(2) (scene $(1)).
 define sweep_recon_rule
@@ -188,7 +190,7 @@ $(O)/$(1)/srpict_t%.hdr $(O)/$(1)/srpict_t%.rec: $(call scene_files,$(1)) $(QSRP
 $(O)/$(1)/corners.hdr $(O)/$(1)/corners.rec &: $(call scene_files,$(1)) $(QSRPICT) $(O)/$(1)/edges.hdr
 	$(TIMED) $(O)/$(1)/corners.rec $(O)/$(1)/corners.hdr $(LOCK) -- $(QSRPICT) $(call common,$(1)) \
 	    -E $(O)/$(1)/edges.hdr -Em corners $(CORNERS_OPTS) $(1)/$(1).rad
-# Its sweep: cq_tT_xX_dD = guide threshold T, largest leaf X, contrast D.
+# Its sweep: cq_tT_xX_nN_dD = guide threshold T, largest leaf X, smallest leaf N, contrast D.
 $(O)/$(1)/cq_%.hdr $(O)/$(1)/cq_%.rec: $(call scene_files,$(1)) $(QSRPICT) $(O)/$(1)/edges.hdr
 	$(TIMED) $(O)/$(1)/cq_$$*.rec $(O)/$(1)/cq_$$*.hdr $(LOCK) -- $(QSRPICT) $(call common,$(1)) \
 	    -E $(O)/$(1)/edges.hdr -Em corners $$(call cq_opts,$$*) $(1)/$(1).rad
