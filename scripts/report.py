@@ -263,10 +263,12 @@ def plot(sc, outdir):
         script.append("set output '%s.%s'" % (base, ext))
         script.append("set multiplot layout 1,2 title '%s: error against wall time (reference: %s s)'"
                       % (title, fmt(ref_t, ".2f")))
-        tmax = max([p[0] for n in names for p in c[n]] + [ref_t or 0])
-        script.append("set xrange [0:%g]" % (1.08 * tmax))
-        script.append("set logscale y; set grid; set key below font ',9'")
-        script.append("set xlabel 'wall time (s): render + reconstruction' offset 0,0.6")
+        # Log time: the selective methods crowd below the reference's time, POV-Ray lies far right.
+        ts = [p[0] for n in names for p in c[n] if p[0] > 0] + ([ref_t] if ref_t else [])
+        script.append("set xrange [%g:%g]" % (0.8 * min(ts), 1.25 * max(ts)))
+        script.append("set logscale xy; set grid; set key below font ',9'")
+        script.append("set xtics (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100)")
+        script.append("set xlabel 'wall time (s, log scale): render + reconstruction' offset 0,0.6")
         if ref_t:
             script.append("set arrow 1 from %g, graph 0 to %g, graph 1 nohead dt 2 lc rgb 'black'" % (ref_t, ref_t))
             script.append("set label 1 'reference' at %g, graph 0.95 right offset -0.5,0" % ref_t)
