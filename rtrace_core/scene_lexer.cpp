@@ -2,6 +2,8 @@
 // commands are recognised only where a record may start; words may be double-quoted).
 #include "rtrace_core/scene_lexer.h"
 
+#include "rtrace_core/scene_tools.h"
+
 #include "rtrace_core/error.h"
 
 #include <cctype>
@@ -121,8 +123,64 @@ std::string quote_word(const std::string& w) {
     return w.empty() ? "\"\"" : w;
 }
 
+namespace {
+
+// A command's words when it is plain words of letters, digits and _.,+-/=:@%^ only (nothing the
+// shell would expand, quote or redirect), split at one "|"; false otherwise.
+bool plain_pipeline(const std::string& command, std::vector<std::vector<std::string>>& stages) {
+    stages.assign(1, {});
+    std::string word;
+    auto end_word = [&] {
+        if (!word.empty()) stages.back().push_back(word);
+        word.clear();
+    };
+    for (char c : command) {
+        if (std::isalnum(static_cast<unsigned char>(c)) || std::strchr("_.,+-/=:@%^", c)) {
+            word += c;
+        } else if (c == ' ' || c == '\t') {
+            end_word();
+        } else if (c == '|') {
+            end_word();
+            if (stages.back().empty() || stages.size() == 2) return false;
+            stages.emplace_back();
+        } else {
+            return false;
+        }
+    }
+    end_word();
+    return !stages.back().empty();
+}
+
+// "genbox ..." and "genbox ... | xform ..." with our own genbox and xform first on PATH: run
+// in this process (rt::genbox, rt::xform), as the shell would run them but without starting
+// three processes (3-4 ms a command: the room scene's 83 took 0.3 s). False where the command
+// is anything else, or fails: the shell then runs it, so its errors are exactly the shell's.
+bool run_in_process(const std::string& command, const std::string& tools_dir, std::string& out) {
+    std::vector<std::vector<std::string>> st;
+    if (tools_dir.empty() || !plain_pipeline(command, st) || st[0][0] != "genbox") return false;
+    if (st.size() == 2 && st[1][0] != "xform") return false;
+    for (const auto& s : st)
+        if (::access((tools_dir + "/" + s[0]).c_str(), X_OK) != 0) return false;
+    try {
+        std::string box;
+        genbox(st[0], box);
+        if (st.size() == 1) {
+            out = std::move(box);
+            return true;
+        }
+        xform(st[1], &box, out, tools_dir);
+        return true;
+    } catch (const Error&) {
+        return false;
+    }
+}
+
+} // namespace
+
 std::string run_scene_command(const std::string& command, const SourceLoc& where,
                               const std::string& tools_dir) {
+    std::string fast;
+    if (run_in_process(command, tools_dir, fast)) return fast;
     std::string full = command;
     if (!tools_dir.empty()) full = "PATH='" + tools_dir + "':\"$PATH\"; " + command;
     std::fflush(nullptr);
