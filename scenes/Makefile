@@ -38,7 +38,7 @@ PS_SWEEP  ?= 2 4 8 16
 # fills its grid, -Ed as rpict's -pt): guide threshold:largest leaf:smallest leaf:contrast.
 # CORNERS_OPTS: the tables' corners row.
 CQ_SWEEP  ?= 1.6:8:2:0.4 1.6:8:2:0.2 0.4:8:2:0.2 0.4:8:2:0.1 0.4:4:2:0.1 0.4:4:2:0.05 0.4:4:1:0.05 \
-             0.4:8:1:0.03 0.4:4:1:0.02
+             0.4:8:1:0.03 0.4:4:1:0.02 0.4:2:1:0.05
 CORNERS_OPTS ?= -Et 0.4 -Ex 8 -En 2 -Ed 0.1
 # nconv variants for qsrpict's samples (docs/recon.md): nc is the paper's method; ncL filters
 # log values; vnc varies the scale; ea is edge-aware, guided by snapshot's edge map (its threshold the
