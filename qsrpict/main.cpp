@@ -304,6 +304,8 @@ int run(int argc, char** argv) {
         usage_error(std::string(kTool) + ": -Er writes rays, not a picture: do not also give -o, -r or -ro");
     if (!o.colours_in.empty() && !o.recover.empty())
         usage_error(std::string(kTool) + ": -Ec with -r or -ro is not supported yet");
+    if (external && o.sel.mode == qsr::Mode::Corners)
+        usage_error(std::string(kTool) + ": -Em corners plans as it traces: not with -Er or -Ec");
     if (external && o.sel.refine > 0)
         usage_error(std::string(kTool) + ": -Ed refines the plan by the traced values: not with -Er or -Ec");
     if (selective && o.sel.refine > 0 && o.sel.mode != qsr::Mode::Quadtree && o.sel.mode != qsr::Mode::Corners)
@@ -367,7 +369,7 @@ int run(int argc, char** argv) {
     fo.seed = o.render.uncorrelated ? static_cast<uint64_t>(std::time(nullptr)) ^ (static_cast<uint64_t>(getpid()) << 32) : 0;
     // The corners mode is rpict's -ps plan with the quadtree's largest leaf as its grid, the guide
     // splitting every cell that holds an edge (corners included) down to -En, and -Ed as -pt.
-    const bool corners = selective && !external && o.sel.mode == qsr::Mode::Corners;
+    const bool corners = selective && o.sel.mode == qsr::Mode::Corners; // never external (above)
     std::unique_ptr<rt::EdgeCount> corner_edges;
     rt::FrameRecord corner_record;
     if (corners) {

@@ -67,5 +67,7 @@ expect() { # rc, message, then the command
 	[ $got -eq "$rc" ] && [ "$out" = "$want" ] && ok "error: $want" || bad "rc $got, \"$out\" (want \"$want\")"
 }
 expect 1 'qsrpict: fatal - maximum leaf size 8 is smaller than the minimum 16' "$q" $V -E edges.pgm -Em corners -En 16 -Ex 8 cornell.rad
+expect 1 'qsrpict: fatal - -Em corners plans as it traces: not with -Er or -Ec' "$q" $V -E edges.pgm -Em corners -Er rays.txt cornell.rad
+[ ! -e rays.txt ] && ok "no rays file made" || bad "a rays file from a refused run"
 expect 1 'qsrpict: fatal - -Ed refines quadtree leaves: it needs -Em quadtree or -Em corners' "$q" $V -E edges.pgm -Em full -Ed 0.1 cornell.rad
 exit $fail
