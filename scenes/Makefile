@@ -19,8 +19,9 @@ SCENES  ?= cornell room
 BIN     ?= $(abspath ../build/bin)
 OUTROOT ?= out
 # Each timed step runs REPEAT times and keeps its shortest wall time (the tools are deterministic;
-# on this 2-core VM single runs of one command vary by 10-20%, more under load).
-REPEAT  ?= 5
+# on this 2-core VM single runs of one command vary by 10-20% and often come in two modes, 0.048
+# or 0.065 s for one command: with 5 runs all of one method's were once in the slow one).
+REPEAT  ?= 9
 export REPEAT
 # Extra rpict options given to every qsrpict run and to rad2pov (e.g. RPICT_OPTS="-ad 256").
 RPICT_OPTS ?=
