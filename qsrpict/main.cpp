@@ -388,12 +388,7 @@ int run(int argc, char** argv) {
     qsr::Plan plan;
     qsr::SampleHook* hook = nullptr;
     const auto t_plan = std::chrono::steady_clock::now();
-    if (corners) { // planned as it is traced (FrameOptions::split)
-        plan.mode = o.sel.mode;
-        plan.width = xres, plan.height = yres;
-    } else if (selective) {
-        plan = qsr::make_plan(guide, o.sel, o.pic.pj, fo.seed);
-    }
+    if (selective) plan = qsr::make_plan(guide, o.sel, o.pic.pj, fo.seed);
     // Sparse samples and the ambient cache: anchors first (sparse_ambient.h); and with -t, the
     // time in the ambient calculation. Either wraps a new ambient calculation in place of the
     // renderer's own, which goes first (one -af file open at a time).

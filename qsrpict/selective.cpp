@@ -72,6 +72,8 @@ Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_
     p.width = g.width, p.height = g.height;
     const int W = g.width, H = g.height;
     p.sampled.assign(static_cast<size_t>(W) * H, 0);
+    // The corners mode plans as it traces (rt::FrameOptions::split): nothing to plan before.
+    if (o.mode == Mode::Corners) return p;
     std::vector<rt::Sample> all;
     switch (o.mode) {
     case Mode::Quadtree: {
@@ -81,11 +83,9 @@ Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_
         even_units(p, kUnitRows);
         break;
     }
-    case Mode::Adaptive:
-    case Mode::Corners: {
-        // srpict's 4x4 blocks; the corners mode's blocks are the quadtree's largest leaves.
-        p.adaptive = o.mode == Mode::Adaptive ? rt::adaptive_plan(g, o.qt.threshold)
-                                              : rt::adaptive_plan(g, o.qt.threshold, o.qt.max_leaf, o.qt.min_leaf);
+    case Mode::Corners: break; // (above)
+    case Mode::Adaptive: {
+        p.adaptive = rt::adaptive_plan(g, o.qt.threshold);
         for (int r = 0; r < H; ++r)
             for (int x = 0; x < W; ++x)
                 if (p.adaptive.traced[static_cast<size_t>(r) * W + x])

@@ -53,6 +53,8 @@ struct Plan {
     double fraction() const { return static_cast<double>(samples) / (static_cast<double>(width) * height); }
 };
 
+// The plan of a guide. The corners mode's is made as it is traced (rt::FrameOptions::split): its
+// plan holds the mode and size only, and qsrpict fills in what was traced afterwards.
 Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_t frame_seed);
 
 // Marks the plan's anchors for the ambient cache (sparse_ambient.h): in each spacing x spacing

@@ -123,27 +123,13 @@ void AdaptivePlan::fill_row(int row, const float* rgb, float* out) const {
     }
 }
 
-void AdaptivePlan::assign_owners() {
-    // An untraced pixel belongs to the first cell, in plan order, that holds it.
-    owner.assign(static_cast<size_t>(width) * height, -1);
-    for (size_t k = 0; k < cells.size(); ++k) {
-        const auto& c = cells[k];
-        for (int r = c.ra; r <= c.rb; ++r)
-            for (int x = c.xa; x <= c.xb; ++x) {
-                const size_t i = static_cast<size_t>(r) * width + x;
-                if (!traced[i] && owner[i] < 0) owner[i] = static_cast<int32_t>(k);
-            }
-    }
-    traced_count = 0;
-    for (uint8_t t : traced) traced_count += t;
-}
-
-AdaptivePlan adaptive_plan(const Guide& g, double threshold, int step, int min_cell) {
+AdaptivePlan adaptive_plan(const Guide& g, double threshold, int step) {
     if (step < 1) throw Error(ErrorKind::User, "adaptive block size " + std::to_string(step) + " is below 1");
     AdaptivePlan p;
     const int W = g.width, H = g.height;
     p.width = W, p.height = H, p.step = step;
     p.traced.assign(static_cast<size_t>(W) * H, 0);
+    p.owner.assign(static_cast<size_t>(W) * H, -1);
     if (W <= 0 || H <= 0) return p;
     EdgeCount edges(g, threshold);
     auto grid = [step](int n) {
@@ -160,7 +146,7 @@ AdaptivePlan adaptive_plan(const Guide& g, double threshold, int step, int min_c
     // The recursion of rpict's fillsample(), with the guide deciding instead of the samples.
     std::function<void(int, int, int, int)> fill = [&](int xa, int xb, int ra, int rb) {
         if (xb - xa <= 1 && rb - ra <= 1) return; // every pixel is a corner
-        if (!edges.any(xa, ra, xb + 1, rb + 1) || (xb - xa <= min_cell && rb - ra <= min_cell)) {
+        if (!edges.any(xa, ra, xb + 1, rb + 1)) {
             p.cells.push_back(AdaptivePlan::Cell{xa, ra, xb, rb});
             return;
         }
@@ -184,7 +170,16 @@ AdaptivePlan adaptive_plan(const Guide& g, double threshold, int step, int min_c
     };
     for (auto [ra, rb] : pairs(p.grid_rows))
         for (auto [xa, xb] : pairs(cols)) fill(xa, xb, ra, rb);
-    p.assign_owners();
+    // An untraced pixel belongs to the first cell, in plan order, that holds it.
+    for (size_t k = 0; k < p.cells.size(); ++k) {
+        const auto& c = p.cells[k];
+        for (int r = c.ra; r <= c.rb; ++r)
+            for (int x = c.xa; x <= c.xb; ++x) {
+                const size_t i = static_cast<size_t>(r) * W + x;
+                if (!p.traced[i] && p.owner[i] < 0) p.owner[i] = static_cast<int32_t>(k);
+            }
+    }
+    for (uint8_t t : p.traced) p.traced_count += t;
     return p;
 }
 

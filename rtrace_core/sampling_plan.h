@@ -75,10 +75,8 @@ inline Sample pixel_sample(int x, int row, int height, double pj, uint64_t frame
 // where the guide shows no edge in the block (corners included) its other pixels are interpolated
 // from the corners, else the block is split at its midpoints and each part treated the same way,
 // down to one ray per pixel. Blocks share their corner rows and columns, as rpict's -ps grid
-// does; the last column and row of the picture are always grid lines. With step = a quadtree's
-// largest leaf this is that quadtree sampled at its leaves' corners (qsrpict -Em corners): a
-// block is split while it holds an edge, corners included, and is larger than min_cell on a side
-// (a block of min_cell or fewer pixels between its corners is interpolated even across an edge).
+// does; the last column and row of the picture are always grid lines. (qsrpict -Em corners makes
+// the same plan with larger blocks as it traces: rt::FrameOptions::split.)
 struct AdaptivePlan {
     struct Cell {
         int xa = 0, ra = 0, xb = 0, rb = 0; // corner pixels (closed range), rows from the top
@@ -95,10 +93,8 @@ struct AdaptivePlan {
     // Interpolates the untraced pixels of picture row `row` (into out, 3 floats per pixel) from
     // their cells' corners in rgb (the whole picture, 3 floats per pixel, row 0 at the top).
     void fill_row(int row, const float* rgb, float* out) const;
-    // Sets owner and traced_count from traced and cells (after cells were split).
-    void assign_owners();
 };
 
-AdaptivePlan adaptive_plan(const Guide& g, double threshold, int step = 4, int min_cell = 1);
+AdaptivePlan adaptive_plan(const Guide& g, double threshold, int step = 4);
 
 } // namespace rt
