@@ -1,5 +1,7 @@
 // render.h: the ray tracer: rays with Radiance's types and weights, material shading, light sources
 // and the direct calculation. The ambient (indirect) calculation plugs in through Ambient.
+// Its parts: render.cpp (tracing), source.cpp (light sources), direct.cpp, and one file per
+// material family (mat_normal, mat_mirror, mat_glass, mat_dielectric, mat_light).
 #pragma once
 #include "rtrace_core/geometry.h"
 #include "rtrace_core/options.h"
@@ -62,18 +64,11 @@ struct Ray {
 
 // A light source: a real emitter or a virtual one relayed by a planar mirror.
 struct LightSource {
-    enum Flags : unsigned {
-        kDistant = 1,
-        kFlat = 2,
-        kCircle = 4,
-        kSpot = 8,
-        kProx = 16,
-        kSkip = 32,
-        kVirtual = 64,
-        kCylinder = 128,
-        kSphere = 256,
-        kClip = 512 // a polygon other than a quadrilateral: pieces are clipped to its outline
-    };
+    // Flag bits. What the source is: how it is sampled and tested for hits.
+    enum : unsigned { kDistant = 1, kFlat = 2, kCircle = 4, kCylinder = 128, kSphere = 256 };
+    // How it behaves: a spotlight, a glow with a proximity radius, no direct source (kSkip), a
+    // mirror image, a polygon other than a quadrilateral whose pieces are clipped to its outline.
+    enum : unsigned { kSpot = 8, kProx = 16, kSkip = 32, kVirtual = 64, kClip = 512 };
     unsigned flags = 0;
     int surf = -1; // emitting surface (for a virtual source: the mirror)
     const Material* mat = nullptr;

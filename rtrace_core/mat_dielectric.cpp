@@ -1,0 +1,67 @@
+// mat_dielectric.cpp: dielectric and interface after Radiance's dielectric.c: Fresnel refraction
+// and reflection, with the extinction of the medium a ray travels.
+#include "rtrace_core/mat_common.h"
+#include "rtrace_core/render.h"
+
+#include <cmath>
+
+namespace rt {
+
+void Renderer::shade_dielectric(Ray& r, const Material& m) const {
+    Vec3 dnorm = r.hit.normal;
+    double cos1 = -dot(r.dir, dnorm);
+    const bool iface = m.type == MatType::Interface;
+    double nratio =
+        iface ? m.rindex / m.rindex2 : m.rindex + m.hartmann / 550.0; // MLAMBDA = 550 nm
+    // Extinction coefficients of a medium from its transmission per unit length.
+    auto extinction = [](const Color& c) {
+        auto mylog = [](double x) { return x <= 1e-12 ? 27.6 : -std::log(x); };
+        return Color(mylog(c.r), mylog(c.g), mylog(c.b));
+    };
+    Color ctrans, rext = r.ext;
+    if (cos1 < 0) { // inside, leaving
+        cos1 = -cos1;
+        dnorm = -dnorm;
+        // The reflected ray stays inside: its medium is this one.
+        rext = extinction(m.color);
+        if (iface)
+            ctrans = extinction(m.color2);
+        else
+            ctrans = Color(); // back to the (clear) outside medium
+    } else {                  // outside, entering
+        nratio = 1.0 / nratio;
+        ctrans = extinction(m.color);
+        if (iface) rext = extinction(m.color2);
+    }
+    r.col = Color();
+    double d1 = cos1 * cos1;
+    double d2 = 1 - nratio * nratio * (1 - d1);
+    double refl = 1;
+    if (d2 > kFtiny) {
+        double cos2 = std::sqrt(d2);
+        double r1e = (cos1 - nratio * cos2) / (cos1 + nratio * cos2);
+        r1e *= r1e;
+        double r1m = (1 / cos1 - nratio / cos2) / (1 / cos1 + nratio / cos2);
+        r1m *= r1m;
+        refl = 0.5 * (r1e + r1m);
+        double tr = (1 - refl) * nratio * nratio;
+        Ray p;
+        if (spawn(p, r, kRefracted, Color(tr))) {
+            double k = nratio * cos1 - cos2;
+            p.dir = normalized(r.dir * nratio + dnorm * k);
+            p.ext = ctrans;
+            trace(p);
+            r.col += p.col * tr;
+        }
+    }
+    if (r.crtype & kShadow) return;
+    Ray q;
+    if (spawn(q, r, kReflected, Color(refl))) {
+        q.dir = normalized(reflect_about(r.dir, dnorm, cos1));
+        q.ext = rext;
+        trace(q);
+        r.col += q.col * refl;
+    }
+}
+
+} // namespace rt
