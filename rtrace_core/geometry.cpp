@@ -12,10 +12,8 @@ void surface_bounds(const Surface& s, Vec3& lo, Vec3& hi) {
     hi = -lo;
     switch (s.type) {
     case SurfType::Polygon:
-        for (auto& v : s.verts) {
-            lo = vmin(lo, v);
-            hi = vmax(hi, v);
-        }
+        for (auto& v : s.verts)
+            grow_box(lo, hi, v);
         break;
     case SurfType::Sphere:
     case SurfType::Bubble:

@@ -5,6 +5,7 @@
 #include "rtrace_core/error.h"
 
 #include <algorithm>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -28,16 +29,21 @@ const SurfName kSurfNames[] = {
     {"polygon", SurfType::Polygon}, {"sphere", SurfType::Sphere}, {"bubble", SurfType::Bubble},
     {"cone", SurfType::Cone},       {"cup", SurfType::Cup},       {"cylinder", SurfType::Cylinder},
     {"tube", SurfType::Tube},       {"ring", SurfType::Ring},     {"source", SurfType::Source}};
+// Each material type with its arguments: at most max_strings strings (mirror's and illum's
+// optional alternate material), no integers, and one of the real counts (0: none).
 struct MatName {
     const char* name;
     MatType type;
+    size_t max_strings;
+    size_t reals[2];
 };
-const MatName kMatNames[] = {{"plastic", MatType::Plastic},     {"metal", MatType::Metal},
-                             {"trans", MatType::Trans},         {"mirror", MatType::Mirror},
-                             {"glass", MatType::Glass},         {"dielectric", MatType::Dielectric},
-                             {"interface", MatType::Interface}, {"light", MatType::Light},
-                             {"illum", MatType::Illum},         {"glow", MatType::Glow},
-                             {"spotlight", MatType::Spotlight}};
+const MatName kMatNames[] = {
+    {"plastic", MatType::Plastic, 0, {5, 0}},     {"metal", MatType::Metal, 0, {5, 0}},
+    {"trans", MatType::Trans, 0, {7, 0}},         {"mirror", MatType::Mirror, 1, {3, 0}},
+    {"glass", MatType::Glass, 0, {3, 4}},         {"dielectric", MatType::Dielectric, 0, {5, 0}},
+    {"interface", MatType::Interface, 0, {8, 0}}, {"light", MatType::Light, 0, {3, 0}},
+    {"illum", MatType::Illum, 1, {3, 0}},         {"glow", MatType::Glow, 0, {4, 0}},
+    {"spotlight", MatType::Spotlight, 0, {7, 0}}};
 
 int edit_distance(const std::string& a, const std::string& b) {
     std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
@@ -118,20 +124,7 @@ const NonPhysical* non_physical(MatType t, const std::vector<double>& a) {
 class Builder {
   public:
     explicit Builder(Scene& s) : scene_(s) {}
-
-    void add(RawRecord&& r) {
-        if (r.is_alias()) return add_alias(r);
-        for (auto& s : kSurfNames)
-            if (r.type == s.name) return add_surface(r, s.type);
-        for (auto& m : kMatNames)
-            if (r.type == m.name) return add_material(r, m.type);
-        for (auto* u : kUnsupported)
-            if (r.type == u)
-                throw user_error(r.loc.file, r.loc.line,
-                                 "type \"" + r.type + "\" (" + r.id + ") is not supported yet");
-        throw user_error(r.loc.file, r.loc.line,
-                         "unknown type \"" + r.type + "\"" + did_you_mean(r.type));
-    }
+    void add(RawRecord&& r);
 
   private:
     Scene& scene_;
@@ -141,282 +134,287 @@ class Builder {
     [[noreturn]] void fail(const RawRecord& r, const std::string& what) {
         throw user_error(r.loc.file, r.loc.line, r.type + " \"" + r.id + "\": " + what);
     }
-
+    void warn(const RawRecord& r, const std::string& what) {
+        scene_.warnings.push_back(r.loc.str() + ": " + r.type + " \"" + r.id + "\"" + what);
+    }
     void check_args(const RawRecord& r, size_t smin, size_t smax,
-                    std::initializer_list<size_t> nreal) {
-        if (r.sargs.size() < smin || r.sargs.size() > smax)
-            fail(r, "wrong number of string arguments (" + std::to_string(r.sargs.size()) + ")");
-        if (!r.iargs.empty())
-            fail(r, "wrong number of integer arguments (" + std::to_string(r.iargs.size()) + ")");
-        for (size_t n : nreal)
-            if (r.rargs.size() == n) return;
-        std::string want;
-        for (size_t n : nreal)
-            want += (want.empty() ? "" : " or ") + std::to_string(n);
-        fail(r, "wrong number of real arguments (" + std::to_string(r.rargs.size()) +
-                    ", expected " + want + ")");
-    }
-
-    // Checks a material's own modifier: patterns and textures are not supported yet.
-    void check_material_modifier(const RawRecord& r, const std::string& mod) {
-        if (mod == "void") return;
-        auto it = mods_.find(mod);
-        if (it == mods_.end()) fail(r, "undefined modifier \"" + mod + "\"");
-        fail(r, "modifier \"" + mod + "\" on a material (patterns, textures) is not supported yet");
-    }
-
-    const Material* lookup_alt(const RawRecord& r, const std::string& name) {
-        if (name == "void") return nullptr;
-        auto it = mods_.find(name);
-        if (it == mods_.end()) fail(r, "undefined alternate material \"" + name + "\"");
-        return it->second;
-    }
-
-    void add_material(const RawRecord& r, MatType t) {
-        check_material_modifier(r, r.modifier);
-        auto m = std::make_unique<Material>();
-        m->type = t;
-        m->name = r.id;
-        m->loc = r.loc;
-        m->sargs = r.sargs;
-        m->rargs = r.rargs;
-        const auto& a = r.rargs;
-        switch (t) {
-        case MatType::Plastic:
-        case MatType::Metal:
-            check_args(r, 0, 0, {5});
-            m->color = {a[0], a[1], a[2]};
-            m->spec = a[3];
-            m->rough = a[4];
-            break;
-        case MatType::Trans:
-            check_args(r, 0, 0, {7});
-            m->color = {a[0], a[1], a[2]};
-            m->spec = a[3];
-            m->rough = a[4];
-            m->trans = a[5];
-            m->tspec = a[6];
-            break;
-        case MatType::Mirror:
-            check_args(r, 0, 1, {3});
-            m->color = {a[0], a[1], a[2]};
-            if (!r.sargs.empty()) {
-                m->has_alt = true;
-                m->alt = lookup_alt(r, r.sargs[0]);
-            }
-            break;
-        case MatType::Glass:
-            check_args(r, 0, 0, {3, 4});
-            m->color = {a[0], a[1], a[2]};
-            if (a.size() == 4) m->rindex = a[3];
-            break;
-        case MatType::Dielectric:
-            check_args(r, 0, 0, {5});
-            m->color = {a[0], a[1], a[2]};
-            m->rindex = a[3];
-            m->hartmann = a[4];
-            break;
-        case MatType::Interface:
-            check_args(r, 0, 0, {8});
-            m->color = {a[0], a[1], a[2]};
-            m->rindex = a[3];
-            m->color2 = {a[4], a[5], a[6]};
-            m->rindex2 = a[7];
-            break;
-        case MatType::Light:
-            check_args(r, 0, 0, {3});
-            m->color = {a[0], a[1], a[2]};
-            break;
-        case MatType::Illum:
-            check_args(r, 0, 1, {3});
-            m->color = {a[0], a[1], a[2]};
-            if (!r.sargs.empty()) {
-                m->has_alt = true;
-                m->alt = lookup_alt(r, r.sargs[0]);
-            }
-            break;
-        case MatType::Glow:
-            check_args(r, 0, 0, {4});
-            m->color = {a[0], a[1], a[2]};
-            m->maxrad = a[3];
-            break;
-        case MatType::Spotlight:
-            check_args(r, 0, 0, {7});
-            m->color = {a[0], a[1], a[2]};
-            m->spot_angle = a[3];
-            m->spot_dir = {a[4], a[5], a[6]};
-            if (!(m->spot_angle > 0 && m->spot_angle <= 360)) fail(r, "bad spotlight angle");
-            if (length(m->spot_dir) == 0) fail(r, "zero spotlight direction");
-            break;
-        }
-        for (int c = 0; c < 3; ++c)
-            if (m->color[c] < 0 && t != MatType::Light && t != MatType::Glow)
-                scene_.warnings.push_back(r.loc.str() + ": " + r.type + " \"" + r.id +
-                                          "\": negative colour");
-        if (const NonPhysical* np = non_physical(t, a))
-            scene_.warnings.push_back(r.loc.str() + ": " + r.type + " \"" + r.id +
-                                      "\": " + np->what + " " + r.rarg_text[np->arg] +
-                                      " is above 1, non-physical (light grows at every bounce; "
-                                      "the render may be slow)");
-        m->index = static_cast<int>(scene_.materials.size());
-        mods_[r.id] = m.get();
-        scene_.materials.push_back(std::move(m));
-    }
-
-    void add_alias(const RawRecord& r) {
-        auto it = mods_.find(r.alias_of);
-        if (it == mods_.end()) {
-            if (is_surface_.count(r.alias_of))
-                throw user_error(r.loc.file, r.loc.line,
-                                 "alias \"" + r.id + "\": \"" + r.alias_of +
-                                     "\" is a surface, not a modifier");
-            throw user_error(r.loc.file, r.loc.line,
-                             "alias \"" + r.id + "\": undefined modifier \"" + r.alias_of + "\"");
-        }
-        if (r.modifier != "inherit") check_material_modifier(r, r.modifier);
-        auto m = std::make_unique<Material>(*it->second);
-        m->name = r.id;
-        m->loc = r.loc;
-        m->index = static_cast<int>(scene_.materials.size());
-        mods_[r.id] = m.get();
-        scene_.materials.push_back(std::move(m));
-    }
-
-    void add_surface(const RawRecord& r, SurfType t) {
-        Surface s;
-        s.type = t;
-        s.name = r.id;
-        s.loc = r.loc;
-        if (r.modifier == "void") fail(r, "surface has no material (modifier void)");
-        auto it = mods_.find(r.modifier);
-        if (it == mods_.end()) fail(r, "undefined modifier \"" + r.modifier + "\"");
-        s.mat = it->second;
-        const auto& a = r.rargs;
-        switch (t) {
-        case SurfType::Polygon: {
-            if (!r.sargs.empty() || !r.iargs.empty())
-                fail(r, "polygon takes no string or integer arguments");
-            if (a.size() < 9 || a.size() % 3 != 0)
-                fail(r, "wrong number of real arguments (" + std::to_string(a.size()) +
-                            ", expected 3 per vertex, at least 9)");
-            for (size_t i = 0; i < a.size(); i += 3)
-                s.verts.push_back({a[i], a[i + 1], a[i + 2]});
-            // Newell's method: the area vector of a planar (possibly concave) polygon.
-            Vec3 n, c;
-            for (size_t i = 0; i < s.verts.size(); ++i) {
-                const Vec3& p = s.verts[i];
-                const Vec3& q = s.verts[(i + 1) % s.verts.size()];
-                n += cross(p - s.verts[0], q - s.verts[0]);
-                c += p;
-            }
-            c = c / static_cast<double>(s.verts.size());
-            s.area = 0.5 * length(n);
-            if (s.area <= 0) {
-                scene_.warnings.push_back(r.loc.str() + ": polygon \"" + r.id +
-                                          "\" has zero area, ignored");
-                return;
-            }
-            s.normal = normalized(n);
-            s.offset = dot(s.normal, c);
-            double maxdev = 0, ext = 0;
-            for (auto& v : s.verts) {
-                maxdev = std::max(maxdev, std::fabs(dot(s.normal, v) - s.offset));
-                ext = std::max(ext, length(v - c));
-            }
-            if (maxdev > 1e-3 * ext)
-                scene_.warnings.push_back(r.loc.str() + ": polygon \"" + r.id + "\" is not planar");
-            break;
-        }
-        case SurfType::Sphere:
-        case SurfType::Bubble:
-            check_args(r, 0, 0, {4});
-            s.p0 = {a[0], a[1], a[2]};
-            s.r0 = a[3];
-            if (!(s.r0 > 0)) fail(r, "illegal radius " + r.rarg_text[3]);
-            break;
-        case SurfType::Cone:
-        case SurfType::Cup:
-            check_args(r, 0, 0, {8});
-            s.p0 = {a[0], a[1], a[2]};
-            s.p1 = {a[3], a[4], a[5]};
-            s.r0 = a[6];
-            s.r1 = a[7];
-            if (s.r0 < 0 || s.r1 < 0 || (s.r0 == 0 && s.r1 == 0)) fail(r, "illegal radii");
-            if (length(s.p1 - s.p0) == 0) fail(r, "zero length");
-            break;
-        case SurfType::Cylinder:
-        case SurfType::Tube:
-            check_args(r, 0, 0, {7});
-            s.p0 = {a[0], a[1], a[2]};
-            s.p1 = {a[3], a[4], a[5]};
-            s.r0 = s.r1 = a[6];
-            if (!(s.r0 > 0)) fail(r, "illegal radius " + r.rarg_text[6]);
-            if (length(s.p1 - s.p0) == 0) fail(r, "zero length");
-            break;
-        case SurfType::Ring:
-            check_args(r, 0, 0, {8});
-            s.p0 = {a[0], a[1], a[2]};
-            s.normal = {a[3], a[4], a[5]};
-            s.r0 = a[6];
-            s.r1 = a[7];
-            if (normalize(s.normal) == 0) fail(r, "zero normal");
-            if (s.r0 > s.r1) std::swap(s.r0, s.r1);
-            if (s.r0 < 0 || s.r1 <= s.r0) fail(r, "illegal radii");
-            s.offset = dot(s.normal, s.p0);
-            s.area = kPi * (s.r1 * s.r1 - s.r0 * s.r0);
-            break;
-        case SurfType::Source:
-            check_args(r, 0, 0, {4});
-            s.p0 = {a[0], a[1], a[2]};
-            s.r0 = a[3];
-            if (normalize(s.p0) == 0) fail(r, "zero direction");
-            if (!(s.r0 > 0 && s.r0 <= 360)) fail(r, "illegal angle " + r.rarg_text[3]);
-            break;
-        }
-        if (s.mat->is_emitter() && (t == SurfType::Cone || t == SurfType::Cup ||
-                                    t == SurfType::Tube || t == SurfType::Bubble))
-            fail(r, "illegal material \"" + s.mat->name + "\" (" + mat_type_name(s.mat->type) +
-                        " on a " + surf_type_name(t) + " cannot be a light source)");
-        is_surface_[r.id] = true;
-        s.index = static_cast<int>(scene_.surfaces.size());
-        scene_.surfaces.push_back(std::move(s));
-    }
+                    std::initializer_list<size_t> nreal);
+    void check_material_modifier(const RawRecord& r, const std::string& mod);
+    const Material* lookup_alt(const RawRecord& r, const std::string& name);
+    void material_args(const RawRecord& r, Material& m);
+    void add_material(const RawRecord& r, const MatName& mn);
+    void add_alias(const RawRecord& r);
+    bool polygon_args(const RawRecord& r, Surface& s);
+    void surface_args(const RawRecord& r, Surface& s);
+    void add_surface(const RawRecord& r, SurfType t);
 };
 
+void Builder::add(RawRecord&& r) {
+    if (r.is_alias()) return add_alias(r);
+    for (auto& s : kSurfNames)
+        if (r.type == s.name) return add_surface(r, s.type);
+    for (auto& m : kMatNames)
+        if (r.type == m.name) return add_material(r, m);
+    for (auto* u : kUnsupported)
+        if (r.type == u)
+            throw user_error(r.loc.file, r.loc.line,
+                             "type \"" + r.type + "\" (" + r.id + ") is not supported yet");
+    throw user_error(r.loc.file, r.loc.line,
+                     "unknown type \"" + r.type + "\"" + did_you_mean(r.type));
+}
+
+void Builder::check_args(const RawRecord& r, size_t smin, size_t smax,
+                         std::initializer_list<size_t> nreal) {
+    if (r.sargs.size() < smin || r.sargs.size() > smax)
+        fail(r, "wrong number of string arguments (" + std::to_string(r.sargs.size()) + ")");
+    if (!r.iargs.empty())
+        fail(r, "wrong number of integer arguments (" + std::to_string(r.iargs.size()) + ")");
+    for (size_t n : nreal)
+        if (r.rargs.size() == n) return;
+    std::string want;
+    for (size_t n : nreal)
+        want += (want.empty() ? "" : " or ") + std::to_string(n);
+    fail(r, "wrong number of real arguments (" + std::to_string(r.rargs.size()) + ", expected " +
+                want + ")");
+}
+
+// Checks a material's own modifier: patterns and textures are not supported yet.
+void Builder::check_material_modifier(const RawRecord& r, const std::string& mod) {
+    if (mod == "void") return;
+    auto it = mods_.find(mod);
+    if (it == mods_.end()) fail(r, "undefined modifier \"" + mod + "\"");
+    fail(r, "modifier \"" + mod + "\" on a material (patterns, textures) is not supported yet");
+}
+
+const Material* Builder::lookup_alt(const RawRecord& r, const std::string& name) {
+    if (name == "void") return nullptr;
+    auto it = mods_.find(name);
+    if (it == mods_.end()) fail(r, "undefined alternate material \"" + name + "\"");
+    return it->second;
+}
+
+// A material's arguments after their count is checked: every type's reals start with its colour;
+// mirror and illum take an optional alternate material as their one string.
+void Builder::material_args(const RawRecord& r, Material& m) {
+    const auto& a = r.rargs;
+    m.color = {a[0], a[1], a[2]};
+    switch (m.type) {
+    case MatType::Plastic:
+    case MatType::Metal:
+    case MatType::Trans:
+        m.spec = a[3];
+        m.rough = a[4];
+        if (m.type == MatType::Trans) {
+            m.trans = a[5];
+            m.tspec = a[6];
+        }
+        break;
+    case MatType::Glass:
+        if (a.size() == 4) m.rindex = a[3];
+        break;
+    case MatType::Dielectric:
+    case MatType::Interface:
+        m.rindex = a[3];
+        if (m.type == MatType::Dielectric) m.hartmann = a[4];
+        if (m.type == MatType::Interface) {
+            m.color2 = {a[4], a[5], a[6]};
+            m.rindex2 = a[7];
+        }
+        break;
+    case MatType::Glow:
+        m.maxrad = a[3];
+        break;
+    case MatType::Spotlight:
+        m.spot_angle = a[3];
+        m.spot_dir = {a[4], a[5], a[6]};
+        if (!(m.spot_angle > 0 && m.spot_angle <= 360)) fail(r, "bad spotlight angle");
+        if (length(m.spot_dir) == 0) fail(r, "zero spotlight direction");
+        break;
+    default: // mirror, light, illum: the colour only
+        break;
+    }
+    if (!r.sargs.empty()) { // mirror, illum
+        m.has_alt = true;
+        m.alt = lookup_alt(r, r.sargs[0]);
+    }
+}
+
+void Builder::add_material(const RawRecord& r, const MatName& mn) {
+    check_material_modifier(r, r.modifier);
+    if (mn.reals[1])
+        check_args(r, 0, mn.max_strings, {mn.reals[0], mn.reals[1]});
+    else
+        check_args(r, 0, mn.max_strings, {mn.reals[0]});
+    const MatType t = mn.type;
+    auto m = std::make_unique<Material>();
+    m->type = t;
+    m->name = r.id;
+    m->loc = r.loc;
+    m->sargs = r.sargs;
+    m->rargs = r.rargs;
+    material_args(r, *m);
+    for (int c = 0; c < 3; ++c)
+        if (m->color[c] < 0 && t != MatType::Light && t != MatType::Glow)
+            warn(r, ": negative colour");
+    if (const NonPhysical* np = non_physical(t, r.rargs))
+        warn(r, std::string(": ") + np->what + " " + r.rarg_text[np->arg] +
+                    " is above 1, non-physical (light grows at every bounce; the render may be "
+                    "slow)");
+    m->index = static_cast<int>(scene_.materials.size());
+    mods_[r.id] = m.get();
+    scene_.materials.push_back(std::move(m));
+}
+
+void Builder::add_alias(const RawRecord& r) {
+    auto it = mods_.find(r.alias_of);
+    if (it == mods_.end()) {
+        if (is_surface_.count(r.alias_of))
+            throw user_error(r.loc.file, r.loc.line,
+                             "alias \"" + r.id + "\": \"" + r.alias_of +
+                                 "\" is a surface, not a modifier");
+        throw user_error(r.loc.file, r.loc.line,
+                         "alias \"" + r.id + "\": undefined modifier \"" + r.alias_of + "\"");
+    }
+    if (r.modifier != "inherit") check_material_modifier(r, r.modifier);
+    auto m = std::make_unique<Material>(*it->second);
+    m->name = r.id;
+    m->loc = r.loc;
+    m->index = static_cast<int>(scene_.materials.size());
+    mods_[r.id] = m.get();
+    scene_.materials.push_back(std::move(m));
+}
+
+// A polygon's vertices, area, plane and planarity; false (with a warning) for zero area.
+bool Builder::polygon_args(const RawRecord& r, Surface& s) {
+    const auto& a = r.rargs;
+    if (!r.sargs.empty() || !r.iargs.empty())
+        fail(r, "polygon takes no string or integer arguments");
+    if (a.size() < 9 || a.size() % 3 != 0)
+        fail(r, "wrong number of real arguments (" + std::to_string(a.size()) +
+                    ", expected 3 per vertex, at least 9)");
+    for (size_t i = 0; i < a.size(); i += 3)
+        s.verts.push_back({a[i], a[i + 1], a[i + 2]});
+    // Newell's method: the area vector of a planar (possibly concave) polygon.
+    Vec3 n, c;
+    for (size_t i = 0; i < s.verts.size(); ++i) {
+        const Vec3& p = s.verts[i];
+        const Vec3& q = s.verts[(i + 1) % s.verts.size()];
+        n += cross(p - s.verts[0], q - s.verts[0]);
+        c += p;
+    }
+    c = c / static_cast<double>(s.verts.size());
+    s.area = 0.5 * length(n);
+    if (s.area <= 0) {
+        warn(r, " has zero area, ignored");
+        return false;
+    }
+    s.normal = normalized(n);
+    s.offset = dot(s.normal, c);
+    double maxdev = 0, ext = 0;
+    for (auto& v : s.verts) {
+        maxdev = std::max(maxdev, std::fabs(dot(s.normal, v) - s.offset));
+        ext = std::max(ext, length(v - c));
+    }
+    if (maxdev > 1e-3 * ext) warn(r, " is not planar");
+    return true;
+}
+
+// The arguments of the surface types other than polygon.
+void Builder::surface_args(const RawRecord& r, Surface& s) {
+    const auto& a = r.rargs;
+    switch (s.type) {
+    case SurfType::Polygon:
+        break;
+    case SurfType::Sphere:
+    case SurfType::Bubble:
+        check_args(r, 0, 0, {4});
+        s.p0 = {a[0], a[1], a[2]};
+        s.r0 = a[3];
+        if (!(s.r0 > 0)) fail(r, "illegal radius " + r.rarg_text[3]);
+        break;
+    case SurfType::Cone:
+    case SurfType::Cup:
+        check_args(r, 0, 0, {8});
+        s.p0 = {a[0], a[1], a[2]};
+        s.p1 = {a[3], a[4], a[5]};
+        s.r0 = a[6];
+        s.r1 = a[7];
+        if (s.r0 < 0 || s.r1 < 0 || (s.r0 == 0 && s.r1 == 0)) fail(r, "illegal radii");
+        if (length(s.p1 - s.p0) == 0) fail(r, "zero length");
+        break;
+    case SurfType::Cylinder:
+    case SurfType::Tube:
+        check_args(r, 0, 0, {7});
+        s.p0 = {a[0], a[1], a[2]};
+        s.p1 = {a[3], a[4], a[5]};
+        s.r0 = s.r1 = a[6];
+        if (!(s.r0 > 0)) fail(r, "illegal radius " + r.rarg_text[6]);
+        if (length(s.p1 - s.p0) == 0) fail(r, "zero length");
+        break;
+    case SurfType::Ring:
+        check_args(r, 0, 0, {8});
+        s.p0 = {a[0], a[1], a[2]};
+        s.normal = {a[3], a[4], a[5]};
+        s.r0 = a[6];
+        s.r1 = a[7];
+        if (normalize(s.normal) == 0) fail(r, "zero normal");
+        if (s.r0 > s.r1) std::swap(s.r0, s.r1);
+        if (s.r0 < 0 || s.r1 <= s.r0) fail(r, "illegal radii");
+        s.offset = dot(s.normal, s.p0);
+        s.area = kPi * (s.r1 * s.r1 - s.r0 * s.r0);
+        break;
+    case SurfType::Source:
+        check_args(r, 0, 0, {4});
+        s.p0 = {a[0], a[1], a[2]};
+        s.r0 = a[3];
+        if (normalize(s.p0) == 0) fail(r, "zero direction");
+        if (!(s.r0 > 0 && s.r0 <= 360)) fail(r, "illegal angle " + r.rarg_text[3]);
+        break;
+    }
+}
+
+void Builder::add_surface(const RawRecord& r, SurfType t) {
+    Surface s;
+    s.type = t;
+    s.name = r.id;
+    s.loc = r.loc;
+    if (r.modifier == "void") fail(r, "surface has no material (modifier void)");
+    auto it = mods_.find(r.modifier);
+    if (it == mods_.end()) fail(r, "undefined modifier \"" + r.modifier + "\"");
+    s.mat = it->second;
+    if (t == SurfType::Polygon && !polygon_args(r, s)) return;
+    surface_args(r, s);
+    if (s.mat->is_emitter() &&
+        (t == SurfType::Cone || t == SurfType::Cup || t == SurfType::Tube || t == SurfType::Bubble))
+        fail(r, "illegal material \"" + s.mat->name + "\" (" + mat_type_name(s.mat->type) +
+                    " on a " + surf_type_name(t) + " cannot be a light source)");
+    is_surface_[r.id] = true;
+    s.index = static_cast<int>(scene_.surfaces.size());
+    scene_.surfaces.push_back(std::move(s));
+}
+// The scene cube: a loose box about every finite surface (each surface's centre grown by its
+// largest radius), as the ambient octree's bounds.
 void finish(Scene& scene) {
     Vec3 lo(kHuge, kHuge, kHuge), hi(-kHuge, -kHuge, -kHuge);
     bool any = false;
     for (auto& s : scene.surfaces) {
-        switch (s.type) {
-        case SurfType::Polygon:
-            for (auto& v : s.verts) {
-                lo = vmin(lo, v);
-                hi = vmax(hi, v);
-            }
-            break;
-        case SurfType::Sphere:
-        case SurfType::Bubble: {
-            Vec3 r(s.r0, s.r0, s.r0);
-            lo = vmin(lo, s.p0 - r);
-            hi = vmax(hi, s.p0 + r);
-            break;
-        }
-        case SurfType::Ring: {
-            Vec3 r(s.r1, s.r1, s.r1);
-            lo = vmin(lo, s.p0 - r);
-            hi = vmax(hi, s.p0 + r);
-            break;
-        }
-        case SurfType::Source:
-            continue;
-        default: {
-            double rr = std::max(s.r0, s.r1);
-            Vec3 r(rr, rr, rr);
-            lo = vmin(lo, vmin(s.p0, s.p1) - r);
-            hi = vmax(hi, vmax(s.p0, s.p1) + r);
-        }
-        }
+        if (s.type == SurfType::Source) continue;
         any = true;
+        if (s.type == SurfType::Polygon) {
+            for (auto& v : s.verts)
+                grow_box(lo, hi, v);
+            continue;
+        }
+        const bool ends = s.type != SurfType::Sphere && s.type != SurfType::Bubble &&
+                          s.type != SurfType::Ring; // cones, cups, cylinders, tubes
+        const double rr = s.type == SurfType::Ring ? s.r1 : ends ? std::max(s.r0, s.r1) : s.r0;
+        const Vec3 r(rr, rr, rr);
+        grow_box(lo, hi, s.p0 - r);
+        grow_box(lo, hi, s.p0 + r);
+        if (ends) {
+            grow_box(lo, hi, s.p1 - r);
+            grow_box(lo, hi, s.p1 + r);
+        }
     }
     if (!any) {
         lo = Vec3(-1, -1, -1);
@@ -426,6 +424,15 @@ void finish(Scene& scene) {
     if (size <= 0) size = 1;
     scene.cube_min = lo;
     scene.cube_size = size;
+}
+
+// Whether a file is an octree made by stock oconv (its header's FORMAT line says so).
+bool is_octree(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    char head[512] = {0};
+    in.read(head, sizeof(head) - 1);
+    const std::string h(head, static_cast<size_t>(in.gcount()));
+    return h.rfind("#?RADIANCE", 0) == 0 && h.find("FORMAT=Radiance_octree") != std::string::npos;
 }
 
 LexOptions lex_options(const SceneReadOptions& opt) {
@@ -456,6 +463,10 @@ Scene read_scene(const std::vector<std::string>& files, const SceneReadOptions& 
     Builder b(scene);
     LexOptions lo = lex_options(opt);
     for (auto& f : files) {
+        // Octrees are refused until an octree reader takes them here.
+        if (f != "-" && is_octree(f))
+            throw user_error(f + ": octrees made by stock oconv are not read yet; give the .rad "
+                                 "scene files instead");
         lex_scene_file(f, lo, [&](RawRecord&& r) { b.add(std::move(r)); });
         scene.files.push_back(f);
     }

@@ -16,24 +16,9 @@ struct Vec3 {
     Vec3 operator-() const { return {-x, -y, -z}; }
     Vec3 operator*(double s) const { return {x * s, y * s, z * s}; }
     Vec3 operator/(double s) const { return {x / s, y / s, z / s}; }
-    Vec3& operator+=(const Vec3& o) {
-        x += o.x;
-        y += o.y;
-        z += o.z;
-        return *this;
-    }
-    Vec3& operator-=(const Vec3& o) {
-        x -= o.x;
-        y -= o.y;
-        z -= o.z;
-        return *this;
-    }
-    Vec3& operator*=(double s) {
-        x *= s;
-        y *= s;
-        z *= s;
-        return *this;
-    }
+    Vec3& operator+=(const Vec3& o) { return *this = *this + o; }
+    Vec3& operator-=(const Vec3& o) { return *this = *this - o; }
+    Vec3& operator*=(double s) { return *this = *this * s; }
 };
 inline Vec3 operator*(double s, const Vec3& v) {
     return v * s;
@@ -67,6 +52,11 @@ inline Vec3 vmin(const Vec3& a, const Vec3& b) {
 inline Vec3 vmax(const Vec3& a, const Vec3& b) {
     return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)};
 }
+// Grows the box [lo, hi] to hold p.
+inline void grow_box(Vec3& lo, Vec3& hi, const Vec3& p) {
+    lo = vmin(lo, p);
+    hi = vmax(hi, p);
+}
 // Some unit vector perpendicular to unit vector n.
 inline Vec3 perpendicular(const Vec3& n) {
     Vec3 a = std::fabs(n.x) < 0.6 ? Vec3(1, 0, 0)
@@ -86,24 +76,9 @@ struct Color {
     Color operator-(const Color& o) const { return {r - o.r, g - o.g, b - o.b}; }
     Color operator*(const Color& o) const { return {r * o.r, g * o.g, b * o.b}; }
     Color operator*(double s) const { return {r * s, g * s, b * s}; }
-    Color& operator+=(const Color& o) {
-        r += o.r;
-        g += o.g;
-        b += o.b;
-        return *this;
-    }
-    Color& operator*=(const Color& o) {
-        r *= o.r;
-        g *= o.g;
-        b *= o.b;
-        return *this;
-    }
-    Color& operator*=(double s) {
-        r *= s;
-        g *= s;
-        b *= s;
-        return *this;
-    }
+    Color& operator+=(const Color& o) { return *this = *this + o; }
+    Color& operator*=(const Color& o) { return *this = *this * o; }
+    Color& operator*=(double s) { return *this = *this * s; }
     bool is_black() const { return r <= 0 && g <= 0 && b <= 0; }
 };
 inline Color operator*(double s, const Color& c) {

@@ -5,6 +5,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+#include <utility>
+
 using rt::read_scene_text;
 
 namespace {
@@ -76,28 +82,47 @@ TEST_CASE("every surface type reads") {
 }
 
 TEST_CASE("errors name file, line and what was wrong") {
-    CHECK(error_of("void plasic m 0 0 5 1 1 1 0 0\n") ==
-          "t.rad:1: unknown type \"plasic\" (did you mean \"plastic\"?)");
-    CHECK(error_of("void plastic m 0 0 4 1 1 1 0\n") ==
-          "t.rad:1: plastic \"m\": wrong number of real arguments (4, expected 5)");
-    CHECK(error_of("void plastic m 0 0 5 1 x 1 0 0\n") ==
-          "t.rad:1: bad real argument \"x\" for plastic \"m\"");
-    CHECK(error_of("void plastic m 0 0 5 1 1\n") ==
-          "t.rad:1: unexpected end of file (missing real argument of the record begun at line 1)");
-    CHECK(error_of("\n\nnomat sphere s 0 0 4 0 0 0 1\n") ==
-          "t.rad:3: sphere \"s\": undefined modifier \"nomat\"");
-    CHECK(error_of("void colorfunc f 4 r g b . 0 0\n") ==
-          "t.rad:1: type \"colorfunc\" (f) is not supported yet");
-    CHECK(error_of("void instance i 1 x.oct 0 0\n") ==
-          "t.rad:1: type \"instance\" (i) is not supported yet");
-    CHECK(error_of("!exit 3\n") == "t.rad:1: command failed (exit status 3): exit 3");
+    // {scene text, the whole message}
+    const std::pair<const char*, const char*> exact[] = {
+        {"void plasic m 0 0 5 1 1 1 0 0\n",
+         "t.rad:1: unknown type \"plasic\" (did you mean \"plastic\"?)"},
+        {"void plastic m 0 0 4 1 1 1 0\n",
+         "t.rad:1: plastic \"m\": wrong number of real arguments (4, expected 5)"},
+        {"void plastic m 0 0 5 1 x 1 0 0\n", "t.rad:1: bad real argument \"x\" for plastic \"m\""},
+        {"void plastic m 0 0 5 1 1\n",
+         "t.rad:1: unexpected end of file (missing real argument of the record begun at line 1)"},
+        {"\n\nnomat sphere s 0 0 4 0 0 0 1\n",
+         "t.rad:3: sphere \"s\": undefined modifier \"nomat\""},
+        {"void colorfunc f 4 r g b . 0 0\n",
+         "t.rad:1: type \"colorfunc\" (f) is not supported yet"},
+        {"void instance i 1 x.oct 0 0\n", "t.rad:1: type \"instance\" (i) is not supported yet"},
+        {"!exit 3\n", "t.rad:1: command failed (exit status 3): exit 3"},
+        {"void alias a nothing\n", "t.rad:1: alias \"a\": undefined modifier \"nothing\""},
+        {"void plastic m 0 0 5 1 1 1 0 0\nm sphere s 0 0 4 0 0 0 -1\n",
+         "t.rad:2: sphere \"s\": illegal radius -1"}};
+    for (const auto& [text, message] : exact)
+        CHECK(error_of(text) == message);
     CHECK(error_of("!cat /nonexistent/include.rad\n").find("t.rad:1: command failed") == 0);
     CHECK(error_of("void light l 0 0 3 1 1 1\nl cone c 0 0 8 0 0 0 0 0 1 1 0\n")
               .find("illegal material") != std::string::npos);
-    CHECK(error_of("void alias a nothing\n") ==
-          "t.rad:1: alias \"a\": undefined modifier \"nothing\"");
-    CHECK(error_of("void plastic m 0 0 5 1 1 1 0 0\nm sphere s 0 0 4 0 0 0 -1\n") ==
-          "t.rad:2: sphere \"s\": illegal radius -1");
+}
+
+TEST_CASE("an octree is refused by the scene reader with the message the tools print") {
+    const std::string path = "/tmp/qsr_scene_test_" + std::to_string(::getpid()) + ".oct";
+    {
+        std::ofstream f(path, std::ios::binary);
+        f << "#?RADIANCE\noconv cornell.rad\nFORMAT=Radiance_octree\n\n";
+    }
+    try {
+        rt::read_scene({path}, {});
+        FAIL("no error");
+    } catch (const rt::Error& e) {
+        CHECK(std::string(e.what()) ==
+              path + ": octrees made by stock oconv are not read yet; give the .rad scene files "
+                     "instead");
+        CHECK(e.exit_code() == 1);
+    }
+    std::remove(path.c_str());
 }
 
 TEST_CASE("a missing scene file is a clear error") {
