@@ -69,6 +69,50 @@ bool made_before(const AmbientRecord& a, const AmbientRecord& b) {
     return ka != kb ? ka < kb : a.seq < b.seq;
 }
 
+// For each cell, the variance of its neighbours' brightness (large where an edge passes the
+// cell), which -as super-sampling follows; etot gets their sum.
+std::vector<double> neighbour_variance(const HemiLayout& lay, const std::vector<Cell>& cells,
+                                       double& etot) {
+    std::vector<double> e(cells.size(), 0.0);
+    std::vector<double> b(cells.size());
+    for (size_t i = 0; i < cells.size(); ++i)
+        b[i] = bright(cells[i].sum);
+    etot = 0;
+    for (int i = 0; i < lay.cells(); ++i) {
+        const int f = lay.nbr_first[i], l = lay.nbr_first[i + 1];
+        if (l - f < 2) continue;
+        double m = 0, m2 = 0;
+        for (int k = f; k < l; ++k) {
+            m += b[lay.nbr[k]];
+            m2 += b[lay.nbr[k]] * b[lay.nbr[k]];
+        }
+        m /= (l - f);
+        e[i] = std::max(0.0, m2 / (l - f) - m * m);
+        etot += e[i];
+    }
+    return e;
+}
+
+// The squared excess of each cell's brightness b over its second brightest neighbour, summed:
+// how uncertain a value carried by a few lucky cells is (see the radius in sample_hemisphere()).
+double outlier_excess2(const HemiLayout& lay, const std::vector<double>& b) {
+    double ex2 = 0;
+    for (int i = 0; i < lay.cells(); ++i) {
+        double m1 = 0, m2 = 0;
+        for (int k = lay.nbr_first[i]; k < lay.nbr_first[i + 1]; ++k) {
+            const double x = b[lay.nbr[k]];
+            if (x > m1) {
+                m2 = m1;
+                m1 = x;
+            } else if (x > m2) {
+                m2 = x;
+            }
+        }
+        if (b[i] > m2) ex2 += (b[i] - m2) * (b[i] - m2);
+    }
+    return ex2;
+}
+
 } // namespace
 
 struct AmbientChunkScope::Saved {
@@ -382,24 +426,8 @@ HemisphereResult IrradianceCache::sample_hemisphere(Ray& r, const Vec3& n, const
     int ns = static_cast<int>(opt_.as * wt + 0.5);
     const bool close = rsum > kFtiny && ncell / rsum < minarad_;
     if (res.complete && ncell >= 49 && ns >= 4 * std::sqrt(static_cast<double>(ncell)) && !close) {
-        std::vector<double> e(cells.size(), 0.0);
-        std::vector<double> b(cells.size());
-        for (size_t i = 0; i < cells.size(); ++i)
-            b[i] = bright(cells[i].sum);
         double etot = 0;
-        for (int i = 0; i < ncell; ++i) {
-            const int f = lay.nbr_first[i], l = lay.nbr_first[i + 1];
-            if (l - f < 2) continue;
-            // The variance of the neighbours' brightness: large where an edge passes the cell.
-            double m = 0, m2 = 0;
-            for (int k = f; k < l; ++k) {
-                m += b[lay.nbr[k]];
-                m2 += b[lay.nbr[k]] * b[lay.nbr[k]];
-            }
-            m /= (l - f);
-            e[i] = std::max(0.0, m2 / (l - f) - m * m);
-            etot += e[i];
-        }
+        const std::vector<double> e = neighbour_variance(lay, cells, etot);
         for (int i = 0; i < ncell && ns > 0 && etot > kFtiny * kFtiny; ++i) {
             int nss = static_cast<int>(e[i] / etot * ns + rng.next());
             for (int k = 0; k < nss && ns > 0; ++k, --ns)
@@ -456,23 +484,8 @@ HemisphereResult IrradianceCache::sample_hemisphere(Ray& r, const Vec3& n, const
     // kOutlier x aa keeps only the -ar minimum radius, so its blotch is no larger than the cache's
     // spacing. (Only the lucky records shrink, which darkens the mean a little; the factor keeps
     // that to real outliers: 1 costs the indirect scene 1.5% of its -ab 2 mean, 3 nothing.)
-    if (bsum > kFtiny) {
-        double ex2 = 0;
-        for (int i = 0; i < ncell; ++i) {
-            double m1 = 0, m2 = 0;
-            for (int k = lay.nbr_first[i]; k < lay.nbr_first[i + 1]; ++k) {
-                const double x = b[lay.nbr[k]];
-                if (x > m1) {
-                    m2 = m1;
-                    m1 = x;
-                } else if (x > m2) {
-                    m2 = x;
-                }
-            }
-            if (b[i] > m2) ex2 += (b[i] - m2) * (b[i] - m2);
-        }
-        if (std::sqrt(ex2) > kOutlier * opt_.aa * bsum) arad = minarad_;
-    }
+    if (bsum > kFtiny && std::sqrt(outlier_excess2(lay, b)) > kOutlier * opt_.aa * bsum)
+        arad = minarad_;
     const double g2 = length2(res.gpos);
     if (g2 * arad * arad > 1) arad = 1 / std::sqrt(g2);
     if (arad < minarad_) {

@@ -82,6 +82,20 @@ bool inside_uv(const std::vector<double>& pu, const std::vector<double>& pv, dou
     return in;
 }
 
+// -ds for a flat source seen from distance d by a ray of weight w: halves the longer side of the
+// pieces (nu x nv, at most 64) until each piece's size x w / ds is no more than d.
+void flat_divisions(const LightSource& s, double d, double w, double ds, int& nu, int& nv) {
+    const double lu = 2 * length(s.su), lv = 2 * length(s.sv);
+    while (nu * nv * 2 <= 64) {
+        double pu = lu / nu, pv = lv / nv;
+        if (std::max(pu, pv) * w / ds <= d) break;
+        if (pu >= pv)
+            nu *= 2;
+        else
+            nv *= 2;
+    }
+}
+
 } // namespace
 
 void Renderer::direct(Ray& r, const DirectFn& f) const {
@@ -138,18 +152,7 @@ void Renderer::direct(Ray& r, const DirectFn& f) const {
             Vec3 v = P - s.loc;
             if (dot(v, s.normal) <= 0) continue; // behind the source
             int nu = 1, nv = 1;
-            if (opt_.ds > kFtiny) {
-                double d = length(v);
-                double lu = 2 * length(s.su), lv = 2 * length(s.sv);
-                while (nu * nv * 2 <= 64) {
-                    double pu = lu / nu, pv = lv / nv;
-                    if (std::max(pu, pv) * w / opt_.ds <= d) break;
-                    if (pu >= pv)
-                        nu *= 2;
-                    else
-                        nv *= 2;
-                }
-            }
+            if (opt_.ds > kFtiny) flat_divisions(s, length(v), w, opt_.ds, nu, nv);
             double piece = s.ss2 / (nu * nv);
             const bool clipped = s.flags & LightSource::kClip;
             const double uv_area = length(s.su) * length(s.sv); // world area of one (u,v) unit

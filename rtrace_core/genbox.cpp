@@ -160,6 +160,25 @@ thread_local std::string* g_out = nullptr; // where rt::genbox() writes
 
 void out(const std::string& s) { g_out->append(s); }
 
+// The box's parts in stock's order of generation: flat(vertices, count) for each flat face, and
+// rounded() where a rounded box's edges and corners go (between the minor and the major faces).
+template <class Flat, class Rounded>
+void box_parts(const BoxOptions& o, const Flat& flat, const Rounded& rounded) {
+    if (o.bevel > 0)
+        for (const auto& f : kMinorFaces)
+            flat(f, 4);
+    if (o.bevel > 0 && !o.round) {
+        for (const auto& f : kBevelFaces)
+            flat(f, 4);
+        for (const auto& c : kBevelCorners)
+            flat(c, 3);
+    }
+    if (o.bevel > 0 && o.round) rounded();
+    if (o.bevel == 0)
+        for (const auto& f : kMajorFaces)
+            flat(f, 4);
+}
+
 // Stock's own Radiance output: polygons, cylinders and spheres named by vertex codes.
 void write_radiance(const BoxOptions& o, const Box& box) {
     auto polygon = [&](const int* v, int n) {
@@ -174,16 +193,7 @@ void write_radiance(const BoxOptions& o, const Box& box) {
     };
     char radius[40];
     std::snprintf(radius, sizeof(radius), "\t%18.12g\n", o.bevel);
-    if (o.bevel > 0)
-        for (const auto& f : kMinorFaces)
-            polygon(f, 4);
-    if (o.bevel > 0 && !o.round) {
-        for (const auto& f : kBevelFaces)
-            polygon(f, 4);
-        for (const auto& c : kBevelCorners)
-            polygon(c, 3);
-    }
-    if (o.bevel > 0 && o.round) {
+    box_parts(o, polygon, [&] {
         for (const auto& e : kRoundEdges)
             out("\n" + rt::quote_word(o.material) + " cylinder " +
                 rt::quote_word(o.name + "." + kLetters[e[0]] + kLetters[e[1]]) + "\n0\n0\n7\n" +
@@ -192,10 +202,7 @@ void write_radiance(const BoxOptions& o, const Box& box) {
             out("\n" + rt::quote_word(o.material) + " sphere " +
                 rt::quote_word(o.name + "." + kLetters[c]) + "\n0\n0\n4\n" + coords(box.vertex(c)) +
                 radius);
-    }
-    if (o.bevel == 0)
-        for (const auto& f : kMajorFaces)
-            polygon(f, 4);
+    });
 }
 
 // Every face flat, for the segmented and .OBJ output, in stock's order of generation.
@@ -207,24 +214,12 @@ std::vector<Face> flat_faces(const BoxOptions& o, const Box& box, int levels) {
             f.p.push_back(box.vertex(v[k]));
         faces.push_back(f);
     };
-    if (o.bevel > 0)
-        for (const auto& f : kMinorFaces)
-            add(f, 4);
-    if (o.bevel > 0 && !o.round) {
-        for (const auto& f : kBevelFaces)
-            add(f, 4);
-        for (const auto& c : kBevelCorners)
-            add(c, 3);
-    }
-    if (o.bevel > 0 && o.round) {
+    box_parts(o, add, [&] {
         for (const auto& e : kRoundEdges)
             box.segment_edge(e[0], e[1], 1 << levels, faces);
         for (int c = 070; c <= 077; ++c)
             box.segment_corner(c, levels, faces);
-    }
-    if (o.bevel == 0)
-        for (const auto& f : kMajorFaces)
-            add(f, 4);
+    });
     return faces;
 }
 

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace rt {
 
@@ -172,8 +173,7 @@ std::string View::str() const {
 namespace {
 
 double number(const std::vector<std::string>& args, size_t i, const std::string& tool) {
-    if (i >= args.size())
-        throw user_error(tool + ": missing value for option " + args[i - 1]);
+    if (i >= args.size()) throw user_error(tool + ": missing value for option " + args[i - 1]);
     char* end = nullptr;
     double v = std::strtod(args[i].c_str(), &end);
     if (end == args[i].c_str() || *end != '\0' || !std::isfinite(v))
@@ -190,16 +190,6 @@ int parse_view_option(View& v, const std::vector<std::string>& args, size_t i,
     auto need = [&](size_t n) {
         if (i + n >= args.size()) throw user_error(tool + ": missing value for option " + a);
     };
-    auto vec = [&](Vec3& out) {
-        need(3);
-        out = {number(args, i + 1, tool), number(args, i + 2, tool), number(args, i + 3, tool)};
-        return 3;
-    };
-    auto num = [&](double& out) {
-        need(1);
-        out = number(args, i + 1, tool);
-        return 1;
-    };
     if (a.size() == 4 && a[2] == 't') {
         if (std::string("vlchas").find(a[3]) == std::string::npos)
             throw user_error(tool + ": unknown view type \"" + a + "\"");
@@ -207,32 +197,29 @@ int parse_view_option(View& v, const std::vector<std::string>& args, size_t i,
         return 0;
     }
     if (a.size() != 3) return -1;
-    switch (a[2]) {
-    case 'p':
-        return vec(v.vp);
-    case 'd':
-        return vec(v.vdir);
-    case 'u':
-        return vec(v.vup);
-    case 'h':
-        return num(v.horiz);
-    case 'v':
-        return num(v.vert);
-    case 'o':
-        return num(v.vfore);
-    case 'a':
-        return num(v.vaft);
-    case 's':
-        return num(v.hoff);
-    case 'l':
-        return num(v.voff);
-    case 'f':
-        need(1);
-        read_view_file(v, args[i + 1]);
-        return 1;
-    default:
-        return -1;
-    }
+    // The options that take a point or vector, and those that take one number.
+    const std::pair<char, Vec3 View::*> vecs[] = {
+        {'p', &View::vp}, {'d', &View::vdir}, {'u', &View::vup}};
+    const std::pair<char, double View::*> nums[] = {{'h', &View::horiz}, {'v', &View::vert},
+                                                    {'o', &View::vfore}, {'a', &View::vaft},
+                                                    {'s', &View::hoff},  {'l', &View::voff}};
+    for (const auto& [c, m] : vecs)
+        if (a[2] == c) {
+            need(3);
+            v.*m = {number(args, i + 1, tool), number(args, i + 2, tool),
+                    number(args, i + 3, tool)};
+            return 3;
+        }
+    for (const auto& [c, m] : nums)
+        if (a[2] == c) {
+            need(1);
+            v.*m = number(args, i + 1, tool);
+            return 1;
+        }
+    if (a[2] != 'f') return -1;
+    need(1);
+    read_view_file(v, args[i + 1]);
+    return 1;
 }
 
 void parse_view_string(View& v, const std::string& s, const std::string& where) {

@@ -267,6 +267,22 @@ std::string nearest_type(const std::string& type) {
     return best;
 }
 
+// A mist's string arguments name source surfaces, which -n renames; a word may list several
+// joined by '>'.
+void rename_sources(std::vector<std::string>& words, const std::string& prefix) {
+    for (std::string& w : words) {
+        std::string out;
+        std::size_t pos = 0;
+        while (pos < w.size()) {
+            std::size_t gt = w.find('>', pos);
+            std::size_t end = gt == std::string::npos ? w.size() : gt + 1;
+            out += prefix + "." + w.substr(pos, end - pos);
+            pos = end;
+        }
+        w = out;
+    }
+}
+
 } // namespace
 
 const SceneTypeInfo* scene_type_info(const std::string& type) {
@@ -337,20 +353,16 @@ void transform_record(RawRecord& rec, const RecordXform& x) {
         break;
     }
     case XformKind::Cone:
+    case XformKind::Cylinder: { // two end points and two radii (a cylinder's one)
+        const bool cone = info->kind == XformKind::Cone;
         no_words();
-        need_reals(8);
+        need_reals(cone ? 8 : 7);
         put(0, x.xf.point(get(0)));
         put(3, x.xf.point(get(3)));
         r[6] *= s;
-        r[7] *= s;
+        if (cone) r[7] *= s;
         break;
-    case XformKind::Cylinder:
-        no_words();
-        need_reals(7);
-        put(0, x.xf.point(get(0)));
-        put(3, x.xf.point(get(3)));
-        r[6] *= s;
-        break;
+    }
     case XformKind::Ring: {
         no_words();
         need_reals(8);
@@ -397,21 +409,7 @@ void transform_record(RawRecord& rec, const RecordXform& x) {
         if (r.size() >= 3)
             for (int k = 0; k < 3; ++k)
                 r[k] /= s;
-        if (!x.id_prefix.empty()) {
-            // The string arguments name source surfaces, which -n renames; a word may list
-            // several joined by '>'.
-            for (std::string& w : rec.sargs) {
-                std::string out;
-                std::size_t pos = 0;
-                while (pos < w.size()) {
-                    std::size_t gt = w.find('>', pos);
-                    std::size_t end = gt == std::string::npos ? w.size() : gt + 1;
-                    out += x.id_prefix + "." + w.substr(pos, end - pos);
-                    pos = end;
-                }
-                w = out;
-            }
-        }
+        if (!x.id_prefix.empty()) rename_sources(rec.sargs, x.id_prefix);
         break;
     case XformKind::Text:
         if (r.size() < 9) throw bad(std::to_string(r.size()) + " real arguments, need at least 9");
