@@ -12,7 +12,7 @@ target_include_directories(snapshot_oiio PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(snapshot_oiio PRIVATE QSR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(snapshot_oiio PRIVATE OpenImageIO::OpenImageIO)
 
-add_library(snapshot_lib STATIC gl_context.cpp tessellate.cpp lights.cpp raster.cpp edges.cpp outputs.cpp snapshot.cpp)
+add_library(snapshot_lib STATIC gl_context.cpp tessellate.cpp lights.cpp raster.cpp raster_upload.cpp raster_shadows.cpp raster_reflections.cpp raster_passes.cpp edges.cpp outputs.cpp snapshot.cpp)
 # OpenImageIO is for the tests (they read what snapshot writes); the tool itself never calls it.
 target_link_libraries(snapshot_lib PUBLIC rtrace_core PkgConfig::OSMESA PkgConfig::SNAP_EXR PkgConfig::SNAP_PNG
                       ${CMAKE_DL_LIBS} OpenImageIO::OpenImageIO)

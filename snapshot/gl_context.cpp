@@ -69,22 +69,35 @@ void gl_clip_control(GLenum origin, GLenum depth) {
     fn(origin, depth);
 }
 
+namespace {
+
+// Whether a shader's compile or a program's link (status) failed; log gets the driver's log.
+template <class GetIv, class GetLog>
+bool failed(GLuint object, GLenum status, GetIv get_iv, GetLog get_log, std::string& log) {
+    GLint ok = 0;
+    get_iv(object, status, &ok);
+    if (ok) return false;
+    GLint n = 0;
+    get_iv(object, GL_INFO_LOG_LENGTH, &n);
+    std::vector<char> text(static_cast<size_t>(n) + 1);
+    get_log(object, n, nullptr, text.data());
+    log = text.data();
+    return true;
+}
+
+} // namespace
+
 GLuint compile_shader(const std::string& name, GLenum kind, const std::string& src) {
     GLuint sh = glCreateShader(kind);
     const char* p = src.c_str();
     glShaderSource(sh, 1, &p, nullptr);
     glCompileShader(sh);
-    GLint ok = 0;
-    glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        GLint n = 0;
-        glGetShaderiv(sh, GL_INFO_LOG_LENGTH, &n);
-        std::vector<char> log(static_cast<size_t>(n) + 1);
-        glGetShaderInfoLog(sh, n, nullptr, log.data());
+    std::string log;
+    if (failed(sh, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog, log)) {
         glDeleteShader(sh);
         throw Error(ErrorKind::Internal,
                     "shader " + name + (kind == GL_VERTEX_SHADER ? " (vertex)" : " (fragment)") +
-                        " does not compile: " + log.data());
+                        " does not compile: " + log);
     }
     return sh;
 }
@@ -96,15 +109,10 @@ GLuint link_program(const std::string& name, GLuint vs, GLuint fs) {
     glLinkProgram(prog);
     glDetachShader(prog, vs);
     glDetachShader(prog, fs);
-    GLint ok = 0;
-    glGetProgramiv(prog, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        GLint n = 0;
-        glGetProgramiv(prog, GL_INFO_LOG_LENGTH, &n);
-        std::vector<char> log(static_cast<size_t>(n) + 1);
-        glGetProgramInfoLog(prog, n, nullptr, log.data());
+    std::string log;
+    if (failed(prog, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, log)) {
         glDeleteProgram(prog);
-        throw Error(ErrorKind::Internal, "shader " + name + " does not link: " + log.data());
+        throw Error(ErrorKind::Internal, "shader " + name + " does not link: " + log);
     }
     return prog;
 }

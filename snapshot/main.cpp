@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
             double total =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             const Timings& t = r.times;
-            const RenderStats& s = r.stats;
+            const RasterStats& s = r.stats;
             std::fprintf(
                 stderr,
                 "snapshot: %dx%d, %zu triangles, %d point + %d distant sources, %d shadow maps, "

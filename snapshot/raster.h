@@ -14,7 +14,7 @@
 namespace rt {
 namespace snap {
 
-struct RenderOptions {
+struct RasterOptions {
     Color ambient;           // -av: constant ambient radiance, as rpict at -ab 0
     int shadow_res = 512;    // -M: cube face / distant map size
     bool shadows = true;     // -dv-: no shadow maps
@@ -35,21 +35,21 @@ struct Frame {
     std::vector<uint32_t> id;  // surface index + 1; 0 = nothing
 };
 
-struct RenderStats {
+struct RasterStats {
     size_t triangles = 0;
     int point_lights = 0, distant_lights = 0, shadow_maps = 0, mirrors = 0, env_maps = 0;
     int cube_faces = 0; // fisheye views: faces rendered
 };
 
-class Renderer {
+class Rasterizer {
   public:
     // Tessellates the scene for `view` at xres x yres (density follows that view), uploads it and
     // builds the shaders. The GL context must be current.
-    Renderer(const Scene& scene, const LightSet& lights, const View& view, int xres, int yres,
-             const RenderOptions& opt);
-    ~Renderer();
-    Renderer(const Renderer&) = delete;
-    Renderer& operator=(const Renderer&) = delete;
+    Rasterizer(const Scene& scene, const LightSet& lights, const View& view, int xres, int yres,
+               const RasterOptions& opt);
+    ~Rasterizer();
+    Rasterizer(const Rasterizer&) = delete;
+    Rasterizer& operator=(const Rasterizer&) = delete;
 
     // Cube shadow maps for point lights, ordinary shadow maps for distant ones.
     void render_shadow_maps();
@@ -59,12 +59,12 @@ class Renderer {
     // directly, the other types through six cube faces looked up per pixel with View::ray.
     Frame render();
 
-    const RenderStats& stats() const { return stats_; }
+    const RasterStats& stats() const { return stats_; }
 
   private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
-    RenderStats stats_;
+    RasterStats stats_;
 };
 
 // Whether the preview draws the surface in its transparent pass (glass, dielectric, interface,

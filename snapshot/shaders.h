@@ -287,43 +287,233 @@ float visibility(int li, vec3 Q, vec3 nl) {
     return texture(u_cube_shadow, vec4(d, float(layer)), length(d) / lights[li].centre.w - 2e-5);
 }
 
+// The shading normal at Q: exact for spheres (shape 1) and cones and cylinders (shape 2), the
+// interpolated one elsewhere.
+vec3 surface_normal(Surf s, vec3 Q) {
+#ifdef CURVED
+    int shape = s.flags.x;
+    if (shape == 1) {
+        return normalize(Q - s.geo.xyz);
+    } else if (shape == 2) {
+        vec3 d = Q - s.geo.xyz;
+        vec3 ax = s.geo2.xyz;
+        vec3 rad = d - ax * dot(d, ax);
+        float rl = length(rad);
+        return rl > 0.0 ? normalize(rad / rl - ax * s.geo2.w) : normalize(v_nrm);
+    }
+    return normalize(v_nrm);
+#else
+    return normalize(v_nrm); // polygons only (is_curved)
+#endif
+}
+
+// The distance stored with the G-buffer: along the ray from the view's fore clipping plane.
+float view_depth(vec3 Q) {
+    if (u_zmode == 0) {
+        float dd = length(Q);
+        return dd - u_vfore * dd / dot(Q, u_vdir);
+    } else if (u_zmode == 1) {
+        return dot(Q, u_vdir) - u_vfore;
+    }
+    return length(Q) - u_vfore;
+}
+
+#ifdef HAS_GLASS
+// Radiance's m_glass: a thin pane with two interfaces and internal reflections.
+void glass(Surf s, float pdot, out vec3 tfac, out vec3 refl) {
+    float ri = s.mat.w;
+    float cos2 = sqrt((1.0 - 1.0 / (ri * ri)) + pdot * pdot / (ri * ri));
+    vec3 mc = pow(max(s.color.rgb, vec3(0.0)), vec3(1.0 / cos2));
+    float r1e = (pdot - ri * cos2) / (pdot + ri * cos2); r1e *= r1e;
+    float r1m = (1.0 / pdot - ri / cos2) / (1.0 / pdot + ri / cos2); r1m *= r1m;
+    tfac = 0.5 * (1.0 - r1e) * (1.0 - r1e) * mc / (1.0 - r1e * r1e * mc * mc) +
+           0.5 * (1.0 - r1m) * (1.0 - r1m) * mc / (1.0 - r1m * r1m * mc * mc);
+    vec3 m2 = mc * mc;
+    refl = 0.5 * r1e * (1.0 + (1.0 - 2.0 * r1e) * m2) / (1.0 - r1e * r1e * m2) +
+           0.5 * r1m * (1.0 + (1.0 - 2.0 * r1m) * m2) / (1.0 - r1m * r1m * m2);
+}
+
+// Dielectric and interface seen straight through (no refraction in a preview), less the two
+// Fresnel reflections.
+void dielectric(Surf s, float pdot, out vec3 tfac, out vec3 refl) {
+    float r0 = (s.mat.w - 1.0) / (s.mat.w + 1.0); r0 *= r0;
+    float f = r0 + (1.0 - r0) * pow(1.0 - pdot, 5.0);
+    tfac = s.color.rgb * (1.0 - f) * (1.0 - f);
+    refl = vec3(f);
+}
+#endif
+
+// What Radiance's m_normal knows of a surface point: colours and the shares of diffuse and
+// specular reflection and transmission.
+struct Normal {
+    vec3 mcolor, scolor;
+    float rspec, alpha2, trans, tspec, rdiff, tdiff;
+    bool pure, flat_;
+};
+
+Normal normal_material(Surf s, int kind, float rod) {
+    Normal m;
+    m.mcolor = s.color.rgb;
+    m.rspec = s.color.w;
+    m.alpha2 = s.mat.x;
+    m.pure = (s.flags.w & PURE) != 0;
+    float fest = 0.0;
+#ifdef HAS_PURE_SPECULAR
+    if (m.pure && m.rspec >= FTINY) {
+        fest = fresne(rod < 0.0 ? -rod : rod);
+        m.rspec += fest * (1.0 - m.rspec);
+    }
+#endif
+    m.trans = 0.0; m.tspec = 0.0; m.tdiff = 0.0;
+#ifdef HAS_TRANS
+    if (kind == TRANS) {
+        m.trans = s.mat.y * (1.0 - m.rspec);
+        m.tspec = m.trans * s.mat.z;
+        m.tdiff = m.trans - m.tspec;
+    }
+#endif
+    m.rdiff = 1.0 - m.trans - m.rspec;
+    if (kind == MIRROR) { m.rdiff = 0.0; m.tdiff = 0.0; m.rspec = 1.0; }
+    if (kind == MIRROR) m.scolor = m.mcolor;
+    else if (kind != METAL) m.scolor = vec3(m.rspec);
+    else if (fest > FTINY) m.scolor = fest + m.mcolor * (m.rspec * (1.0 - fest));
+    else m.scolor = m.mcolor * m.rspec;
+    m.flat_ = (s.flags.w & FLAT) != 0;
+    return m;
+}
+
+// Adds to lsum the light of source piece pi reflected or transmitted at Q toward the viewer.
+void add_piece_light(inout vec3 lsum, Normal m, int pi, vec3 Q, vec3 nf, vec3 rdir, vec4 lrad,
+                     vec4 lspot, float flen) {
+    vec4 ppos = pieces[pi].pos, paxis = pieces[pi].axis;
+    int pk = int(ppos.w);
+    vec3 ldir;
+    float omega;
+#ifdef HAS_DISTANT_SOURCES
+    if (pk == 3) {
+        ldir = ppos.xyz;
+        omega = paxis.w;
+    } else
+#endif
+    {
+        vec3 d = ppos.xyz - Q;
+        float d2 = dot(d, d);
+        float dist = sqrt(d2);
+        ldir = d / dist;
+        if (pk == 0 || pk == 4) {
+            float cs = -dot(paxis.xyz, ldir);
+            if (cs <= 0.0) return;
+            omega = paxis.w * cs / d2;
+#ifdef HAS_ROUND_SOURCES
+        } else if (pk == 1) {
+            float x = paxis.w * paxis.w / d2;
+            omega = x >= 1.0 ? 2.0 * PI : 2.0 * PI * x / (1.0 + sqrt(1.0 - x));
+        } else {
+            float ca = dot(ldir, paxis.xyz);
+            omega = 2.0 * paxis.w * pieces[pi].extra.x * sqrt(max(0.0, 1.0 - ca * ca)) / d2;
+#endif
+        }
+        omega = min(omega, 2.0 * PI);
+        if (lrad.w > 0.0 && dist > lrad.w) return;
+#ifdef HAS_SPOTLIGHTS
+        if (lspot.w > -1.5) {
+            if (dot(-ldir, lspot.xyz) < lspot.w) return;
+            omega *= d2 / ((dist + flen) * (dist + flen));
+        }
+#endif
+    }
+    float ldot = dot(nf, ldir);
+    // Wrong side (a triangle is clipped to the right side below instead).
+    if (pk != 4 && (ldot < 0.0 ? m.trans <= FTINY : m.trans >= 1.0 - FTINY)) return;
+    float lrdiff = m.rdiff, ltdiff = m.tdiff;
+#ifdef HAS_PURE_SPECULAR
+    if (m.pure && m.rspec >= FTINY && (lrdiff >= FTINY || ltdiff >= FTINY)) {
+        float f = 1.0 - fresne(abs(ldot));
+        lrdiff *= f;
+        ltdiff *= f;
+    }
+#endif
+#ifdef HAS_POLYGON_SOURCES
+    if (pk == 4 && dot(ppos.xyz - Q, ppos.xyz - Q) < pieces[pi].extra.z) {
+        // Near the piece (within 4 times its size) its point value is off: the diffuse light
+        // exactly, reflected on the front, transmitted from the back.
+        if (lrdiff > FTINY)
+            lsum += m.mcolor * (lrdiff / PI * projected_solid_angle(pi, Q, nf));
+#ifdef HAS_TRANS
+        // Only trans transmits diffusely (llvmpipe would run this on every pixel).
+        if (ltdiff > FTINY)
+            lsum += m.mcolor * (ltdiff / PI * projected_solid_angle(pi, Q, -nf));
+#endif
+    } else
+#endif
+    {
+        if (ldot > FTINY && lrdiff > FTINY) lsum += m.mcolor * (ldot * omega * lrdiff / PI);
+        if (ldot < -FTINY && ltdiff > FTINY) lsum += m.mcolor * (-ldot * omega * ltdiff / PI);
+    }
+#ifdef HAS_ROUGH_SPECULAR
+    if (ldot > FTINY && !m.pure && m.rspec > FTINY) {
+        // Ward's Gaussian lobe as Radiance 5+ evaluates it (the W-G-M-D model).
+        float a2 = m.alpha2 + (m.flat_ ? omega * (0.25 / PI) : 0.0);
+        vec3 h = ldir - rdir;
+        float d2 = dot(h, nf);
+        d2 *= d2;
+        float d3 = dot(h, h);
+        float d4 = (d3 - d2) / d2;
+        float g = exp(-d4 / a2) * d3 / (PI * d2 * d2 * a2);
+        if (g > FTINY) lsum += m.scolor * (g * ldot * omega);
+    }
+#endif
+}
+
+// Radiance's m_normal (plastic, metal, trans, and mirror's reflection) with direct light from
+// every source piece; refl gets the weight of a planar mirror image, tfac what shows through.
+vec3 shade_normal(Surf s, int kind, vec3 Q, vec3 nf, vec3 rdir, float rod, inout vec3 refl,
+                  inout vec3 tfac) {
+    Normal m = normal_material(s, kind, rod);
+    vec3 col = vec3(0.0);
+    // -ab 0: the ambient value stands in for all indirect light, diffuse and rough specular.
+    vec3 amb = m.mcolor * (m.rdiff + m.tdiff);
+    if (!m.pure && m.rspec > FTINY) amb += m.scolor;
+    col += amb * u_ambient;
+#ifdef HAS_PURE_SPECULAR
+    if (m.pure && m.rspec > FTINY) {
+        if ((s.flags.w & PLANAR) != 0) refl = m.scolor;
+        else if (u_use_env != 0 && s.flags.z >= 0)
+            col += m.scolor * texture(u_env, vec4(reflect(rdir, nf), float(s.flags.z))).rgb;
+        else col += m.scolor * u_ambient;
+    }
+#endif
+    for (int li = 0; li < u_nlights; ++li) {
+        // Once per source, in uniform control flow (llvmpipe runs both sides of a branch that
+        // differs between the pixels of a SIMD group): whether the point sees it.
+        vec3 lc = lights[li].misc.z > 0.5 ? lights[li].centre.xyz : lights[li].centre.xyz - Q;
+        float vis = visibility(li, Q, (m.trans > FTINY && dot(nf, lc) < 0.0) ? -nf : nf);
+        if (vis <= 0.0) continue;
+        vec4 lrad = lights[li].rad, lspot = lights[li].spot;
+        float flen = lights[li].misc.x;
+        int first = lights[li].range.x, count = lights[li].range.y;
+        vec3 lsum = vec3(0.0);
+        for (int pi = first; pi < first + count; ++pi)
+            add_piece_light(lsum, m, pi, Q, nf, rdir, lrad, lspot, flen);
+        col += lsum * lrad.rgb * vis;
+    }
+    if (kind == TRANS) tfac = m.mcolor * m.tspec;
+    return col;
+}
+
 void main() {
     fragment_point();
     int si = int(v_surf);
     vec3 Q = g_pos;
     Surf s = surfs[si];
     vec3 rdir = u_parallel != 0 ? u_vdir : normalize(Q - u_eye);
-    vec3 n;
-#ifdef CURVED
-    int shape = s.flags.x;
-    if (shape == 1) {
-        n = normalize(Q - s.geo.xyz);
-    } else if (shape == 2) {
-        vec3 d = Q - s.geo.xyz;
-        vec3 ax = s.geo2.xyz;
-        vec3 rad = d - ax * dot(d, ax);
-        float rl = length(rad);
-        n = rl > 0.0 ? normalize(rad / rl - ax * s.geo2.w) : normalize(v_nrm);
-    } else {
-        n = normalize(v_nrm);
-    }
-#else
-    n = normalize(v_nrm); // polygons only (is_curved)
-#endif
+    vec3 n = surface_normal(s, Q);
     if ((s.flags.w & FLAT) == 0 && dot(n, v_nrm) < 0.0) n = -n; // inward surfaces
     float rod = -dot(rdir, n);
     vec3 nf = rod < 0.0 ? -n : n;
     float pdot = max(abs(rod), 0.001);
     int kind = s.flags.y;
-    float z;
-    if (u_zmode == 0) {
-        float dd = length(Q);
-        z = dd - u_vfore * dd / dot(Q, u_vdir);
-    } else if (u_zmode == 1) {
-        z = dot(Q, u_vdir) - u_vfore;
-    } else {
-        z = length(Q) - u_vfore;
-    }
+    float z = view_depth(Q);
     vec3 col = vec3(0.0);
     vec3 tfac = vec3(0.0);
     vec3 refl = vec3(0.0); // weight of the planar mirror image added later
@@ -335,158 +525,12 @@ void main() {
 #endif
 #ifdef HAS_GLASS
     } else if (kind == GLASS) {
-        // Radiance's m_glass: a thin pane with two interfaces and internal reflections.
-        float ri = s.mat.w;
-        float cos2 = sqrt((1.0 - 1.0 / (ri * ri)) + pdot * pdot / (ri * ri));
-        vec3 mc = pow(max(s.color.rgb, vec3(0.0)), vec3(1.0 / cos2));
-        float r1e = (pdot - ri * cos2) / (pdot + ri * cos2); r1e *= r1e;
-        float r1m = (1.0 / pdot - ri / cos2) / (1.0 / pdot + ri / cos2); r1m *= r1m;
-        tfac = 0.5 * (1.0 - r1e) * (1.0 - r1e) * mc / (1.0 - r1e * r1e * mc * mc) +
-               0.5 * (1.0 - r1m) * (1.0 - r1m) * mc / (1.0 - r1m * r1m * mc * mc);
-        vec3 m2 = mc * mc;
-        refl = 0.5 * r1e * (1.0 + (1.0 - 2.0 * r1e) * m2) / (1.0 - r1e * r1e * m2) +
-               0.5 * r1m * (1.0 + (1.0 - 2.0 * r1m) * m2) / (1.0 - r1m * r1m * m2);
+        glass(s, pdot, tfac, refl);
     } else if (kind == DIELECTRIC) {
-        // Seen straight through (no refraction in a preview), less the two Fresnel reflections.
-        float r0 = (s.mat.w - 1.0) / (s.mat.w + 1.0); r0 *= r0;
-        float f = r0 + (1.0 - r0) * pow(1.0 - pdot, 5.0);
-        tfac = s.color.rgb * (1.0 - f) * (1.0 - f);
-        refl = vec3(f);
+        dielectric(s, pdot, tfac, refl);
 #endif
     } else {
-        // Radiance's m_normal (plastic, metal, trans) with direct light from every source piece.
-        vec3 mcolor = s.color.rgb;
-        float rspec = s.color.w;
-        float alpha2 = s.mat.x;
-        bool pure = (s.flags.w & PURE) != 0;
-        float fest = 0.0;
-#ifdef HAS_PURE_SPECULAR
-        if (pure && rspec >= FTINY) {
-            fest = fresne(rod < 0.0 ? -rod : rod);
-            rspec += fest * (1.0 - rspec);
-        }
-#endif
-        float trans = 0.0, tspec = 0.0, tdiff = 0.0;
-#ifdef HAS_TRANS
-        if (kind == TRANS) {
-            trans = s.mat.y * (1.0 - rspec);
-            tspec = trans * s.mat.z;
-            tdiff = trans - tspec;
-        }
-#endif
-        float rdiff = 1.0 - trans - rspec;
-        if (kind == MIRROR) { rdiff = 0.0; tdiff = 0.0; rspec = 1.0; }
-        vec3 scolor;
-        if (kind == MIRROR) scolor = mcolor;
-        else if (kind != METAL) scolor = vec3(rspec);
-        else if (fest > FTINY) scolor = fest + mcolor * (rspec * (1.0 - fest));
-        else scolor = mcolor * rspec;
-        bool flat_ = (s.flags.w & FLAT) != 0;
-        // -ab 0: the ambient value stands in for all indirect light, diffuse and rough specular.
-        vec3 amb = mcolor * (rdiff + tdiff);
-        if (!pure && rspec > FTINY) amb += scolor;
-        col += amb * u_ambient;
-#ifdef HAS_PURE_SPECULAR
-        if (pure && rspec > FTINY) {
-            if ((s.flags.w & PLANAR) != 0) refl = scolor;
-            else if (u_use_env != 0 && s.flags.z >= 0)
-                col += scolor * texture(u_env, vec4(reflect(rdir, nf), float(s.flags.z))).rgb;
-            else col += scolor * u_ambient;
-        }
-#endif
-        for (int li = 0; li < u_nlights; ++li) {
-            // Once per source, in uniform control flow (llvmpipe runs both sides of a branch
-            // that differs between the pixels of a SIMD group): whether the point sees it.
-            vec3 lc = lights[li].misc.z > 0.5 ? lights[li].centre.xyz : lights[li].centre.xyz - Q;
-            float vis = visibility(li, Q, (trans > FTINY && dot(nf, lc) < 0.0) ? -nf : nf);
-            if (vis <= 0.0) continue;
-            vec4 lrad = lights[li].rad, lspot = lights[li].spot;
-            float flen = lights[li].misc.x;
-            int first = lights[li].range.x, count = lights[li].range.y;
-            vec3 lsum = vec3(0.0);
-            for (int pi = first; pi < first + count; ++pi) {
-                vec4 ppos = pieces[pi].pos, paxis = pieces[pi].axis;
-                int pk = int(ppos.w);
-                vec3 ldir;
-                float omega;
-#ifdef HAS_DISTANT_SOURCES
-                if (pk == 3) {
-                    ldir = ppos.xyz;
-                    omega = paxis.w;
-                } else
-#endif
-                {
-                    vec3 d = ppos.xyz - Q;
-                    float d2 = dot(d, d);
-                    float dist = sqrt(d2);
-                    ldir = d / dist;
-                    if (pk == 0 || pk == 4) {
-                        float cs = -dot(paxis.xyz, ldir);
-                        if (cs <= 0.0) continue;
-                        omega = paxis.w * cs / d2;
-#ifdef HAS_ROUND_SOURCES
-                    } else if (pk == 1) {
-                        float x = paxis.w * paxis.w / d2;
-                        omega = x >= 1.0 ? 2.0 * PI : 2.0 * PI * x / (1.0 + sqrt(1.0 - x));
-                    } else {
-                        float ca = dot(ldir, paxis.xyz);
-                        omega = 2.0 * paxis.w * pieces[pi].extra.x * sqrt(max(0.0, 1.0 - ca * ca)) / d2;
-#endif
-                    }
-                    omega = min(omega, 2.0 * PI);
-                    if (lrad.w > 0.0 && dist > lrad.w) continue;
-#ifdef HAS_SPOTLIGHTS
-                    if (lspot.w > -1.5) {
-                        if (dot(-ldir, lspot.xyz) < lspot.w) continue;
-                        omega *= d2 / ((dist + flen) * (dist + flen));
-                    }
-#endif
-                }
-                float ldot = dot(nf, ldir);
-                // Wrong side (a triangle is clipped to the right side below instead).
-                if (pk != 4 && (ldot < 0.0 ? trans <= FTINY : trans >= 1.0 - FTINY)) continue;
-                float lrdiff = rdiff, ltdiff = tdiff;
-#ifdef HAS_PURE_SPECULAR
-                if (pure && rspec >= FTINY && (lrdiff >= FTINY || ltdiff >= FTINY)) {
-                    float f = 1.0 - fresne(abs(ldot));
-                    lrdiff *= f;
-                    ltdiff *= f;
-                }
-#endif
-#ifdef HAS_POLYGON_SOURCES
-                if (pk == 4 && dot(ppos.xyz - Q, ppos.xyz - Q) < pieces[pi].extra.z) {
-                    // Near the piece (within 4 times its size) its point value is off: the
-                    // diffuse light exactly, reflected on the front, transmitted from the back.
-                    if (lrdiff > FTINY)
-                        lsum += mcolor * (lrdiff / PI * projected_solid_angle(pi, Q, nf));
-#ifdef HAS_TRANS
-                    // Only trans transmits diffusely (llvmpipe would run this on every pixel).
-                    if (ltdiff > FTINY)
-                        lsum += mcolor * (ltdiff / PI * projected_solid_angle(pi, Q, -nf));
-#endif
-                } else
-#endif
-                {
-                    if (ldot > FTINY && lrdiff > FTINY) lsum += mcolor * (ldot * omega * lrdiff / PI);
-                    if (ldot < -FTINY && ltdiff > FTINY) lsum += mcolor * (-ldot * omega * ltdiff / PI);
-                }
-#ifdef HAS_ROUGH_SPECULAR
-                if (ldot > FTINY && !pure && rspec > FTINY) {
-                    // Ward's Gaussian lobe as Radiance 5+ evaluates it (the W-G-M-D model).
-                    float a2 = alpha2 + (flat_ ? omega * (0.25 / PI) : 0.0);
-                    vec3 h = ldir - rdir;
-                    float d2 = dot(h, nf);
-                    d2 *= d2;
-                    float d3 = dot(h, h);
-                    float d4 = (d3 - d2) / d2;
-                    float g = exp(-d4 / a2) * d3 / (PI * d2 * d2 * a2);
-                    if (g > FTINY) lsum += scolor * (g * ldot * omega);
-                }
-#endif
-            }
-            col += lsum * lrad.rgb * vis;
-        }
-        if (kind == TRANS) tfac = mcolor * tspec;
+        col = shade_normal(s, kind, Q, nf, rdir, rod, refl, tfac);
     }
     o_color = vec4(col, 1.0);
 #ifdef TRANSPARENT

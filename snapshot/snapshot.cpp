@@ -304,7 +304,8 @@ SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges,
     if (lights.lights.empty() && opt.render.ambient.is_black())
         r.warnings.push_back(
             "the scene has no light sources and -av is 0: only emitters will show in the preview");
-    auto ren = std::make_unique<Renderer>(scene, lights, opt.view, opt.xres, opt.yres, opt.render);
+    auto ren =
+        std::make_unique<Rasterizer>(scene, lights, opt.view, opt.xres, opt.yres, opt.render);
     double t3 = now();
     r.times.setup = t3 - t2;
     ren->render_shadow_maps();

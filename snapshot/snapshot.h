@@ -17,7 +17,7 @@ struct SnapshotOptions {
     View view;
     int xres = 512, yres = 512;       // -x -y, fitted to the view as rpict does
     double pixel_aspect = 1;          // -pa
-    RenderOptions render;             // -av -M -dv -Rf -T
+    RasterOptions render;             // -av -M -dv -Rf -T
     EdgeOptions edges;                // -Et -Es
     int edge_bits = 0;                // -Ed 8|32 (0: by format)
     std::string preview;              // -o (standard output when no output is named)
@@ -47,7 +47,7 @@ struct SnapshotResult {
     Frame frame;
     std::vector<float> edges; // empty unless an edge map was asked for (or always_edges)
     Timings times;
-    RenderStats stats;
+    RasterStats stats;
     std::string renderer; // GL_RENDERER
     std::vector<std::string> warnings;
     std::vector<std::string> notes; // for -t reports
