@@ -4,11 +4,7 @@
 # program is refused with a message, two processes rendering at once into one file lose nothing,
 # an interrupted render keeps its records, and -aa 0 leaves the file alone with stock's warning.
 set -u
-bin=${QSR_BIN:?}; data=${QSR_DATA:?}
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-cd "$data/reference"
-export RAYPATH=.
-fail=0
+. "$(dirname "$0")/lib/reference_test.sh"
 bad() { echo "FAIL $*"; fail=1; }
 q() { "$bin/qsrpict" -vf indirect.vf -ps 1 "$@" expanded/indirect.rad; }
 # "N made here, M from file, K shared" from a -t report

@@ -5,11 +5,7 @@
 # stock-against-stock noise floor (README "Tolerances of about 3x"). -pj 0 pictures (per-pixel
 # comparable): means within 2% and rRMS of 4x4 block means (unclamped) within 5%.
 set -u
-bin=${QSR_BIN:?}; data=${QSR_DATA:?}
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-cd "$data/reference"
-export RAYPATH=.
-fail=0
+. "$(dirname "$0")/lib/reference_test.sh"
 while IFS=$'\t' read -r file cmd wall rays mr mg mb draws dmrms dmmax nrrms nrrms4 nrrms4c; do
 	case "$file" in file|*_ab1*|*_ab2*) continue ;; esac
 	name=${file%.hdr}

@@ -3,14 +3,7 @@
 # unknown and unsupported types, bad options, an existing output (never written over), and a
 # view that sees nothing (a warning, not a silent black guide).
 set -u
-bin=${QSR_BIN:?}; data=${QSR_DATA:?}
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fail=1; }
-cp "$data/reference/cornell/cornell.rad" "$data/reference/cornell/cornell.vf" .
-s="$bin/snapshot"
+. "$(dirname "$0")/lib/snapshot_test.sh"
 
 # expect STATUS "MESSAGE" command...: exit status and the exact one-line message on stderr, no output
 expect() {

@@ -3,14 +3,7 @@
 # command and VIEW= header, -vf reads the view back from it, a scene on stdin and !commands work,
 # and the named outputs are written in their formats.
 set -u
-bin=${QSR_BIN:?}; data=${QSR_DATA:?}
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail=0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fail=1; }
-cp "$data/reference/cornell/cornell.rad" "$data/reference/cornell/cornell.vf" .
-s="$bin/snapshot"
+. "$(dirname "$0")/lib/snapshot_test.sh"
 
 # Pixel bytes after the resolution line, for comparing pictures whose headers differ.
 pixels() { local off; off=$(grep -abo -m1 -- '-Y 48 +X 64' "$1" | cut -d: -f1); tail -c +$((off + 12)) "$1"; }

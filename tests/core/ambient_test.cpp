@@ -49,6 +49,18 @@ View text_view(const std::string& opts) {
     return v;
 }
 
+// A closed furnace: a bubble of radius 1 and albedo 0.9 round a small lamp of radius 0.02 and
+// radiance 1000 at its centre, and a view from inside it.
+Scene furnace() {
+    return read_scene_text(
+        "void light lamp 0 0 3 1000 1000 1000\nlamp sphere bulb 0 0 4 0 0 0 0.02\n"
+        "void plastic grey90 0 0 5 .9 .9 .9 0 0\ngrey90 bubble room 0 0 4 0 0 0 1\n",
+        "furnace.rad");
+}
+View furnace_view() {
+    return text_view("-vtv -vp 0 0.2 0 -vd 0 1 0.3 -vu 0 0 1 -vh 60 -vv 60");
+}
+
 struct Render {
     Picture pic;
     size_t records = 0;
@@ -538,11 +550,8 @@ TEST_CASE("ambient: a closed furnace of albedo 0.9 gives the geometric series of
     // indirect radiance is uniform: rho L (a/R)^2 (rho + rho^2 + ... + rho^N) at -ab N for a
     // source of radius a and radiance L at the centre.
     const double rho = 0.9, L = 1000, a = 0.02;
-    Scene sc = read_scene_text(
-        "void light lamp 0 0 3 1000 1000 1000\nlamp sphere bulb 0 0 4 0 0 0 0.02\n"
-        "void plastic grey90 0 0 5 .9 .9 .9 0 0\ngrey90 bubble room 0 0 4 0 0 0 1\n",
-        "furnace.rad");
-    View v = text_view("-vtv -vp 0 0.2 0 -vd 0 1 0.3 -vu 0 0 1 -vh 60 -vv 60");
+    Scene sc = furnace();
+    View v = furnace_view();
     RenderOptions ro;
     ro.lr = 20; // -ab 8 needs reflection depth beyond rpict's default 7
     const double direct = mean3(render(sc, v, ro, 32, 2).pic);
@@ -679,11 +688,8 @@ TEST_CASE("ambient: -av is used past the last bounce and -aw averages it with co
           "[ambient]") {
     // The furnace of albedo 0.9: at -ab 1 every hemisphere ray ends on the sphere, which returns
     // 0.9 x -av past the last bounce; the pixel reflects 0.9 of that.
-    Scene sc = read_scene_text(
-        "void light lamp 0 0 3 1000 1000 1000\nlamp sphere bulb 0 0 4 0 0 0 0.02\n"
-        "void plastic grey90 0 0 5 .9 .9 .9 0 0\ngrey90 bubble room 0 0 4 0 0 0 1\n",
-        "furnace.rad");
-    View v = text_view("-vtv -vp 0 0.2 0 -vd 0 1 0.3 -vu 0 0 1 -vh 60 -vv 60");
+    Scene sc = furnace();
+    View v = furnace_view();
     RenderOptions ro;
     ro.ab = 1;
     const double base = mean3(render(sc, v, ro, 32, 2).pic);

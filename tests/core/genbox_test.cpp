@@ -2,6 +2,7 @@
 // surface area checked analytically for every option.
 #include "rtrace_core/scene_lexer.h"
 #include "rtrace_core/vec.h"
+#include "run_command.h"
 
 #include <catch2/catch.hpp>
 
@@ -9,7 +10,6 @@
 #include <cstdio>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 namespace {
@@ -24,15 +24,10 @@ struct Output {
 // Runs our genbox with `args` and lexes what it writes.
 Output genbox(const std::string& args, bool lex = true) {
     Output o;
-    std::string cmd = "'" + std::string(QSR_BUILD_DIR) + "/bin/genbox' " + args + " 2>&1";
-    FILE* p = ::popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    char buf[65536];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof(buf), p)) > 0)
-        o.out.append(buf, n);
-    int st = ::pclose(p);
-    o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    const qsr_test::CommandResult r =
+        qsr_test::run_command("'" + std::string(QSR_BUILD_DIR) + "/bin/genbox' " + args + " 2>&1");
+    o.out = r.out;
+    o.status = r.status;
     if (lex && o.status == 0) {
         rt::LexOptions opt;
         opt.on_comment = [&](const std::string& c, const rt::SourceLoc&) {

@@ -3,6 +3,7 @@
 #include "rtrace_core/error.h"
 #include "rtrace_core/scene_lexer.h"
 #include "rtrace_core/xform_math.h"
+#include "run_command.h"
 
 #include <catch2/catch.hpp>
 
@@ -10,7 +11,6 @@
 #include <cstdio>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 namespace {
@@ -45,21 +45,9 @@ std::string error_of(rt::RawRecord rec, const rt::RecordXform& x) {
 }
 
 // Runs a shell command; returns its standard output and exit status.
-struct RunResult {
-    int status = -1;
-    std::string out;
-};
+using RunResult = qsr_test::CommandResult;
 RunResult run(const std::string& cmd) {
-    RunResult r;
-    FILE* p = ::popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    char buf[65536];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof(buf), p)) > 0)
-        r.out.append(buf, n);
-    int st = ::pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
+    return qsr_test::run_command(cmd);
 }
 
 struct Lexed {
@@ -213,17 +201,20 @@ TEST_CASE("transform_record: -n and -m change surfaces only", "[xform]") {
     rt::RecordXform x;
     x.id_prefix = "grid.1";
     x.new_modifier = "gold";
-    rt::RawRecord s = lex_one("red sphere ball 0 0 4 0 0 0 1");
-    rt::transform_record(s, x);
-    CHECK(s.modifier == "gold");
-    CHECK(s.id == "grid.1.ball");
-    rt::RawRecord mat = lex_one("void plastic red 0 0 5 .5 .1 .1 0 0");
-    rt::transform_record(mat, x);
-    CHECK(mat.modifier == "void");
-    CHECK(mat.id == "red");
+    // What -n and -m make of each record: {record, its modifier and id after}.
+    const std::pair<const char*, std::pair<std::string, std::string>> cases[] = {
+        {"red sphere ball 0 0 4 0 0 0 1", {"gold", "grid.1.ball"}},
+        {"void plastic red 0 0 5 .5 .1 .1 0 0", {"void", "red"}},
+        {"void alias post_mat base_red", {"void", "post_mat"}}};
+    for (const auto& [text, want] : cases) {
+        rt::RawRecord r = lex_one(text);
+        rt::transform_record(r, x);
+        INFO(text);
+        CHECK(r.modifier == want.first);
+        CHECK(r.id == want.second);
+    }
     rt::RawRecord al = lex_one("void alias post_mat base_red");
     rt::transform_record(al, x);
-    CHECK(al.id == "post_mat");
     CHECK(al.alias_of == "base_red");
     // mist names source surfaces, which -n renamed.
     rt::RawRecord mist = lex_one("void mist fog 2 lamp sun>sky 0 3 .1 .1 .1");

@@ -80,6 +80,19 @@ rt::Scene read(const SnapshotOptions& o) {
 }
 
 // Share of the traced object-id discontinuity pixels that the edge map marks.
+// Traces the ids of the snapshot's pixels and checks the snapshot's against them: at least
+// edge_min of the pixels on object boundaries and all_min of all pixels agree. what names the case.
+snaptest::Traced check_ids(const SnapshotOptions& o, const Frame& f, double edge_min,
+                           double all_min, const std::string& what = "") {
+    auto t = snaptest::trace_ids(read(o), o.view, o.xres, o.yres, visible_to_view);
+    IdMatch m = compare_ids(f, t);
+    INFO(what << "edge pixels " << m.edge << ", matching " << m.edge_ok << "; all " << m.all
+              << ", matching " << m.all_ok);
+    CHECK(m.edge_ratio() >= edge_min);
+    CHECK(m.all_ratio() >= all_min);
+    return t;
+}
+
 double edge_coverage(const std::vector<float>& edges, const snaptest::Traced& t) {
     auto e = snaptest::id_edges(t.id, t.width, t.height);
     size_t n = 0, hit = 0;
@@ -98,13 +111,7 @@ TEST_CASE("Cornell box: G-buffer ids sit on the traced object boundaries, pixel 
     std::string d = ref_dir() + "/cornell/";
     auto o = options({"-vf", d + "cornell.vf", "-x", "256", "-y", "256", d + "cornell.rad"});
     SnapshotResult r = render_snapshot(o, true);
-    rt::Scene scene = read(o);
-    auto t = snaptest::trace_ids(scene, o.view, o.xres, o.yres, visible_to_view);
-    IdMatch m = compare_ids(r.frame, t);
-    INFO("edge pixels " << m.edge << ", matching " << m.edge_ok << "; all " << m.all
-                        << ", matching " << m.all_ok);
-    CHECK(m.edge_ratio() >= 0.98);
-    CHECK(m.all_ratio() >= 0.999);
+    auto t = check_ids(o, r.frame, 0.98, 0.999);
     // Depth is the distance along the ray, as rpict -z gives it.
     double worst = 0;
     for (size_t i = 0; i < t.id.size(); ++i)
@@ -188,12 +195,7 @@ TEST_CASE(
     }
     auto o = options({"-vf", vf, "-x", "192", "-y", "192", rad});
     SnapshotResult r = render_snapshot(o, true);
-    auto t = snaptest::trace_ids(read(o), o.view, o.xres, o.yres, visible_to_view);
-    IdMatch m = compare_ids(r.frame, t);
-    INFO("edge pixels " << m.edge << ", matching " << m.edge_ok << "; all " << m.all
-                        << ", matching " << m.all_ok);
-    CHECK(m.edge_ratio() >= 0.98);
-    CHECK(m.all_ratio() >= 0.995);
+    auto t = check_ids(o, r.frame, 0.98, 0.995);
     CHECK(edge_coverage(r.edges, t) >= 0.9);
 }
 
@@ -203,13 +205,7 @@ TEST_CASE(
     auto o = options(
         {"-vf", ref_dir() + "/curved.vf", "-x", "200", "-y", "200", ref_dir() + "/curved.rad"});
     SnapshotResult r = render_snapshot(o, true);
-    rt::Scene scene = read(o);
-    auto t = snaptest::trace_ids(scene, o.view, o.xres, o.yres, visible_to_view);
-    IdMatch m = compare_ids(r.frame, t);
-    INFO("edge pixels " << m.edge << ", matching " << m.edge_ok << "; all " << m.all
-                        << ", matching " << m.all_ok);
-    CHECK(m.edge_ratio() >= 0.98);
-    CHECK(m.all_ratio() >= 0.995);
+    auto t = check_ids(o, r.frame, 0.98, 0.995);
     CHECK(edge_coverage(r.edges, t) >= 0.9);
     // Normals: unit, facing the viewer, and those of the true surface (per-pixel, not faceted).
     rt::Vec3 o0, d0;
@@ -263,11 +259,7 @@ TEST_CASE("Shifted, lifted, non-square, pixel-aspect and parallel views match Vi
         SnapshotResult r = render_snapshot(o);
         REQUIRE(r.frame.width == o.xres);
         REQUIRE(r.frame.height == o.yres);
-        auto t = snaptest::trace_ids(read(o), o.view, o.xres, o.yres, visible_to_view);
-        IdMatch m = compare_ids(r.frame, t);
-        INFO(o.command << ": edge " << m.edge << " ok " << m.edge_ok);
-        CHECK(m.edge_ratio() >= 0.98);
-        CHECK(m.all_ratio() >= 0.998);
+        check_ids(o, r.frame, 0.98, 0.998, o.command + ": ");
     }
 }
 
@@ -278,14 +270,9 @@ TEST_CASE("Fisheye and panoramic views go through cube faces and View::ray", "[r
                           "-y", "160", d + "cornell.rad"});
         SnapshotResult r = render_snapshot(o);
         CHECK(r.stats.cube_faces == 6);
-        auto t = snaptest::trace_ids(read(o), o.view, o.xres, o.yres, visible_to_view);
-        IdMatch m = compare_ids(r.frame, t);
-        INFO(vt << ": edge " << m.edge << " ok " << m.edge_ok << ", all " << m.all << " ok "
-                << m.all_ok);
         // Nearest-texel lookup in a face finer than the output pixels: boundaries move by at
         // most a pixel, so most edge pixels and nearly all others agree.
-        CHECK(m.edge_ratio() >= 0.85);
-        CHECK(m.all_ratio() >= 0.98);
+        check_ids(o, r.frame, 0.85, 0.98, std::string(vt) + ": ");
     }
 }
 
