@@ -334,23 +334,19 @@ void Builder::surface_args(const RawRecord& r, Surface& s) {
         break;
     case SurfType::Cone:
     case SurfType::Cup:
-        check_args(r, 0, 0, {8});
+    case SurfType::Cylinder:
+    case SurfType::Tube: { // two end points and their radii (a cylinder's one for both)
+        const bool cone = s.type == SurfType::Cone || s.type == SurfType::Cup;
+        check_args(r, 0, 0, {cone ? 8u : 7u});
         s.p0 = {a[0], a[1], a[2]};
         s.p1 = {a[3], a[4], a[5]};
         s.r0 = a[6];
-        s.r1 = a[7];
-        if (s.r0 < 0 || s.r1 < 0 || (s.r0 == 0 && s.r1 == 0)) fail(r, "illegal radii");
+        s.r1 = a[cone ? 7 : 6];
+        if (cone && (s.r0 < 0 || s.r1 < 0 || (s.r0 == 0 && s.r1 == 0))) fail(r, "illegal radii");
+        if (!cone && !(s.r0 > 0)) fail(r, "illegal radius " + r.rarg_text[6]);
         if (length(s.p1 - s.p0) == 0) fail(r, "zero length");
         break;
-    case SurfType::Cylinder:
-    case SurfType::Tube:
-        check_args(r, 0, 0, {7});
-        s.p0 = {a[0], a[1], a[2]};
-        s.p1 = {a[3], a[4], a[5]};
-        s.r0 = s.r1 = a[6];
-        if (!(s.r0 > 0)) fail(r, "illegal radius " + r.rarg_text[6]);
-        if (length(s.p1 - s.p0) == 0) fail(r, "zero length");
-        break;
+    }
     case SurfType::Ring:
         check_args(r, 0, 0, {8});
         s.p0 = {a[0], a[1], a[2]};

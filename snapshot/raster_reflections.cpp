@@ -122,9 +122,7 @@ void Rasterizer::Impl::render_environment_maps() {
         glGenRenderbuffers(1, &erb);
     }
     glBindFramebuffer(GL_FRAMEBUFFER, efbo);
-    glBindRenderbuffer(GL_RENDERBUFFER, erb);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, res, res);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, erb);
+    attach_renderbuffer(erb, GL_DEPTH_COMPONENT32F, GL_DEPTH_ATTACHMENT, res, res);
     glViewport(0, 0, res, res);
     for (size_t e = 0; e < env_surfaces.size(); ++e) {
         const Surface& s = scene.surfaces[env_surfaces[e]];

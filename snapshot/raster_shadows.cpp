@@ -80,9 +80,7 @@ std::vector<Vec3> Rasterizer::Impl::visible_points() {
     glGenFramebuffers(1, &f);
     glGenRenderbuffers(1, &r);
     glBindFramebuffer(GL_FRAMEBUFFER, f);
-    glBindRenderbuffer(GL_RENDERBUFFER, r);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, r);
+    attach_renderbuffer(r, GL_DEPTH_COMPONENT32F, GL_DEPTH_ATTACHMENT, w, h);
     glDrawBuffer(GL_NONE);
     glReadBuffer(GL_NONE);
     glViewport(0, 0, w, h);

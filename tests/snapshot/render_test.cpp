@@ -493,22 +493,22 @@ chrome sphere ball 0 0 4  2.5 3 0 0.5
 
 TEST_CASE("Bad input: empty scene, unsupported type, a view that sees nothing",
           "[render][errors]") {
+    // The exit code and message of the error a snapshot of scene file `path` gives.
+    auto error_of = [](const std::string& path) -> std::pair<int, std::string> {
+        try {
+            render_snapshot(options({path}));
+        } catch (const rt::Error& e) {
+            return {e.exit_code(), e.what()};
+        }
+        FAIL("no error for " << path);
+        return {};
+    };
     TempScene empty("# nothing but a comment\nvoid plastic p 0 0 5 .5 .5 .5 0 0\n");
-    try {
-        render_snapshot(options({empty.path}));
-        FAIL("no error for an empty scene");
-    } catch (const rt::Error& e) {
-        CHECK(e.exit_code() == 1);
-        CHECK(std::string(e.what()) == "empty scene: no surfaces in " + empty.path);
-    }
+    CHECK(error_of(empty.path) == std::make_pair(1, "empty scene: no surfaces in " + empty.path));
     TempScene unsupported("void plastic p 0 0 5 .5 .5 .5 0 0\np instance thing 1 x.oct 0 0\n");
-    try {
-        render_snapshot(options({unsupported.path}));
-        FAIL("no error for an instance");
-    } catch (const rt::Error& e) {
-        CHECK(e.exit_code() == 1);
-        CHECK(std::string(e.what()).find(unsupported.path + ":2: type \"instance\"") == 0);
-    }
+    const auto [code, message] = error_of(unsupported.path);
+    CHECK(code == 1);
+    CHECK(message.find(unsupported.path + ":2: type \"instance\"") == 0);
     // Looking away from everything: a clear warning, never a silent black guide.
     TempScene sc("void light l 0 0 3 1 1 1\nvoid plastic p 0 0 5 .5 .5 .5 0 0\n"
                  "p sphere s 0 0 4 0 5 0 1\nl sphere b 0 0 4 0 5 3 0.2\n");
