@@ -1,5 +1,6 @@
 // options.h: rpict's rendering options with rpict's defaults, and the shared parser for them.
 #pragma once
+#include "rtrace_core/args.h"
 #include "rtrace_core/vec.h"
 #include "rtrace_core/view.h"
 
@@ -45,18 +46,25 @@ struct PictureOptions {
 
 // Parses one rendering option (-d* -s* -a* -l* -i -bv -u -m*) at args[i]; returns the number of
 // extra arguments consumed or -1 if args[i] is not one of them. Throws rt::Error for bad values.
-int parse_render_option(RenderOptions& o, const std::vector<std::string>& args, size_t i,
-                        const std::string& tool);
+int parse_render_option(RenderOptions& o, const std::vector<std::string>& args, size_t i);
 // Parses -x -y -pa -pj -ps -pt -pm -pd and every -v* option.
-int parse_picture_option(PictureOptions& o, const std::vector<std::string>& args, size_t i,
-                         const std::string& tool);
-// Radiance's boolean option syntax: "-bv" toggles, "-bv+"/"-bv1" on, "-bv-"/"-bv0" off.
-// Returns false if `arg` is not `name` with such a suffix.
-bool parse_bool_option(const std::string& arg, const std::string& name, bool& value);
+int parse_picture_option(PictureOptions& o, const std::vector<std::string>& args, size_t i);
+// The same with the tool's name, for callers not yet moved over (the name is not used: errors
+// say what was wrong and rt::tool_main names the tool).
+inline int parse_render_option(RenderOptions& o, const std::vector<std::string>& args, size_t i,
+                               const std::string&) {
+    return parse_render_option(o, args, i);
+}
+inline int parse_picture_option(PictureOptions& o, const std::vector<std::string>& args, size_t i,
+                                const std::string&) {
+    return parse_picture_option(o, args, i);
+}
 // The command line after Radiance's expansions: @file (options read from a file) and $EVAR
 // (options from an environment variable), split at blanks. argv[0] is left out.
 std::vector<std::string> expand_option_args(int argc, char** argv);
 // rpict -defaults output for these options.
 std::string defaults_text(const RenderOptions& o, const PictureOptions& p);
+// The -defaults lines of the view's -vp -vd -vu -vh -vv -vo -va -vs -vl (without -vt).
+std::string view_defaults_text(const View& v);
 
 } // namespace rt

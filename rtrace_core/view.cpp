@@ -171,13 +171,18 @@ std::string View::str() const {
 
 namespace {
 
+// "where: " in front of a message, or nothing when the caller has no place to name.
+std::string at(const std::string& where) {
+    return where.empty() ? where : where + ": ";
+}
+
 double number(const std::vector<std::string>& args, size_t i, const std::string& tool) {
     if (i >= args.size())
-        throw user_error(tool + ": missing value for option " + args[i - 1]);
+        throw user_error(at(tool) + "missing value for option " + args[i - 1]);
     char* end = nullptr;
     double v = std::strtod(args[i].c_str(), &end);
     if (end == args[i].c_str() || *end != '\0' || !std::isfinite(v))
-        throw user_error(tool + ": bad number \"" + args[i] + "\"");
+        throw user_error(at(tool) + "bad number \"" + args[i] + "\"");
     return v;
 }
 
@@ -188,7 +193,7 @@ int parse_view_option(View& v, const std::vector<std::string>& args, size_t i,
     const std::string& a = args[i];
     if (a.size() < 3 || a[0] != '-' || a[1] != 'v') return -1;
     auto need = [&](size_t n) {
-        if (i + n >= args.size()) throw user_error(tool + ": missing value for option " + a);
+        if (i + n >= args.size()) throw user_error(at(tool) + "missing value for option " + a);
     };
     auto vec = [&](Vec3& out) {
         need(3);
@@ -202,7 +207,7 @@ int parse_view_option(View& v, const std::vector<std::string>& args, size_t i,
     };
     if (a.size() == 4 && a[2] == 't') {
         if (std::string("vlchas").find(a[3]) == std::string::npos)
-            throw user_error(tool + ": unknown view type \"" + a + "\"");
+            throw user_error(at(tool) + "unknown view type \"" + a + "\"");
         v.type = a[3];
         return 0;
     }

@@ -37,7 +37,8 @@ struct View {
 
 // Parses one view option at args[i] (e.g. "-vp" with three numbers after it). Returns the number of
 // extra arguments consumed, or -1 if args[i] is not a view option. Throws rt::Error on bad values.
-// "-vf file" reads a view file or a picture's VIEW= lines.
+// "-vf file" reads a view file or a picture's VIEW= lines. Messages start "where: " (a view file's
+// file:line) unless `where` is empty.
 int parse_view_option(View& v, const std::vector<std::string>& args, size_t i,
                       const std::string& tool);
 // Applies view options from a string (" -vtv -vp 1 2 3 ..."), as in VIEW= lines.

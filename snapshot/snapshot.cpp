@@ -2,7 +2,10 @@
 // environment maps, draw, edge map, write, each step timed for -t.
 #include "snapshot/snapshot.h"
 
+#include "rtrace_core/args.h"
 #include "rtrace_core/error.h"
+#include "rtrace_core/options.h"
+#include "rtrace_core/output_file.h"
 #include "rtrace_core/scene.h"
 #include "rtrace_core/scene_lexer.h"
 #include "snapshot/gl_context.h"
@@ -17,7 +20,6 @@
 #include <future>
 #include <memory>
 #include <sstream>
-#include <sys/stat.h>
 #include <unistd.h>
 
 namespace rt {
@@ -29,38 +31,35 @@ double now() {
     return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
-double number(const std::vector<std::string>& a, size_t i, const std::string& opt) {
-    if (i >= a.size()) throw user_error("missing value for option " + opt);
-    char* end = nullptr;
-    double v = std::strtod(a[i].c_str(), &end);
-    if (end == a[i].c_str() || *end != '\0' || !std::isfinite(v))
-        throw user_error("bad number \"" + a[i] + "\" for option " + opt);
-    return v;
+// snapshot's own options, in -defaults order (-Es, a word, goes between the two tables).
+OptionTable head_table(SnapshotOptions& o) {
+    return {
+        {"-x", &o.xres, "-x  %-8d\t\t# x resolution\n"},
+        {"-y", &o.yres, "-y  %-8d\t\t# y resolution\n"},
+        {"-pa", &o.pixel_aspect, "-pa %f\t\t\t# pixel aspect ratio\n"},
+        {"-av", &o.render.ambient, "-av %f %f %f\t# ambient value\n"},
+        {"-dv", &o.render.shadows, "-dv%c\t\t\t\t# direct visibility (shadow maps)\n"},
+        {"-Rf", &o.render.reflections,
+         "-Rf%c\t\t\t\t# reflections (planar mirrors, environment maps)\n"},
+        {"-M", &o.render.shadow_res, "-M  %-8d\t\t# shadow map resolution\n"},
+        {"-T", &o.render.tolerance_px, "-T  %f\t\t# tessellation tolerance (pixels)\n"},
+        {"-Et", &o.edges.threshold,
+         "-Et %f\t\t# edge threshold (ln luminance step; 0 = magnitude)\n"},
+    };
 }
 
-int integer(const std::vector<std::string>& a, size_t i, const std::string& opt) {
-    double v = number(a, i, opt);
-    if (v != std::floor(v) || std::fabs(v) > 1e9)
-        throw user_error("option " + opt + " needs an integer, not \"" + a[i] + "\"");
-    return static_cast<int>(v);
-}
-
-// Radiance's boolean switches: "-dv" toggles, "-dv+" sets, "-dv-" clears.
-bool toggle(const std::string& arg, size_t base_len, bool cur) {
-    if (arg.size() == base_len) return !cur;
-    if (arg[base_len] == '+') return true;
-    return false;
+OptionTable tail_table(SnapshotOptions& o) {
+    return {
+        {"-Eb", &o.edge_bits, "-Eb %d\t\t\t\t# edge map bits (8, 32; 0 = by format)\n"},
+        {"-Gz", &o.gbuffer_zip, "-Gz%c\t\t\t\t# ZIP-compress the G-buffer\n"},
+        {"-t", &o.report, "-t  %d\t\t\t\t# report timings\n"},
+        {"-w", &o.warnings, "-w%c\t\t\t\t# warning messages\n"},
+    };
 }
 
 bool is_toggle(const std::string& arg, const std::string& base) {
-    return arg.compare(0, base.size(), base) == 0 &&
-           (arg.size() == base.size() ||
-            (arg.size() == base.size() + 1 && (arg.back() == '+' || arg.back() == '-')));
-}
-
-bool exists(const std::string& path) {
-    struct stat st;
-    return stat(path.c_str(), &st) == 0;
+    bool v = false;
+    return parse_bool_option(arg, base, v);
 }
 
 std::string quote_args(const std::vector<std::string>& args) {
@@ -72,120 +71,81 @@ std::string quote_args(const std::vector<std::string>& args) {
     return s;
 }
 
-} // namespace
+// The outputs and the words: -o -E -G -Es, -defaults, -version. Returns the words used or -1.
+int parse_own_option(SnapshotOptions& o, const Args& a, size_t i) {
+    const std::string& s = a[i];
+    if (s == "-o" || s == "-E" || s == "-G") {
+        (s == "-o" ? o.preview : s == "-E" ? o.edge_map : o.gbuffer) = arg_value(a, i);
+        return 1;
+    }
+    if (s == "-Es") {
+        const std::string& v = arg_value(a, i);
+        if (v != "l" && v != "g" && v != "lg" && v != "gl")
+            throw user_error("option -Es takes l (luminance), g (geometry) or lg, not \"" + v +
+                             "\"");
+        o.edges.luminance = v.find('l') != std::string::npos;
+        o.edges.geometry = v.find('g') != std::string::npos;
+        return 1;
+    }
+    if (s == "-Ed")
+        throw user_error("option -Ed is qsrpict's refinement contrast; snapshot's edge map bits "
+                         "are -Eb");
+    if (s == "-defaults" || s == "-version") {
+        (s == "-defaults" ? o.print_defaults : o.print_version) = true;
+        return 0;
+    }
+    return -1;
+}
 
-SnapshotOptions parse_options(const std::vector<std::string>& a) {
-    SnapshotOptions o;
-    o.command = quote_args(a);
-    // rpict's rendering options: snapshot takes them so that the same option list can be given
-    // to both tools, and has no use for them (a rasteriser has no ray-tracing parameters).
+// rpict's rendering options: snapshot takes them so that the same option list can be given to
+// both tools, and has no use for them (a rasteriser has no ray-tracing parameters).
+int parse_rpict_option(SnapshotOptions& o, const Args& a, size_t i) {
     static const char* const kOne[] = {"-ps", "-pt", "-pj", "-pm", "-pd", "-dt", "-dc", "-dj",
                                        "-ds", "-dr", "-dp", "-ss", "-st", "-aw", "-ab", "-aa",
                                        "-ar", "-ad", "-as", "-lr", "-lw", "-mg", "-ms", "-am",
                                        "-n",  "-af", "-ae", "-ai", "-aE", "-aI"};
     static const char* const kToggles[] = {"-bv", "-i", "-u", "-I"};
     static const char* const kRefused[] = {"-e", "-r", "-ro", "-z", "-S", "-P", "-PP", "-R"};
+    const std::string& s = a[i];
+    for (auto* k : kOne)
+        if (s == k) {
+            o.ignored.push_back(s + " " + arg_value(a, i));
+            return 1;
+        }
+    if (s == "-me" || s == "-ma") {
+        o.ignored.push_back(s + " " + arg_value(a, i, 1) + " " + arg_value(a, i, 2) + " " +
+                            arg_value(a, i, 3));
+        return 3;
+    }
+    for (auto* k : kToggles)
+        if (is_toggle(s, k)) {
+            o.ignored.push_back(s);
+            return 0;
+        }
+    for (auto* k : kRefused)
+        if (s == k) throw user_error("option " + s + " is an rpict option snapshot does not support");
+    return -1;
+}
+
+} // namespace
+
+SnapshotOptions parse_options(const std::vector<std::string>& a) {
+    SnapshotOptions o;
+    o.command = quote_args(a);
+    const OptionTable head = head_table(o), tail = tail_table(o);
     for (size_t i = 1; i < a.size(); ++i) {
         const std::string& s = a[i];
-        if (s.size() < 2 || s[0] != '-') {
+        if (s.size() < 2 || s[0] != '-' || s == "-") {
             o.scenes.push_back(s);
             continue;
         }
-        if (s == "-") {
-            o.scenes.push_back(s);
-            continue;
-        }
-        int used = parse_view_option(o.view, a, i, "snapshot");
-        if (used >= 0) {
-            i += used;
-            continue;
-        }
-        auto next = [&](size_t k = 1) {
-            if (i + k >= a.size()) throw user_error("missing value for option " + s);
-            return a[i + k];
-        };
-        if (s == "-x") {
-            o.xres = integer(a, i + 1, s);
-            ++i;
-        } else if (s == "-y") {
-            o.yres = integer(a, i + 1, s);
-            ++i;
-        } else if (s == "-pa") {
-            o.pixel_aspect = number(a, i + 1, s);
-            ++i;
-        } else if (s == "-av") {
-            o.render.ambient = Color(number(a, i + 1, s), number(a, i + 2, s), number(a, i + 3, s));
-            i += 3;
-        } else if (s == "-o") {
-            o.preview = next();
-            ++i;
-        } else if (s == "-E") {
-            o.edge_map = next();
-            ++i;
-        } else if (s == "-G") {
-            o.gbuffer = next();
-            ++i;
-        } else if (s == "-Et") {
-            o.edges.threshold = number(a, i + 1, s);
-            ++i;
-        } else if (s == "-Es") {
-            std::string v = next();
-            ++i;
-            if (v != "l" && v != "g" && v != "lg" && v != "gl")
-                throw user_error("option -Es takes l (luminance), g (geometry) or lg, not \"" + v +
-                                 "\"");
-            o.edges.luminance = v.find('l') != std::string::npos;
-            o.edges.geometry = v.find('g') != std::string::npos;
-        } else if (s == "-Ed") {
-            o.edge_bits = integer(a, i + 1, s);
-            ++i;
-            if (o.edge_bits != 8 && o.edge_bits != 32) throw user_error("option -Ed takes 8 or 32");
-        } else if (s == "-M") {
-            o.render.shadow_res = integer(a, i + 1, s);
-            ++i;
-        } else if (s == "-T") {
-            o.render.tolerance_px = number(a, i + 1, s);
-            ++i;
-        } else if (s == "-t") {
-            o.report = integer(a, i + 1, s);
-            ++i;
-        } else if (is_toggle(s, "-dv"))
-            o.render.shadows = toggle(s, 3, o.render.shadows);
-        else if (is_toggle(s, "-Rf"))
-            o.render.reflections = toggle(s, 3, o.render.reflections);
-        else if (is_toggle(s, "-Gz"))
-            o.gbuffer_zip = toggle(s, 3, o.gbuffer_zip);
-        else if (is_toggle(s, "-w"))
-            o.warnings = toggle(s, 2, o.warnings);
-        else if (s == "-defaults")
-            o.print_defaults = true;
-        else if (s == "-version")
-            o.print_version = true;
-        else {
-            bool done = false;
-            for (auto* k : kOne)
-                if (s == k) {
-                    o.ignored.push_back(s + " " + next());
-                    ++i;
-                    done = true;
-                    break;
-                }
-            if (!done && (s == "-me" || s == "-ma")) {
-                o.ignored.push_back(s + " " + next(1) + " " + next(2) + " " + next(3));
-                i += 3;
-                done = true;
-            }
-            for (auto* k : kToggles)
-                if (!done && is_toggle(s, k)) {
-                    o.ignored.push_back(s);
-                    done = true;
-                }
-            for (auto* k : kRefused)
-                if (!done && s == k)
-                    throw user_error("option " + s +
-                                     " is an rpict option snapshot does not support");
-            if (!done) throw user_error("unknown option \"" + s + "\"");
-        }
+        int used = parse_view_option(o.view, a, i, "");
+        if (used < 0) used = parse_table_option(head, a, i);
+        if (used < 0) used = parse_table_option(tail, a, i);
+        if (used < 0) used = parse_own_option(o, a, i);
+        if (used < 0) used = parse_rpict_option(o, a, i);
+        if (used < 0) throw user_error("unknown option \"" + s + "\"");
+        i += static_cast<size_t>(used);
     }
     if (o.print_defaults || o.print_version) return o;
     // Check everything against everything before any work.
@@ -199,6 +159,8 @@ SnapshotOptions parse_options(const std::vector<std::string>& a) {
         throw user_error("option -M takes 16 to 8192");
     if (!(o.render.tolerance_px > 0)) throw user_error("option -T needs a positive tolerance");
     if (o.edges.threshold < 0) throw user_error("option -Et needs a threshold of 0 or more");
+    if (o.edge_bits != 0 && o.edge_bits != 8 && o.edge_bits != 32)
+        throw user_error("option -Eb takes 8 or 32");
     if (o.scenes.empty()) throw user_error("no scene files given");
     std::string err = o.view.setup();
     if (!err.empty()) throw user_error("bad view: " + err);
@@ -207,7 +169,7 @@ SnapshotOptions parse_options(const std::vector<std::string>& a) {
     std::vector<std::string> outs;
     for (auto* p : {&o.preview, &o.edge_map, &o.gbuffer})
         if (!p->empty()) {
-            if (exists(*p))
+            if (file_exists(*p))
                 throw user_error("output \"" + *p + "\" exists; snapshot never writes over a file");
             for (auto& q : outs)
                 if (q == *p) throw user_error("\"" + *p + "\" named for two outputs");
@@ -219,59 +181,13 @@ SnapshotOptions parse_options(const std::vector<std::string>& a) {
     return o;
 }
 
-std::string defaults_text(const SnapshotOptions& o) {
-    std::ostringstream s;
-    const View& v = o.view;
-    char buf[256];
-    std::snprintf(buf, sizeof(buf), "-vt%c\t\t\t\t# view type\n", v.type);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-vp %f %f %f\t# view point\n", v.vp.x, v.vp.y, v.vp.z);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-vd %f %f %f\t# view direction\n", v.vdir.x, v.vdir.y,
-                  v.vdir.z);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-vu %f %f %f\t# view up\n", v.vup.x, v.vup.y, v.vup.z);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-vh %f\t\t\t# view horizontal size\n", v.horiz);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-vv %f\t\t\t# view vertical size\n", v.vert);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-vo %f\t\t\t# view fore clipping plane\n", v.vfore);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-va %f\t\t\t# view aft clipping plane\n", v.vaft);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-vs %f\t\t\t# view shift\n", v.hoff);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-vl %f\t\t\t# view lift\n", v.voff);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-x  %-8d\t\t# x resolution\n", o.xres);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-y  %-8d\t\t# y resolution\n", o.yres);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-pa %f\t\t\t# pixel aspect ratio\n", o.pixel_aspect);
-    s << buf;
-    const Color& a = o.render.ambient;
-    std::snprintf(buf, sizeof(buf), "-av %f %f %f\t# ambient value\n", a.r, a.g, a.b);
-    s << buf;
-    s << (o.render.shadows ? "-dv+" : "-dv-") << "\t\t\t\t# direct visibility (shadow maps)\n";
-    s << (o.render.reflections ? "-Rf+" : "-Rf-")
-      << "\t\t\t\t# reflections (planar mirrors, environment maps)\n";
-    std::snprintf(buf, sizeof(buf), "-M  %-8d\t\t# shadow map resolution\n", o.render.shadow_res);
-    s << buf;
-    std::snprintf(buf, sizeof(buf), "-T  %f\t\t# tessellation tolerance (pixels)\n",
-                  o.render.tolerance_px);
-    s << buf;
-    std::snprintf(buf, sizeof(buf),
-                  "-Et %f\t\t# edge threshold (ln luminance step; 0 = magnitude)\n",
-                  o.edges.threshold);
-    s << buf;
-    s << "-Es " << (o.edges.luminance ? "l" : "") << (o.edges.geometry ? "g" : "")
-      << "\t\t\t\t# edge sources (l: luminance, g: geometry)\n";
-    s << "-Ed " << o.edge_bits << "\t\t\t\t# edge map bits (8, 32; 0 = by format)\n";
-    s << (o.gbuffer_zip ? "-Gz+" : "-Gz-") << "\t\t\t\t# ZIP-compress the G-buffer\n";
-    s << "-t  " << o.report << "\t\t\t\t# report timings\n";
-    s << (o.warnings ? "-w+" : "-w-") << "\t\t\t\t# warning messages\n";
-    return s.str();
+std::string defaults_text(const SnapshotOptions& opt) {
+    SnapshotOptions o = opt; // the tables bind variables
+    std::string s = std::string("-vt") + o.view.type + "\t\t\t\t# view type\n" +
+                    view_defaults_text(o.view) + table_defaults(head_table(o));
+    s += std::string("-Es ") + (o.edges.luminance ? "l" : "") + (o.edges.geometry ? "g" : "") +
+         "\t\t\t\t# edge sources (l: luminance, g: geometry)\n";
+    return s + table_defaults(tail_table(o));
 }
 
 SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges,

@@ -19,7 +19,7 @@ struct SnapshotOptions {
     double pixel_aspect = 1;          // -pa
     RenderOptions render;             // -av -M -dv -Rf -T
     EdgeOptions edges;                // -Et -Es
-    int edge_bits = 0;                // -Ed 8|32 (0: by format)
+    int edge_bits = 0;                // -Eb 8|32 (0: by format)
     std::string preview;              // -o (standard output when no output is named)
     std::string edge_map;             // -E
     std::string gbuffer;              // -G

@@ -109,14 +109,13 @@ Options parse(const std::vector<std::string>& args, bool& done) {
             continue;
         }
         if (a == "-")
-            usage_error(std::string(kTool) +
-                        ": rays come on stdin; give the scene as .rad files, not -");
+            usage_error("rays come on stdin; give the scene as .rad files, not -");
         const size_t first = i;
-        int n = rt::parse_render_option(o.render, args, i, kTool);
+        int n = rt::parse_render_option(o.render, args, i);
         if (n < 0) {
             auto need = [&](int k) -> const std::string& {
                 if (i + k >= args.size())
-                    usage_error(std::string(kTool) + ": missing value for option " + a);
+                    usage_error("missing value for option " + a);
                 return args[i + k];
             };
             n = 0;
@@ -146,47 +145,45 @@ Options parse(const std::vector<std::string>& args, bool& done) {
                 // rtrace's output specification: letters after -o, one value each per ray.
                 const std::string spec = a.substr(2);
                 if (spec.empty())
-                    usage_error(std::string(kTool) + ": empty output specification -o");
+                    usage_error("empty output specification -o");
                 for (char c : spec)
                     if (c != 'v')
-                        usage_error(std::string(kTool) + ": output '" + std::string(1, c) +
+                        usage_error("output '" + std::string(1, c) +
                                     "' (in " + a + ") is not supported yet; only -ov (value)");
                 if (spec != "v")
-                    usage_error(std::string(kTool) + ": output specification " + a +
+                    usage_error("output specification " + a +
                                 " is not supported yet; only -ov");
             } else if (a.rfind("-f", 0) == 0 && a.size() >= 3 && a.size() <= 4) {
                 const char i_f = a[2], o_f = a.size() == 4 ? a[3] : a[2];
                 if (o_f == 'c' && format_letter(i_f))
-                    usage_error(std::string(kTool) + ": output format 'c' (RGBE, " + a +
+                    usage_error("output format 'c' (RGBE, " + a +
                                 ") is not supported yet");
                 if (!format_letter(i_f) || !format_letter(o_f))
-                    usage_error(std::string(kTool) + ": bad format " + a + " (-f[afd][afd])");
+                    usage_error("bad format " + a + " (-f[afd][afd])");
                 o.in_fmt = i_f;
                 o.out_fmt = o_f;
             } else if (a == "-n") {
-                char* end;
-                long v = std::strtol(need(1).c_str(), &end, 10);
-                if (*end || need(1).empty() || v < 1 || v > 1024)
-                    usage_error(std::string(kTool) + ": bad thread count \"" + need(1) + "\"");
-                o.threads = static_cast<int>(v);
+                auto v = rt::parse_int(need(1), 1, 1024);
+                if (!v) usage_error("bad thread count \"" + need(1) + "\"");
+                o.threads = static_cast<int>(*v);
                 n = 1;
             } else if (a == "-x" || a == "-y") {
-                usage_error(std::string(kTool) + ": option " + a +
+                usage_error("option " + a +
                             " (output resolution) is not supported yet");
             } else if (a.rfind("-I", 0) == 0) {
-                usage_error(std::string(kTool) + ": option " + a +
+                usage_error("option " + a +
                             " (irradiance at points) is not supported yet");
             } else if (a == "-e" || a == "-f" || a == "-P" || a == "-PP" || a == "-te" ||
                        a == "-ti" || a == "-tE" || a == "-tI") {
-                usage_error(std::string(kTool) + ": option " + a + " is not supported yet");
+                usage_error("option " + a + " is not supported yet");
             } else if (a == "-ap" || a == "-am" || a == "-ac" || a == "-aC") {
-                usage_error(std::string(kTool) + ": option " + a +
+                usage_error("option " + a +
                             " (photon mapping) is not supported yet");
             } else if (a == "-cs" || a == "-cw") {
-                usage_error(std::string(kTool) + ": option " + a +
+                usage_error("option " + a +
                             " (spectral rendering) is not supported yet");
             } else {
-                usage_error(std::string(kTool) + ": command line error at '" + a + "'");
+                usage_error("command line error at '" + a + "'");
             }
         }
         for (size_t k = first; k <= first + static_cast<size_t>(n); ++k)
@@ -243,7 +240,7 @@ class Input {
         for (;;) {
             ssize_t k = ::read(fd_, buf_, sizeof buf_);
             if (k < 0 && errno == EINTR) continue;
-            if (k < 0) throw rt::system_error(std::string(kTool) + ": cannot read rays from stdin");
+            if (k < 0) throw rt::system_error("cannot read rays from stdin");
             if (k == 0) {
                 eof_ = true;
                 return false;
@@ -394,7 +391,7 @@ class ValueWriter {
         while (off < buf_.size()) {
             ssize_t k = ::write(1, buf_.data() + off, buf_.size() - off);
             if (k < 0 && errno == EINTR) continue;
-            if (k < 0) throw rt::system_error(std::string(kTool) + ": write error");
+            if (k < 0) throw rt::system_error("write error");
             off += static_cast<size_t>(k);
         }
         buf_.clear();
@@ -448,17 +445,16 @@ int run(int argc, char** argv) {
     Options o = parse(rt::expand_option_args(argc, argv), done);
     if (done) return 0;
     if (o.scenes.empty())
-        usage_error(std::string(kTool) +
-                    ": no scene file given (qsrtrace reads .rad scene files; rays come on stdin)");
+        usage_error("no scene file given (qsrtrace reads .rad scene files; rays come on stdin)");
     for (auto& f : o.scenes) {
         std::ifstream in(f, std::ios::binary);
         if (!in)
-            throw rt::system_error(std::string(kTool) + ": cannot open scene file \"" + f + "\"");
+            throw rt::system_error("cannot open scene file \"" + f + "\"");
         char head[512] = {0};
         in.read(head, sizeof(head) - 1);
         std::string h(head, static_cast<size_t>(in.gcount()));
         if (h.rfind("#?RADIANCE", 0) == 0 && h.find("FORMAT=Radiance_octree") != std::string::npos)
-            usage_error(std::string(kTool) + ": fatal - " + f +
+            usage_error(f +
                         ": octrees made by stock oconv are not read yet; give the .rad scene files "
                         "instead");
     }

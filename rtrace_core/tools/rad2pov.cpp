@@ -577,8 +577,7 @@ std::string Converter::camera() {
     const rt::View& v = opt_.pic.view;
     std::ostringstream c;
     if (v.vfore > rt::kFtiny || v.vaft > rt::kFtiny)
-        throw rt::user_error(std::string(kTool) +
-                             ": fore and aft clipping (-vo, -va) have no POV-Ray counterpart");
+        throw rt::user_error("fore and aft clipping (-vo, -va) have no POV-Ray counterpart");
     if (v.type == 'v') {
         // Radiance's ray for image point (x, y) in [-.5, .5]: vdir + x hn hvec + y vn vvec, shifted
         // by
@@ -594,7 +593,7 @@ std::string Converter::camera() {
           << " right " << pvec(right) << " up " << pvec(up) << " }\n";
     } else {
         throw rt::user_error(
-            std::string(kTool) + ": view type -vt" + std::string(1, v.type) +
+            "view type -vt" + std::string(1, v.type) +
             " has no POV-Ray twin (rad2pov converts perspective -vtv and parallel -vtl views)");
     }
     return c.str();
@@ -643,16 +642,16 @@ std::string Converter::convert() {
 void write_new_file(const std::string& path, const std::string& text) {
     std::string tmp = path + ".rad2pov-" + std::to_string(getpid());
     std::FILE* f = std::fopen(tmp.c_str(), "w");
-    if (!f) throw rt::system_error(std::string(kTool) + ": cannot write \"" + tmp + "\"");
+    if (!f) throw rt::system_error("cannot write \"" + tmp + "\"");
     bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
     ok = std::fclose(f) == 0 && ok;
     if (!ok) {
         std::remove(tmp.c_str());
-        throw rt::system_error(std::string(kTool) + ": write error on \"" + path + "\"");
+        throw rt::system_error("write error on \"" + path + "\"");
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0) {
         std::remove(tmp.c_str());
-        throw rt::system_error(std::string(kTool) + ": cannot create \"" + path + "\"");
+        throw rt::system_error("cannot create \"" + path + "\"");
     }
 }
 
@@ -668,27 +667,25 @@ Options parse(int argc, char** argv) {
             continue;
         }
         size_t first = i;
-        int n = rt::parse_picture_option(o.pic, args, i, kTool);
-        if (n < 0) n = rt::parse_render_option(o.render, args, i, kTool);
+        int n = rt::parse_picture_option(o.pic, args, i);
+        if (n < 0) n = rt::parse_render_option(o.render, args, i);
         if (n < 0) {
             auto need = [&]() -> const std::string& {
                 if (i + 1 >= args.size())
-                    throw rt::user_error(std::string(kTool) + ": missing value for option " + a);
+                    throw rt::user_error("missing value for option " + a);
                 return args[i + 1];
             };
             if (a == "-A") {
-                char* end;
-                long v = std::strtol(need().c_str(), &end, 10);
-                if (*end || v < 1 || v > 64)
-                    throw rt::user_error(std::string(kTool) + ": bad area-light sample count \"" +
-                                         need() + "\" (1 to 64)");
-                o.light_samples = static_cast<int>(v);
+                auto v = rt::parse_int(need(), 1, 64);
+                if (!v)
+                    throw rt::user_error("bad area-light sample count \"" + need() + "\" (1 to 64)");
+                o.light_samples = static_cast<int>(*v);
                 n = 1;
             } else if (a == "-W") {
                 o.ini = need();
                 n = 1;
             } else {
-                throw rt::user_error(std::string(kTool) + ": command line error at '" + a + "'\n" +
+                throw rt::user_error("command line error at '" + a + "'\n" +
                                      kUsage);
             }
         }
@@ -697,11 +694,11 @@ Options parse(int argc, char** argv) {
         i += n;
     }
     if (o.scenes.empty())
-        throw rt::user_error(std::string(kTool) + ": no scene file given\n" + kUsage);
+        throw rt::user_error(std::string("no scene file given\n") + kUsage);
     if (std::string err = o.pic.view.setup(); !err.empty())
-        throw rt::user_error(std::string(kTool) + ": " + err);
+        throw rt::user_error(err);
     if (!o.ini.empty() && access(o.ini.c_str(), F_OK) == 0)
-        throw rt::user_error(std::string(kTool) + ": output file \"" + o.ini +
+        throw rt::user_error("output file \"" + o.ini +
                              "\" exists (rad2pov never overwrites)");
     return o;
 }
@@ -729,7 +726,7 @@ int run(int argc, char** argv) {
         write_new_file(o.ini, ini.str());
     }
     if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
-        throw rt::system_error(std::string(kTool) + ": write error on standard output");
+        throw rt::system_error("write error on standard output");
     return 0;
 }
 

@@ -93,7 +93,10 @@ TEST_CASE("Options: views, resolution fitted as rpict does, rpict options accept
 
 TEST_CASE("Options: errors name the option, before any work", "[options]") {
     CHECK(error_of({"snapshot", "-q", "x.rad"}) == "unknown option \"-q\"");
-    CHECK(error_of({"snapshot", "-x", "ten", "x.rad"}) == "bad number \"ten\" for option -x");
+    CHECK(error_of({"snapshot", "-x", "ten", "x.rad"}) == "bad integer \"ten\" for option -x");
+    CHECK(error_of({"snapshot", "-Eb", "16", "x.rad"}) == "option -Eb takes 8 or 32");
+    CHECK(error_of({"snapshot", "-Ed", "8", "x.rad"}) ==
+          "option -Ed is qsrpict's refinement contrast; snapshot's edge map bits are -Eb");
     CHECK(error_of({"snapshot", "-x"}) == "missing value for option -x");
     CHECK(error_of({"snapshot", "-Es", "q", "x.rad"}) ==
           "option -Es takes l (luminance), g (geometry) or lg, not \"q\"");
