@@ -5,14 +5,16 @@
 #include "rtrace_core/error.h"
 
 #include <cstdio>
+#include <functional>
 #include <new>
 #include <string>
 
 namespace rt {
+namespace {
 
-int tool_main(const char* tool, int (*run)(int, char**), int argc, char** argv) {
+int guarded(const char* tool, const std::function<int()>& run) {
     try {
-        return run(argc, argv);
+        return run();
     } catch (const Error& e) {
         std::string msg = e.what();
         for (const std::string& p : {std::string(tool) + ": ", std::string("fatal - ")})
@@ -26,6 +28,27 @@ int tool_main(const char* tool, int (*run)(int, char**), int argc, char** argv) 
         std::fprintf(stderr, "%s: internal error - %s\n", tool, e.what());
         return 3;
     }
+}
+
+} // namespace
+
+int tool_main(const char* tool, int (*run)(int, char**), int argc, char** argv) {
+    return guarded(tool, [&] { return run(argc, argv); });
+}
+
+int tool_main(const char* tool, int (*run)(const std::vector<std::string>&), int argc,
+              char** argv) {
+    return guarded(tool, [&] {
+        std::vector<std::string> args(argv, argv + argc);
+        if (!args.empty()) args[0] = tool;
+        return run(args);
+    });
+}
+
+void write_stdout(const std::string& data) {
+    std::fwrite(data.data(), 1, data.size(), stdout);
+    if (std::fflush(stdout) != 0 || std::ferror(stdout))
+        throw system_error("error writing standard output");
 }
 
 } // namespace rt

@@ -2,12 +2,13 @@
 // FLIP (LDR or HDR) and Yee's perceptual test as one table or as JSON.
 #include "recon/image_io.h"
 #include "recon/metrics.h"
+#include "rtrace_core/args.h"
 #include "rtrace_core/error.h"
+#include "rtrace_core/output_file.h"
 #include "rtrace_core/tool_main.h"
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -36,12 +37,9 @@ Options parse(const std::vector<std::string>& a) {
     for (size_t i = 1; i < a.size(); ++i) {
         const std::string& s = a[i];
         auto number = [&]() {
-            if (i + 1 >= a.size()) usage_error("option " + s + " needs a value");
-            const std::string& v = a[++i];
-            char* end = nullptr;
-            double d = std::strtod(v.c_str(), &end);
-            if (end == v.c_str() || *end) usage_error("bad value \"" + v + "\" for " + s);
-            return d;
+            double v = rt::real_arg(a, i);
+            ++i;
+            return v;
         };
         if (s == "-j")
             o.json = true;
@@ -56,17 +54,16 @@ Options parse(const std::vector<std::string>& a) {
         else if (s == "-yf")
             o.m.yee_fov = number();
         else if (s == "-n")
-            o.m.threads = static_cast<int>(number());
+            o.m.threads = rt::int_arg(a, i++);
         else if (s == "-ow")
             o.overwrite = true;
         else if (s == "-nf")
             o.m.flip = false;
         else if (s == "-ny")
             o.m.yee = false;
-        else if (s == "-E") {
-            if (i + 1 >= a.size()) usage_error("option -E needs a file");
-            o.map = a[++i];
-        } else if (s.size() > 1 && s[0] == '-')
+        else if (s == "-E")
+            o.map = rt::arg_value(a, i++);
+        else if (s.size() > 1 && s[0] == '-')
             usage_error("unknown option \"" + s + "\"");
         else
             files.push_back(s);
@@ -78,7 +75,7 @@ Options parse(const std::vector<std::string>& a) {
     o.tests.assign(files.begin() + 1, files.end());
     if (!o.map.empty() && o.tests.size() != 1) usage_error("-E needs exactly one test picture");
     if (!o.map.empty() && !o.m.flip) usage_error("-E writes the FLIP map: it cannot go with -nf");
-    if (!o.map.empty() && !o.overwrite && rt::recon::file_exists(o.map))
+    if (!o.map.empty() && !o.overwrite && rt::file_exists(o.map))
         throw rt::user_error(o.map + ": output exists (use -ow to replace it)");
     return o;
 }
@@ -202,10 +199,4 @@ int run(const std::vector<std::string>& args) {
 
 } // namespace
 
-int main(int argc, char** argv) {
-    return rt::tool_main(kTool, [](int ac, char** av) {
-        std::vector<std::string> args(av, av + ac);
-        args[0] = kTool;
-        return run(args);
-    }, argc, argv);
-}
+int main(int argc, char** argv) { return rt::tool_main(kTool, run, argc, argv); }

@@ -1,7 +1,9 @@
 // nconv.cpp: reconstructs a full picture from a sparse sample picture (normalized convolution).
 #include "recon/nconv.h"
 #include "recon/image_io.h"
+#include "rtrace_core/args.h"
 #include "rtrace_core/error.h"
+#include "rtrace_core/output_file.h"
 #include "rtrace_core/tool_main.h"
 #include "rtrace_core/picture.h"
 
@@ -41,75 +43,59 @@ bool is_radiance_name(const std::string& path) {
                                 "[sparse.hdr])");
 }
 
-double number(const std::vector<std::string>& a, size_t& i, const std::string& opt) {
-    if (i + 1 >= a.size()) usage_error("option " + opt + " needs a value");
-    const std::string& s = a[++i];
-    char* end = nullptr;
-    double v = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || *end) usage_error("bad value \"" + s + "\" for " + opt);
-    return v;
-}
-
 Options parse(const std::vector<std::string>& a) {
     Options o;
     for (size_t i = 1; i < a.size(); ++i) {
         const std::string& s = a[i];
+        size_t used = 1;
         if (s == "-M") {
-            if (i + 1 >= a.size()) usage_error("option -M needs a value");
-            o.nc.method = rt::recon::parse_method(a[++i]);
+            o.nc.method = rt::recon::parse_method(rt::arg_value(a, i));
         } else if (s == "-G") {
-            o.nc.sigma = number(a, i, s);
+            o.nc.sigma = rt::real_arg(a, i);
             if (o.nc.sigma < 0) usage_error("-G must not be negative");
         } else if (s == "-C") {
-            o.certainty = number(a, i, s);
+            o.certainty = rt::real_arg(a, i);
             if (!(o.certainty > 0)) usage_error("-C must be positive");
         } else if (s == "-E") {
-            o.nc.depth_tolerance = number(a, i, s);
-            o.nc.normal_tolerance = number(a, i, s);
-            o.nc.albedo_tolerance = number(a, i, s);
+            o.nc.depth_tolerance = rt::real_arg(a, i, 1);
+            o.nc.normal_tolerance = rt::real_arg(a, i, 2);
+            o.nc.albedo_tolerance = rt::real_arg(a, i, 3);
+            used = 3;
             if (!(o.nc.depth_tolerance > 0 && o.nc.normal_tolerance > 0 &&
                   o.nc.albedo_tolerance > 0))
                 usage_error("-E tolerances must be positive");
-        } else if (s == "-g") {
-            if (i + 1 >= a.size()) usage_error("option -g needs a file");
-            o.gbuffer = a[++i];
-        } else if (s == "-e") {
-            if (i + 1 >= a.size()) usage_error("option -e needs a file");
-            o.edges = a[++i];
+        } else if (s == "-g" || s == "-e" || s == "-o") {
+            (s == "-g" ? o.gbuffer : s == "-e" ? o.edges : o.output) = rt::arg_value(a, i);
         } else if (s == "-et") {
-            o.nc.edge_threshold = number(a, i, s);
+            o.nc.edge_threshold = rt::real_arg(a, i);
             if (!(o.nc.edge_threshold >= 0)) usage_error("-et must not be negative");
         } else if (s == "-ew") {
-            o.nc.edge_weight = number(a, i, s);
+            o.nc.edge_weight = rt::real_arg(a, i);
             if (!(o.nc.edge_weight >= 0)) usage_error("-ew must not be negative");
         } else if (s == "-n") {
-            double n = number(a, i, s);
-            if (n < 1 || n != static_cast<int>(n)) usage_error("-n needs a positive whole number");
-            o.nc.threads = static_cast<int>(n);
-        } else if (s == "-o") {
-            if (i + 1 >= a.size()) usage_error("option -o needs a file");
-            o.output = a[++i];
-        } else if (s == "-ow") {
-            o.overwrite = true;
-        } else if (s == "-L") {
-            o.nc.log_domain = true;
-        } else if (s == "-F") {
-            o.nc.first_order = true;
-        } else if (s == "-F-") {
-            o.nc.first_order = false;
-        } else if (s == "-L-") {
-            o.nc.log_domain = false;
-        } else if (s == "-t") {
-            o.report = true;
-        } else if (s == "-defaults") {
-            o.defaults = true;
-        } else if (s.size() > 1 && s[0] == '-') {
-            usage_error("unknown option \"" + s + "\"");
-        } else if (o.input.empty()) {
-            o.input = s;
+            o.nc.threads = rt::int_arg(a, i);
+            if (o.nc.threads < 1) usage_error("-n needs a positive whole number");
         } else {
-            usage_error("more than one input picture");
+            used = 0;
+            if (s == "-ow") {
+                o.overwrite = true;
+            } else if (s == "-L" || s == "-L-") {
+                o.nc.log_domain = s == "-L";
+            } else if (s == "-F" || s == "-F-") {
+                o.nc.first_order = s == "-F";
+            } else if (s == "-t") {
+                o.report = true;
+            } else if (s == "-defaults") {
+                o.defaults = true;
+            } else if (s.size() > 1 && s[0] == '-') {
+                usage_error("unknown option \"" + s + "\"");
+            } else if (o.input.empty()) {
+                o.input = s;
+            } else {
+                usage_error("more than one input picture");
+            }
         }
+        i += used;
     }
     if (o.certainty > 0) {
         if (o.nc.method == rt::recon::Method::VariableScale)
@@ -126,7 +112,7 @@ Options parse(const std::vector<std::string>& a) {
         o.gbuffer.clear();
         o.edges.clear();
     }
-    if (!o.output.empty() && !o.overwrite && rt::recon::file_exists(o.output))
+    if (!o.output.empty() && !o.overwrite && rt::file_exists(o.output))
         throw rt::user_error(o.output + ": output exists (use -ow to replace it)");
     return o;
 }
@@ -197,9 +183,7 @@ int run(const std::vector<std::string>& args) {
     }
     const double t_recon = since(t1);
     const auto t2 = Clock::now();
-    std::string command;
-    for (size_t i = 0; i < args.size(); ++i)
-        command += (i ? " " : "") + args[i];
+    const std::string command = rt::join_args(args);
     out.header.lines.push_back(command);
     if (o.output.empty()) {
         std::ios::sync_with_stdio(false);
@@ -224,10 +208,4 @@ int run(const std::vector<std::string>& args) {
 
 } // namespace
 
-int main(int argc, char** argv) {
-    return rt::tool_main(kTool, [](int ac, char** av) {
-        std::vector<std::string> args(av, av + ac);
-        args[0] = kTool;
-        return run(args);
-    }, argc, argv);
-}
+int main(int argc, char** argv) { return rt::tool_main(kTool, run, argc, argv); }

@@ -2,12 +2,13 @@
 // nconv before qsrpict exists): uniform random, or a quadtree over the picture's own edges.
 #include "recon/image_io.h"
 #include "recon/sampling.h"
+#include "rtrace_core/args.h"
 #include "rtrace_core/error.h"
+#include "rtrace_core/output_file.h"
 #include "rtrace_core/tool_main.h"
 #include "rtrace_core/picture.h"
 
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -29,18 +30,14 @@ int run(const std::vector<std::string>& a) {
     bool overwrite = false;
     for (size_t i = 1; i < a.size(); ++i) {
         const std::string& s = a[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= a.size()) usage_error("option " + s + " needs a value");
-            return a[++i];
-        };
+        auto value = [&]() -> std::string { return rt::arg_value(a, i++); };
         if (s == "-R" || s == "-Q") {
             quadtree = s == "-Q";
             std::string v = value();
-            char* end = nullptr;
-            fraction = std::strtod(v.c_str(), &end);
-            if (*end || !(fraction > 0 && fraction <= 1)) usage_error("bad fraction \"" + v + "\"");
+            fraction = rt::parse_real(v).value_or(-1);
+            if (!(fraction > 0 && fraction <= 1)) usage_error("bad fraction \"" + v + "\"");
         } else if (s == "-seed") {
-            seed = static_cast<unsigned>(std::strtoul(value().c_str(), nullptr, 10));
+            seed = static_cast<unsigned>(rt::int_arg(a, i++, 1, 0, 2147483647));
         } else if (s == "-o") {
             output = value();
         } else if (s == "-ow") {
@@ -55,7 +52,7 @@ int run(const std::vector<std::string>& a) {
     }
     if (fraction < 0) usage_error("give -R or -Q");
     if (input.empty()) usage_error("no input picture");
-    if (!output.empty() && !overwrite && rt::recon::file_exists(output))
+    if (!output.empty() && !overwrite && rt::file_exists(output))
         throw rt::user_error(output + ": output exists (use -ow to replace it)");
 
     rt::Picture full;
@@ -74,9 +71,7 @@ int run(const std::vector<std::string>& a) {
                                        full.width, full.height, fraction)
             : rt::recon::random_mask(full.width, full.height, fraction, seed);
     rt::Picture sparse = rt::recon::make_sparse(full, mask);
-    std::string command;
-    for (size_t i = 0; i < a.size(); ++i)
-        command += (i ? " " : "") + a[i];
+    const std::string command = rt::join_args(a);
     // The command goes before SAMPLED_PIXELS=, which make_sparse put last.
     sparse.header.lines.insert(sparse.header.lines.end() - 1, command);
     if (output.empty()) {
@@ -90,10 +85,4 @@ int run(const std::vector<std::string>& a) {
 
 } // namespace
 
-int main(int argc, char** argv) {
-    return rt::tool_main(kTool, [](int ac, char** av) {
-        std::vector<std::string> args(av, av + ac);
-        args[0] = kTool;
-        return run(args);
-    }, argc, argv);
-}
+int main(int argc, char** argv) { return rt::tool_main(kTool, run, argc, argv); }

@@ -1,13 +1,15 @@
 // pcompare.cpp: prints the fair comparison of a test picture against a reference picture
 // (channel means, their relative difference, rRMS at full resolution and of 4x4 block means) and,
 // given limits, exits 1 when the test picture is outside them (for tests and Makefiles).
+#include "rtrace_core/args.h"
 #include "rtrace_core/error.h"
 #include "rtrace_core/picture_stats.h"
+#include "rtrace_core/tool_main.h"
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 
 namespace {
@@ -22,9 +24,7 @@ void usage() {
                  "reference mean\n");
 }
 
-} // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
     double max_mean = -1, max_r4 = -1, max_r4c = -1;
     int i = 1;
     for (; i < argc && argv[i][0] == '-' && argv[i][1]; ++i) {
@@ -32,12 +32,9 @@ int main(int argc, char** argv) {
             usage();
             return 1;
         }
-        char* end;
-        double v = std::strtod(argv[i + 1], &end);
-        if (*end) {
-            std::fprintf(stderr, "pcompare: fatal - bad number \"%s\"\n", argv[i + 1]);
-            return 1;
-        }
+        const std::optional<double> value = rt::parse_real(argv[i + 1]);
+        if (!value) throw rt::user_error("bad number \"" + std::string(argv[i + 1]) + "\"");
+        const double v = *value;
         if (!std::strcmp(argv[i], "-m"))
             max_mean = v;
         else if (!std::strcmp(argv[i], "-r"))
@@ -54,43 +51,42 @@ int main(int argc, char** argv) {
         usage();
         return 1;
     }
-    try {
-        rt::Picture a = rt::read_picture_file(argv[i]);
-        rt::Picture b = rt::read_picture_file(argv[i + 1]);
-        rt::RefComparison c = rt::compare_to_reference(a, b);
-        std::printf("ref mean   %.4g %.4g %.4g\n", c.ref_mean[0], c.ref_mean[1], c.ref_mean[2]);
-        std::printf("test mean  %.4g %.4g %.4g\n", c.test_mean[0], c.test_mean[1], c.test_mean[2]);
-        std::printf("mean diff  %+.2f%% %+.2f%% %+.2f%%\n", 100 * c.mean_rel_diff[0],
-                    100 * c.mean_rel_diff[1], 100 * c.mean_rel_diff[2]);
-        std::printf("rrms %.4f  rrms4 %.4f  rrms4_clamped %.4f%s\n", c.rrms, c.rrms4,
-                    c.rrms4_clamped, c.has_nan ? "  (NaN/Inf/negative values!)" : "");
-        bool fail = c.has_nan;
-        std::string why = c.has_nan ? "NaN, Inf or negative values" : "";
-        for (int k = 0; k < 3; ++k)
-            if (max_mean >= 0 && std::fabs(c.mean_rel_diff[k]) > max_mean) {
-                fail = true;
-                why = "channel mean differs by more than the limit";
-            }
-        for (int k = 0; k < 3; ++k)
-            if (max_mean >= 0 && c.ref_mean[k] == 0 && c.test_mean[k] > 1e-9) {
-                fail = true;
-                why = "reference is black, test is not";
-            }
-        if (max_r4 >= 0 && c.rrms4 > max_r4) {
+    rt::Picture a = rt::read_picture_file(argv[i]);
+    rt::Picture b = rt::read_picture_file(argv[i + 1]);
+    rt::RefComparison c = rt::compare_to_reference(a, b);
+    std::printf("ref mean   %.4g %.4g %.4g\n", c.ref_mean[0], c.ref_mean[1], c.ref_mean[2]);
+    std::printf("test mean  %.4g %.4g %.4g\n", c.test_mean[0], c.test_mean[1], c.test_mean[2]);
+    std::printf("mean diff  %+.2f%% %+.2f%% %+.2f%%\n", 100 * c.mean_rel_diff[0],
+                100 * c.mean_rel_diff[1], 100 * c.mean_rel_diff[2]);
+    std::printf("rrms %.4f  rrms4 %.4f  rrms4_clamped %.4f%s\n", c.rrms, c.rrms4,
+                c.rrms4_clamped, c.has_nan ? "  (NaN/Inf/negative values!)" : "");
+    bool fail = c.has_nan;
+    std::string why = c.has_nan ? "NaN, Inf or negative values" : "";
+    for (int k = 0; k < 3; ++k)
+        if (max_mean >= 0 && std::fabs(c.mean_rel_diff[k]) > max_mean) {
             fail = true;
-            why = "rrms4 above the limit";
+            why = "channel mean differs by more than the limit";
         }
-        if (max_r4c >= 0 && c.rrms4_clamped > max_r4c) {
+    for (int k = 0; k < 3; ++k)
+        if (max_mean >= 0 && c.ref_mean[k] == 0 && c.test_mean[k] > 1e-9) {
             fail = true;
-            why = "rrms4_clamped above the limit";
+            why = "reference is black, test is not";
         }
-        if (fail) {
-            std::printf("FAIL: %s\n", why.c_str());
-            return 1;
-        }
-        return 0;
-    } catch (const rt::Error& e) {
-        std::fprintf(stderr, "pcompare: fatal - %s\n", e.what());
-        return e.exit_code();
+    if (max_r4 >= 0 && c.rrms4 > max_r4) {
+        fail = true;
+        why = "rrms4 above the limit";
     }
+    if (max_r4c >= 0 && c.rrms4_clamped > max_r4c) {
+        fail = true;
+        why = "rrms4_clamped above the limit";
+    }
+    if (fail) {
+        std::printf("FAIL: %s\n", why.c_str());
+        return 1;
+    }
+    return 0;
 }
+
+} // namespace
+
+int main(int argc, char** argv) { return rt::tool_main("pcompare", run, argc, argv); }

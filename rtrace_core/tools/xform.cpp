@@ -2,28 +2,27 @@
 #include "rtrace_core/error.h"
 #include "rtrace_core/scene_lexer.h"
 #include "rtrace_core/scene_tools.h"
+#include "rtrace_core/tool_main.h"
 
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <string>
 #include <vector>
 
-int main(int argc, char** argv) {
-    std::vector<std::string> av(argv, argv + argc);
+namespace {
+
+int run(int argc, char** argv) {
     std::string out;
     try {
-        rt::xform(av, nullptr, out, rt::executable_dir());
-    } catch (const rt::Error& e) {
+        rt::xform(std::vector<std::string>(argv, argv + argc), nullptr, out, rt::executable_dir());
+    } catch (const rt::Error&) {
         std::fwrite(out.data(), 1, out.size(), stdout); // what it wrote before failing, as stock
         std::fflush(stdout);
-        std::fprintf(stderr, "xform: fatal - %s\n", e.what());
-        return e.exit_code();
+        throw;
     }
-    std::fwrite(out.data(), 1, out.size(), stdout);
-    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-        std::fprintf(stderr, "xform: fatal - error writing standard output: %s\n", std::strerror(errno));
-        return 2;
-    }
+    rt::write_stdout(out);
     return 0;
 }
+
+} // namespace
+
+int main(int argc, char** argv) { return rt::tool_main("xform", run, argc, argv); }
