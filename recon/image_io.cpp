@@ -11,8 +11,6 @@
 #include <cstdio>
 #include <fstream>
 
-#include <sys/stat.h>
-#include <unistd.h>
 
 namespace rt::recon {
 
@@ -21,11 +19,6 @@ bool is_radiance_file(const std::string& path) {
     char magic[2] = {0, 0};
     in.read(magic, 2);
     return in.gcount() == 2 && magic[0] == '#' && magic[1] == '?';
-}
-
-bool file_exists(const std::string& path) {
-    struct stat st;
-    return ::stat(path.c_str(), &st) == 0;
 }
 
 Image read_image(const std::string& path) {

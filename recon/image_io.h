@@ -54,7 +54,4 @@ inline float srgb_decode(float c) {
     return std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
-// True if the path exists (any kind of file).
-bool file_exists(const std::string& path);
-
 } // namespace rt::recon

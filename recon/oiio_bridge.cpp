@@ -4,6 +4,7 @@
 #include "recon/oiio_api.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/output_file.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -14,19 +15,12 @@
 #include <cstdio>
 #include <cstring>
 
-#include <sys/stat.h>
-#include <unistd.h>
 
 namespace rt::recon {
 
 namespace {
 
 using namespace OIIO;
-
-bool exists(const std::string& path) {
-    struct stat st;
-    return ::stat(path.c_str(), &st) == 0;
-}
 
 std::vector<float> push_pull(const Picture& p, int threads) {
     ImageSpec spec(p.width, p.height, 4, TypeDesc::FLOAT);
@@ -48,7 +42,7 @@ std::vector<float> push_pull(const Picture& p, int threads) {
 }
 
 GBuffer read_gbuffer(const std::string& path) {
-    if (!exists(path))
+    if (!file_exists(path))
         throw Error(ErrorKind::System, path + ": cannot open: " + std::strerror(ENOENT));
     ImageBuf buf(path);
     if (!buf.read(0, 0, true, TypeDesc::FLOAT))
@@ -85,7 +79,7 @@ GBuffer read_gbuffer(const std::string& path) {
 }
 
 Image read_image(const std::string& path) {
-    if (!exists(path))
+    if (!file_exists(path))
         throw Error(ErrorKind::System, path + ": cannot open: " + std::strerror(ENOENT));
     auto in = ImageInput::open(path);
     if (!in) {
@@ -126,21 +120,15 @@ void write_image_file(const std::string& path, int width, int height, int channe
         for (float& v : buf)
             v = srgb_encode(v);
     // The plugin is chosen from the real name; the temporary only has to be in the same place.
-    std::string tmp = path + ".tmp" + std::to_string(getpid());
+    OutputFile file(path);
+    const std::string& tmp = file.temp_path();
     if (!out->open(tmp, spec))
         throw Error(ErrorKind::System, path + ": cannot create: " + out->geterror());
     bool ok = out->write_image(TypeDesc::FLOAT, buf.data());
     std::string err = ok ? "" : out->geterror();
     ok = out->close() && ok;
-    if (!ok) {
-        std::remove(tmp.c_str());
-        throw Error(ErrorKind::System, path + ": write error: " + err);
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::string why = std::strerror(errno);
-        std::remove(tmp.c_str());
-        throw Error(ErrorKind::System, path + ": cannot rename " + tmp + " into place: " + why);
-    }
+    if (!ok) throw Error(ErrorKind::System, path + ": write error: " + err);
+    file.commit();
 }
 
 long yee_failures(const Image& t, const Image& r, double luminance, double fov, int threads) {

@@ -5,6 +5,7 @@
 
 #include "rtrace_core/error.h"
 #include "rtrace_core/oiio/oiio_module.h"
+#include "rtrace_core/output_file.h"
 #include "rtrace_core/picture.h"
 #include "rtrace_core/scene_lexer.h"
 
@@ -245,8 +246,7 @@ void write_native(Native kind, const std::string& path, int w, int h, int nch, c
 } // namespace
 
 Guide read_guide(const std::string& path) {
-    struct stat st;
-    if (::stat(path.c_str(), &st) != 0) throw system_error(path + ": cannot open guide");
+    if (!file_exists(path)) throw system_error(path + ": cannot open guide");
     Guide g;
     if (is_radiance(path)) {
         Picture p = read_picture_file(path);
@@ -292,38 +292,23 @@ void check_image_name(const std::string& path) {
 
 void write_image_file(const std::string& path, int width, int height, int channels,
                       const std::vector<float>& data, const std::string& software, PixelType type, int alpha) {
-    struct stat st;
-    if (::stat(path.c_str(), &st) == 0) throw Error(ErrorKind::User, path + ": exists (never overwritten)");
+    if (file_exists(path)) throw Error(ErrorKind::User, path + ": exists (never overwritten)");
     if (data.size() != static_cast<size_t>(width) * height * channels)
         throw Error(ErrorKind::Internal, path + ": image data of the wrong size");
-    // The temporary keeps the extension: the format goes by it.
-    const size_t slash = path.find_last_of('/');
-    const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
-    const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-    const std::string tmp = dir + ".tmp-" + std::to_string(getpid()) + "-" + base;
+    OutputFile file(path); // the temporary keeps the extension: the format goes by it
+    const std::string& tmp = file.temp_path();
     const Native kind = native_writer(path);
-    try {
-        if (kind != Native::None) {
-            write_native(kind, tmp, width, height, channels, data, software, type);
-        } else {
-            const OiioModule& m = need_oiio(path);
-            const int t = type == PixelType::UInt8 ? QSR_PIXEL_UINT8 : type == PixelType::UInt16 ? QSR_PIXEL_UINT16
-                          : type == PixelType::Float ? QSR_PIXEL_FLOAT : QSR_PIXEL_AUTO;
-            char err[512] = "";
-            if (m.write(tmp.c_str(), width, height, channels, data.data(), t, alpha, software.c_str(), err, sizeof err) != 0)
-                throw Error(ErrorKind::System, path + ": cannot write image (" + err + ")");
-        }
-    } catch (...) {
-        std::remove(tmp.c_str());
-        throw;
+    if (kind != Native::None) {
+        write_native(kind, tmp, width, height, channels, data, software, type);
+    } else {
+        const OiioModule& m = need_oiio(path);
+        const int t = type == PixelType::UInt8 ? QSR_PIXEL_UINT8 : type == PixelType::UInt16 ? QSR_PIXEL_UINT16
+                      : type == PixelType::Float ? QSR_PIXEL_FLOAT : QSR_PIXEL_AUTO;
+        char err[512] = "";
+        if (m.write(tmp.c_str(), width, height, channels, data.data(), t, alpha, software.c_str(), err, sizeof err) != 0)
+            throw Error(ErrorKind::System, path + ": cannot write image (" + err + ")");
     }
-    // link() fails where the target appeared meanwhile: still never a clobber.
-    if (::link(tmp.c_str(), path.c_str()) != 0) {
-        Error e = system_error(path + ": cannot write image");
-        std::remove(tmp.c_str());
-        throw e;
-    }
-    std::remove(tmp.c_str());
+    file.commit(false); // a file that appeared meanwhile is still never replaced
 }
 
 } // namespace rt

@@ -6,6 +6,8 @@
 #include "rtrace_core/picture.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/output_file.h"
+#include "rtrace_core/threads.h"
 
 #include <algorithm>
 #include <atomic>
@@ -556,15 +558,7 @@ void write_picture(std::ostream& out, const Picture& pic) {
                                 pic.width, scan.data(), buf);
         }
     };
-    if (nthreads == 1) {
-        work();
-    } else {
-        std::vector<std::thread> pool;
-        for (int t = 0; t < nthreads; ++t)
-            pool.emplace_back(work);
-        for (auto& t : pool)
-            t.join();
-    }
+    run_threads(nthreads, work);
     for (const auto& c : chunks)
         out.write(c.data(), static_cast<std::streamsize>(c.size()));
     out.flush();
@@ -572,16 +566,8 @@ void write_picture(std::ostream& out, const Picture& pic) {
 }
 
 void write_picture_file(const std::string& path, const Picture& pic) {
-    // A temporary name in the same directory, so the rename is atomic.
-    std::string tmp;
-    int fd = -1;
-    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-        tmp = path + ".tmp" + std::to_string(getpid()) + "_" + std::to_string(attempt);
-        fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0666);
-        if (fd < 0 && errno != EEXIST) throw system_error(path + ": cannot create");
-    }
-    if (fd < 0) throw system_error(path + ": cannot create a temporary file");
-    ::close(fd);
+    OutputFile file(path);
+    const std::string& tmp = file.temp_path();
     try {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) throw system_error(tmp + ": cannot open");
@@ -589,15 +575,10 @@ void write_picture_file(const std::string& path, const Picture& pic) {
         out.close();
         if (!out) throw Error(ErrorKind::System, tmp + ": write error");
     } catch (const Error& e) {
-        ::unlink(tmp.c_str());
         if (e.kind() == ErrorKind::System) throw Error(ErrorKind::System, path + ": " + e.what());
         throw;
     }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        Error e = system_error(path + ": cannot rename " + tmp + " into place");
-        ::unlink(tmp.c_str());
-        throw e;
-    }
+    file.commit();
 }
 
 } // namespace rt

@@ -3,6 +3,7 @@
 #include "snapshot/outputs.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/output_file.h"
 #include "rtrace_core/picture.h"
 #include "rtrace_core/scene_lexer.h"
 #include "snapshot/oiio_writer.h"
@@ -61,21 +62,6 @@ PictureHeader radiance_header(const OutputInfo& info) {
     return h;
 }
 
-std::string temp_name(const std::string& path) {
-    auto slash = path.rfind('/');
-    std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
-    std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-    return dir + "." + base + ".snapshot-" + std::to_string(getpid()) + ".tmp";
-}
-
-void finish(const std::string& tmp, const std::string& path) {
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        Error e = system_error("cannot rename the finished \"" + path + "\" into place");
-        std::remove(tmp.c_str());
-        throw e;
-    }
-}
-
 Picture to_picture(const std::vector<float>& rgb, int w, int h, const OutputInfo& info) {
     Picture p;
     p.width = w;
@@ -95,7 +81,8 @@ struct ExrChannel {
 
 void write_exr(const std::string& path, const std::vector<ExrChannel>& channels, int w, int h,
                const OutputInfo& info, bool zip) {
-    std::string tmp = temp_name(path);
+    OutputFile out(path);
+    const std::string& tmp = out.temp_path();
     try {
         // Threads only pay for compression: uncompressed lines are copies, and starting the pool
         // costs more than they would save.
@@ -118,10 +105,9 @@ void write_exr(const std::string& path, const std::vector<ExrChannel>& channels,
         file.setFrameBuffer(fb);
         file.writePixels(h);
     } catch (const std::exception& e) {
-        std::remove(tmp.c_str());
         throw Error(ErrorKind::System, "cannot write \"" + path + "\": " + e.what());
     }
-    finish(tmp, path);
+    out.commit();
 }
 
 void write_exr(const std::string& path, const std::vector<float>& px, int w, int h,
@@ -134,7 +120,8 @@ void write_exr(const std::string& path, const std::vector<float>& px, int w, int
 
 void write_png(const std::string& path, const std::vector<float>& px, int w, int h, int nch,
                const OutputInfo& info) {
-    std::string tmp = temp_name(path);
+    OutputFile file(path);
+    const std::string& tmp = file.temp_path();
     FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) throw system_error("cannot write \"" + path + "\"");
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -143,7 +130,6 @@ void write_png(const std::string& path, const std::vector<float>& px, int w, int
     if (!png || !pi || setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &pi);
         std::fclose(f);
-        std::remove(tmp.c_str());
         throw Error(ErrorKind::System, "cannot write \"" + path + "\": libpng failed");
     }
     png_init_io(png, f);
@@ -173,10 +159,9 @@ void write_png(const std::string& path, const std::vector<float>& px, int w, int
     png_destroy_write_struct(&png, &pi);
     if (std::fclose(f) != 0) {
         Error e = system_error("cannot write \"" + path + "\"");
-        std::remove(tmp.c_str());
         throw e;
     }
-    finish(tmp, path);
+    file.commit();
 }
 
 using OiioWrite = decltype(&qsr_snapshot_oiio_write);
@@ -198,7 +183,8 @@ OiioWrite oiio_writer() {
 // cheap guide formats qsrpict reads without OpenImageIO, whose loading alone costs 0.2-0.3 s.
 void write_pnm(const std::string& path, const std::vector<float>& px, int w, int h, int nch, bool pfm,
                const OutputInfo& info) {
-    std::string tmp = temp_name(path);
+    OutputFile file(path);
+    const std::string& tmp = file.temp_path();
     FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) throw system_error("cannot write \"" + tmp + "\"");
     bool ok;
@@ -220,10 +206,9 @@ void write_pnm(const std::string& path, const std::vector<float>& px, int w, int
     }
     if (std::fclose(f) != 0) ok = false;
     if (!ok) {
-        std::remove(tmp.c_str());
         throw system_error("cannot write \"" + path + "\"");
     }
-    finish(tmp, path);
+    file.commit();
 }
 
 // Writes `px` (float, channels per pixel, top row first) in the format the name says.
@@ -239,7 +224,8 @@ void write_image(const std::string& path, const std::vector<float>& px, int w, i
     if (e == "png")
         throw user_error("\"" + path +
                          "\": PNG holds no floating-point values (use .exr, .tif or .pfm)");
-    std::string tmp = temp_name(path);
+    OutputFile file(path);
+    const std::string& tmp = file.temp_path();
     std::vector<const char*> names;
     for (auto& c : channels)
         names.push_back(c.c_str());
@@ -247,10 +233,9 @@ void write_image(const std::string& path, const std::vector<float>& px, int w, i
     if (oiio_writer()(path.c_str(), tmp.c_str(), px.data(), w, h, static_cast<int>(channels.size()),
                       names.data(), uint8 ? 1 : 0, info.command.c_str(), info.view.c_str(),
                       info.pixel_aspect, err, sizeof(err)) != 0) {
-        std::remove(tmp.c_str());
         throw Error(ErrorKind::System, "cannot write \"" + path + "\": " + err);
     }
-    finish(tmp, path);
+    file.commit();
 }
 
 } // namespace

@@ -2,6 +2,7 @@
 // stdin, their values on stdout, in input order whatever the thread count, with rtrace's options
 // and defaults for what the core supports (-h, -ov, -f[afd][afd], -ld, -n and the rendering
 // options).
+#include "rtrace_core/threads.h"
 #include "rtrace_core/tool_main.h"
 #include "rtrace_core/error.h"
 #include "rtrace_core/frame.h"
@@ -536,15 +537,7 @@ int run(int argc, char** argv) {
         };
         const int nt = static_cast<int>(
             std::min<size_t>(static_cast<size_t>(threads), (batch.size() + 15) / 16));
-        if (nt <= 1) {
-            work();
-        } else {
-            std::vector<std::thread> pool;
-            for (int t = 0; t < nt; ++t)
-                pool.emplace_back(work);
-            for (auto& t : pool)
-                t.join();
-        }
+        rt::run_threads(nt, work);
         if (failure) std::rethrow_exception(failure);
         for (const rt::Color& c : values)
             out.put(c);

@@ -20,6 +20,7 @@
 // L, area A; its own cosine comes from a spotlight of tightness 1 aimed along its normal), L r^2 /
 // (2 D^2) for a sphere and L Omega / pi for a distant source makes the two pictures equal for
 // Lambertian surfaces.
+#include "rtrace_core/output_file.h"
 #include "rtrace_core/tool_main.h"
 #include "rtrace_core/error.h"
 #include "rtrace_core/options.h"
@@ -640,19 +641,13 @@ std::string Converter::convert() {
 }
 
 void write_new_file(const std::string& path, const std::string& text) {
-    std::string tmp = path + ".rad2pov-" + std::to_string(getpid());
-    std::FILE* f = std::fopen(tmp.c_str(), "w");
-    if (!f) throw rt::system_error("cannot write \"" + tmp + "\"");
+    rt::OutputFile file(path);
+    std::FILE* f = std::fopen(file.temp_path().c_str(), "w");
+    if (!f) throw rt::system_error("cannot write \"" + file.temp_path() + "\"");
     bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
     ok = std::fclose(f) == 0 && ok;
-    if (!ok) {
-        std::remove(tmp.c_str());
-        throw rt::system_error("write error on \"" + path + "\"");
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::remove(tmp.c_str());
-        throw rt::system_error("cannot create \"" + path + "\"");
-    }
+    if (!ok) throw rt::system_error("write error on \"" + path + "\"");
+    file.commit(false);
 }
 
 Options parse(int argc, char** argv) {
@@ -697,7 +692,7 @@ Options parse(int argc, char** argv) {
         throw rt::user_error(std::string("no scene file given\n") + kUsage);
     if (std::string err = o.pic.view.setup(); !err.empty())
         throw rt::user_error(err);
-    if (!o.ini.empty() && access(o.ini.c_str(), F_OK) == 0)
+    if (!o.ini.empty() && rt::file_exists(o.ini))
         throw rt::user_error("output file \"" + o.ini +
                              "\" exists (rad2pov never overwrites)");
     return o;
