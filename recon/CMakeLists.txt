@@ -1,16 +1,5 @@
 # recon: nconv and the image metrics; the maths lives in the `recon` library the tests reach.
-# Debian 12's OpenImageIO CMake config lists /usr/include/opencv4, which is not installed (OIIO's
-# headers need none of it); drop it so that CMake accepts the imported target.
-get_target_property(_oiio_alias OpenImageIO::OpenImageIO ALIASED_TARGET)
-if(NOT _oiio_alias)
-  foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
-    get_target_property(_dirs OpenImageIO::OpenImageIO ${_prop})
-    if(_dirs)
-      list(FILTER _dirs EXCLUDE REGEX "opencv4")
-      set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${_prop} "${_dirs}")
-    endif()
-  endforeach()
-endif()
+# (rtrace_core/oiio/CMakeLists.txt makes OpenImageIO's imported target usable on Debian 12.)
 
 # The maths, free of OpenImageIO: everything it needs from OIIO goes through oiio_api(). Compiled
 # once, into both libraries below. The filter's inner loops are where nconv's time goes; -O3

@@ -7,13 +7,13 @@
 #include "rtrace_core/oiio/oiio_module.h"
 #include "rtrace_core/output_file.h"
 #include "rtrace_core/picture.h"
+#include "rtrace_core/plugin.h"
 #include "rtrace_core/scene_lexer.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <dlfcn.h>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -49,22 +49,16 @@ const OiioModule& oiio() {
     std::call_once(once, [] {
         // Next to the executable (an installed layout and the build's bin/), else where it was built.
         std::string tried;
-        void* h = nullptr;
-        for (const std::string& p : {executable_dir() + "/libqsr_oiio.so", std::string(QSR_OIIO_MODULE)}) {
-            h = dlopen(p.c_str(), RTLD_NOW | RTLD_LOCAL);
-            if (h) break;
-            const char* e = dlerror();
-            tried += (tried.empty() ? "" : "; ") + std::string(e ? e : p);
-        }
+        void* h = open_plugin({executable_dir() + "/libqsr_oiio.so", std::string(QSR_OIIO_MODULE)}, tried);
         if (!h) {
             m.error = "OpenImageIO module not found (" + tried + ")";
             return;
         }
-        auto abi = reinterpret_cast<decltype(&qsr_oiio_abi)>(dlsym(h, "qsr_oiio_abi"));
-        m.read = reinterpret_cast<decltype(m.read)>(dlsym(h, "qsr_oiio_read"));
-        m.free = reinterpret_cast<decltype(m.free)>(dlsym(h, "qsr_oiio_free"));
-        m.writable = reinterpret_cast<decltype(m.writable)>(dlsym(h, "qsr_oiio_writable"));
-        m.write = reinterpret_cast<decltype(m.write)>(dlsym(h, "qsr_oiio_write"));
+        auto abi = reinterpret_cast<decltype(&qsr_oiio_abi)>(plugin_symbol(h, "qsr_oiio_abi"));
+        m.read = reinterpret_cast<decltype(m.read)>(plugin_symbol(h, "qsr_oiio_read"));
+        m.free = reinterpret_cast<decltype(m.free)>(plugin_symbol(h, "qsr_oiio_free"));
+        m.writable = reinterpret_cast<decltype(m.writable)>(plugin_symbol(h, "qsr_oiio_writable"));
+        m.write = reinterpret_cast<decltype(m.write)>(plugin_symbol(h, "qsr_oiio_write"));
         if (!abi || abi() != QSR_OIIO_ABI || !m.read || !m.free || !m.writable || !m.write) {
             m = OiioModule{};
             m.error = "OpenImageIO module is of another version";

@@ -5,6 +5,7 @@
 #include "rtrace_core/error.h"
 #include "rtrace_core/output_file.h"
 #include "rtrace_core/picture.h"
+#include "rtrace_core/plugin.h"
 #include "rtrace_core/scene_lexer.h"
 #include "snapshot/oiio_writer.h"
 
@@ -22,7 +23,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <dlfcn.h>
 #include <iostream>
 #include <thread>
 #include <unistd.h>
@@ -169,12 +169,12 @@ using OiioWrite = decltype(&qsr_snapshot_oiio_write);
 OiioWrite oiio_writer() {
     static OiioWrite fn = nullptr;
     if (fn) return fn;
-    std::string lib = executable_dir() + "/snapshot_oiio.so";
-    void* h = dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
+    std::string lib = executable_dir() + "/snapshot_oiio.so", why;
+    void* h = open_plugin({lib}, why);
     if (!h)
         throw Error(ErrorKind::System, "this format is written through OpenImageIO, and " + lib +
-                                           " cannot be loaded: " + dlerror());
-    fn = reinterpret_cast<OiioWrite>(dlsym(h, "qsr_snapshot_oiio_write"));
+                                           " cannot be loaded: " + why);
+    fn = reinterpret_cast<OiioWrite>(plugin_symbol(h, "qsr_snapshot_oiio_write"));
     if (!fn) throw Error(ErrorKind::System, lib + " has no qsr_snapshot_oiio_write");
     return fn;
 }

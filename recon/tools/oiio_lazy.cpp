@@ -3,10 +3,8 @@
 #include "recon/oiio_api.h"
 
 #include "rtrace_core/error.h"
-
-#include <dlfcn.h>
-#include <limits.h>
-#include <unistd.h>
+#include "rtrace_core/plugin.h"
+#include "rtrace_core/scene_lexer.h"
 
 #include <string>
 
@@ -14,27 +12,13 @@ namespace rt::recon {
 
 namespace {
 
-std::string module_path() {
-    char exe[PATH_MAX];
-    ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-    std::string dir = ".";
-    if (n > 0) {
-        exe[n] = 0;
-        dir = exe;
-        size_t slash = dir.find_last_of('/');
-        dir = slash == std::string::npos ? "." : dir.substr(0, slash);
-    }
-    return dir + "/../lib/librecon_oiio.so";
-}
-
 const OiioApi* load() {
-    std::string path = module_path();
-    void* h = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!h)
-        throw Error(ErrorKind::System,
-                    std::string("cannot load OpenImageIO support: ") + ::dlerror());
+    const std::string path = executable_dir() + "/../lib/librecon_oiio.so";
+    std::string why;
+    void* h = open_plugin({path}, why);
+    if (!h) throw Error(ErrorKind::System, "cannot load OpenImageIO support: " + why);
     using Entry = const OiioApi* (*)();
-    auto entry = reinterpret_cast<Entry>(::dlsym(h, "recon_oiio_api_v1"));
+    auto entry = reinterpret_cast<Entry>(plugin_symbol(h, "recon_oiio_api_v1"));
     if (!entry) throw Error(ErrorKind::System, path + ": no entry point recon_oiio_api_v1");
     return entry();
 }

@@ -2,7 +2,7 @@
 # format of its own is asked for. Linking OIIO itself would cost every tool about 0.3 s and 130 MB
 # at start-up (Debian's OIIO pulls in some 250 libraries: OpenCV, ffmpeg, OpenVDB, DCMTK...).
 # Debian 12's OIIO CMake config lists /usr/include/opencv4, which is not installed and not needed:
-# drop it so that CMake accepts the imported target.
+# drop it so that CMake accepts the imported target (here once, for every part that uses it).
 get_target_property(_oiio_alias OpenImageIO::OpenImageIO ALIASED_TARGET)
 if(NOT _oiio_alias)
   foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
