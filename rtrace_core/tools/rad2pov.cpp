@@ -212,21 +212,12 @@ std::string Converter::material(const rt::Material* m) {
     double amb = 0; // diffuse reflectance factor, for -av (POV-Ray's ambient = pigment * ambient *
                     // ambient_light)
     switch (m->type) {
-    case rt::MatType::Plastic: {
-        double kd = 1 - m->spec;
-        amb = kd;
-        tex = "pigment { " + rgb(c) + " } finish { diffuse " + num(kd) +
-              specular_finish(m->spec, m->rough, false);
-        if (m->spec > 0 && m->rough > 0)
-            note(
-                "plastic/metal roughness > 0: highlight only (no blurred reflection of the scene)");
-        break;
-    }
+    case rt::MatType::Plastic:
     case rt::MatType::Metal: {
         double kd = 1 - m->spec;
         amb = kd;
         tex = "pigment { " + rgb(c) + " } finish { diffuse " + num(kd) +
-              specular_finish(m->spec, m->rough, true);
+              specular_finish(m->spec, m->rough, m->type == rt::MatType::Metal);
         if (m->spec > 0 && m->rough > 0)
             note(
                 "plastic/metal roughness > 0: highlight only (no blurred reflection of the scene)");
