@@ -94,19 +94,22 @@ int parse_table_option(const OptionTable& table, const Args& args, size_t i) {
             continue;
         }
         if (a != e.name) continue;
+        // A refused value is not stored: the options stay as they were.
         if (double* const* d = std::get_if<double*>(&e.field)) {
-            **d = real_arg(args, i);
-            if (e.unsupported && **d != 0) refuse(args, i, e.unsupported);
+            const double v = real_arg(args, i);
+            if (e.unsupported && v != 0) refuse(args, i, e.unsupported);
+            **d = v;
             return 1;
         }
         if (int* const* n = std::get_if<int*>(&e.field)) {
-            **n = int_arg(args, i);
-            if (e.unsupported && **n != 0) refuse(args, i, e.unsupported);
+            const int v = int_arg(args, i);
+            if (e.unsupported && v != 0) refuse(args, i, e.unsupported);
+            **n = v;
             return 1;
         }
-        Color& c = *std::get<Color*>(e.field);
-        c = color_arg(args, i);
+        const Color c = color_arg(args, i);
         if (e.unsupported && !c.is_black()) refuse(args, i, e.unsupported);
+        *std::get<Color*>(e.field) = c;
         return 3;
     }
     return -1;

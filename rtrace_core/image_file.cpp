@@ -237,6 +237,28 @@ void write_native(Native kind, const std::string& path, int w, int h, int nch, c
     if (!out) throw system_error(path + ": cannot write image");
 }
 
+// Writes tmp through the qsr_oiio module in the format path's name asks for.
+void write_with_oiio(const std::string& path, const std::string& tmp, int width, int height,
+                     int channels, const float* data, PixelType type, int alpha,
+                     const ImageMeta& meta) {
+    const OiioModule& m = need_oiio(path);
+    const int t = type == PixelType::UInt8    ? QSR_PIXEL_UINT8
+                  : type == PixelType::UInt16 ? QSR_PIXEL_UINT16
+                  : type == PixelType::Float  ? QSR_PIXEL_FLOAT
+                                              : QSR_PIXEL_AUTO;
+    std::vector<const char*> names, attrs;
+    for (const std::string& n : meta.channel_names)
+        names.push_back(n.c_str());
+    for (const auto& a : meta.attributes)
+        attrs.insert(attrs.end(), {a.first.c_str(), a.second.c_str()});
+    attrs.push_back(nullptr);
+    QsrImageMeta q{names.empty() ? nullptr : names.data(), attrs.data(),
+                   static_cast<float>(meta.pixel_aspect)};
+    char err[512] = "";
+    if (m.write(tmp.c_str(), width, height, channels, data, t, alpha, &q, err, sizeof err) != 0)
+        throw Error(ErrorKind::System, path + ": cannot write image (" + err + ")");
+}
+
 } // namespace
 
 ImagePlane read_image_plane(const std::string& path, const std::string& what) {
@@ -277,6 +299,13 @@ ImagePlane read_image_plane(const std::string& path, const std::string& what) {
     return g;
 }
 
+void write_oiio_image(const std::string& path, int width, int height, int channels,
+                      const float* data, PixelType type, const ImageMeta& meta) {
+    OutputFile file(path);
+    write_with_oiio(path, file.temp_path(), width, height, channels, data, type, -1, meta);
+    file.commit();
+}
+
 void check_image_name(const std::string& path) {
     if (native_writer(path) != Native::None) return;
     const OiioModule& m = need_oiio(path);
@@ -295,12 +324,9 @@ void write_image_file(const std::string& path, int width, int height, int channe
     if (kind != Native::None) {
         write_native(kind, tmp, width, height, channels, data, software, type);
     } else {
-        const OiioModule& m = need_oiio(path);
-        const int t = type == PixelType::UInt8 ? QSR_PIXEL_UINT8 : type == PixelType::UInt16 ? QSR_PIXEL_UINT16
-                      : type == PixelType::Float ? QSR_PIXEL_FLOAT : QSR_PIXEL_AUTO;
-        char err[512] = "";
-        if (m.write(tmp.c_str(), width, height, channels, data.data(), t, alpha, software.c_str(), err, sizeof err) != 0)
-            throw Error(ErrorKind::System, path + ": cannot write image (" + err + ")");
+        ImageMeta meta;
+        if (!software.empty()) meta.attributes.push_back({"Software", software});
+        write_with_oiio(path, tmp, width, height, channels, data.data(), type, alpha, meta);
     }
     file.commit(false); // a file that appeared meanwhile is still never replaced
 }

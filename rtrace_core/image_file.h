@@ -3,6 +3,7 @@
 // module (OpenImageIO), loaded on first use.
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rt {
@@ -35,5 +36,17 @@ void check_image_name(const std::string& path);
 void write_image_file(const std::string& path, int width, int height, int channels,
                       const std::vector<float>& data, const std::string& software,
                       PixelType type = PixelType::Auto, int alpha = -1);
+
+// What an image written through OpenImageIO records besides its pixels.
+struct ImageMeta {
+    std::vector<std::string> channel_names; // empty: OIIO's defaults
+    std::vector<std::pair<std::string, std::string>> attributes; // "Software", "ImageDescription"...
+    double pixel_aspect = 0;                                     // 0: not recorded
+};
+
+// Writes through the qsr_oiio module whatever the name says (for writers that have written their
+// own formats already), via a temporary renamed into place. Throws rt::Error.
+void write_oiio_image(const std::string& path, int width, int height, int channels,
+                      const float* data, PixelType type, const ImageMeta& meta);
 
 } // namespace rt

@@ -1,13 +1,12 @@
 // outputs.cpp: picture, edge map and G-buffer writers: Radiance RGBE through the core, OpenEXR
-// through OpenEXR, PNG through libpng, every other format through the snapshot_oiio module.
+// through OpenEXR, PNG through libpng, every other format through the core's OpenImageIO module.
 #include "snapshot/outputs.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/image_file.h"
 #include "rtrace_core/output_file.h"
 #include "rtrace_core/picture.h"
-#include "rtrace_core/plugin.h"
 #include "rtrace_core/scene_lexer.h"
-#include "snapshot/oiio_writer.h"
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -164,21 +163,6 @@ void write_png(const std::string& path, const std::vector<float>& px, int w, int
     file.commit();
 }
 
-using OiioWrite = decltype(&qsr_snapshot_oiio_write);
-
-OiioWrite oiio_writer() {
-    static OiioWrite fn = nullptr;
-    if (fn) return fn;
-    std::string lib = executable_dir() + "/snapshot_oiio.so", why;
-    void* h = open_plugin({lib}, why);
-    if (!h)
-        throw Error(ErrorKind::System, "this format is written through OpenImageIO, and " + lib +
-                                           " cannot be loaded: " + why);
-    fn = reinterpret_cast<OiioWrite>(plugin_symbol(h, "qsr_snapshot_oiio_write"));
-    if (!fn) throw Error(ErrorKind::System, lib + " has no qsr_snapshot_oiio_write");
-    return fn;
-}
-
 // PGM (8-bit, one channel) and PFM (float, one or three channels) are written here: they are the
 // cheap guide formats qsrpict reads without OpenImageIO, whose loading alone costs 0.2-0.3 s.
 void write_pnm(const std::string& path, const std::vector<float>& px, int w, int h, int nch, bool pfm,
@@ -224,18 +208,15 @@ void write_image(const std::string& path, const std::vector<float>& px, int w, i
     if (e == "png")
         throw user_error("\"" + path +
                          "\": PNG holds no floating-point values (use .exr, .tif or .pfm)");
-    OutputFile file(path);
-    const std::string& tmp = file.temp_path();
-    std::vector<const char*> names;
-    for (auto& c : channels)
-        names.push_back(c.c_str());
-    char err[1024] = "";
-    if (oiio_writer()(path.c_str(), tmp.c_str(), px.data(), w, h, static_cast<int>(channels.size()),
-                      names.data(), uint8 ? 1 : 0, info.command.c_str(), info.view.c_str(),
-                      info.pixel_aspect, err, sizeof(err)) != 0) {
-        throw Error(ErrorKind::System, "cannot write \"" + path + "\": " + err);
-    }
-    file.commit();
+    ImageMeta meta;
+    meta.channel_names = channels;
+    meta.attributes = {{"Software", software()},
+                       {"ImageDescription", info.command + "\nVIEW=" + info.view},
+                       {"command", info.command},
+                       {"view", info.view}};
+    if (std::fabs(info.pixel_aspect - 1) > 1e-9) meta.pixel_aspect = info.pixel_aspect;
+    write_oiio_image(path, w, h, static_cast<int>(channels.size()), px.data(),
+                     uint8 ? PixelType::UInt8 : PixelType::Float, meta);
 }
 
 } // namespace

@@ -56,7 +56,7 @@ int qsr_oiio_writable(const char* path, char* err, size_t errlen) {
 }
 
 int qsr_oiio_write(const char* path, int width, int height, int nchannels, const float* data, int type,
-                   int alpha, const char* software, char* err, size_t errlen) {
+                   int alpha, const QsrImageMeta* meta, char* err, size_t errlen) {
     auto out = OIIO::ImageOutput::create(path);
     if (!out) return fail(err, errlen, "no image format for this file name");
     OIIO::TypeDesc td = OIIO::TypeDesc::UINT8;
@@ -68,7 +68,14 @@ int qsr_oiio_write(const char* path, int width, int height, int nchannels, const
     }
     OIIO::ImageSpec spec(width, height, nchannels, td);
     if (alpha >= 0) spec.alpha_channel = alpha;
-    if (software && *software) spec.attribute("Software", software);
+    if (meta && meta->channel_names) {
+        spec.channelnames.clear();
+        for (int c = 0; c < nchannels; ++c) spec.channelnames.push_back(meta->channel_names[c]);
+        spec.alpha_channel = alpha;
+    }
+    for (const char* const* a = meta ? meta->attributes : nullptr; a && a[0] && a[1]; a += 2)
+        spec.attribute(a[0], a[1]);
+    if (meta && meta->pixel_aspect > 0) spec.attribute("PixelAspectRatio", meta->pixel_aspect);
     if (!out->open(path, spec)) return fail(err, errlen, out->geterror());
     if (!out->write_image(OIIO::TypeDesc::FLOAT, data)) {
         std::string why = out->geterror();

@@ -34,6 +34,9 @@ expect 1 'snapshot: fatal - inst.rad:2: type "instance" (thing) is not supported
 expect 1 'snapshot: fatal - unknown option "-q"' $s -q cornell.rad
 expect 1 'snapshot: fatal - bad view: illegal perspective view size' $s -vh 190 cornell.rad
 expect 1 'snapshot: fatal - option -Es takes l (luminance), g (geometry) or lg, not "x"' $s -Es x cornell.rad
+# -Eb is the edge map's bits; -Ed is qsrpict's refinement contrast, refused with a pointer to -Eb.
+expect 1 'snapshot: fatal - option -Eb takes 8 or 32' $s -Eb 16 cornell.rad
+expect 1 "snapshot: fatal - option -Ed is qsrpict's refinement contrast; snapshot's edge map bits are -Eb" $s -Ed 8 cornell.rad
 
 # An existing output is never written over, and nothing is rendered.
 echo keep > old.png

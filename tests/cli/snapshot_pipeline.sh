@@ -46,5 +46,9 @@ fi
 $s -w- -vf cornell.vf -x 64 -y 64 -G gz.exr -Gz+ cornell.rad
 if [ "$(stat -c %s gz.exr)" -lt "$(stat -c %s g.exr)" ]; then ok "-Gz+ compresses"; else bad "-Gz+ is no smaller"; fi
 if $s -defaults | grep -q '^-x  512'; then ok "-defaults"; else bad "-defaults"; fi
+# -Eb sets the edge map's bits: 8 in a PGM, 32 in a PFM.
+$s -w- -vf cornell.vf -x 32 -y 32 -Eb 8 -E e8.pgm cornell.rad && $s -w- -vf cornell.vf -x 32 -y 32 -Eb 32 -E e32.pfm cornell.rad
+if [ "$(head -c 2 e8.pgm)" = P5 ] && [ "$(head -c 2 e32.pfm)" = Pf ]; then ok "-Eb 8 and -Eb 32"; else bad "-Eb: $(head -c 2 e8.pgm) $(head -c 2 e32.pfm)"; fi
+if $s -defaults | grep -q '^-Eb 0'; then ok "-defaults names -Eb"; else bad "-defaults has no -Eb"; fi
 
 exit $fail

@@ -171,7 +171,7 @@ TEST_CASE("Outputs: RGBE header, G-buffer channels and metadata, 8-bit and float
     CHECK(e8->spec().nchannels == 1);
     e8->close();
 
-    // Float edge map and an OIIO-only format (through the snapshot_oiio module).
+    // Float edge map and an OIIO-only format (through the core's OpenImageIO module).
     auto o2 = parse_options({"snapshot", "-vf", cornell() + "cornell.vf", "-x", "64", "-y", "64",
                              "-E", ef, "-o", tif, cornell() + "cornell.rad"});
     SnapshotResult r2 = render_snapshot(o2);
