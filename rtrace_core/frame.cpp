@@ -13,15 +13,6 @@
 
 namespace rt {
 
-uint64_t pixel_seed(int x, int y, uint64_t seed) {
-    uint64_t h = seed ^ 0x51AFD7ED558CCD6Bull;
-    h ^= static_cast<uint64_t>(static_cast<uint32_t>(x)) * 0xD6E8FEB86659FD93ull;
-    h = (h ^ (h >> 32)) * 0xC4CEB9FE1A85EC53ull;
-    h ^= static_cast<uint64_t>(static_cast<uint32_t>(y)) * 0x9E3779B97F4A7C15ull;
-    h = (h ^ (h >> 29)) * 0xBF58476D1CE4E5B9ull;
-    return h ^ (h >> 32);
-}
-
 FrameRenderer::FrameRenderer(const Renderer& ren, const View& view, const FrameOptions& fo)
     : ren_(ren), view_(view), fo_(fo) {}
 
@@ -41,11 +32,9 @@ Color FrameRenderer::trace_point(double px, double py, uint64_t seed) const {
 }
 
 Color FrameRenderer::pixel(int x, int y) const {
-    uint64_t seed = pixel_seed(x, y, fo_.seed);
-    Rng jr(seed ^ 0xA5A5A5A5ull);
-    double jx = fo_.pj > 0 ? fo_.pj * (0.5 - jr.next()) : 0.0;
-    double jy = fo_.pj > 0 ? fo_.pj * (0.5 - jr.next()) : 0.0;
-    return trace_point(x + 0.5 + jx, y + 0.5 + jy, seed);
+    const uint64_t seed = pixel_seed(x, y, fo_.seed);
+    const Jitter j = pixel_jitter(seed, fo_.pj);
+    return trace_point(x + 0.5 + j.x, y + 0.5 + j.y, seed);
 }
 
 // Traces the chunk's grid into a buffer of rows r0..rlast and columns x0..xend, then keeps rows

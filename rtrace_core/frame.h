@@ -2,6 +2,7 @@
 // sampling plan, and the thread pool that hands finished scanlines out in order.
 #pragma once
 #include "rtrace_core/render.h"
+#include "rtrace_core/rng.h"
 #include "rtrace_core/sampling_plan.h"
 #include "rtrace_core/view.h"
 
@@ -41,9 +42,6 @@ struct FrameRecord {
     std::vector<uint8_t> traced; // xres * yres, 1 where a ray was traced
     std::vector<AdaptivePlan::Cell> cells;
 };
-
-// 64-bit mix of pixel coordinates and a seed: the pixel's own random stream.
-uint64_t pixel_seed(int x, int y, uint64_t seed);
 
 // Pixels across a work chunk (run_chunks): fixed, so that the chunks, and what the ambient
 // cache's records each chunk sees, do not depend on the thread count.

@@ -3,6 +3,7 @@
 #pragma once
 #include "rtrace_core/geometry.h"
 #include "rtrace_core/options.h"
+#include "rtrace_core/rng.h"
 #include "rtrace_core/scene.h"
 
 #include <atomic>
@@ -12,20 +13,6 @@
 #include <vector>
 
 namespace rt {
-
-// Deterministic per-pixel random numbers (splitmix64): the same pixel always gets the same stream,
-// whatever thread renders it.
-struct Rng {
-    uint64_t state = 0;
-    explicit Rng(uint64_t seed = 0) : state(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull) {}
-    uint64_t next_u64() {
-        uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
-    }
-    double next() { return (next_u64() >> 11) * (1.0 / 9007199254740992.0); } // [0,1)
-};
 
 // Ray types, as Radiance's crtype bits.
 enum RayType : unsigned {

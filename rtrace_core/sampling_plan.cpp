@@ -3,7 +3,7 @@
 #include "rtrace_core/sampling_plan.h"
 
 #include "rtrace_core/error.h"
-#include "rtrace_core/frame.h"
+#include "rtrace_core/rng.h"
 
 #include <algorithm>
 #include <cmath>
@@ -80,13 +80,9 @@ Sample leaf_sample(const Leaf& leaf, int height, double pj, uint64_t frame_seed)
     Sample s;
     s.seed = pixel_seed(leaf.x, yb0, frame_seed);
     pj = std::min(1.0, std::max(0.0, pj));
-    double jx = 0, jy = 0;
-    if (pj > 0) {
-        // The same draws, in the same order, as FrameRenderer::pixel().
-        Rng jr(s.seed ^ 0xA5A5A5A5ull);
-        jx = pj * (0.5 - jr.next());
-        jy = pj * (0.5 - jr.next());
-    }
+    // The same draws as FrameRenderer::pixel() (rng.h).
+    const Jitter j = pixel_jitter(s.seed, pj);
+    const double jx = j.x, jy = j.y;
     // Written so that a one-pixel leaf computes x + 0.5 + jx exactly as pixel() does.
     s.px = (leaf.x + 0.5 * leaf.w) + leaf.w * jx;
     s.py = (yb0 + 0.5 * leaf.h) + leaf.h * jy;

@@ -4,9 +4,9 @@
 // options).
 #include "rtrace_core/tool_main.h"
 #include "rtrace_core/error.h"
-#include "rtrace_core/frame.h"
 #include "rtrace_core/options.h"
 #include "rtrace_core/render.h"
+#include "rtrace_core/rng.h"
 #include "rtrace_core/scene.h"
 #include "rtrace_core/scene_lexer.h"
 
