@@ -3,6 +3,7 @@
 #include "qsrpict/external.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/text_lines.h"
 
 #include <cctype>
 #include <cmath>
@@ -57,18 +58,12 @@ std::vector<float> read_plan_colours(std::istream& in, const std::string& name, 
         throw rt::user_error(name, static_cast<int>(line), what);
     };
     std::string line;
-    long n = 0;
     uint64_t got = 0;
-    bool header = false;
-    while (std::getline(in, line)) {
-        ++n;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        // rtrace without -h: its header, up to the empty line, says what follows.
-        if (n == 1 && line.rfind("#?RADIANCE", 0) == 0) {
-            header = true;
-            continue;
-        }
-        if (header) {
+    // rtrace without -h: its header, up to the empty line, says what follows.
+    rt::TextLines lines(in, "#?RADIANCE");
+    while (lines.next(line)) {
+        const long n = lines.number();
+        if (lines.in_header()) {
             if (line.rfind("FORMAT=", 0) == 0) {
                 std::string f = line.substr(7);
                 f.erase(0, f.find_first_not_of(" \t"));
@@ -76,7 +71,6 @@ std::vector<float> read_plan_colours(std::istream& in, const std::string& name, 
                     fail(n, "the colours are FORMAT=" + f +
                                 "; -Ec reads ASCII (rtrace -fa -ov, or -faa)");
             }
-            if (line.empty()) header = false;
             continue;
         }
         const std::vector<std::string> w = words(line);
@@ -98,7 +92,7 @@ std::vector<float> read_plan_colours(std::istream& in, const std::string& name, 
     }
     if (in.bad()) throw rt::system_error("cannot read colours from \"" + name + "\"");
     if (got < samples)
-        fail(n + 1, "the colours end after " + std::to_string(got) + " of the plan's " +
+        fail(lines.number() + 1, "the colours end after " + std::to_string(got) + " of the plan's " +
                         std::to_string(samples) + " rays (one \"r g b\" line per -Er ray)");
     return rgb;
 }

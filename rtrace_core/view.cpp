@@ -2,6 +2,7 @@
 #include "rtrace_core/view.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/text_lines.h"
 
 #include <cerrno>
 #include <cstdlib>
@@ -252,19 +253,13 @@ void read_view_file(View& v, const std::string& path) {
     if (!f)
         throw Error(ErrorKind::System,
                     "cannot open view file \"" + path + "\": " + std::strerror(errno));
+    TextLines lines(f, "#?");
     std::string line;
-    int lineno = 0;
     bool found = false;
-    bool header = false;
-    while (std::getline(f, line)) {
-        ++lineno;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (lineno == 1 && line.rfind("#?", 0) == 0) {
-            header = true;
-            continue;
-        }
+    while (lines.next(line)) {
+        const bool header = lines.in_header();
         if (header && line.empty()) break; // end of a picture's header
-        std::string where = path + ":" + std::to_string(lineno);
+        std::string where = path + ":" + std::to_string(lines.number());
         size_t p = line.find_first_not_of(" \t");
         if (p == std::string::npos) continue;
         std::string rest;
