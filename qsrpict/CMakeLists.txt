@@ -1,4 +1,3 @@
-# qsrpict: the rpict-compatible front end.
-file(GLOB QSRPICT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(qsrpict ${QSRPICT_SOURCES})
-target_link_libraries(qsrpict PRIVATE rtrace_core)
+# qsrpict: the rpict-compatible front end over the selective stage.
+add_executable(qsrpict main.cpp)
+target_link_libraries(qsrpict PRIVATE qsr_selective rtrace_core)

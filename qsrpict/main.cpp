@@ -1,13 +1,13 @@
 // main.cpp: qsrpict, a drop-in replacement for Radiance's rpict: same options, same defaults, same
 // picture on stdout (or -o), with threads (-n) and recovery (-r, -ro); with a guide (-E) it is the
 // paper's selective renderer and writes a sparse sample picture (selective.h).
-#include "qsrpict/external.h"
-#include "qsrpict/selective.h"
-#include "qsrpict/sparse_ambient.h"
+#include "selective/external.h"
+#include "selective/plan.h"
+#include "selective/sparse_ambient.h"
 #include "rtrace_core/tool_main.h"
 #include "rtrace_core/error.h"
 #include "rtrace_core/frame.h"
-#include "rtrace_core/guide.h"
+#include "selective/guide.h"
 #include "rtrace_core/options.h"
 #include "rtrace_core/picture.h"
 #include "rtrace_core/render.h"

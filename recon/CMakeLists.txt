@@ -18,17 +18,17 @@ endif()
 set_source_files_properties(filter.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 add_library(recon_objects OBJECT filter.cpp nconv.cpp image_io.cpp metrics.cpp flip.cpp sampling.cpp)
 target_include_directories(recon_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(recon_objects PUBLIC rtrace_core Threads::Threads)
+target_link_libraries(recon_objects PUBLIC qsr_selective rtrace_core Threads::Threads)
 
 # `recon`: the maths with OpenImageIO bound in directly (tests, imgcmp, sparsify).
 add_library(recon STATIC $<TARGET_OBJECTS:recon_objects> oiio_bridge.cpp oiio_direct.cpp)
 target_include_directories(recon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(recon PUBLIC rtrace_core OpenImageIO::OpenImageIO Threads::Threads)
+target_link_libraries(recon PUBLIC qsr_selective rtrace_core OpenImageIO::OpenImageIO Threads::Threads)
 
 # `recon_core`: the maths alone, for nconv, which binds OIIO lazily (tools/oiio_lazy.cpp).
 add_library(recon_core STATIC $<TARGET_OBJECTS:recon_objects>)
 target_include_directories(recon_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(recon_core PUBLIC rtrace_core Threads::Threads)
+target_link_libraries(recon_core PUBLIC qsr_selective rtrace_core Threads::Threads)
 
 # The same binding as a module that nconv loads only when a run needs it: loading OIIO's
 # libraries costs ~0.2 s, ten times nconv's whole budget for a 512x512 picture.

@@ -6,7 +6,7 @@
 #include "recon/oiio_api.h"
 #include "recon/parallel.h"
 #include "rtrace_core/error.h"
-#include "rtrace_core/guide.h"
+#include "selective/guide.h"
 
 #include <algorithm>
 #include <cmath>

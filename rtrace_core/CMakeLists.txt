@@ -3,9 +3,7 @@ file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(rtrace_core STATIC ${CORE_SOURCES})
 target_include_directories(rtrace_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rtrace_core PUBLIC Threads::Threads ${CMAKE_DL_LIBS})
-# Image formats beyond Radiance and PNM: OpenImageIO in a module loaded on demand (guide.cpp).
+# The OpenImageIO module that selective/guide.cpp loads on demand.
 add_subdirectory(oiio)
-add_dependencies(rtrace_core qsr_oiio)
-target_compile_definitions(rtrace_core PRIVATE QSR_OIIO_MODULE="$<TARGET_FILE:qsr_oiio>")
 target_compile_definitions(rtrace_core PUBLIC QSR_VERSION="${PROJECT_VERSION}")
 add_subdirectory(tools)

@@ -68,7 +68,7 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
             if (record_) record_->traced[static_cast<size_t>(r) * fo_.xres + x] = 1; // a pixel of this chunk's alone
         }
     };
-    std::vector<AdaptivePlan::Cell> cells;
+    std::vector<GridCell> cells;
     if (top) // the band above traced these: they are this chunk's to keep
         for (int x = x0; x <= xend; ++x) {
             if (!top->traced[x]) continue;
@@ -127,7 +127,7 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
                 }
                 return;
             }
-            if (record_) cells.push_back(AdaptivePlan::Cell{xa, ra, xb, rb});
+            if (record_) cells.push_back(GridCell{xa, ra, xb, rb});
             // Bilinear interpolation of every pixel of the cell not traced.
             for (int r = ra; r <= rb; ++r) {
                 double v = rb > ra ? static_cast<double>(r - ra) / (rb - ra) : 0.0;

@@ -3,7 +3,6 @@
 #pragma once
 #include "rtrace_core/render.h"
 #include "rtrace_core/rng.h"
-#include "rtrace_core/sampling_plan.h"
 #include "rtrace_core/view.h"
 
 #include <atomic>
@@ -36,11 +35,17 @@ struct FrameOptions {
     bool contrast = true;
 };
 
+// A cell of a -ps grid interpolated from its four traced corners: closed ranges of columns
+// xa..xb and rows ra..rb (rows from the top).
+struct GridCell {
+    int xa = 0, ra = 0, xb = 0, rb = 0;
+};
+
 // What a guided -ps render traced (FrameRenderer::record): the traced pixels and the cells
 // interpolated from their corners.
 struct FrameRecord {
     std::vector<uint8_t> traced; // xres * yres, 1 where a ray was traced
-    std::vector<AdaptivePlan::Cell> cells;
+    std::vector<GridCell> cells;
 };
 
 // Pixels across a work chunk (run_chunks): fixed, so that the chunks, and what the ambient

@@ -21,6 +21,7 @@ endfunction()
 qsr_test_binary(core rtrace_core)
 # Some core tests run the tools themselves.
 add_dependencies(core_tests qsrpict genbox xform pcompare)
+qsr_test_binary(selective qsr_selective rtrace_core)
 if(TARGET recon)
   qsr_test_binary(recon recon rtrace_core)
 endif()

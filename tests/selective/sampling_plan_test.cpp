@@ -2,9 +2,9 @@
 // guide reading (issue 6).
 #include "rtrace_core/error.h"
 #include "rtrace_core/frame.h"
-#include "rtrace_core/guide.h"
+#include "selective/guide.h"
 #include "rtrace_core/picture.h"
-#include "rtrace_core/sampling_plan.h"
+#include "selective/sampling_plan.h"
 
 #include <catch2/catch.hpp>
 

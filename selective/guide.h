@@ -1,7 +1,7 @@
 // guide.h: guide images: reading an edge map or importance image of any format as one value per
 // pixel, and writing the sampling plan's pictures (quadtree, sample positions).
 #pragma once
-#include "rtrace_core/sampling_plan.h"
+#include "selective/sampling_plan.h"
 
 #include <string>
 #include <vector>

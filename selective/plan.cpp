@@ -1,7 +1,7 @@
 // selective.cpp: the selective modes' plans, their rendering in row units split into chunks on a
 // thread pool (FrameRenderer::run_chunks: rows handed out in order as soon as they are final, and
 // the same picture for every thread count), and the quadtree and sample pictures.
-#include "qsrpict/selective.h"
+#include "selective/plan.h"
 
 #include "rtrace_core/error.h"
 

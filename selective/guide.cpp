@@ -1,7 +1,7 @@
 // guide.cpp: guide images: Radiance and PNM read and written here, other formats through the
 // qsr_oiio module (rtrace_core/oiio), opened with dlopen only when such a file comes along, so that
 // no tool pays OpenImageIO's start-up unless it reads or writes such a format.
-#include "rtrace_core/guide.h"
+#include "selective/guide.h"
 
 #include "rtrace_core/error.h"
 #include "rtrace_core/oiio/oiio_module.h"

@@ -1,5 +1,5 @@
 // sparse_ambient.cpp: anchors for the ambient cache in a sparse render (see sparse_ambient.h).
-#include "qsrpict/sparse_ambient.h"
+#include "selective/sparse_ambient.h"
 
 #include <algorithm>
 #include <chrono>

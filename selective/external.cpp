@@ -1,6 +1,6 @@
 // external.cpp: the plan's rays for another renderer (-Er) and its colours back into the
 // selective picture (-Ec); the format is rtrace's ASCII ray input and -fa -ov value output.
-#include "qsrpict/external.h"
+#include "selective/external.h"
 
 #include "rtrace_core/error.h"
 #include "rtrace_core/text_lines.h"

@@ -1,6 +1,8 @@
 // sampling_plan.h: which pixels a selective render traces: the paper's quadtree over a guide (one
 // sample per leaf), srpict's 4x4 adaptive plan, and where in its leaf each sample lies.
 #pragma once
+#include "rtrace_core/frame.h"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -78,9 +80,7 @@ inline Sample pixel_sample(int x, int row, int height, double pj, uint64_t frame
 // does; the last column and row of the picture are always grid lines. (qsrpict -Em corners makes
 // the same plan with larger blocks as it traces: rt::FrameOptions::split.)
 struct AdaptivePlan {
-    struct Cell {
-        int xa = 0, ra = 0, xb = 0, rb = 0; // corner pixels (closed range), rows from the top
-    };
+    using Cell = GridCell; // corner pixels (closed range), rows from the top (frame.h)
     int width = 0, height = 0, step = 4;
     std::vector<uint8_t> traced; // width * height: 1 where a ray is traced
     std::vector<Cell> cells;     // the blocks that are interpolated, in plan order

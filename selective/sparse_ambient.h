@@ -4,7 +4,7 @@
 // and only where neither exists make a record of their own. Also the timer that tells the -t
 // report how much of the render went into the ambient calculation.
 #pragma once
-#include "qsrpict/selective.h"
+#include "selective/plan.h"
 #include "rtrace_core/ambient.h"
 
 #include <atomic>

@@ -1,6 +1,6 @@
 // sampling_plan.cpp: the quadtree over a guide (paper section 4.2), srpict's 4x4 adaptive plan
 // (paper section 5) and the position of each sample within its leaf.
-#include "rtrace_core/sampling_plan.h"
+#include "selective/sampling_plan.h"
 
 #include "rtrace_core/error.h"
 #include "rtrace_core/rng.h"

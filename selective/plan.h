@@ -2,7 +2,7 @@
 // the quadtree sampled at its leaves' corners, full), its rendering on N threads with rows handed out top down, and its pictures.
 #pragma once
 #include "rtrace_core/frame.h"
-#include "rtrace_core/sampling_plan.h"
+#include "selective/sampling_plan.h"
 
 #include <atomic>
 #include <functional>

@@ -1,7 +1,7 @@
 // external.h: a selective plan traced by another renderer: the plan's rays out (-Er) as rtrace
 // reads them, and their colours back in (-Ec) as rtrace -fa -ov writes them (patches/README.md).
 #pragma once
-#include "qsrpict/selective.h"
+#include "selective/plan.h"
 #include "rtrace_core/view.h"
 
 #include <functional>

@@ -1,0 +1,13 @@
+# selective: the paper's selective stage as a library (plans over a guide, the sparse picture,
+# ambient anchors, refinement, the corners fill), linked by qsrpict and the tests.
+add_library(qsr_selective STATIC
+  external.cpp
+  guide.cpp
+  plan.cpp
+  sampling_plan.cpp
+  sparse_ambient.cpp)
+target_include_directories(qsr_selective PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(qsr_selective PUBLIC rtrace_core ${CMAKE_DL_LIBS})
+# Image formats beyond Radiance and PNM: OpenImageIO in a module loaded on demand (guide.cpp).
+add_dependencies(qsr_selective qsr_oiio)
+target_compile_definitions(qsr_selective PRIVATE QSR_OIIO_MODULE="$<TARGET_FILE:qsr_oiio>")
