@@ -1,12 +1,18 @@
 // guide.h: guide images: reading an edge map or importance image of any format as one value per
 // pixel, and writing the sampling plan's pictures (quadtree, sample positions).
 #pragma once
-#include "selective/sampling_plan.h"
-
 #include <string>
 #include <vector>
 
 namespace rt {
+
+// A guide (edge map, importance image) reduced to one value per pixel; row 0 is the top row, as
+// in a picture file. Values are compared with a threshold: "an edge" is a value above it.
+struct Guide {
+    int width = 0, height = 0;
+    std::vector<float> v; // width * height
+    float at(int x, int row) const { return v[static_cast<size_t>(row) * width + x]; }
+};
 
 // Reads a guide. Radiance pictures (any orientation) and the PNM family (PGM, PPM: ASCII or
 // binary, 8 or 16 bits; PFM) are read here; every other format OpenImageIO reads (PNG, TIFF,

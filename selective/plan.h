@@ -1,11 +1,12 @@
-// selective.h: qsrpict's selective modes: the plan a guide gives (quadtree, srpict's adaptive 4x4,
-// the quadtree sampled at its leaves' corners, full), its rendering on N threads with rows handed out top down, and its pictures.
+// plan.h: the selective modes' plans: what a guide says to trace (the paper's quadtree, srpict's
+// adaptive 4x4, the quadtree sampled at its leaves' corners, full), in work units of whole rows.
 #pragma once
-#include "rtrace_core/frame.h"
+#include "selective/adaptive_plan.h"
+#include "selective/guide.h"
 #include "selective/sampling_plan.h"
 
-#include <atomic>
-#include <functional>
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -53,50 +54,19 @@ struct Plan {
     double fraction() const { return static_cast<double>(samples) / (static_cast<double>(width) * height); }
 };
 
-// The plan of a guide. The corners mode's is made as it is traced (rt::FrameOptions::split): its
-// plan holds the mode and size only, and qsrpict fills in what was traced afterwards.
+// The plan of a guide. The corners mode's is made as it is traced (corners.h): its plan holds
+// the mode and size only, and CornersFill::fill() puts in what was traced afterwards.
 Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_t frame_seed);
 
-// Marks the plan's anchors for the ambient cache (sparse_ambient.h): in each spacing x spacing
-// block of the picture, the sample of the largest leaf in it (the first in plan order among
-// equals). They are traced in a first pass over the whole picture.
-void choose_anchors(Plan& plan, int spacing);
+// Rows per work unit of the quadtree (and of refine_plan's passes): units are split into chunks
+// of rt::kChunkWidth columns, the ambient cache's unit of sharing (FrameRenderer::run_chunks).
+constexpr int kUnitRows = 8;
 
-class SampleHook;
+// The unit that holds picture row `row`.
+size_t unit_of(const Plan& p, int row);
 
-// Beyond the paper (qsrpict -Ed): the guide can miss what the render shows (a soft shadow's true
-// edge, light that the preview does not model), so after the quadtree's samples are traced, a
-// leaf larger than min_leaf whose sample differs from the sample of a leaf it borders by more
-// than `contrast` (rpict's -pt test, bigdiff) is split into its quadrants, each with its own
-// sample, and the test is repeated on the new leaves until none splits. Traces every sample
-// (the anchors first, as render_plan does) and leaves the values in plan.traced_rgb; the plan's
-// leaves, samples and units are those of the refined tree. (The corners mode refines as it
-// traces: FrameOptions::split.) The result depends on the guide, the
-// options and the traced values only (not on the thread count, where the values do not).
-void refine_plan(const rt::FrameRenderer& frame, Plan& plan, double contrast, int min_leaf, double pj,
-                 uint64_t frame_seed, int threads, SampleHook* hook = nullptr);
-
-// Told which sample a thread traces, around each trace (sparse_ambient.h).
-class SampleHook {
-  public:
-    virtual ~SampleHook() = default;
-    virtual void begin(const rt::Sample& s, bool first_pass) = 0;
-    virtual void end() = 0;
-};
-
-// Traces the plan on `threads` threads and calls emit(row, rgb, sampled) for rows first_row ..
-// height-1 in order from the calling thread; sampled is null for full pictures. A plan that
-// refine_plan has traced is emitted from plan.traced_rgb. The picture does
-// not depend on the number of threads. `stop` (may be null) ends it early between units.
-struct PlanProgress {
-    std::atomic<int> rows_done{0};
-};
-void render_plan(const rt::FrameRenderer& frame, const Plan& plan, int threads, int first_row,
-                 const std::function<void(int row, const float* rgb, const uint8_t* sampled)>& emit,
-                 const std::atomic<bool>* stop, PlanProgress* progress, SampleHook* hook = nullptr);
-
-// The plan's pictures: leaf (or block) outlines, and the traced pixels; one channel, 0 or 1.
-std::vector<float> quadtree_picture(const Plan& plan);
-std::vector<float> samples_picture(const Plan& plan);
+// Puts the samples into the plan's units (unit_row set) and sorts each unit by pixel, so that the
+// order of tracing is a function of the plan alone; sets p.samples.
+void distribute(Plan& p, std::vector<rt::Sample>&& all);
 
 } // namespace qsr

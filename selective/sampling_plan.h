@@ -1,35 +1,13 @@
 // sampling_plan.h: which pixels a selective render traces: the paper's quadtree over a guide (one
-// sample per leaf), srpict's 4x4 adaptive plan, and where in its leaf each sample lies.
+// sample per leaf), and where in its leaf each sample lies. (srpict's 4x4 plan: adaptive_plan.h.)
 #pragma once
-#include "rtrace_core/frame.h"
+#include "selective/guide.h"
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace rt {
-
-// A guide (edge map, importance image) reduced to one value per pixel; row 0 is the top row, as
-// in a picture file. Values are compared with a threshold: "an edge" is a value above it.
-struct Guide {
-    int width = 0, height = 0;
-    std::vector<float> v; // width * height
-    float at(int x, int row) const { return v[static_cast<size_t>(row) * width + x]; }
-};
-
-// Counts guide pixels above a threshold in any rectangle in constant time (a summed-area table).
-class EdgeCount {
-  public:
-    EdgeCount(const Guide& g, double threshold);
-    // Edge pixels in columns [x0, x1) and rows [r0, r1) (clipped to the guide).
-    uint32_t count(int x0, int r0, int x1, int r1) const;
-    bool any(int x0, int r0, int x1, int r1) const { return count(x0, r0, x1, r1) != 0; }
-    uint64_t total() const { return count(0, 0, w_, h_); }
-
-  private:
-    int w_ = 0, h_ = 0;
-    std::vector<uint32_t> sat_; // (w_+1) * (h_+1)
-};
 
 // A rectangle of pixels: columns [x, x+w), rows [row, row+h) counted from the top.
 struct Leaf {
@@ -72,29 +50,5 @@ Sample leaf_sample(const Leaf& leaf, int height, double pj, uint64_t frame_seed)
 inline Sample pixel_sample(int x, int row, int height, double pj, uint64_t frame_seed) {
     return leaf_sample(Leaf{x, row, 1, 1}, height, pj, frame_seed);
 }
-
-// srpict's adaptive plan (section 5 of the paper): a ray at the corners of every step x step block;
-// where the guide shows no edge in the block (corners included) its other pixels are interpolated
-// from the corners, else the block is split at its midpoints and each part treated the same way,
-// down to one ray per pixel. Blocks share their corner rows and columns, as rpict's -ps grid
-// does; the last column and row of the picture are always grid lines. (qsrpict -Em corners makes
-// the same plan with larger blocks as it traces: rt::FrameOptions::split.)
-struct AdaptivePlan {
-    using Cell = GridCell; // corner pixels (closed range), rows from the top (frame.h)
-    int width = 0, height = 0, step = 4;
-    std::vector<uint8_t> traced; // width * height: 1 where a ray is traced
-    std::vector<Cell> cells;     // the blocks that are interpolated, in plan order
-    std::vector<int32_t> owner;  // per pixel: the cell that interpolates it, -1 where traced
-    std::vector<int> grid_rows;  // the rows of the block grid, top down (last = height - 1)
-    uint64_t traced_count = 0;
-
-    // Bilinear weights of the corners (xa,ra) (xb,ra) (xa,rb) (xb,rb) for pixel (x, row) of cell c.
-    void weights(const Cell& c, int x, int row, double w[4]) const;
-    // Interpolates the untraced pixels of picture row `row` (into out, 3 floats per pixel) from
-    // their cells' corners in rgb (the whole picture, 3 floats per pixel, row 0 at the top).
-    void fill_row(int row, const float* rgb, float* out) const;
-};
-
-AdaptivePlan adaptive_plan(const Guide& g, double threshold, int step = 4);
 
 } // namespace rt

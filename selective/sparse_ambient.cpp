@@ -1,8 +1,8 @@
-// sparse_ambient.cpp: anchors for the ambient cache in a sparse render (see sparse_ambient.h).
+// sparse_ambient.cpp: anchors for the ambient cache in a sparse render, chosen and used (see
+// sparse_ambient.h).
 #include "selective/sparse_ambient.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -15,7 +15,6 @@ struct Current {
     bool first = false;
 };
 thread_local Current t_current;
-thread_local int t_depth = 0; // TimedAmbient: calls within calls are not timed again
 
 } // namespace
 
@@ -165,20 +164,6 @@ rt::Color SparseAmbient::multambient(rt::Ray& r, const rt::Vec3& normal, const r
     return inner_->multambient(r, normal, coef);
 }
 
-rt::Color TimedAmbient::multambient(rt::Ray& r, const rt::Vec3& normal, const rt::Color& coef) {
-    if (t_depth > 0) return inner_->multambient(r, normal, coef);
-    struct Depth {
-        Depth() { ++t_depth; }
-        ~Depth() { --t_depth; }
-    } depth;
-    const auto t0 = std::chrono::steady_clock::now();
-    rt::Color c = inner_->multambient(r, normal, coef);
-    ns_.fetch_add(static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                      std::chrono::steady_clock::now() - t0).count()),
-                  std::memory_order_relaxed);
-    return c;
-}
-
 std::string SparseAmbient::report() const {
     char b[256];
     std::snprintf(b, sizeof b,
@@ -189,6 +174,64 @@ std::string SparseAmbient::report() const {
                   static_cast<unsigned long long>(n_interp_.load()),
                   static_cast<unsigned long long>(n_own_.load()));
     return inner_->report() + b;
+}
+
+void choose_anchors(Plan& p, int spacing) {
+    p.unit_first.clear();
+    p.first_samples = 0;
+    if (spacing <= 0 || p.mode != Mode::Quadtree) return;
+    const int W = p.width, H = p.height;
+    const int cw = (W + spacing - 1) / spacing, ch = (H + spacing - 1) / spacing;
+    // The size of each sample's leaf, by pixel (a leaf holds exactly one sampled pixel).
+    std::vector<int> size(static_cast<size_t>(W) * H, 0);
+    for (const auto& l : p.leaves) {
+        for (int r = l.row; r < l.row + l.h; ++r)
+            for (int x = l.x; x < l.x + l.w; ++x)
+                if (p.sampled[static_cast<size_t>(r) * W + x]) size[static_cast<size_t>(r) * W + x] = std::max(l.w, l.h);
+    }
+    std::vector<int> best(static_cast<size_t>(cw) * ch, 0);
+    std::vector<long> pick(best.size(), -1);
+    long k = 0;
+    // Plan order is unit order, and within a unit by pixel: deterministic.
+    for (size_t u = 0; u < p.unit_samples.size(); ++u)
+        for (size_t i = 0; i < p.unit_samples[u].size(); ++i, ++k) {
+            const rt::Sample& s = p.unit_samples[u][i];
+            const size_t c = static_cast<size_t>(s.row / spacing) * cw + s.x / spacing;
+            const int sz = size[static_cast<size_t>(s.row) * W + s.x];
+            if (sz > best[c]) best[c] = sz, pick[c] = k;
+        }
+    std::vector<uint8_t> chosen(static_cast<size_t>(k), 0);
+    for (long c : pick)
+        if (c >= 0) chosen[static_cast<size_t>(c)] = 1;
+    p.unit_first.resize(p.unit_samples.size());
+    k = 0;
+    for (size_t u = 0; u < p.unit_samples.size(); ++u) {
+        p.unit_first[u].resize(p.unit_samples[u].size());
+        for (size_t i = 0; i < p.unit_samples[u].size(); ++i, ++k) {
+            p.unit_first[u][i] = chosen[static_cast<size_t>(k)];
+            p.first_samples += chosen[static_cast<size_t>(k)];
+        }
+    }
+}
+
+AmbientChain install_ambient(rt::Renderer& ren, Plan* anchored, int spacing, bool timed) {
+    AmbientChain chain;
+    if (!anchored && !timed) return chain;
+    ren.set_ambient(nullptr);
+    std::unique_ptr<rt::Ambient> amb = rt::make_ambient(ren);
+    if (anchored) {
+        choose_anchors(*anchored, spacing);
+        auto sa = std::make_unique<SparseAmbient>(ren, std::move(amb), anchored->width, anchored->height, spacing);
+        chain.hook = sa.get();
+        amb = std::move(sa);
+    }
+    if (timed) {
+        auto ta = std::make_unique<TimedAmbient>(ren, std::move(amb));
+        chain.timer = ta.get();
+        amb = std::move(ta);
+    }
+    ren.set_ambient(std::move(amb));
+    return chain;
 }
 
 } // namespace qsr

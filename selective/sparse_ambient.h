@@ -1,10 +1,11 @@
 // sparse_ambient.h: the ambient cache made to work for sparse samples: a first pass computes the
 // indirect light at anchor samples about N pixels apart; the other samples take the cache's
 // value where a record reaches them, else interpolate the anchors around them on the same surface,
-// and only where neither exists make a record of their own. Also the timer that tells the -t
-// report how much of the render went into the ambient calculation.
+// and only where neither exists make a record of their own.
 #pragma once
 #include "selective/plan.h"
+#include "selective/plan_render.h"
+#include "selective/timed_ambient.h"
 #include "rtrace_core/ambient.h"
 
 #include <atomic>
@@ -63,22 +64,20 @@ class SparseAmbient : public rt::Ambient, public SampleHook {
     bool primary_hit(const rt::Ray& r) const;
 };
 
-// Wraps an ambient calculation and adds up the time spent in its outermost calls (the indirect
-// light with everything its rays do: their own direct light included), over all threads.
-class TimedAmbient : public rt::Ambient {
-  public:
-    TimedAmbient(const rt::Renderer& r, std::unique_ptr<rt::Ambient> inner)
-        : rt::Ambient(r), inner_(std::move(inner)) {}
-    rt::Color multambient(rt::Ray& r, const rt::Vec3& normal, const rt::Color& coef) override;
-    size_t records() const override { return inner_->records(); }
-    std::string report() const override { return inner_->report(); }
-    void finish() override { inner_->finish(); }
-    std::vector<std::string> warnings() const override { return inner_->warnings(); }
-    double seconds() const { return static_cast<double>(ns_.load()) * 1e-9; }
+// Marks the plan's anchors for the ambient cache: in each spacing x spacing block of the picture,
+// the sample of the largest leaf in it (the first in plan order among equals). They are traced
+// in a first pass over the whole picture (render_plan).
+void choose_anchors(Plan& plan, int spacing);
 
-  private:
-    std::unique_ptr<rt::Ambient> inner_;
-    std::atomic<uint64_t> ns_{0};
+// The ambient calculation of a render put in place of the renderer's own (which goes first: one
+// -af file open at a time). With `anchored` (a quadtree plan traced here), its anchors are chosen
+// (spacing pixels apart) and a SparseAmbient computes the indirect light, which render_plan must
+// be told as the hook; with `timed`, a TimedAmbient outside it adds up the time for the -t report.
+// Changes nothing when neither is asked.
+struct AmbientChain {
+    SampleHook* hook = nullptr;
+    TimedAmbient* timer = nullptr;
 };
+AmbientChain install_ambient(rt::Renderer& ren, Plan* anchored, int spacing, bool timed);
 
 } // namespace qsr

@@ -5,6 +5,8 @@
 #include "selective/guide.h"
 #include "rtrace_core/picture.h"
 #include "selective/sampling_plan.h"
+#include "selective/adaptive_plan.h"
+#include "selective/edge_count.h"
 
 #include <catch2/catch.hpp>
 

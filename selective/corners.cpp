@@ -1,0 +1,26 @@
+// corners.cpp: the corners mode's guided -ps plan and the plan of what it traced.
+#include "selective/corners.h"
+
+namespace qsr {
+
+CornersFill::CornersFill(const rt::Guide& g, const SelectiveOptions& o)
+    : edges_(g, o.qt.threshold), min_cell_(o.qt.min_leaf), max_leaf_(o.qt.max_leaf), refine_(o.refine) {}
+
+void CornersFill::configure(rt::FrameOptions& fo) const {
+    fo.ps = max_leaf_;
+    fo.pt = refine_;
+    fo.contrast = refine_ > 0;
+    const int min_cell = min_cell_;
+    fo.split = [&edges = edges_, min_cell](int xa, int ra, int xb, int rb) {
+        return (xb - xa > min_cell || rb - ra > min_cell) && edges.any(xa, ra, xb + 1, rb + 1);
+    };
+}
+
+void CornersFill::fill(Plan& plan, const rt::FrameRenderer& frame) const {
+    plan.samples = frame.pixels_traced();
+    plan.sampled = record_.traced;
+    plan.adaptive.cells = record_.cells;
+    plan.adaptive.traced = record_.traced;
+}
+
+} // namespace qsr

@@ -1,0 +1,60 @@
+// stage.h: the selective stage as a front end runs it (qsrpict -E): the guide read for the
+// picture, the plan made (or the corners mode set up on the frame renderer), refinement (-Ed),
+// the plan traced row by row, and afterwards the plan of what was traced.
+#pragma once
+#include "rtrace_core/frame.h"
+#include "selective/corners.h"
+#include "selective/plan.h"
+#include "selective/plan_render.h"
+
+#include <atomic>
+#include <functional>
+#include <memory>
+
+namespace qsr {
+
+class Stage {
+  public:
+    using Emit = std::function<void(int row, const float* rgb, const uint8_t* sampled)>;
+
+    // Reads the guide, which must have the picture's size, pixel for pixel (no resampling behind
+    // the user's back): a user error naming it otherwise.
+    Stage(const SelectiveOptions& o, int xres, int yres);
+
+    const SelectiveOptions& options() const { return o_; }
+    bool corners() const { return o_.mode == Mode::Corners; }
+    Plan& plan() { return plan_; }
+    const Plan& plan() const { return plan_; }
+
+    // Before the frame renderer is made: the corners mode is rpict's -ps plan, guided (corners.h).
+    void configure(rt::FrameOptions& fo) const;
+    // Makes the plan, its samples placed with -pj and the frame's seed; the corners mode records
+    // what `frame` traces instead.
+    void make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed);
+    // Whether the plan's samples share the ambient cache through anchors (sparse_ambient.h):
+    // a quadtree plan traced here, with -Ea above 0 and a cache to share.
+    bool anchored(const rt::RenderOptions& ro, bool traced_here) const;
+    // -Ed on the quadtree: traces every sample now (refine.h). The corners mode refines as it
+    // traces, and the other modes do not.
+    bool refines() const { return o_.refine > 0 && !corners(); }
+    void refine(const rt::FrameRenderer& frame, int threads, SampleHook* hook);
+    // Traces the plan and emits rows first_row .. height-1 in order (sampled: null for full
+    // pictures); `stop` (may be null) ends it early.
+    void render(rt::FrameRenderer& frame, int threads, int first_row, const Emit& emit,
+                const std::atomic<bool>* stop, SampleHook* hook);
+    // The picture's rows done so far (read from another thread while render() runs).
+    double rows_done(const rt::FrameRenderer& frame) const;
+    // After render(): the corners mode's plan becomes what was traced.
+    void finish(const rt::FrameRenderer& frame);
+
+  private:
+    SelectiveOptions o_;
+    rt::Guide guide_;
+    Plan plan_;
+    std::unique_ptr<CornersFill> corners_;
+    double pj_ = 0;
+    uint64_t seed_ = 0;
+    PlanProgress progress_;
+};
+
+} // namespace qsr
