@@ -1,0 +1,78 @@
+// checks.cpp: qsrpict's options checked against each other, the scene files and the outputs
+// before any work (see checks.h).
+#include "qsrpict/checks.h"
+
+#include "rtrace_core/picture.h"
+#include "selective/guide.h"
+
+#include <fstream>
+#include <sys/stat.h>
+
+namespace qsrpict {
+namespace {
+
+bool file_exists(const std::string& p) {
+    struct stat st;
+    return ::stat(p.c_str(), &st) == 0;
+}
+
+} // namespace
+
+void check_options(Options& o) {
+    // With -Er and -Ec another renderer traces: the scene files may be given (the same command line
+    // serves both ends of the pipe) but are not read.
+    const bool external = o.external();
+    if (o.scenes.empty() && !external)
+        usage_error(std::string(kTool) + ": no scene file given (qsrpict reads .rad scene files, or - for stdin)");
+    for (auto& f : o.scenes) {
+        if (f == "-" || external) continue;
+        std::ifstream in(f, std::ios::binary);
+        if (!in) throw rt::system_error(std::string(kTool) + ": cannot open scene file \"" + f + "\"");
+        char head[512] = {0};
+        in.read(head, sizeof(head) - 1);
+        std::string h(head, static_cast<size_t>(in.gcount()));
+        if (h.rfind("#?RADIANCE", 0) == 0 && h.find("FORMAT=Radiance_octree") != std::string::npos)
+            usage_error(std::string(kTool) + ": fatal - " + f +
+                        ": octrees made by stock oconv are not read yet; give the .rad scene files instead");
+    }
+    // Check the options against each other before any work.
+    if (std::string err = o.pic.view.setup(); !err.empty()) usage_error(std::string(kTool) + ": " + err);
+    if (!o.output.empty() && file_exists(o.output) && !(o.recover_in_place && o.recover == o.output))
+        usage_error(std::string(kTool) + ": output file \"" + o.output + "\" exists (qsrpict never overwrites)");
+    if (o.recover_in_place && !o.output.empty() && o.output != o.recover)
+        usage_error(std::string(kTool) + ": -ro recovers into its own file; do not also give -o");
+    const bool selective = o.selective();
+    if (!selective && (o.sel.any_given || !o.sel.quadtree_image.empty() || !o.sel.samples_image.empty()))
+        usage_error(std::string(kTool) + ": the -E* options need a guide (-E file)");
+    if (std::string err = rt::check(o.sel.qt); selective && !err.empty())
+        usage_error(std::string(kTool) + ": " + err);
+    if (!o.rays_out.empty() && !o.colours_in.empty())
+        usage_error(std::string(kTool) + ": -Er writes the plan's rays and -Ec reads their colours: give one of them");
+    if (!o.rays_out.empty() && (!o.output.empty() || !o.recover.empty()))
+        usage_error(std::string(kTool) + ": -Er writes rays, not a picture: do not also give -o, -r or -ro");
+    if (!o.colours_in.empty() && !o.recover.empty())
+        usage_error(std::string(kTool) + ": -Ec with -r or -ro is not supported yet");
+    if (external && o.sel.mode == qsr::Mode::Corners)
+        usage_error(std::string(kTool) + ": -Em corners plans as it traces: not with -Er or -Ec");
+    if (external && o.sel.refine > 0)
+        usage_error(std::string(kTool) + ": -Ed refines the plan by the traced values: not with -Er or -Ec");
+    if (selective && o.sel.refine > 0 && o.sel.mode != qsr::Mode::Quadtree && o.sel.mode != qsr::Mode::Corners)
+        usage_error(std::string(kTool) + ": -Ed refines quadtree leaves: it needs -Em quadtree or -Em corners");
+    if (o.rays_out != "" && o.rays_out != "-" && file_exists(o.rays_out))
+        usage_error(std::string(kTool) + ": output file \"" + o.rays_out + "\" exists (qsrpict never overwrites)");
+    for (const std::string& f : {o.sel.quadtree_image, o.sel.samples_image}) {
+        if (f.empty()) continue;
+        if (file_exists(f))
+            usage_error(std::string(kTool) + ": output file \"" + f + "\" exists (qsrpict never overwrites)");
+        rt::check_image_name(f);
+    }
+}
+
+PictureSize picture_size(const Options& o) {
+    PictureSize s{o.pic.xres, o.pic.yres, o.pic.pa};
+    rt::normaspect(o.pic.view.aspect(), s.pa, s.xres, s.yres);
+    if (s.xres <= 0 || s.yres <= 0) usage_error(std::string(kTool) + ": resolution too small for this view");
+    return s;
+}
+
+} // namespace qsrpict
