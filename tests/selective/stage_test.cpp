@@ -1,0 +1,100 @@
+// stage_test.cpp: the selective stage as a front end runs it: the guide checked against the
+// picture, the plan traced, and the corners mode's plan filled in from what it traced.
+#include "render_setup.h"
+#include "rtrace_core/error.h"
+#include "selective/stage.h"
+#include "test_guides.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdio>
+
+using qsr_test::constant_guide;
+using qsr_test::temp_path;
+
+namespace {
+
+// A guide file: all quiet but an edge along column 10.
+std::string guide_file(const std::string& name, int w, int h) {
+    rt::Guide g = constant_guide(w, h, 0);
+    for (int r = 0; r < h; ++r) g.v[static_cast<size_t>(r) * w + 10] = 1;
+    const std::string path = temp_path(name);
+    std::remove(path.c_str());
+    rt::write_image_file(path, w, h, 1, g.v, "stage_test");
+    return path;
+}
+
+} // namespace
+
+TEST_CASE("the guide must have the picture's size", "[stage]") {
+    qsr::SelectiveOptions o;
+    o.guide = guide_file("size.pgm", 24, 16);
+    REQUIRE_NOTHROW(qsr::Stage(o, 24, 16));
+    try {
+        qsr::Stage(o, 25, 16);
+        FAIL("no error");
+    } catch (const rt::Error& e) {
+        REQUIRE(e.kind() == rt::ErrorKind::User);
+        REQUIRE(std::string(e.what()) == o.guide + ": guide is 24x16, picture is 25x16");
+    }
+    std::remove(o.guide.c_str());
+}
+
+TEST_CASE("the stage traces its plan row by row, as render_plan does", "[stage]") {
+    qsr::SelectiveOptions o;
+    o.guide = guide_file("plan.pgm", 32, 16);
+    qsr_test::Setup s(32, 16);
+    qsr::Stage stage(o, 32, 16);
+    REQUIRE_FALSE(stage.corners());
+    stage.configure(s.fo); // nothing to change outside the corners mode
+    REQUIRE(s.fo.ps == 4);
+    stage.make_plan(*s.frame, 0.67, 0);
+    REQUIRE(stage.plan().samples > 8); // the edge's leaves are small
+    REQUIRE(stage.anchored(rt::RenderOptions(), true) == false); // -ab 0: no cache to share
+    int rows = 0;
+    uint64_t sampled = 0;
+    stage.render(*s.frame, 2, 0, [&](int r, const float*, const uint8_t* m) {
+        REQUIRE(r == rows++);
+        sampled += static_cast<uint64_t>(std::count(m, m + 32, 1));
+    }, nullptr, nullptr);
+    REQUIRE(rows == 16);
+    REQUIRE(stage.rows_done(*s.frame) == 16);
+    REQUIRE(sampled == stage.plan().samples);
+    std::remove(o.guide.c_str());
+}
+
+TEST_CASE("the corners mode: rpict's -ps plan split where the guide has edges", "[stage]") {
+    qsr::SelectiveOptions o;
+    o.guide = guide_file("corners.pgm", 33, 17);
+    o.mode = qsr::Mode::Corners;
+    qsr_test::Setup s(33, 17);
+    qsr::Stage stage(o, 33, 17);
+    REQUIRE(stage.corners());
+    REQUIRE_FALSE(stage.refines());
+    stage.configure(s.fo);
+    REQUIRE(s.fo.ps == 8);         // -Ex: the grid
+    REQUIRE_FALSE(s.fo.contrast);  // no -Ed: the guide alone splits
+    REQUIRE_FALSE(s.fo.split(0, 0, 8, 8)); // columns 0..8: no edge
+    REQUIRE(s.fo.split(8, 0, 16, 8));      // holds column 10
+    REQUIRE_FALSE(s.fo.split(16, 0, 24, 8));
+    qsr_test::Setup t(33, 17);
+    t.fo = s.fo;
+    rt::FrameRenderer frame(*t.ren, t.view, t.fo);
+    stage.make_plan(frame, 0.67, 0);
+    int rows = 0;
+    stage.render(frame, 2, 0, [&](int r, const float*, const uint8_t* m) {
+        REQUIRE(m == nullptr); // a full picture
+        REQUIRE(r == rows++);
+    }, nullptr, nullptr);
+    REQUIRE(rows == 17);
+    stage.finish(frame);
+    const qsr::Plan& p = stage.plan();
+    REQUIRE(p.samples == frame.pixels_traced());
+    REQUIRE(static_cast<uint64_t>(std::count(p.sampled.begin(), p.sampled.end(), 1)) == p.samples);
+    // Every pixel of the edge column is traced; a quiet cell is interpolated from its corners.
+    for (int r = 0; r < 17; ++r) REQUIRE(p.sampled[static_cast<size_t>(r) * 33 + 10] == 1);
+    REQUIRE(p.sampled[static_cast<size_t>(4) * 33 + 20] == 0);
+    REQUIRE_FALSE(p.adaptive.cells.empty());
+    std::remove(o.guide.c_str());
+}
