@@ -1,5 +1,5 @@
 /* oiio_module.h: the C interface of the qsr_oiio module (OpenImageIO reading and writing), loaded
-   with dlopen by rtrace_core/guide.cpp only when a file needs it. */
+   with dlopen by selective/guide.cpp only when a file needs it. */
 #ifndef QSR_OIIO_MODULE_H
 #define QSR_OIIO_MODULE_H
 #include <stddef.h>
