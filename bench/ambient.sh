@@ -1,5 +1,5 @@
 #!/bin/bash
-# ambient.sh: the ambient calculation's speed, error and memory from one run (issue 3): the
+# ambient.sh: the ambient calculation's speed, error and memory from one run (docs/ambient.md): the
 # 512x512 Cornell box at rpict's defaults plus -ps 1, at -ab 1 and -ab 2, on all cores and on one.
 # Against stock rpict: run side by side when rpict and oconv are on PATH, else stock's recorded
 # figures (tests/data/reference/cornell/README.md: 42-51 s at -ab 1, 255 s at -ab 2, one core of

@@ -1,5 +1,5 @@
 #!/bin/bash
-# core.sh: the core's speed figures from one run (issue 2): the 512x512 Cornell box at -ab 0 -ps 1,
+# core.sh: the core's speed figures from one run (README.md, "Speed"): the 512x512 Cornell box at -ab 0 -ps 1,
 # on one thread and on all cores, against stock rpict's 0.67 s (one core, this machine kind;
 # tests/data/reference/cornell/README.md). Best of 3 runs each; wall and CPU seconds.
 set -eu

@@ -1,5 +1,5 @@
 #!/bin/bash
-# snapshot.sh: snapshot's speed from one run (issue 5): the 512x512 Cornell box, whole process
+# snapshot.sh: snapshot's speed from one run (docs/snapshot.md): the 512x512 Cornell box, whole process
 # (scene read, GL context, shadow maps, draw, edge map, writing preview + edge map + G-buffer),
 # with snapshot's own breakdown (-t 1), against the goals: under 0.2 s, and under 3% of a full
 # qsrpict render of the same view at -ab 1. Best and median of 7 runs; wall and CPU seconds.

@@ -79,7 +79,7 @@ struct LightSource {
 
 class Renderer;
 
-// The indirect calculation (issue 3). At -ab 0 it returns coef x -av.
+// The indirect calculation (docs/ambient.md). At -ab 0 it returns coef x -av.
 class Ambient {
   public:
     explicit Ambient(const Renderer& r);

@@ -1,5 +1,5 @@
 #!/bin/bash
-# ambient_file.sh: -af ambient files with real qsrpict processes (issue 3): a second run reuses the
+# ambient_file.sh: -af ambient files with real qsrpict processes (docs/ambient.md): a second run reuses the
 # file (no ambient rays, the same picture), a file written with other options or by another
 # program is refused with a message, two processes rendering at once into one file lose nothing,
 # an interrupted render keeps its records, and -aa 0 leaves the file alone with stock's warning.

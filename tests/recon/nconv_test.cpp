@@ -1,5 +1,5 @@
 // nconv_test.cpp: reconstruction methods on synthetic sparse pictures: the stability cases of
-// issue 4 (one sample, every pixel, one border, 1e-6..1e6), exactness at samples, edge-aware
+// docs/recon.md (one sample, every pixel, one border, 1e-6..1e6), exactness at samples, edge-aware
 // behaviour on a synthetic G-buffer, and the error paths.
 #include "recon/nconv.h"
 #include "recon/sampling.h"
