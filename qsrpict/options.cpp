@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 namespace qsrpict {
 namespace {
@@ -18,18 +17,29 @@ const char* const kFeatures =
 
 void print_version() { std::printf("%s %s (qsr selective renderer; RADIANCE 6.1 compatible)\n", kTool, QSR_VERSION); }
 
-// The selective options, in -defaults' layout (they follow rpict's own).
-std::string selective_defaults(const qsr::SelectiveOptions& s) {
-    char b[1024];
+// The selective options with numbers, in -defaults' layout (they follow rpict's own, after -Em).
+rt::OptionTable selective_table(qsr::SelectiveOptions& s) {
+    return {
+    {"-Et", &s.qt.threshold, "-Et %-22g# guide threshold: a guide value above it is an edge\n"},
+    {"-En", &s.qt.min_leaf, "-En %-22d# smallest quadtree leaf (pixels, a power of two)\n", "", "",
+     nullptr, 1, 4096, "leaf size"},
+    {"-Ex", &s.qt.max_leaf, "-Ex %-22d# largest quadtree leaf (pixels, a power of two)\n", "", "",
+     nullptr, 1, 4096, "leaf size"},
+    {"-Ea", &s.anchors,
+     "-Ea %-22d# ambient anchors this many pixels apart for sparse samples (0 = none)\n", "", "",
+     nullptr, 0, 4096, "anchor spacing"},
+    {"-Ed", &s.refine,
+     "-Ed %-22g# split leaves whose samples differ by this, as rpict's -pt does (0 = off)\n", "", "",
+     nullptr, 0, HUGE_VAL, "contrast"},
+    };
+}
+
+std::string selective_defaults(qsr::SelectiveOptions s) {
+    char b[128];
     std::snprintf(b, sizeof b,
-                  "-Em %-22s# selective mode with a guide (-E file): quadtree, corners, adaptive or full\n"
-                  "-Et %-22g# guide threshold: a guide value above it is an edge\n"
-                  "-En %-22d# smallest quadtree leaf (pixels, a power of two)\n"
-                  "-Ex %-22d# largest quadtree leaf (pixels, a power of two)\n"
-                  "-Ea %-22d# ambient anchors this many pixels apart for sparse samples (0 = none)\n"
-                  "-Ed %-22g# split leaves whose samples differ by this, as rpict's -pt does (0 = off)\n",
-                  qsr::mode_name(s.mode), s.qt.threshold, s.qt.min_leaf, s.qt.max_leaf, s.anchors, s.refine);
-    return b;
+                  "-Em %-22s# selective mode with a guide (-E file): quadtree, corners, adaptive or full\n",
+                  qsr::mode_name(s.mode));
+    return b + rt::table_defaults(selective_table(s));
 }
 
 } // namespace
@@ -45,13 +55,12 @@ Options parse(const std::vector<std::string>& args, bool& done) {
             continue;
         }
         size_t first = i;
-        int n = rt::parse_picture_option(o.pic, args, i, kTool);
-        if (n < 0) n = rt::parse_render_option(o.render, args, i, kTool);
+        int n = rt::parse_picture_option(o.pic, args, i);
+        if (n < 0) n = rt::parse_render_option(o.render, args, i);
+        if (n < 0 && (n = rt::parse_table_option(selective_table(o.sel), args, i)) >= 0)
+            o.sel.any_given = true;
         if (n < 0) {
-            auto need = [&](int k) -> const std::string& {
-                if (i + k >= args.size()) usage_error(std::string(kTool) + ": missing value for option " + a);
-                return args[i + k];
-            };
+            auto need = [&](int k) -> const std::string& { return rt::arg_value(args, i, k); };
             if (a == "-defaults" || a == "-help") {
                 std::fputs(rt::defaults_text(o.render, o.pic).c_str(), stdout);
                 std::fputs(selective_defaults(o.sel).c_str(), stdout);
@@ -66,16 +75,14 @@ Options parse(const std::vector<std::string>& args, bool& done) {
                 done = true;
                 return o;
             } else if (a == "-t") {
-                char* end;
-                o.report_interval = std::strtod(need(1).c_str(), &end);
-                if (*end) usage_error(std::string(kTool) + ": bad number \"" + need(1) + "\" for option -t");
+                o.report_interval = rt::real_arg(args, i);
                 n = 1;
             } else if (rt::parse_bool_option(a, "-w", o.warnings)) {
                 n = 0;
             } else if (a == "-e") {
                 const std::string& v = need(1);
                 if (v.find('=') != std::string::npos || v.find(':') != std::string::npos)
-                    usage_error(std::string(kTool) + ": option -e with an expression (function files) is not supported yet");
+                    usage_error("option -e with an expression (function files) is not supported yet");
                 o.error_file = v;
                 n = 1;
             } else if (a == "-o") {
@@ -86,10 +93,9 @@ Options parse(const std::vector<std::string>& args, bool& done) {
                 o.recover_in_place = a == "-ro";
                 n = 1;
             } else if (a == "-n") {
-                char* end;
-                long v = std::strtol(need(1).c_str(), &end, 10);
-                if (*end || v < 1 || v > 1024) usage_error(std::string(kTool) + ": bad thread count \"" + need(1) + "\"");
-                o.threads = static_cast<int>(v);
+                auto v = rt::parse_int(need(1), 1, 1024);
+                if (!v) usage_error("bad thread count \"" + need(1) + "\"");
+                o.threads = static_cast<int>(*v);
                 n = 1;
             } else if (a == "-E" || a == "-Eq" || a == "-Ep") {
                 (a == "-E" ? o.sel.guide : a == "-Eq" ? o.sel.quadtree_image : o.sel.samples_image) = need(1);
@@ -105,48 +111,18 @@ Options parse(const std::vector<std::string>& args, bool& done) {
                 else if (v == "adaptive" || v == "a" || v == "srpict") o.sel.mode = qsr::Mode::Adaptive;
                 else if (v == "corners" || v == "c") o.sel.mode = qsr::Mode::Corners;
                 else if (v == "full" || v == "f") o.sel.mode = qsr::Mode::Full;
-                else usage_error(std::string(kTool) + ": bad mode \"" + v +
+                else usage_error("bad mode \"" + v +
                                  "\" for option -Em (quadtree, corners, adaptive or full)");
                 o.sel.any_given = true;
                 n = 1;
-            } else if (a == "-Et") {
-                char* end;
-                o.sel.qt.threshold = std::strtod(need(1).c_str(), &end);
-                if (*end || need(1).empty() || !std::isfinite(o.sel.qt.threshold))
-                    usage_error(std::string(kTool) + ": bad number \"" + need(1) + "\" for option -Et");
-                o.sel.any_given = true;
-                n = 1;
-            } else if (a == "-Ed") {
-                char* end;
-                o.sel.refine = std::strtod(need(1).c_str(), &end);
-                if (*end || need(1).empty() || !std::isfinite(o.sel.refine) || o.sel.refine < 0)
-                    usage_error(std::string(kTool) + ": bad contrast \"" + need(1) + "\" for option -Ed");
-                o.sel.any_given = true;
-                n = 1;
-            } else if (a == "-Ea") {
-                char* end;
-                long v = std::strtol(need(1).c_str(), &end, 10);
-                if (*end || need(1).empty() || v < 0 || v > 4096)
-                    usage_error(std::string(kTool) + ": bad anchor spacing \"" + need(1) + "\" for option -Ea");
-                o.sel.anchors = static_cast<int>(v);
-                o.sel.any_given = true;
-                n = 1;
-            } else if (a == "-En" || a == "-Ex") {
-                char* end;
-                long v = std::strtol(need(1).c_str(), &end, 10);
-                if (*end || need(1).empty() || v < 1 || v > 4096)
-                    usage_error(std::string(kTool) + ": bad leaf size \"" + need(1) + "\" for option " + a);
-                (a == "-En" ? o.sel.qt.min_leaf : o.sel.qt.max_leaf) = static_cast<int>(v);
-                o.sel.any_given = true;
-                n = 1;
             } else if (a == "-S" || a == "-z" || a == "-P" || a == "-PP" || a == "-f") {
-                usage_error(std::string(kTool) + ": option " + a + " is not supported yet");
+                usage_error("option " + a + " is not supported yet");
             } else if (a == "-ap" || a == "-am" || a == "-ac" || a == "-aC") {
-                usage_error(std::string(kTool) + ": option " + a + " (photon mapping) is not supported yet");
+                usage_error("option " + a + " (photon mapping) is not supported yet");
             } else if (a == "-cs" || a == "-cw") {
-                usage_error(std::string(kTool) + ": option " + a + " (spectral rendering) is not supported yet");
+                usage_error("option " + a + " (spectral rendering) is not supported yet");
             } else {
-                usage_error(std::string(kTool) + ": command line error at '" + a + "'");
+                usage_error("command line error at '" + a + "'");
             }
         }
         for (size_t k = first; k <= first + n; ++k) o.command_line += " " + args[k];

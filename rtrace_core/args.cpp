@@ -84,6 +84,24 @@ template <class... T> std::string format(const char* fmt, T... v) {
 }
 #pragma GCC diagnostic pop
 
+// A table's number in [e.lo, e.hi], or "bad <noun> "s" for option -x".
+double ranged_real(const OptionSpec& e, const Args& args, size_t i) {
+    const std::string& s = arg_value(args, i);
+    auto v = parse_real(s);
+    if (!v || *v < e.lo || *v > e.hi)
+        throw user_error("bad " + std::string(e.noun ? e.noun : "number") + " \"" + s +
+                         "\" for option " + args[i]);
+    return *v;
+}
+int ranged_int(const OptionSpec& e, const Args& args, size_t i) {
+    const long lo = e.lo > -1e9 ? static_cast<long>(std::ceil(e.lo)) : -1000000000L;
+    const long hi = e.hi < 1e9 ? static_cast<long>(std::floor(e.hi)) : 1000000000L;
+    if (!e.noun) return int_arg(args, i, 1, lo, hi);
+    const std::string& s = arg_value(args, i);
+    if (auto v = parse_int(s, lo, hi)) return static_cast<int>(*v);
+    throw user_error("bad " + std::string(e.noun) + " \"" + s + "\" for option " + args[i]);
+}
+
 } // namespace
 
 int parse_table_option(const OptionTable& table, const Args& args, size_t i) {
@@ -96,13 +114,13 @@ int parse_table_option(const OptionTable& table, const Args& args, size_t i) {
         if (a != e.name) continue;
         // A refused value is not stored: the options stay as they were.
         if (double* const* d = std::get_if<double*>(&e.field)) {
-            const double v = real_arg(args, i);
+            const double v = ranged_real(e, args, i);
             if (e.unsupported && v != 0) refuse(args, i, e.unsupported);
             **d = v;
             return 1;
         }
         if (int* const* n = std::get_if<int*>(&e.field)) {
-            const int v = int_arg(args, i);
+            const int v = ranged_int(e, args, i);
             if (e.unsupported && v != 0) refuse(args, i, e.unsupported);
             **n = v;
             return 1;

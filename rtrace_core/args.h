@@ -4,6 +4,7 @@
 #pragma once
 #include "rtrace_core/vec.h"
 
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -49,6 +50,11 @@ struct OptionSpec {
     const char* off = ""; // ... and for -
     // Set: only 0 (black) is accepted; another value is "option -x (what) is not supported yet".
     const char* unsupported = nullptr;
+    // Numbers: the accepted range (integers: within int_arg's default range too) and the noun of
+    // the error for a value outside it or not a number ("bad <noun> "s" for option -x"; null:
+    // "number" for reals, "integer" for integers).
+    double lo = -HUGE_VAL, hi = HUGE_VAL;
+    const char* noun = nullptr;
 };
 using OptionTable = std::vector<OptionSpec>;
 

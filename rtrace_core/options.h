@@ -49,16 +49,6 @@ struct PictureOptions {
 int parse_render_option(RenderOptions& o, const std::vector<std::string>& args, size_t i);
 // Parses -x -y -pa -pj -ps -pt -pm -pd and every -v* option.
 int parse_picture_option(PictureOptions& o, const std::vector<std::string>& args, size_t i);
-// The same with the tool's name, for callers not yet moved over (the name is not used: errors
-// say what was wrong and rt::tool_main names the tool).
-inline int parse_render_option(RenderOptions& o, const std::vector<std::string>& args, size_t i,
-                               const std::string&) {
-    return parse_render_option(o, args, i);
-}
-inline int parse_picture_option(PictureOptions& o, const std::vector<std::string>& args, size_t i,
-                                const std::string&) {
-    return parse_picture_option(o, args, i);
-}
 // The command line after Radiance's expansions: @file (options read from a file) and $EVAR
 // (options from an environment variable), split at blanks. argv[0] is left out.
 std::vector<std::string> expand_option_args(int argc, char** argv);

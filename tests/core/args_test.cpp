@@ -88,6 +88,27 @@ TEST_CASE("args: a table parses its options and prints their -defaults", "[args]
                                    "-c 1 2 3\t# a colour\n-m 0\t# media\n");
 }
 
+TEST_CASE("args: a table's ranges and the nouns of its errors", "[args]") {
+    double c = 1;
+    int leaf = 4, k = 2;
+    const rt::OptionTable t = {
+        {"-c", &c, "-c %g\n", "", "", nullptr, 0, HUGE_VAL, "contrast"},
+        {"-l", &leaf, "-l %d\n", "", "", nullptr, 1, 4096, "leaf size"},
+        {"-k", &k, "-k %d\n", "", "", nullptr, 0, 9},
+    };
+    const rt::Args a = {"-c", "0.5", "-c", "-1", "-l", "4096", "-l", "0", "-l", "x", "-k", "10"};
+    CHECK(rt::parse_table_option(t, a, 0) == 1);
+    CHECK(c == 0.5);
+    CHECK(user_error_of([&] { rt::parse_table_option(t, a, 2); }) == "bad contrast \"-1\" for option -c");
+    CHECK(c == 0.5); // a refused value is not stored
+    CHECK(rt::parse_table_option(t, a, 4) == 1);
+    CHECK(leaf == 4096);
+    CHECK(user_error_of([&] { rt::parse_table_option(t, a, 6); }) == "bad leaf size \"0\" for option -l");
+    CHECK(user_error_of([&] { rt::parse_table_option(t, a, 8); }) == "bad leaf size \"x\" for option -l");
+    CHECK(user_error_of([&] { rt::parse_table_option(t, a, 10); }) == "bad integer \"10\" for option -k");
+    CHECK(rt::table_defaults(t) == "-c 0.5\n-l 4096\n-k 2\n");
+}
+
 TEST_CASE("args: rpict's options through their tables", "[args][options]") {
     rt::RenderOptions r;
     rt::PictureOptions p;
