@@ -4,14 +4,6 @@
 set -u
 . "$(dirname "$0")/lib/qsrpict_test.sh"
 
-# expect STATUS "MESSAGE" command...: exit status and the exact one-line message on stderr
-expect() {
-	local want=$1 msg=$2; shift 2
-	"$@" > out.hdr 2> err.txt; local rc=$?
-	local got; got=$(cat err.txt)
-	if [ $rc -eq "$want" ] && [ "$got" = "$msg" ] && [ ! -s out.hdr ]; then ok "$msg"; else bad "$* -> rc $rc, stderr '$got' (want $want '$msg')"; fi
-}
-
 # --- bad input: one line, tool, file and line, exit 1 (2 for system errors), nothing written
 printf 'void plastic m\n0\n0\n5 .5 .5' > trunc.rad
 expect 1 'qsrpict: fatal - trunc.rad:4: unexpected end of file (missing real argument of the record begun at line 1)' $q trunc.rad

@@ -60,12 +60,6 @@ head -c 20000 c.hdr > part.hdr
 "$q" $V -E edges.pgm -Em corners -Ex 8 -ro part.hdr cornell.rad && cmp -s <(body part.hdr) <(body c.hdr) &&
 	ok "-ro recovers a corners picture" || bad "recovery differs"
 
-expect() { # rc, message, then the command
-	local rc=$1 want=$2; shift 2
-	local out got
-	out=$("$@" 2>&1 >/dev/null); got=$?
-	[ $got -eq "$rc" ] && [ "$out" = "$want" ] && ok "error: $want" || bad "rc $got, \"$out\" (want \"$want\")"
-}
 expect 1 'qsrpict: fatal - maximum leaf size 8 is smaller than the minimum 16' "$q" $V -E edges.pgm -Em corners -En 16 -Ex 8 cornell.rad
 expect 1 'qsrpict: fatal - -Em corners plans as it traces: not with -Er or -Ec' "$q" $V -E edges.pgm -Em corners -Er rays.txt cornell.rad
 [ ! -e rays.txt ] && ok "no rays file made" || bad "a rays file from a refused run"

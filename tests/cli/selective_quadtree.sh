@@ -85,12 +85,6 @@ ones=$(tail -c 4096 samples.pgm | od -A n -t u1 -v -w1 | awk '$1 != 0' | wc -l)
 [ "$ones" = "$n" ] && ok "-Ep marks exactly the $n samples" || bad "-Ep marks $ones pixels, want $n"
 
 # --- errors: one line, exit 1, nothing written or overwritten
-expect() {
-	local want=$1 msg=$2; shift 2
-	"$@" > out.hdr 2> err.txt; local rc=$?
-	local got; got=$(cat err.txt)
-	if [ $rc -eq "$want" ] && [ "$got" = "$msg" ] && [ ! -s out.hdr ]; then ok "$msg"; else bad "$* -> rc $rc, stderr '$got' (want $want '$msg')"; fi
-}
 mv guide.png.pgm guide.png # a PGM under a misleading name: OIIO reads it by its contents
 echo keep > existing.hdr
 expect 1 'qsrpict: fatal - guide.png: guide is 100x100, picture is 512x512' $q -vf cornell.vf -x 512 -y 512 -E guide.png -w- cornell.rad

@@ -5,14 +5,6 @@
 set -u
 . "$(dirname "$0")/lib/snapshot_test.sh"
 
-# expect STATUS "MESSAGE" command...: exit status and the exact one-line message on stderr, no output
-expect() {
-	local want=$1 msg=$2; shift 2
-	"$@" > out.hdr 2> err.txt; local rc=$?
-	local got; got=$(cat err.txt)
-	if [ $rc -eq "$want" ] && [ "$got" = "$msg" ] && [ ! -s out.hdr ]; then ok "$msg"; else bad "$* -> rc $rc, stderr '$got' (want $want '$msg')"; fi
-}
-
 # No GL 4.5 core context (softpipe offers 3.3 only): a system error, exit 2.
 GALLIUM_DRIVER=softpipe expect 2 'snapshot: fatal - cannot create an OpenGL 4.5 core context with OSMesa (GALLIUM_DRIVER=softpipe): the driver does not offer it (llvmpipe does; softpipe does not)' $s -vf cornell.vf -x 32 -y 32 cornell.rad
 
