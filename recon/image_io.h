@@ -1,6 +1,8 @@
 // image_io.h: pictures in and out of recon's tools: Radiance RGBE through rtrace_core, every
-// other format through OpenImageIO; outputs go through a temporary file renamed into place.
+// other format through the core's OpenImageIO module; outputs are written by the core's
+// write_image_file (rtrace_core/image_file.h).
 #pragma once
+#include "rtrace_core/image_file.h"
 #include "rtrace_core/picture.h"
 
 #include <cctype>
@@ -36,19 +38,13 @@ inline bool is_display_format(const std::string& path) {
         if (ext == e) return true;
     return false;
 }
-// Writes an RGB (channels = 3) or grey (channels = 1) float picture through OIIO to `path` via a
-// temporary file in the same directory; display formats get the sRGB transfer function when
-// `encode_srgb`. `description` goes in the ImageDescription attribute.
-void write_image_file(const std::string& path, int width, int height, int channels,
-                      const float* pixels, bool encode_srgb, const std::string& description,
-                      const std::string& software);
+// How recon writes an RGB (channels = 3) or grey (channels = 1, channel "Y") picture with
+// rt::write_image_file: display formats in 8 bits, sRGB-encoded when `encode_srgb`, others as
+// floats; `description` goes in the ImageDescription attribute.
+ImageWriteOptions write_options(const std::string& path, int channels, bool encode_srgb,
+                                const std::string& description);
 
-// sRGB transfer functions (IEC 61966-2-1).
-inline float srgb_encode(float c) {
-    if (!(c > 0.0f)) return 0.0f;
-    if (c <= 0.0031308f) return 12.92f * c;
-    return 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-}
+// sRGB's transfer function back (IEC 61966-2-1; rt::srgb_encode is the other way).
 inline float srgb_decode(float c) {
     if (c <= 0.04045f) return c / 12.92f;
     return std::pow((c + 0.055f) / 1.055f, 2.4f);

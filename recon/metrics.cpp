@@ -1,8 +1,8 @@
 // metrics.cpp: RMSE, relative RMSE, PSNR, SSIM, FLIP pooling and Yee (through OIIO).
 #include "recon/metrics.h"
 
-#include "recon/oiio_api.h"
 #include "rtrace_core/error.h"
+#include "rtrace_core/image_oiio.h"
 
 #include <algorithm>
 #include <cmath>
@@ -108,7 +108,8 @@ std::vector<float> display_values(const Image& img, double exposure) {
 }
 
 long yee_failures(const Image& t, const Image& r, double luminance, double fov, int threads) {
-    return oiio_api().yee_failures(t, r, luminance, fov, threads);
+    // Reference first, as `idiff -p reference test` passes them.
+    return rt::yee_failures(r.width, r.height, r.rgb.data(), t.rgb.data(), luminance, fov, threads);
 }
 
 Metrics compare_images(const Image& t, const Image& r, const MetricOptions& o,

@@ -3,9 +3,9 @@
 #include "recon/nconv.h"
 
 #include "recon/filter.h"
-#include "recon/oiio_api.h"
 #include "recon/parallel.h"
 #include "rtrace_core/error.h"
+#include "rtrace_core/image_oiio.h"
 #include "selective/guide.h"
 
 #include <algorithm>
@@ -294,6 +294,18 @@ void first_order_correction(const Picture& work, const std::vector<double>& dx,
         16);
 }
 
+// OpenImageIO's push-pull of the samples (alpha 1) over the holes (alpha 0).
+std::vector<float> push_pull(const Picture& p, int threads) {
+    std::vector<float> rgba(4 * static_cast<size_t>(p.width) * p.height, 0.0f);
+    for (size_t i = 0; i < p.sampled.size(); ++i) {
+        if (!p.sampled[i]) continue;
+        for (int k = 0; k < 3; ++k)
+            rgba[4 * i + k] = std::max(0.0f, p.rgb[3 * i + k]);
+        rgba[4 * i + 3] = 1.0f;
+    }
+    return fill_holes_push_pull(p.width, p.height, rgba, threads);
+}
+
 } // namespace
 
 const char* method_name(Method m) {
@@ -319,10 +331,6 @@ Method parse_method(const std::string& name) {
 double mean_spacing(size_t pixels, size_t samples) {
     if (samples == 0) return std::sqrt(static_cast<double>(pixels));
     return std::sqrt(static_cast<double>(pixels) / static_cast<double>(samples));
-}
-
-GBuffer read_gbuffer(const std::string& path) {
-    return oiio_api().read_gbuffer(path);
 }
 
 void add_edge_map(GBuffer& g, const std::string& path) {
@@ -400,7 +408,7 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
     if (count == n) {
         rgb = sparse.rgb; // every pixel is a sample: nothing to reconstruct
     } else if (o.method == Method::PushPull) {
-        rgb = oiio_api().push_pull(*work, thread_count(o.threads));
+        rgb = push_pull(*work, thread_count(o.threads));
     } else if (o.method == Method::VariableScale) {
         rep.sigma = o.sigma > 0.0 ? o.sigma : o.vs_sigma;
         rgb = pyramid_nc(*work, rep.sigma, o.vs_samples, o.threads, &rep.levels);

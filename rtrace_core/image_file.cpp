@@ -1,13 +1,12 @@
 // image_file.cpp: pictures of any format as one plane of values, and images written in any format:
-// Radiance and PNM here, other formats through the qsr_oiio module (rtrace_core/oiio), opened only
+// Radiance and PNM here, other formats through the qsr_oiio module (image_oiio.h), opened only
 // when such a file comes along, so that no tool pays OpenImageIO's start-up unless it needs it.
 #include "rtrace_core/image_file.h"
 
 #include "rtrace_core/error.h"
-#include "rtrace_core/oiio/oiio_module.h"
+#include "rtrace_core/image_oiio.h"
 #include "rtrace_core/output_file.h"
 #include "rtrace_core/picture.h"
-#include "rtrace_core/plugin.h"
 #include "rtrace_core/scene_lexer.h"
 
 #include <algorithm>
@@ -15,7 +14,6 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <mutex>
 #include <sstream>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -33,45 +31,6 @@ std::string lower_extension(const std::string& path) {
 }
 
 float clean(float v) { return std::isnan(v) ? 0.0f : v; }
-
-// The qsr_oiio module's entry points, found once.
-struct OiioModule {
-    decltype(&qsr_oiio_read) read = nullptr;
-    decltype(&qsr_oiio_free) free = nullptr;
-    decltype(&qsr_oiio_writable) writable = nullptr;
-    decltype(&qsr_oiio_write) write = nullptr;
-    std::string error;
-};
-
-const OiioModule& oiio() {
-    static OiioModule m;
-    static std::once_flag once;
-    std::call_once(once, [] {
-        // Next to the executable (an installed layout and the build's bin/), else where it was built.
-        std::string tried;
-        void* h = open_plugin({executable_dir() + "/libqsr_oiio.so", std::string(QSR_OIIO_MODULE)}, tried);
-        if (!h) {
-            m.error = "OpenImageIO module not found (" + tried + ")";
-            return;
-        }
-        auto abi = reinterpret_cast<decltype(&qsr_oiio_abi)>(plugin_symbol(h, "qsr_oiio_abi"));
-        m.read = reinterpret_cast<decltype(m.read)>(plugin_symbol(h, "qsr_oiio_read"));
-        m.free = reinterpret_cast<decltype(m.free)>(plugin_symbol(h, "qsr_oiio_free"));
-        m.writable = reinterpret_cast<decltype(m.writable)>(plugin_symbol(h, "qsr_oiio_writable"));
-        m.write = reinterpret_cast<decltype(m.write)>(plugin_symbol(h, "qsr_oiio_write"));
-        if (!abi || abi() != QSR_OIIO_ABI || !m.read || !m.free || !m.writable || !m.write) {
-            m = OiioModule{};
-            m.error = "OpenImageIO module is of another version";
-        }
-    });
-    return m;
-}
-
-const OiioModule& need_oiio(const std::string& path) {
-    const OiioModule& m = oiio();
-    if (!m.read) throw Error(ErrorKind::System, path + ": " + m.error);
-    return m;
-}
 
 // An image in memory as the readers give it.
 struct Image {
@@ -241,22 +200,9 @@ void write_native(Native kind, const std::string& path, int w, int h, int nch, c
 void write_with_oiio(const std::string& path, const std::string& tmp, int width, int height,
                      int channels, const float* data, PixelType type, int alpha,
                      const ImageMeta& meta) {
-    const OiioModule& m = need_oiio(path);
-    const int t = type == PixelType::UInt8    ? QSR_PIXEL_UINT8
-                  : type == PixelType::UInt16 ? QSR_PIXEL_UINT16
-                  : type == PixelType::Float  ? QSR_PIXEL_FLOAT
-                                              : QSR_PIXEL_AUTO;
-    std::vector<const char*> names, attrs;
-    for (const std::string& n : meta.channel_names)
-        names.push_back(n.c_str());
-    for (const auto& a : meta.attributes)
-        attrs.insert(attrs.end(), {a.first.c_str(), a.second.c_str()});
-    attrs.push_back(nullptr);
-    QsrImageMeta q{names.empty() ? nullptr : names.data(), attrs.data(),
-                   static_cast<float>(meta.pixel_aspect)};
-    char err[512] = "";
-    if (m.write(tmp.c_str(), width, height, channels, data, t, alpha, &q, err, sizeof err) != 0)
-        throw Error(ErrorKind::System, path + ": cannot write image (" + err + ")");
+    std::string why;
+    if (!write_oiio_file(tmp, width, height, channels, data, type, alpha, meta, why))
+        throw Error(ErrorKind::System, path + ": cannot write image (" + why + ")");
 }
 
 } // namespace
@@ -274,14 +220,12 @@ ImagePlane read_image_plane(const std::string& path, const std::string& what) {
     }
     Image img;
     if (!read_pnm(path, img)) {
-        const OiioModule& m = need_oiio(path);
-        QsrImage q{};
-        char err[512] = "";
-        if (m.read(path.c_str(), &q, err, sizeof err) != 0)
-            throw Error(ErrorKind::User, path + ": cannot read " + what + (*err ? std::string(" (") + err + ")" : ""));
-        img.width = q.width, img.height = q.height, img.channels = q.nchannels;
-        img.data.assign(q.data, q.data + static_cast<size_t>(q.width) * q.height * q.nchannels);
-        m.free(&q);
+        OiioImage q;
+        std::string err;
+        if (!read_oiio_image(path, q, err))
+            throw Error(ErrorKind::User, path + ": cannot read " + what + (!err.empty() ? " (" + err + ")" : ""));
+        img.width = q.width, img.height = q.height, img.channels = q.channels;
+        img.data = std::move(q.data);
         img.colour.assign(img.channels, true);
         for (int c : {q.alpha, q.z})
             if (c >= 0 && c < img.channels) img.colour[c] = false;
@@ -308,25 +252,38 @@ void write_oiio_image(const std::string& path, int width, int height, int channe
 
 void check_image_name(const std::string& path) {
     if (native_writer(path) != Native::None) return;
-    const OiioModule& m = need_oiio(path);
-    char err[512] = "";
-    if (m.writable(path.c_str(), err, sizeof err) != 0) throw Error(ErrorKind::User, path + ": " + err);
+    std::string why;
+    if (!oiio_writable(path, why)) throw Error(ErrorKind::User, path + ": " + why);
 }
 
 void write_image_file(const std::string& path, int width, int height, int channels,
-                      const std::vector<float>& data, const std::string& software, PixelType type, int alpha) {
+                      const std::vector<float>& data, const std::string& software,
+                      const ImageWriteOptions& o) {
     if (file_exists(path)) throw Error(ErrorKind::User, path + ": exists (never overwritten)");
     if (data.size() != static_cast<size_t>(width) * height * channels)
         throw Error(ErrorKind::Internal, path + ": image data of the wrong size");
+    const Native kind = native_writer(path);
+    // Display values: linear ones sRGB-encoded where the file stores integers.
+    const bool display = kind == Native::Pgm || (kind == Native::None && (o.type == PixelType::UInt8 ||
+                                                                          o.type == PixelType::UInt16));
+    const bool encode = o.encode_srgb && display;
+    std::vector<float> encoded;
+    if (encode) {
+        encoded = data;
+        for (float& v : encoded) v = srgb_encode(v);
+    }
+    const std::vector<float>& px = encode ? encoded : data;
     OutputFile file(path); // the temporary keeps the extension: the format goes by it
     const std::string& tmp = file.temp_path();
-    const Native kind = native_writer(path);
     if (kind != Native::None) {
-        write_native(kind, tmp, width, height, channels, data, software, type);
+        write_native(kind, tmp, width, height, channels, px, software, o.type);
     } else {
         ImageMeta meta;
+        meta.channel_names = o.channel_names;
+        if (o.encode_srgb) meta.attributes.push_back({"oiio:ColorSpace", encode ? "sRGB" : "Linear"});
+        if (!o.description.empty()) meta.attributes.push_back({"ImageDescription", o.description});
         if (!software.empty()) meta.attributes.push_back({"Software", software});
-        write_with_oiio(path, tmp, width, height, channels, data.data(), type, alpha, meta);
+        write_with_oiio(path, tmp, width, height, channels, px.data(), o.type, o.alpha, meta);
     }
     file.commit(false); // a file that appeared meanwhile is still never replaced
 }

@@ -2,6 +2,7 @@
 // pictures and the PNM family are handled here; every other format goes through the qsr_oiio
 // module (OpenImageIO), loaded on first use.
 #pragma once
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,15 +28,33 @@ enum class PixelType { Auto, UInt8, UInt16, Float };
 // Throws unless an image with this file name can be written (checked before any work).
 void check_image_name(const std::string& path);
 
+// How write_image_file writes: the pixel type (Auto: float where the format has floats, else 8
+// bits; PGM/PPM 16 bits with UInt16), the alpha channel (-1: none), and for formats written
+// through OpenImageIO the channel names (empty: OIIO's defaults) and an ImageDescription.
+// encode_srgb: the values are linear and the file stores display values where it stores integers
+// (PGM/PPM, or UInt8/UInt16 given): those are sRGB-encoded first, and tagged sRGB (else Linear).
+struct ImageWriteOptions {
+    PixelType type = PixelType::Auto;
+    int alpha = -1;
+    bool encode_srgb = false;
+    std::string description;
+    std::vector<std::string> channel_names;
+};
+
 // Writes an image of `channels` floats per pixel (row 0 at the top) in the format the name's
-// extension asks for: .hdr/.pic (Radiance), .pgm/.ppm (8-bit, or 16-bit with PixelType::UInt16)
-// and .pfm here, anything else through the qsr_oiio module (Auto: float where the format has
-// floats, else 8 bits). `alpha` marks an alpha channel (-1: none). Never replaces an existing
-// file: it is written under a temporary name and linked into place only when complete.
-// `software` records the command that made it.
+// extension asks for: .hdr/.pic (Radiance), .pgm/.ppm and .pfm here, anything else through the
+// qsr_oiio module. Never replaces an existing file: it is written under a temporary name and
+// linked into place only when complete. `software` records the command that made it.
 void write_image_file(const std::string& path, int width, int height, int channels,
                       const std::vector<float>& data, const std::string& software,
-                      PixelType type = PixelType::Auto, int alpha = -1);
+                      const ImageWriteOptions& options = {});
+
+// sRGB's transfer function (IEC 61966-2-1), linear to display value.
+inline float srgb_encode(float c) {
+    if (!(c > 0.0f)) return 0.0f;
+    if (c <= 0.0031308f) return 12.92f * c;
+    return 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
 
 // What an image written through OpenImageIO records besides its pixels.
 struct ImageMeta {

@@ -123,9 +123,9 @@ int run(const std::vector<std::string>& args) {
             }
             rows.push_back({t, m});
             if (!o.map.empty())
-                rt::recon::write_image_file(o.map, ref.width, ref.height, 1, map.data(), false,
-                                            "FLIP error of " + t + " against " + o.reference,
-                                            kTool);
+                rt::write_image_file(o.map, ref.width, ref.height, 1, map, kTool,
+                                     rt::recon::write_options(
+                                         o.map, 1, false, "FLIP error of " + t + " against " + o.reference));
         } catch (const rt::Error& e) {
             // Batch habit: report the file, go on, exit non-zero at the end.
             std::fprintf(stderr, "%s: %s\n", kTool, e.what());

@@ -194,8 +194,8 @@ int run(const std::vector<std::string>& args) {
         std::string desc = "#?RADIANCE\n";
         for (const auto& l : out.header.lines)
             desc += l + "\n";
-        rt::recon::write_image_file(o.output, out.width, out.height, 3, out.rgb.data(), true, desc,
-                                    command);
+        rt::write_image_file(o.output, out.width, out.height, 3, out.rgb, command,
+                             rt::recon::write_options(o.output, 3, true, desc));
     }
     if (o.report)
         std::fprintf(stderr,

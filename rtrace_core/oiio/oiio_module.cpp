@@ -1,6 +1,8 @@
 // oiio_module.cpp: the qsr_oiio module: images read and written through OpenImageIO (see oiio_module.h).
 #include "oiio_module.h"
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <cstdlib>
@@ -37,6 +39,15 @@ int qsr_oiio_read(const char* path, QsrImage* out, char* err, size_t errlen) {
     }
     out->width = spec.width, out->height = spec.height, out->nchannels = spec.nchannels;
     out->alpha = spec.alpha_channel, out->z = spec.z_channel;
+    const OIIO::TypeDesc::BASETYPE b = static_cast<OIIO::TypeDesc::BASETYPE>(spec.format.basetype);
+    out->is_float = b == OIIO::TypeDesc::FLOAT || b == OIIO::TypeDesc::HALF || b == OIIO::TypeDesc::DOUBLE;
+    out->channel_names = static_cast<char**>(std::calloc(spec.nchannels, sizeof(char*)));
+    if (!out->channel_names) {
+        std::free(data);
+        return fail(err, errlen, "out of memory");
+    }
+    for (int c = 0; c < spec.nchannels; ++c)
+        out->channel_names[c] = strdup(c < static_cast<int>(spec.channelnames.size()) ? spec.channelnames[c].c_str() : "");
     for (int c = 0; c < spec.nchannels && c < static_cast<int>(spec.channelnames.size()); ++c) {
         if (spec.channelnames[c] == "A" && out->alpha < 0) out->alpha = c;
         if (spec.channelnames[c] == "Z" && out->z < 0) out->z = c;
@@ -47,7 +58,10 @@ int qsr_oiio_read(const char* path, QsrImage* out, char* err, size_t errlen) {
 }
 
 void qsr_oiio_free(QsrImage* img) {
-    if (img) std::free(img->data), img->data = nullptr;
+    if (!img) return;
+    std::free(img->data), img->data = nullptr;
+    for (int c = 0; img->channel_names && c < img->nchannels; ++c) std::free(img->channel_names[c]);
+    std::free(img->channel_names), img->channel_names = nullptr;
 }
 
 int qsr_oiio_writable(const char* path, char* err, size_t errlen) {
@@ -83,6 +97,30 @@ int qsr_oiio_write(const char* path, int width, int height, int nchannels, const
         return fail(err, errlen, why);
     }
     if (!out->close()) return fail(err, errlen, out->geterror());
+    return 0;
+}
+
+int qsr_oiio_push_pull(int width, int height, const float* rgba, int threads, float* rgb, char* err,
+                       size_t errlen) {
+    OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::FLOAT);
+    spec.alpha_channel = 3;
+    OIIO::ImageBuf src(spec);
+    src.set_pixels(src.roi(), OIIO::TypeDesc::FLOAT, rgba);
+    OIIO::ImageBuf dst = OIIO::ImageBufAlgo::fillholes_pushpull(src, {}, threads);
+    if (dst.has_error()) return fail(err, errlen, "fillholes_pushpull: " + dst.geterror());
+    dst.get_pixels(OIIO::ROI(0, width, 0, height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT, rgb);
+    return 0;
+}
+
+int qsr_oiio_yee(int width, int height, const float* reference, const float* test, float luminance,
+                 float fov, int threads, long* failures, char* err, size_t errlen) {
+    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::FLOAT);
+    OIIO::ImageBuf a(spec), b(spec);
+    a.set_pixels(a.roi(), OIIO::TypeDesc::FLOAT, reference);
+    b.set_pixels(b.roi(), OIIO::TypeDesc::FLOAT, test);
+    OIIO::ImageBufAlgo::CompareResults res;
+    *failures = OIIO::ImageBufAlgo::compare_Yee(a, b, res, luminance, fov, {}, threads);
+    if (a.has_error() || b.has_error()) return fail(err, errlen, a.geterror() + b.geterror());
     return 0;
 }
 

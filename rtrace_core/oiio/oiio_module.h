@@ -1,5 +1,6 @@
-/* oiio_module.h: the C interface of the qsr_oiio module (OpenImageIO reading and writing), loaded
-   with dlopen by selective/guide.cpp only when a file needs it. */
+/* oiio_module.h: the C interface of the qsr_oiio module (OpenImageIO reading, writing and the two
+   image algorithms recon takes from it), loaded by rtrace_core/image_oiio.cpp only when a run
+   needs it. */
 #ifndef QSR_OIIO_MODULE_H
 #define QSR_OIIO_MODULE_H
 #include <stddef.h>
@@ -8,12 +9,14 @@
 extern "C" {
 #endif
 
-#define QSR_OIIO_ABI 2
+#define QSR_OIIO_ABI 3
 
 typedef struct QsrImage {
     int width, height, nchannels;
     int alpha, z;  /* channel indices, or -1 */
+    int is_float;  /* the file stores floating-point values (float, half or double) */
     float* data;   /* width * height * nchannels, row 0 at the top; free with qsr_oiio_free */
+    char** channel_names; /* nchannels names; freed with data */
 } QsrImage;
 
 /* What a written image records besides its pixels: channel names (nchannels of them, or NULL for
@@ -35,6 +38,13 @@ void qsr_oiio_free(QsrImage* img);
 int qsr_oiio_writable(const char* path, char* err, size_t errlen);
 int qsr_oiio_write(const char* path, int width, int height, int nchannels, const float* data, int type,
                    int alpha, const QsrImageMeta* meta, char* err, size_t errlen);
+/* ImageBufAlgo::fillholes_pushpull: rgba (4 floats per pixel, alpha 1 at samples, 0 at holes)
+   filled in, as 3 floats per pixel into rgb. */
+int qsr_oiio_push_pull(int width, int height, const float* rgba, int threads, float* rgb, char* err,
+                       size_t errlen);
+/* ImageBufAlgo::compare_Yee(reference, test) of two RGB float images: *failures pixels fail. */
+int qsr_oiio_yee(int width, int height, const float* reference, const float* test, float luminance,
+                 float fov, int threads, long* failures, char* err, size_t errlen);
 
 #ifdef __cplusplus
 }

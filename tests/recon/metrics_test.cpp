@@ -195,11 +195,11 @@ TEST_CASE("HDR-FLIP of the blurred OpenEXR vector", "[metrics][vectors][hdr]") {
 TEST_CASE("tone mapping for PSNR and SSIM, and mismatched inputs", "[metrics]") {
     Image h = constant(4, 4, 0.5f, 2.0f, 0.0f, true);
     std::vector<float> d = display_values(h, 0.0);
-    CHECK(d[0] == Approx(srgb_encode(0.5f)));
+    CHECK(d[0] == Approx(rt::srgb_encode(0.5f)));
     CHECK(d[1] == Approx(1.0f)); // clamped
     CHECK(d[2] == 0.0f);
     CHECK(display_values(h, -1.0)[1] == Approx(1.0f));
-    CHECK(display_values(h, -2.0)[1] == Approx(srgb_encode(0.5f)));
+    CHECK(display_values(h, -2.0)[1] == Approx(rt::srgb_encode(0.5f)));
     Image l = constant(4, 4, 0.5f, 0.5f, 0.5f);
     CHECK(display_values(l, 3.0) == l.rgb); // LDR values are shown as stored
     MetricOptions o;

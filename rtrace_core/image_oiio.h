@@ -1,0 +1,43 @@
+// image_oiio.h: what qsr takes from OpenImageIO, all through the one qsr_oiio module
+// (rtrace_core/oiio), loaded the first time a run needs it, so that no tool pays OpenImageIO's
+// start-up (some 250 libraries) unless it reads or writes such a format or uses these algorithms.
+#pragma once
+#include "rtrace_core/image_file.h"
+
+#include <string>
+#include <vector>
+
+namespace rt {
+
+// An image as OpenImageIO reads it: every channel as floats.
+struct OiioImage {
+    int width = 0, height = 0, channels = 0;
+    int alpha = -1, z = -1;    // channel indices, or -1
+    bool is_float = false;     // the file stores floating-point values
+    std::vector<float> data;   // width * height * channels, row 0 at the top
+    std::vector<std::string> channel_names;
+};
+
+// Each throws rt::Error (System) "what: OpenImageIO module not found (why)" when the module
+// cannot be loaded; `what` names the file or the operation.
+
+// Reads any format OpenImageIO reads; false with OpenImageIO's reason in `why` if it cannot.
+bool read_oiio_image(const std::string& path, OiioImage& out, std::string& why);
+// Whether OpenImageIO has a writer for this file name (else false, with why).
+bool oiio_writable(const std::string& path, std::string& why);
+// Writes `path` in the format its name asks for (Auto: float where the format has floats, else 8
+// bits); false with OpenImageIO's reason in `why`. The caller handles temporaries.
+bool write_oiio_file(const std::string& path, int width, int height, int channels,
+                     const float* data, PixelType type, int alpha, const ImageMeta& meta,
+                     std::string& why);
+
+// ImageBufAlgo::fillholes_pushpull: `rgba` (4 per pixel; alpha 1 at samples, 0 at holes) filled
+// in; returns 3 floats per pixel. Throws rt::Error (Internal) if OpenImageIO fails.
+std::vector<float> fill_holes_push_pull(int width, int height, const std::vector<float>& rgba,
+                                        int threads);
+// ImageBufAlgo::compare_Yee(reference, test) of two RGB images (3 floats per pixel): the number
+// of pixels that fail.
+long yee_failures(int width, int height, const float* reference, const float* test,
+                  double luminance, double fov, int threads);
+
+} // namespace rt
