@@ -263,6 +263,7 @@ void write_image_file(const std::string& path, int width, int height, int channe
     if (data.size() != static_cast<size_t>(width) * height * channels)
         throw Error(ErrorKind::Internal, path + ": image data of the wrong size");
     const Native kind = native_writer(path);
+    if (kind == Native::None) check_image_name(path); // a user's error, before any file is made
     // Display values: linear ones sRGB-encoded where the file stores integers.
     const bool display = kind == Native::Pgm || (kind == Native::None && (o.type == PixelType::UInt8 ||
                                                                           o.type == PixelType::UInt16));
