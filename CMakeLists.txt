@@ -30,6 +30,12 @@ endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 enable_testing()
+# qsr's library of function and data files (rayinit.cal...), beside bin/ as stock keeps lib/.
+file(GLOB QSR_LIB_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*)
+foreach(f ${QSR_LIB_FILES})
+  get_filename_component(n ${f} NAME)
+  configure_file(${f} ${CMAKE_BINARY_DIR}/lib/${n} COPYONLY)
+endforeach()
 add_subdirectory(rtrace_core)
 add_subdirectory(qsrpict)
 if(QSR_RECON)

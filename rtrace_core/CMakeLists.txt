@@ -3,6 +3,9 @@ file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(rtrace_core STATIC ${CORE_SOURCES})
 target_include_directories(rtrace_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rtrace_core PUBLIC Threads::Threads ${CMAKE_DL_LIBS})
+# The function language, a part of its own (rtrace_core/cal).
+add_subdirectory(cal)
+target_link_libraries(rtrace_core PUBLIC qsr_cal)
 # Image formats beyond Radiance and PNM: OpenImageIO in a module loaded on demand (guide.cpp).
 add_subdirectory(oiio)
 add_dependencies(rtrace_core qsr_oiio)

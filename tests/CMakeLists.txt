@@ -19,6 +19,7 @@ function(qsr_test_binary part)
 endfunction()
 
 qsr_test_binary(core rtrace_core)
+qsr_test_binary(cal qsr_cal rtrace_core)
 # Some core tests run the tools themselves.
 add_dependencies(core_tests qsrpict genbox xform pcompare)
 if(TARGET recon)

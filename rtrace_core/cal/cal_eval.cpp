@@ -1,0 +1,305 @@
+// cal_eval.cpp: evaluation of compiled programs with stock's semantics: variables computed once
+// per evaluation, function arguments evaluated lazily and once per call, domain errors warned
+// and replaced by 0.
+#include "rtrace_core/cal/cal_eval.h"
+
+#include "rtrace_core/cal/cal_builtins.h"
+#include "rtrace_core/cal/cal_noise.h"
+#include "rtrace_core/error.h"
+
+#include <cmath>
+
+namespace rt::cal {
+
+void Context::warn(const std::string& what) {
+    ++warning_count;
+    if (warnings.size() < 8) warnings.push_back(what);
+}
+
+Evaluator::Evaluator(const Program& p, Context& c) : p_(p), c_(c) {
+    if (c_.bound_ != &p_ || c_.var_tick_.size() != p_.var_.size()) {
+        c_.bound_ = &p_;
+        c_.var_tick_.assign(p_.var_.size(), 0);
+        c_.var_value_.assign(p_.var_.size(), 0.0);
+    }
+    if (c_.chan.size() < p_.channels_) c_.chan.resize(p_.channels_, 0.0);
+}
+
+void Evaluator::fail(std::uint32_t at, const std::string& what) const {
+    throw Error(ErrorKind::User, p_.loc_[at].str() + ": " + what);
+}
+
+void Evaluator::warn(const std::string& what) {
+    if (c_.folding_) throw FoldAbort{true};
+    c_.warn(what);
+}
+
+// Library results that are not numbers (or infinite) are stock's domain and range errors.
+double Evaluator::checked(double r, const char* name) {
+    if (std::isnan(r)) {
+        warn(std::string(name) + "(): domain error");
+        return 0;
+    }
+    if (std::isinf(r)) {
+        warn(std::string(name) + "(): range error");
+        return 0;
+    }
+    return r;
+}
+
+void Evaluator::enter(const SrcLoc& at, const std::string& name) {
+    if (++c_.depth_ > kMaxCallDepth) {
+        c_.depth_ = 0;
+        if (c_.folding_) throw FoldAbort{false};
+        throw Error(ErrorKind::User, at.str() + ": " + name + ": recursion deeper than " + std::to_string(kMaxCallDepth) +
+                     " calls (infinite recursion?)");
+    }
+}
+
+double Evaluator::node(std::uint32_t i) {
+    const Program::Node& n = p_.node_[i];
+    if (c_.folding_ && --c_.budget_ < 0) throw FoldAbort{false};
+    const std::uint32_t* k = p_.kid_.data() + n.kids;
+    switch (n.op) {
+    case Program::Num: return n.num;
+    case Program::Chan:
+        if (c_.folding_) throw FoldAbort{false};
+        return c_.chan[n.a];
+    case Program::Var: return variable(n.a);
+    case Program::Param: return param(n.a);
+    case Program::FuncRef:
+        fail(n.loc, "a function is used as a variable (call it with arguments)");
+    case Program::Call: return call_user(n.a, k, n.nkids, n.loc);
+    case Program::CallParam: return call_param(n);
+    case Program::Builtin: return builtin(n.a, k, n.nkids, n.loc);
+    case Program::Neg: return -node(k[0]);
+    case Program::Add: return node(k[0]) + node(k[1]);
+    case Program::Sub: return node(k[0]) - node(k[1]);
+    case Program::Mul: return node(k[0]) * node(k[1]);
+    case Program::Div: {
+        double den = node(k[1]);
+        if (den == 0.0) {
+            warn("Division by zero");
+            return 0;
+        }
+        return node(k[0]) / den;
+    }
+    case Program::Pow: {
+        double b = node(k[0]), e = node(k[1]);
+        double r = std::pow(b, e);
+        if (!std::isfinite(r)) {
+            warn("Illegal power");
+            return 0;
+        }
+        return r;
+    }
+    }
+    fail(n.loc, "internal error: bad node");
+}
+
+double Evaluator::variable(int v) {
+    if (c_.var_tick_[v] == c_.tick_) return c_.var_value_[v];
+    const Program::Variable& var = p_.var_[v];
+    enter(var.loc, var.name);
+    Activation* saved = act_;
+    act_ = nullptr; // a variable's definition sees no function's parameters
+    double r = node(var.body);
+    act_ = saved;
+    leave();
+    c_.var_tick_[v] = c_.tick_;
+    c_.var_value_[v] = r;
+    return r;
+}
+
+double Evaluator::param(int i) {
+    Activation* a = act_;
+    if (i < 16 && (a->have >> i & 1)) return a->val[i];
+    if (i >= a->nargs) fail(a->at, a->fn->name + "(): too few arguments");
+    act_ = a->caller;
+    double r = node(a->args[i]);
+    act_ = a;
+    if (i < 16) {
+        a->val[i] = r;
+        a->have |= 1u << i;
+    }
+    return r;
+}
+
+double Evaluator::call_user(int fn, const std::uint32_t* args, int nargs, std::uint32_t at) {
+    const Program::Function& f = p_.fn_[fn];
+    enter(p_.loc_[at], f.name + "()");
+    Activation a;
+    a.fn = &f;
+    a.args = args;
+    a.nargs = nargs;
+    a.at = at;
+    a.caller = act_;
+    act_ = &a;
+    double r = node(f.body);
+    act_ = a.caller;
+    leave();
+    return r;
+}
+
+// A parameter called as a function: the argument named a function at some caller up the chain.
+double Evaluator::call_param(const Program::Node& n) {
+    const Activation* a = act_;
+    int i = n.a;
+    for (;;) {
+        if (i >= a->nargs) fail(n.loc, a->fn->name + "(): too few arguments");
+        const Program::Node& arg = p_.node_[a->args[i]];
+        if (arg.op == Program::FuncRef) {
+            const std::uint32_t* k = p_.kid_.data() + n.kids;
+            if (arg.a >= 0) return call_user(arg.a, k, n.nkids, n.loc);
+            int b = -arg.a - 1;
+            if (n.nkids < builtin_info(static_cast<Builtin>(b)).min_args)
+                fail(n.loc, std::string(builtin_info(static_cast<Builtin>(b)).name) +
+                                "(): too few arguments");
+            return builtin(b, k, n.nkids, n.loc);
+        }
+        if (arg.op != Program::Param || !a->caller)
+            fail(n.loc, a->fn->name + "(): argument not a function");
+        i = arg.a;
+        a = a->caller;
+    }
+}
+
+double Evaluator::builtin(int b, const std::uint32_t* k, int nargs, std::uint32_t at) {
+    const BuiltinInfo& info = builtin_info(static_cast<Builtin>(b));
+    auto arg = [&](int i) { return node(k[i]); };
+    switch (static_cast<Builtin>(b)) {
+    case Builtin::If: return arg(0) > 0.0 ? arg(1) : arg(2);
+    case Builtin::Select: {
+        double a0 = arg(0);
+        int n = static_cast<int>(a0 + .5);
+        if (a0 < -.5 || !(a0 < nargs)) {
+            warn("select(): domain error");
+            return 0;
+        }
+        return n == 0 ? nargs - 1 : arg(n);
+    }
+    case Builtin::Max:
+    case Builtin::Min: {
+        double r = arg(0);
+        for (int i = nargs - 1; i > 0; --i) {
+            double v = arg(i);
+            if (static_cast<Builtin>(b) == Builtin::Max ? r < v : r > v) r = v;
+        }
+        return r;
+    }
+    case Builtin::Arg: {
+        double x = arg(0);
+        if (!(std::fabs(x) < 1e9)) fail(at, "arg(): bad argument number");
+        int n = static_cast<int>(x + .5);
+        if (n < 1) return static_cast<double>(p_.real_args_.size());
+        if (n > static_cast<int>(p_.real_args_.size()))
+            fail(at, "missing real argument " + std::to_string(n));
+        return p_.real_args_[n - 1];
+    }
+    case Builtin::SourceCorr:
+    case Builtin::SourceTheta:
+    case Builtin::SourcePhi: return source_function(static_cast<Builtin>(b), k, at);
+    default: break;
+    }
+    double x = arg(0), r = 0;
+    switch (static_cast<Builtin>(b)) {
+    case Builtin::Acos: r = std::acos(x); break;
+    case Builtin::Asin: r = std::asin(x); break;
+    case Builtin::Atan: r = std::atan(x); break;
+    case Builtin::Atan2: r = std::atan2(x, arg(1)); break;
+    case Builtin::Ceil: r = std::ceil(x); break;
+    case Builtin::Cos: r = std::cos(x); break;
+    case Builtin::Exp: r = std::exp(x); break;
+    case Builtin::Floor: r = std::floor(x); break;
+    case Builtin::Log: r = std::log(x); break;
+    case Builtin::Log10: r = std::log10(x); break;
+    case Builtin::Rand: r = cal_rand(x); break;
+    case Builtin::Sin: r = std::sin(x); break;
+    case Builtin::Sqrt: r = std::sqrt(x); break;
+    case Builtin::Tan: r = std::tan(x); break;
+    case Builtin::Erf: r = std::erf(x); break;
+    case Builtin::Erfc: r = std::erfc(x); break;
+    default: {
+        double y = arg(1), z = arg(2);
+        switch (static_cast<Builtin>(b)) {
+        case Builtin::Noise3: r = perlin_noise(x, y, z); break;
+        case Builtin::Noise3x: r = perlin_noise_slope(x, y, z, 0); break;
+        case Builtin::Noise3y: r = perlin_noise_slope(x, y, z, 1); break;
+        case Builtin::Noise3z: r = perlin_noise_slope(x, y, z, 2); break;
+        default: r = fractal_noise(x, y, z); break;
+        }
+    }
+    }
+    return checked(r, info.name);
+}
+
+// rt/func.c's photometric helpers for light source distributions, in terms of the channels.
+double Evaluator::source_function(Builtin b, const std::uint32_t* k, std::uint32_t at) {
+    if (c_.folding_) throw FoldAbort{false};
+    const std::vector<double>& ch = c_.chan;
+    constexpr double kPi = 3.14159265358979323846;
+    if (b == Builtin::SourceTheta) {
+        double dz = ch[kDz];
+        if (dz >= 1.) return 0.;
+        if (dz <= -1.) return 180.;
+        return 180. / kPi * std::acos(dz);
+    }
+    if (b == Builtin::SourcePhi) {
+        double angle = 180. / kPi * std::atan2(-ch[kDy], -ch[kDx]);
+        if (angle < 0) angle += 360.;
+        switch (static_cast<int>(node(k[0]) + .5)) {
+        case 90: // quadrilateral symmetry
+            if (angle >= 180.) angle -= 180.;
+            return angle < 90. ? angle : 180. - angle;
+        case 180: return angle < 180. ? angle : 360. - angle; // bilateral symmetry
+        case 360: return angle;
+        }
+        fail(at, "bad argument to source_phi()");
+    }
+    const std::vector<double>& ra = p_.real_args_;
+    auto rarg = [&](int i) { return ra[i - 1]; };
+    double adj = node(k[0]);
+    if (ra.size() > 1) adj *= rarg(1);
+    if (adj <= 0) return 0.;
+    auto need = [&](std::size_t n) {
+        if (ra.size() < n) fail(at, "source_corr(): missing real argument(s)");
+    };
+    double den = 1;
+    switch (static_cast<int>(node(k[1]) + .5)) {
+    case 0: return adj; // no geometric correction
+    case 1: den = ch[kRdot]; break; // flat emitter
+    case 2: // box source
+        need(4);
+        den = std::fabs(ch[kDx]) * rarg(3) * rarg(4) + std::fabs(ch[kDy]) * rarg(2) * rarg(4) +
+              std::fabs(ch[kDz]) * rarg(2) * rarg(3);
+        break;
+    case 3: { // box source seen from nearby: projected area from the shadow ray's origin
+        need(4);
+        double ts = ch[kTs];
+        den = 0;
+        const int dir[3] = {kDx, kDy, kDz}, pos[3] = {kPx, kPy, kPz};
+        for (int i = 0; i < 3; ++i) {
+            double d = std::fabs(ch[pos[i]] - ch[dir[i]] * ts) - rarg(2 + i) * .5;
+            double a = rarg(2 + (i + 1) % 3) * rarg(2 + (i + 2) % 3);
+            if (d > 0) den += d * a;
+        }
+        adj *= ts;
+        break;
+    }
+    case 4: { // cylinder
+        need(3);
+        double d = ch[kDz];
+        if (d >= 1.) d = 1. - 1e-7;
+        den = rarg(2) * rarg(3) * std::sqrt(1. - d * d) + .25 * kPi * rarg(2) * rarg(2) * std::fabs(d);
+        break;
+    }
+    default: fail(at, "illegal second argument to source_corr()");
+    }
+    if (den == 0) {
+        warn("Division by zero");
+        return 0;
+    }
+    return checked(adj / den, "source_corr");
+}
+
+} // namespace rt::cal

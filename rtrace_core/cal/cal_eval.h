@@ -1,0 +1,48 @@
+// cal_eval.h: the evaluator of compiled programs (internal to rtrace_core/cal).
+#pragma once
+#include "rtrace_core/cal/cal_builtins.h"
+#include "rtrace_core/cal/cal_program.h"
+
+namespace rt::cal {
+
+// Thrown while folding when a subtree turns out not to be constant (it reads a channel, or
+// needs more work than folding may spend), or gave a warning (bad = true).
+struct FoldAbort {
+    bool bad;
+};
+
+class Evaluator {
+  public:
+    Evaluator(const Program& p, Context& c);
+    double node(std::uint32_t i);
+
+  private:
+    // A user function's call: its call site's arguments, evaluated on first use (as stock
+    // does), in the caller's activation.
+    struct Activation {
+        const Program::Function* fn;
+        const std::uint32_t* args;
+        int nargs;
+        std::uint32_t at; // the call's place
+        Activation* caller;
+        std::uint32_t have = 0; // bit i: val[i] is computed
+        double val[16];
+    };
+    const Program& p_;
+    Context& c_;
+    Activation* act_ = nullptr;
+
+    double param(int i);
+    double call_user(int fn, const std::uint32_t* args, int nargs, std::uint32_t at);
+    double call_param(const Program::Node& n);
+    double builtin(int b, const std::uint32_t* args, int nargs, std::uint32_t at);
+    double variable(int v);
+    double source_function(Builtin b, const std::uint32_t* args, std::uint32_t at);
+    double checked(double r, const char* name);
+    void warn(const std::string& what);
+    void enter(const SrcLoc& at, const std::string& name);
+    void leave() { --c_.depth_; }
+    [[noreturn]] void fail(std::uint32_t at, const std::string& what) const;
+};
+
+} // namespace rt::cal

@@ -1,0 +1,316 @@
+// cal_link.cpp: compiles parsed definitions into a Program: resolves every name once (file,
+// then global definitions, then channels and built-ins), compiles only what the entries reach,
+// and folds constant subtrees.
+#include "rtrace_core/cal/cal_builtins.h"
+#include "rtrace_core/cal/cal_eval.h"
+#include "rtrace_core/error.h"
+
+#include <map>
+
+namespace rt::cal {
+
+namespace {
+const char* const kChannelNames[] = {nullptr, "Dx", "Dy", "Dz", "Nx", "Ny", "Nz", "Px",
+                                     "Py",    "Pz", "T",  "Rdot", "S", "Tx", "Ty", "Tz",
+                                     "Ix",    "Iy", "Iz", "Jx",  "Jy", "Jz", "Kx", "Ky",
+                                     "Kz",    "Ts", "Lu", "Lv"};
+} // namespace
+
+const char* channel_name(int channel) {
+    return channel >= 1 && channel <= kStandardChannels ? kChannelNames[channel] : nullptr;
+}
+
+class Linker {
+  public:
+    Linker(Program& p, const Unit* global, const std::vector<const Unit*>& files,
+           const CompileOptions& opt)
+        : p_(p), global_(global), files_(files), opt_(opt) {
+        p_.real_args_ = opt.real_args;
+        p_.channels_ = kStandardChannels + 1 + opt.extra_channels.size();
+    }
+
+    void link(const std::vector<Ast>& entries) {
+        for (const Ast& e : entries) p_.entry_.push_back(expr(e, nullptr, nullptr));
+        // Definitions are compiled as they are first reached, so that recursion needs no
+        // special case and unreached definitions (with names perhaps undefined) cost nothing.
+        while (!pending_.empty()) {
+            Pending job = pending_.back();
+            pending_.pop_back();
+            std::uint32_t body = expr(job.def->body, job.unit, job.def->is_function ? job.def : nullptr);
+            if (job.def->is_function)
+                p_.fn_[job.index].body = body;
+            else
+                p_.var_[job.index].body = body;
+        }
+        var_state_.assign(p_.var_.size(), 0);
+        for (std::size_t i = 0; i < p_.var_.size(); ++i) fold_variable(static_cast<int>(i), 0);
+        for (const auto& f : p_.fn_) fold(f.body, 0);
+        for (std::uint32_t e : p_.entry_) fold(e, 0);
+    }
+
+  private:
+    Program& p_;
+    const Unit* global_;
+    const std::vector<const Unit*>& files_;
+    const CompileOptions& opt_;
+    struct Pending {
+        const Definition* def;
+        const Unit* unit;
+        int index;
+    };
+    std::vector<Pending> pending_;
+    std::map<const Definition*, int> index_of_;
+    std::vector<char> var_state_; // 0 unknown, 1 being folded, 2 done
+
+    [[noreturn]] static void fail(const SrcLoc& at, const std::string& what) {
+        throw Error(ErrorKind::User, at.str() + ": " + what);
+    }
+
+    std::uint32_t add(Program::Node n, const SrcLoc& at, const std::vector<std::uint32_t>& kids) {
+        n.kids = static_cast<std::uint32_t>(p_.kid_.size());
+        n.nkids = static_cast<std::uint16_t>(kids.size());
+        p_.kid_.insert(p_.kid_.end(), kids.begin(), kids.end());
+        n.loc = static_cast<std::uint32_t>(p_.loc_.size());
+        p_.loc_.push_back(at);
+        p_.node_.push_back(n);
+        return static_cast<std::uint32_t>(p_.node_.size() - 1);
+    }
+
+    // The definition a name refers to from `unit` (null: an entry, which sees every file). A
+    // trailing context mark (name`) asks for the global definition only.
+    const Definition* lookup(std::string name, const Unit* unit, bool want_function,
+                             const Unit** found_in) const {
+        bool global_only = !name.empty() && name.back() == '`';
+        if (global_only) name.pop_back();
+        auto try_unit = [&](const Unit* u) -> const Definition* {
+            if (!u) return nullptr;
+            const Definition* d = u->find(name);
+            // A call skips a variable of the name (stock then calls the library function).
+            if (d && want_function && !d->is_function) return nullptr;
+            if (d) *found_in = u;
+            return d;
+        };
+        if (!global_only) {
+            if (unit && unit != global_) {
+                if (const Definition* d = try_unit(unit)) return d;
+            } else if (!unit) {
+                for (const Unit* f : files_)
+                    if (const Definition* d = try_unit(f)) return d;
+            }
+        }
+        return try_unit(global_);
+    }
+
+    int definition_index(const Definition* d, const Unit* u) {
+        auto it = index_of_.find(d);
+        if (it != index_of_.end()) return it->second;
+        int index;
+        if (d->is_function) {
+            index = static_cast<int>(p_.fn_.size());
+            p_.fn_.push_back({d->name, static_cast<int>(d->params.size()), d->constant, 0, d->loc});
+        } else {
+            index = static_cast<int>(p_.var_.size());
+            p_.var_.push_back({d->name, 0, d->loc});
+        }
+        index_of_[d] = index;
+        pending_.push_back({d, u, index});
+        return index;
+    }
+
+    int channel_of(const std::string& name) const {
+        for (int c = 1; c <= kStandardChannels; ++c)
+            if (name == kChannelNames[c]) return c;
+        for (std::size_t i = 0; i < opt_.extra_channels.size(); ++i)
+            if (name == opt_.extra_channels[i]) return kStandardChannels + 1 + static_cast<int>(i);
+        return 0;
+    }
+
+    static int param_of(const Definition* fn, const std::string& name) {
+        if (!fn) return -1;
+        for (std::size_t i = 0; i < fn->params.size(); ++i)
+            if (fn->params[i] == name) return static_cast<int>(i);
+        return -1;
+    }
+
+    std::uint32_t expr(const Ast& a, const Unit* unit, const Definition* fn) {
+        Program::Node n;
+        std::vector<std::uint32_t> kids;
+        switch (a.kind) {
+        case Ast::Num: n.op = Program::Num; n.num = a.num; return add(n, a.loc, kids);
+        case Ast::Chan:
+            if (a.chan < 1 || a.chan >= static_cast<int>(p_.channels_))
+                fail(a.loc, "illegal channel number $" + std::to_string(a.chan));
+            n.op = Program::Chan;
+            n.a = a.chan;
+            return add(n, a.loc, kids);
+        case Ast::Neg: n.op = Program::Neg; break;
+        case Ast::Add: n.op = Program::Add; break;
+        case Ast::Sub: n.op = Program::Sub; break;
+        case Ast::Mul: n.op = Program::Mul; break;
+        case Ast::Div: n.op = Program::Div; break;
+        case Ast::Pow: n.op = Program::Pow; break;
+        case Ast::Name: return name(a, unit, fn);
+        case Ast::Call: return call(a, unit, fn);
+        }
+        for (const Ast& k : a.kids) kids.push_back(expr(k, unit, fn));
+        return add(n, a.loc, kids);
+    }
+
+    std::uint32_t name(const Ast& a, const Unit* unit, const Definition* fn) {
+        Program::Node n;
+        int param = param_of(fn, a.name);
+        if (param >= 0) {
+            n.op = Program::Param;
+            n.a = param;
+            return add(n, a.loc, {});
+        }
+        const Unit* in = nullptr;
+        if (const Definition* d = lookup(a.name, unit, false, &in)) {
+            n.op = d->is_function ? Program::FuncRef : Program::Var;
+            n.a = definition_index(d, in);
+            return add(n, a.loc, {});
+        }
+        if (int c = channel_of(a.name)) {
+            n.op = Program::Chan;
+            n.a = c;
+            return add(n, a.loc, {});
+        }
+        Builtin b = find_builtin(a.name);
+        if (b != Builtin::Count) { // a built-in passed by name, as in dot(D, N)
+            n.op = Program::FuncRef;
+            n.a = -static_cast<int>(b) - 1;
+            return add(n, a.loc, {});
+        }
+        fail(a.loc, "undefined variable \"" + a.name + "\"");
+    }
+
+    std::uint32_t call(const Ast& a, const Unit* unit, const Definition* fn) {
+        std::vector<std::uint32_t> kids;
+        for (const Ast& k : a.kids) kids.push_back(expr(k, unit, fn));
+        if (kids.size() > 60000) fail(a.loc, "too many arguments");
+        Program::Node n;
+        int param = param_of(fn, a.name);
+        const Unit* in = nullptr;
+        if (param >= 0) {
+            n.op = Program::CallParam;
+            n.a = param;
+        } else if (const Definition* d = lookup(a.name, unit, true, &in)) {
+            n.op = Program::Call;
+            n.a = definition_index(d, in);
+        } else {
+            Builtin b = find_builtin(a.name);
+            if (b == Builtin::Count) fail(a.loc, "undefined function \"" + a.name + "\"");
+            const BuiltinInfo& info = builtin_info(b);
+            if (static_cast<int>(kids.size()) < info.min_args)
+                fail(a.loc, a.name + "(): too few arguments");
+            if (!info.variadic && static_cast<int>(kids.size()) > info.min_args)
+                fail(a.loc, a.name + "(): too many arguments");
+            n.op = Program::Builtin;
+            n.a = static_cast<int>(b);
+        }
+        return add(n, a.loc, kids);
+    }
+
+    // Folding: a subtree whose operands are all numbers becomes a number when evaluating it
+    // reads no channel. A domain error there is an error in the file (stock's "bad constant
+    // expression"), except inside '=' functions, which keep stock's warning at run time.
+    bool try_value(std::uint32_t i, double* out, bool* bad) {
+        Context fc;
+        fc.folding_ = true;
+        fc.budget_ = 100000;
+        try {
+            Evaluator ev(p_, fc);
+            *out = ev.node(i);
+            return true;
+        } catch (const FoldAbort& a) {
+            *bad = a.bad;
+        } catch (const Error&) {
+            *bad = false; // left for run time, which reports it where it happens
+        }
+        return false;
+    }
+
+    void make_number(std::uint32_t i, double v) {
+        Program::Node& n = p_.node_[i];
+        n.op = Program::Num;
+        n.num = v;
+        n.nkids = 0;
+    }
+
+    void fold_variable(int v, int depth) {
+        if (var_state_[v] != 0 || depth > 100) return;
+        var_state_[v] = 1;
+        fold(p_.var_[v].body, depth + 1);
+        var_state_[v] = 2;
+    }
+
+    void fold(std::uint32_t i, int depth) {
+        Program::Node n = p_.node_[i];
+        const std::uint32_t* k = p_.kid_.data() + n.kids;
+        bool all_numbers = true;
+        for (int j = 0; j < n.nkids; ++j) {
+            fold(k[j], depth);
+            all_numbers = all_numbers && p_.node_[k[j]].op == Program::Num;
+        }
+        const SrcLoc& at = p_.loc_[n.loc];
+        double v = 0;
+        bool bad = false;
+        switch (n.op) {
+        case Program::Var:
+            fold_variable(n.a, depth);
+            if (var_state_[n.a] == 2 && p_.node_[p_.var_[n.a].body].op == Program::Num)
+                make_number(i, p_.node_[p_.var_[n.a].body].num);
+            return;
+        case Program::Neg: case Program::Add: case Program::Sub: case Program::Mul:
+        case Program::Div: case Program::Pow:
+            if (n.op == Program::Div && p_.node_[k[1]].op == Program::Num &&
+                p_.node_[k[1]].num == 0)
+                fail(at, "divide by zero constant");
+            if (!all_numbers) return;
+            if (try_value(i, &v, &bad)) make_number(i, v);
+            else if (bad) fail(at, "bad constant expression");
+            return;
+        case Program::Builtin: {
+            if (static_cast<Builtin>(n.a) == Builtin::If && p_.node_[k[0]].op == Program::Num) {
+                // A constant condition picks its branch once and for all.
+                p_.node_[i] = p_.node_[k[p_.node_[k[0]].num > 0 ? 1 : 2]];
+                return;
+            }
+            if (!all_numbers || builtin_info(static_cast<Builtin>(n.a)).per_ray) return;
+            if (try_value(i, &v, &bad)) make_number(i, v);
+            else if (bad) fail(at, "bad constant expression");
+            return;
+        }
+        case Program::Call:
+            if (!all_numbers) return;
+            if (try_value(i, &v, &bad)) make_number(i, v);
+            else if (bad && p_.fn_[n.a].constant) fail(at, "bad constant expression");
+            return;
+        default: return;
+        }
+    }
+};
+
+Program Program::compile(const Unit* global, const std::vector<const Unit*>& files,
+                         const std::vector<Ast>& entries, const CompileOptions& opt) {
+    Program p;
+    Linker(p, global, files, opt).link(entries);
+    return p;
+}
+
+double Program::eval(Context& ctx, std::size_t i) const {
+    const Node& n = node_[entry_.at(i)];
+    if (n.op == Num) return n.num;
+    ctx.depth_ = 0;
+    Evaluator ev(*this, ctx);
+    double r = ev.node(entry_[i]);
+    if (r != r) { // cannot happen with the checks above; never hand on a NaN
+        ctx.warn("expression: result is not a number");
+        return 0;
+    }
+    return r;
+}
+
+bool Program::is_constant(std::size_t i) const { return node_[entry_.at(i)].op == Num; }
+
+} // namespace rt::cal

@@ -1,0 +1,72 @@
+// cal_pattern.cpp: compiling a pattern's expressions and turning a ray into channel values in
+// the pattern's own space, as stock's chanvalue() does.
+#include "rtrace_core/cal/cal_pattern.h"
+
+#include "rtrace_core/error.h"
+
+#include <cmath>
+
+namespace rt::cal {
+
+// For a similarity p' = p M + t with M = s R: p = (p' - t) M^T / s^2, and the scale is 1/|s|.
+Transform inverse_transform(const Transform& t) {
+    Transform inv;
+    double s2 = t.sca * t.sca;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) inv.m[i][j] = t.m[j][i] / s2;
+    for (int j = 0; j < 3; ++j) {
+        double v = 0;
+        for (int i = 0; i < 3; ++i) v -= t.m[3][i] * inv.m[i][j];
+        inv.m[3][j] = v;
+    }
+    inv.sca = 1.0 / t.sca;
+    return inv;
+}
+
+Pattern Pattern::compile(CalFiles& files, const Spec& spec) {
+    Pattern p;
+    std::shared_ptr<const Unit> global = files.global();
+    std::shared_ptr<const Unit> file = files.unit(spec.file);
+    std::vector<Ast> entries;
+    for (const std::string& e : spec.exprs) entries.push_back(parse_expression(e, spec.source));
+    CompileOptions opt;
+    opt.real_args = spec.real_args;
+    opt.extra_channels = spec.extra_channels;
+    std::vector<const Unit*> units;
+    if (file) units.push_back(file.get());
+    p.program_ = Program::compile(global.get(), units, entries, opt);
+    Transform forward;
+    try {
+        forward = transform_from_args(spec.xform);
+    } catch (const Error& e) {
+        throw Error(ErrorKind::User, spec.source + ": " + e.what());
+    }
+    p.inverse_ = inverse_transform(forward);
+    return p;
+}
+
+void Pattern::set_ray(Context& ctx, const RayState& r, const Transform* world_to_object) const {
+    Transform xf = world_to_object ? world_to_object->then(inverse_) : inverse_;
+    double sca = std::fabs(xf.sca);
+    std::vector<double>& c = ctx.chan;
+    if (c.size() < program_.channels()) c.resize(program_.channels(), 0.0);
+    Vec3 d = xf.vector(r.dir) / sca, n = xf.vector(r.normal) / sca, p = xf.point(r.point);
+    c[kDx] = d.x, c[kDy] = d.y, c[kDz] = d.z;
+    c[kNx] = n.x, c[kNy] = n.y, c[kNz] = n.z;
+    c[kPx] = p.x, c[kPy] = p.y, c[kPz] = p.z;
+    c[kT] = r.dist * sca;
+    c[kRdot] = std::max(-1.0, std::min(1.0, r.rdot));
+    c[kS] = sca;
+    for (int j = 0; j < 3; ++j) {
+        c[kTx + j] = xf.m[3][j];
+        c[kIx + j] = xf.m[0][j] / sca;
+        c[kJx + j] = xf.m[1][j] / sca;
+        c[kKx + j] = xf.m[2][j] / sca;
+    }
+    c[kTs] = r.shadow_dist * sca;
+    c[kLu] = r.u;
+    c[kLv] = r.v;
+    ctx.new_evaluation();
+}
+
+} // namespace rt::cal

@@ -1,0 +1,117 @@
+// cal_program.h: a compiled function-language program (names resolved, constants folded) and
+// the per-thread context its evaluation reads and caches in.
+#pragma once
+#include "rtrace_core/cal/cal_parse.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rt::cal {
+
+// The ray channels in stock's numbering ($1..$27); Program channel n reads Context::chan[n].
+enum Channel : int {
+    kDx = 1, kDy, kDz, kNx, kNy, kNz, kPx, kPy, kPz, kT, kRdot, kS, kTx, kTy, kTz,
+    kIx, kIy, kIz, kJx, kJy, kJz, kKx, kKy, kKz, kTs, kLu, kLv,
+    kStandardChannels = kLv
+};
+// "Dx" for kDx etc.; null outside 1..kStandardChannels.
+const char* channel_name(int channel);
+
+struct CompileOptions {
+    std::vector<double> real_args;           // arg(1)..arg(n); arg(0) is n
+    std::vector<std::string> extra_channels; // host-set variables, channels kStandardChannels+1..
+};
+
+class Program;
+
+// Per-thread (or per-call) evaluation state: the channel values the host fills, the cache of
+// variable values for the current evaluation, and the warnings (domain errors) seen. A Context
+// is never shared between threads; a Program is, read-only.
+class Context {
+  public:
+    std::vector<double> chan = std::vector<double>(kStandardChannels + 1, 0.0);
+    // Starts a new evaluation (a new ray): cached variable values are forgotten.
+    void new_evaluation() { ++tick_; }
+    // Warnings in stock's words ("log(): domain error"), the first few kept; the offending
+    // operation gave 0, as in stock.
+    std::uint64_t warning_count = 0;
+    std::vector<std::string> warnings;
+    void warn(const std::string& what);
+
+  private:
+    friend class Evaluator;
+    friend class Linker;
+    friend class Program;
+    const Program* bound_ = nullptr;
+    std::uint64_t tick_ = 1, bound_tick_ = 0;
+    std::vector<std::uint64_t> var_tick_;
+    std::vector<double> var_value_;
+    int depth_ = 0;
+    // Compile-time folding: channel reads abort, and the work is bounded.
+    bool folding_ = false;
+    long budget_ = 0;
+};
+
+// User-defined functions and variables may nest this deep in one evaluation; deeper is an error.
+constexpr int kMaxCallDepth = 1000;
+
+class Program {
+  public:
+    // Links the entry expressions against the definitions: those of `files` (searched in order),
+    // then `global` (rayinit.cal), then the ray channels and the built-in functions. Only what
+    // the entries reach is compiled; an undefined name among it, a built-in called with too
+    // few arguments or a bad constant expression is an rt::Error (user) at its place.
+    static Program compile(const Unit* global, const std::vector<const Unit*>& files,
+                           const std::vector<Ast>& entries, const CompileOptions& opt);
+
+    std::size_t entries() const { return entry_.size(); }
+    // Value of entry i for the channels in ctx. Thread-safe with one Context per thread.
+    double eval(Context& ctx, std::size_t i) const;
+    // True when entry i folded to a constant (it reads no channel).
+    bool is_constant(std::size_t i) const;
+    std::size_t channels() const { return channels_; } // size ctx.chan must have
+    // How many nodes the compiled entries and definitions hold (for tests of folding).
+    std::size_t node_count() const { return node_.size(); }
+    std::size_t function_count() const { return fn_.size(); }
+    std::size_t variable_count() const { return var_.size(); }
+
+    // Compiled form: a tree in arrays, references resolved to indices.
+    enum Op : std::uint8_t {
+        Num, Chan, Var, Param, FuncRef, Call, CallParam, Builtin, Neg, Add, Sub, Mul, Div, Pow
+    };
+    struct Node {
+        Op op = Num;
+        std::uint16_t nkids = 0;
+        std::int32_t a = 0;     // channel, variable, parameter, function or built-in index
+        std::uint32_t kids = 0; // first kid's index in kid_
+        double num = 0;
+        std::uint32_t loc = 0;  // index in loc_
+    };
+    struct Function {
+        std::string name;
+        int nparams = 0;
+        bool constant = false;
+        std::uint32_t body = 0;
+        SrcLoc loc;
+    };
+    struct Variable {
+        std::string name;
+        std::uint32_t body = 0;
+        SrcLoc loc;
+    };
+
+  private:
+    friend class Evaluator;
+    friend class Linker;
+    std::vector<Node> node_;
+    std::vector<std::uint32_t> kid_;
+    std::vector<SrcLoc> loc_;
+    std::vector<Function> fn_;
+    std::vector<Variable> var_;
+    std::vector<std::uint32_t> entry_;
+    std::vector<double> real_args_;
+    std::size_t channels_ = kStandardChannels + 1;
+};
+
+} // namespace rt::cal

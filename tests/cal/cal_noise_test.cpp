@@ -1,0 +1,65 @@
+// cal_noise_test.cpp: noise3, its gradient and fnoise3 against values from stock Radiance.
+#include "rtrace_core/cal/cal_noise.h"
+
+#include <catch2/catch.hpp>
+
+using namespace rt::cal;
+
+namespace {
+// Made with stock Radiance 6.1's rtrace (/work/stock/build/bin) and its rayinit.cal: one scene
+// per function, `void brightfunc pat 2 F(Px,Py,Px*.37+Py*1.3) .` on a glow of radiance 1 over
+// the plane z=0, rays from (x,y,1) straight down, `rtrace -h -ov -ab 0`; the value printed is
+// the function at (x, y, x*.37+y*1.3). rtrace prints 7 digits through single-precision colour.
+struct Ref {
+    double x, y, noise3, fnoise3, nx, ny, nz;
+};
+const Ref kRef[] = {
+    {0.3, 0.7, -3.455287e-01, -1.950422e-01, 7.454957e-01, 6.169198e-01, -9.375913e-02},
+    {-2.25, 5.5, -3.497081e-01, -4.598866e-01, 2.764298e-01, -4.114970e-01, -7.425075e-01},
+    {10.125, -3.75, -4.058311e-01, -1.061976e-01, 5.156358e-01, -1.287764e+00, 9.672410e-01},
+    {0.001, 0.002, 3.970169e-03, -2.812414e-01, 9.999819e-01, -9.222792e-05, 1.000219e+00},
+    {123.456, -78.9, -3.738242e-01, -6.324116e-01, -3.589051e-01, 1.269911e+00, 2.048284e-01},
+    {-0.5, -0.25, -8.738748e-01, -3.565483e-01, 9.583404e-02, 3.883397e-01, -1.321046e-01},
+    {3, 4, -3.770925e-01, -7.148728e-01, 2.192538e-06, -6.468850e-01, -1.169376e+00},
+    {7.77, 1.11, -3.654357e-01, 2.839324e-02, -1.467715e-02, -7.243331e-01, -1.406515e-01},
+};
+// Agreement to the printed digits (and float rounding), relative, with a floor near zero.
+bool close(double got, double want) {
+    return std::fabs(got - want) <= 2e-6 * std::max(std::fabs(want), 1e-2);
+}
+} // namespace
+
+TEST_CASE("noise3, noise3x/y/z and fnoise3 give stock Radiance's values", "[cal][noise]") {
+    for (const Ref& r : kRef) {
+        double z = r.x * .37 + r.y * 1.3;
+        INFO("at " << r.x << " " << r.y << " " << z);
+        CHECK(close(perlin_noise(r.x, r.y, z), r.noise3));
+        CHECK(close(fractal_noise(r.x, r.y, z), r.fnoise3));
+        CHECK(close(perlin_noise_slope(r.x, r.y, z, 0), r.nx));
+        CHECK(close(perlin_noise_slope(r.x, r.y, z, 1), r.ny));
+        CHECK(close(perlin_noise_slope(r.x, r.y, z, 2), r.nz));
+    }
+}
+
+// Both are documented as -1 to 1; improved noise peaks a little above 1 in theory (about
+// 1.04), and the fractal's perturbations can add a few percent.
+TEST_CASE("noise3 is zero on the integer lattice and bounded", "[cal][noise]") {
+    CHECK(perlin_noise(0, 0, 0) == 0);
+    CHECK(perlin_noise(3, -7, 12) == 0);
+    for (int i = 0; i < 1000; ++i) {
+        double x = i * 0.731, y = i * -0.377, z = i * 0.119;
+        double n = perlin_noise(x, y, z), f = fractal_noise(x, y, z);
+        REQUIRE(std::fabs(n) <= 1.05);
+        REQUIRE(std::fabs(f) <= 1.1);
+    }
+}
+
+TEST_CASE("rand is in [0,1) and a pure function of its argument", "[cal][noise]") {
+    for (int i = -500; i < 500; ++i) {
+        double r = cal_rand(i * 0.173);
+        REQUIRE(r >= 0);
+        REQUIRE(r < 1);
+        REQUIRE(r == cal_rand(i * 0.173));
+    }
+    CHECK(cal_rand(1) != cal_rand(2));
+}
