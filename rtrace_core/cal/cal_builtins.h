@@ -6,9 +6,36 @@
 namespace rt::cal {
 
 enum class Builtin {
-    Acos, Asin, Atan, Atan2, Ceil, Cos, Exp, Floor, If, Log, Log10, Max, Min, Rand, Select, Sin,
-    Sqrt, Tan, Arg, Erf, Erfc, SourceCorr, SourceTheta, SourcePhi, Noise3, Noise3x, Noise3y,
-    Noise3z, Fnoise3, Count
+    Acos,
+    Asin,
+    Atan,
+    Atan2,
+    Ceil,
+    Cos,
+    Exp,
+    Floor,
+    If,
+    Log,
+    Log10,
+    Max,
+    Min,
+    Rand,
+    Select,
+    Sin,
+    Sqrt,
+    Tan,
+    Arg,
+    Erf,
+    Erfc,
+    SourceCorr,
+    SourceTheta,
+    SourcePhi,
+    Noise3,
+    Noise3x,
+    Noise3y,
+    Noise3z,
+    Fnoise3,
+    Count
 };
 
 struct BuiltinInfo {

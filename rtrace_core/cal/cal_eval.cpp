@@ -51,8 +51,9 @@ void Evaluator::enter(const SrcLoc& at, const std::string& name) {
     if (++c_.depth_ > kMaxCallDepth) {
         c_.depth_ = 0;
         if (c_.folding_) throw FoldAbort{false};
-        throw Error(ErrorKind::User, at.str() + ": " + name + ": recursion deeper than " + std::to_string(kMaxCallDepth) +
-                     " calls (infinite recursion?)");
+        throw Error(ErrorKind::User, at.str() + ": " + name + ": recursion deeper than " +
+                                         std::to_string(kMaxCallDepth) +
+                                         " calls (infinite recursion?)");
     }
 }
 
@@ -61,21 +62,31 @@ double Evaluator::node(std::uint32_t i) {
     if (c_.folding_ && --c_.budget_ < 0) throw FoldAbort{false};
     const std::uint32_t* k = p_.kid_.data() + n.kids;
     switch (n.op) {
-    case Program::Num: return n.num;
+    case Program::Num:
+        return n.num;
     case Program::Chan:
         if (c_.folding_) throw FoldAbort{false};
         return c_.chan[n.a];
-    case Program::Var: return variable(n.a);
-    case Program::Param: return param(n.a);
+    case Program::Var:
+        return variable(n.a);
+    case Program::Param:
+        return param(n.a);
     case Program::FuncRef:
         fail(n.loc, "a function is used as a variable (call it with arguments)");
-    case Program::Call: return call_user(n.a, k, n.nkids, n.loc);
-    case Program::CallParam: return call_param(n);
-    case Program::Builtin: return builtin(n.a, k, n.nkids, n.loc);
-    case Program::Neg: return -node(k[0]);
-    case Program::Add: return node(k[0]) + node(k[1]);
-    case Program::Sub: return node(k[0]) - node(k[1]);
-    case Program::Mul: return node(k[0]) * node(k[1]);
+    case Program::Call:
+        return call_user(n.a, k, n.nkids, n.loc);
+    case Program::CallParam:
+        return call_param(n);
+    case Program::Builtin:
+        return builtin(n.a, k, n.nkids, n.loc);
+    case Program::Neg:
+        return -node(k[0]);
+    case Program::Add:
+        return node(k[0]) + node(k[1]);
+    case Program::Sub:
+        return node(k[0]) - node(k[1]);
+    case Program::Mul:
+        return node(k[0]) * node(k[1]);
     case Program::Div: {
         double den = node(k[1]);
         if (den == 0.0) {
@@ -168,7 +179,8 @@ double Evaluator::builtin(int b, const std::uint32_t* k, int nargs, std::uint32_
     const BuiltinInfo& info = builtin_info(static_cast<Builtin>(b));
     auto arg = [&](int i) { return node(k[i]); };
     switch (static_cast<Builtin>(b)) {
-    case Builtin::If: return arg(0) > 0.0 ? arg(1) : arg(2);
+    case Builtin::If:
+        return arg(0) > 0.0 ? arg(1) : arg(2);
     case Builtin::Select: {
         double a0 = arg(0);
         int n = static_cast<int>(a0 + .5);
@@ -198,35 +210,79 @@ double Evaluator::builtin(int b, const std::uint32_t* k, int nargs, std::uint32_
     }
     case Builtin::SourceCorr:
     case Builtin::SourceTheta:
-    case Builtin::SourcePhi: return source_function(static_cast<Builtin>(b), k, at);
-    default: break;
+    case Builtin::SourcePhi:
+        return source_function(static_cast<Builtin>(b), k, at);
+    default:
+        break;
     }
     double x = arg(0), r = 0;
     switch (static_cast<Builtin>(b)) {
-    case Builtin::Acos: r = std::acos(x); break;
-    case Builtin::Asin: r = std::asin(x); break;
-    case Builtin::Atan: r = std::atan(x); break;
-    case Builtin::Atan2: r = std::atan2(x, arg(1)); break;
-    case Builtin::Ceil: r = std::ceil(x); break;
-    case Builtin::Cos: r = std::cos(x); break;
-    case Builtin::Exp: r = std::exp(x); break;
-    case Builtin::Floor: r = std::floor(x); break;
-    case Builtin::Log: r = std::log(x); break;
-    case Builtin::Log10: r = std::log10(x); break;
-    case Builtin::Rand: r = cal_rand(x); break;
-    case Builtin::Sin: r = std::sin(x); break;
-    case Builtin::Sqrt: r = std::sqrt(x); break;
-    case Builtin::Tan: r = std::tan(x); break;
-    case Builtin::Erf: r = std::erf(x); break;
-    case Builtin::Erfc: r = std::erfc(x); break;
+    case Builtin::Acos:
+        r = std::acos(x);
+        break;
+    case Builtin::Asin:
+        r = std::asin(x);
+        break;
+    case Builtin::Atan:
+        r = std::atan(x);
+        break;
+    case Builtin::Atan2:
+        r = std::atan2(x, arg(1));
+        break;
+    case Builtin::Ceil:
+        r = std::ceil(x);
+        break;
+    case Builtin::Cos:
+        r = std::cos(x);
+        break;
+    case Builtin::Exp:
+        r = std::exp(x);
+        break;
+    case Builtin::Floor:
+        r = std::floor(x);
+        break;
+    case Builtin::Log:
+        r = std::log(x);
+        break;
+    case Builtin::Log10:
+        r = std::log10(x);
+        break;
+    case Builtin::Rand:
+        r = cal_rand(x);
+        break;
+    case Builtin::Sin:
+        r = std::sin(x);
+        break;
+    case Builtin::Sqrt:
+        r = std::sqrt(x);
+        break;
+    case Builtin::Tan:
+        r = std::tan(x);
+        break;
+    case Builtin::Erf:
+        r = std::erf(x);
+        break;
+    case Builtin::Erfc:
+        r = std::erfc(x);
+        break;
     default: {
         double y = arg(1), z = arg(2);
         switch (static_cast<Builtin>(b)) {
-        case Builtin::Noise3: r = perlin_noise(x, y, z); break;
-        case Builtin::Noise3x: r = perlin_noise_slope(x, y, z, 0); break;
-        case Builtin::Noise3y: r = perlin_noise_slope(x, y, z, 1); break;
-        case Builtin::Noise3z: r = perlin_noise_slope(x, y, z, 2); break;
-        default: r = fractal_noise(x, y, z); break;
+        case Builtin::Noise3:
+            r = perlin_noise(x, y, z);
+            break;
+        case Builtin::Noise3x:
+            r = perlin_noise_slope(x, y, z, 0);
+            break;
+        case Builtin::Noise3y:
+            r = perlin_noise_slope(x, y, z, 1);
+            break;
+        case Builtin::Noise3z:
+            r = perlin_noise_slope(x, y, z, 2);
+            break;
+        default:
+            r = fractal_noise(x, y, z);
+            break;
         }
     }
     }
@@ -251,8 +307,10 @@ double Evaluator::source_function(Builtin b, const std::uint32_t* k, std::uint32
         case 90: // quadrilateral symmetry
             if (angle >= 180.) angle -= 180.;
             return angle < 90. ? angle : 180. - angle;
-        case 180: return angle < 180. ? angle : 360. - angle; // bilateral symmetry
-        case 360: return angle;
+        case 180:
+            return angle < 180. ? angle : 360. - angle; // bilateral symmetry
+        case 360:
+            return angle;
         }
         fail(at, "bad argument to source_phi()");
     }
@@ -266,9 +324,12 @@ double Evaluator::source_function(Builtin b, const std::uint32_t* k, std::uint32
     };
     double den = 1;
     switch (static_cast<int>(node(k[1]) + .5)) {
-    case 0: return adj; // no geometric correction
-    case 1: den = ch[kRdot]; break; // flat emitter
-    case 2: // box source
+    case 0:
+        return adj; // no geometric correction
+    case 1:
+        den = ch[kRdot];
+        break; // flat emitter
+    case 2:    // box source
         need(4);
         den = std::fabs(ch[kDx]) * rarg(3) * rarg(4) + std::fabs(ch[kDy]) * rarg(2) * rarg(4) +
               std::fabs(ch[kDz]) * rarg(2) * rarg(3);
@@ -290,10 +351,12 @@ double Evaluator::source_function(Builtin b, const std::uint32_t* k, std::uint32
         need(3);
         double d = ch[kDz];
         if (d >= 1.) d = 1. - 1e-7;
-        den = rarg(2) * rarg(3) * std::sqrt(1. - d * d) + .25 * kPi * rarg(2) * rarg(2) * std::fabs(d);
+        den = rarg(2) * rarg(3) * std::sqrt(1. - d * d) +
+              .25 * kPi * rarg(2) * rarg(2) * std::fabs(d);
         break;
     }
-    default: fail(at, "illegal second argument to source_corr()");
+    default:
+        fail(at, "illegal second argument to source_corr()");
     }
     if (den == 0) {
         warn("Division by zero");

@@ -11,7 +11,9 @@
 namespace rt::cal {
 
 namespace {
-bool readable(const std::string& p) { return ::access(p.c_str(), R_OK) == 0; }
+bool readable(const std::string& p) {
+    return ::access(p.c_str(), R_OK) == 0;
+}
 
 std::string program_dir() {
     char buf[4096];
@@ -31,7 +33,8 @@ SearchPath SearchPath::standard() {
         std::size_t start = 0;
         for (;;) {
             std::size_t colon = s.find(':', start);
-            std::string d = s.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+            std::string d =
+                s.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
             if (!d.empty()) sp.dirs.push_back(d);
             if (colon == std::string::npos) break;
             start = colon + 1;
@@ -43,7 +46,8 @@ SearchPath SearchPath::standard() {
         sp.dirs.push_back(lib);
     } else {
         std::string dir = program_dir();
-        if (!dir.empty() && readable(dir + "/../lib/rayinit.cal")) sp.dirs.push_back(dir + "/../lib");
+        if (!dir.empty() && readable(dir + "/../lib/rayinit.cal"))
+            sp.dirs.push_back(dir + "/../lib");
 #ifdef QSR_LIB_DIR
         sp.dirs.push_back(QSR_LIB_DIR);
 #endif

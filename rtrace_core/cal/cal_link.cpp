@@ -10,10 +10,9 @@
 namespace rt::cal {
 
 namespace {
-const char* const kChannelNames[] = {nullptr, "Dx", "Dy", "Dz", "Nx", "Ny", "Nz", "Px",
-                                     "Py",    "Pz", "T",  "Rdot", "S", "Tx", "Ty", "Tz",
-                                     "Ix",    "Iy", "Iz", "Jx",  "Jy", "Jz", "Kx", "Ky",
-                                     "Kz",    "Ts", "Lu", "Lv"};
+const char* const kChannelNames[] = {
+    nullptr, "Dx", "Dy", "Dz", "Nx", "Ny", "Nz", "Px", "Py", "Pz", "T",  "Rdot", "S",  "Tx",
+    "Ty",    "Tz", "Ix", "Iy", "Iz", "Jx", "Jy", "Jz", "Kx", "Ky", "Kz", "Ts",   "Lu", "Lv"};
 } // namespace
 
 const char* channel_name(int channel) {
@@ -30,22 +29,27 @@ class Linker {
     }
 
     void link(const std::vector<Ast>& entries) {
-        for (const Ast& e : entries) p_.entry_.push_back(expr(e, nullptr, nullptr));
+        for (const Ast& e : entries)
+            p_.entry_.push_back(expr(e, nullptr, nullptr));
         // Definitions are compiled as they are first reached, so that recursion needs no
         // special case and unreached definitions (with names perhaps undefined) cost nothing.
         while (!pending_.empty()) {
             Pending job = pending_.back();
             pending_.pop_back();
-            std::uint32_t body = expr(job.def->body, job.unit, job.def->is_function ? job.def : nullptr);
+            std::uint32_t body =
+                expr(job.def->body, job.unit, job.def->is_function ? job.def : nullptr);
             if (job.def->is_function)
                 p_.fn_[job.index].body = body;
             else
                 p_.var_[job.index].body = body;
         }
         var_state_.assign(p_.var_.size(), 0);
-        for (std::size_t i = 0; i < p_.var_.size(); ++i) fold_variable(static_cast<int>(i), 0);
-        for (const auto& f : p_.fn_) fold(f.body, 0);
-        for (std::uint32_t e : p_.entry_) fold(e, 0);
+        for (std::size_t i = 0; i < p_.var_.size(); ++i)
+            fold_variable(static_cast<int>(i), 0);
+        for (const auto& f : p_.fn_)
+            fold(f.body, 0);
+        for (std::uint32_t e : p_.entry_)
+            fold(e, 0);
     }
 
   private:
@@ -136,23 +140,41 @@ class Linker {
         Program::Node n;
         std::vector<std::uint32_t> kids;
         switch (a.kind) {
-        case Ast::Num: n.op = Program::Num; n.num = a.num; return add(n, a.loc, kids);
+        case Ast::Num:
+            n.op = Program::Num;
+            n.num = a.num;
+            return add(n, a.loc, kids);
         case Ast::Chan:
             if (a.chan < 1 || a.chan >= static_cast<int>(p_.channels_))
                 fail(a.loc, "illegal channel number $" + std::to_string(a.chan));
             n.op = Program::Chan;
             n.a = a.chan;
             return add(n, a.loc, kids);
-        case Ast::Neg: n.op = Program::Neg; break;
-        case Ast::Add: n.op = Program::Add; break;
-        case Ast::Sub: n.op = Program::Sub; break;
-        case Ast::Mul: n.op = Program::Mul; break;
-        case Ast::Div: n.op = Program::Div; break;
-        case Ast::Pow: n.op = Program::Pow; break;
-        case Ast::Name: return name(a, unit, fn);
-        case Ast::Call: return call(a, unit, fn);
+        case Ast::Neg:
+            n.op = Program::Neg;
+            break;
+        case Ast::Add:
+            n.op = Program::Add;
+            break;
+        case Ast::Sub:
+            n.op = Program::Sub;
+            break;
+        case Ast::Mul:
+            n.op = Program::Mul;
+            break;
+        case Ast::Div:
+            n.op = Program::Div;
+            break;
+        case Ast::Pow:
+            n.op = Program::Pow;
+            break;
+        case Ast::Name:
+            return name(a, unit, fn);
+        case Ast::Call:
+            return call(a, unit, fn);
         }
-        for (const Ast& k : a.kids) kids.push_back(expr(k, unit, fn));
+        for (const Ast& k : a.kids)
+            kids.push_back(expr(k, unit, fn));
         return add(n, a.loc, kids);
     }
 
@@ -186,7 +208,8 @@ class Linker {
 
     std::uint32_t call(const Ast& a, const Unit* unit, const Definition* fn) {
         std::vector<std::uint32_t> kids;
-        for (const Ast& k : a.kids) kids.push_back(expr(k, unit, fn));
+        for (const Ast& k : a.kids)
+            kids.push_back(expr(k, unit, fn));
         if (kids.size() > 60000) fail(a.loc, "too many arguments");
         Program::Node n;
         int param = param_of(fn, a.name);
@@ -261,14 +284,20 @@ class Linker {
             if (var_state_[n.a] == 2 && p_.node_[p_.var_[n.a].body].op == Program::Num)
                 make_number(i, p_.node_[p_.var_[n.a].body].num);
             return;
-        case Program::Neg: case Program::Add: case Program::Sub: case Program::Mul:
-        case Program::Div: case Program::Pow:
+        case Program::Neg:
+        case Program::Add:
+        case Program::Sub:
+        case Program::Mul:
+        case Program::Div:
+        case Program::Pow:
             if (n.op == Program::Div && p_.node_[k[1]].op == Program::Num &&
                 p_.node_[k[1]].num == 0)
                 fail(at, "divide by zero constant");
             if (!all_numbers) return;
-            if (try_value(i, &v, &bad)) make_number(i, v);
-            else if (bad) fail(at, "bad constant expression");
+            if (try_value(i, &v, &bad))
+                make_number(i, v);
+            else if (bad)
+                fail(at, "bad constant expression");
             return;
         case Program::Builtin: {
             if (static_cast<Builtin>(n.a) == Builtin::If && p_.node_[k[0]].op == Program::Num) {
@@ -277,16 +306,21 @@ class Linker {
                 return;
             }
             if (!all_numbers || builtin_info(static_cast<Builtin>(n.a)).per_ray) return;
-            if (try_value(i, &v, &bad)) make_number(i, v);
-            else if (bad) fail(at, "bad constant expression");
+            if (try_value(i, &v, &bad))
+                make_number(i, v);
+            else if (bad)
+                fail(at, "bad constant expression");
             return;
         }
         case Program::Call:
             if (!all_numbers) return;
-            if (try_value(i, &v, &bad)) make_number(i, v);
-            else if (bad && p_.fn_[n.a].constant) fail(at, "bad constant expression");
+            if (try_value(i, &v, &bad))
+                make_number(i, v);
+            else if (bad && p_.fn_[n.a].constant)
+                fail(at, "bad constant expression");
             return;
-        default: return;
+        default:
+            return;
         }
     }
 };
@@ -311,6 +345,8 @@ double Program::eval(Context& ctx, std::size_t i) const {
     return r;
 }
 
-bool Program::is_constant(std::size_t i) const { return node_[entry_.at(i)].op == Num; }
+bool Program::is_constant(std::size_t i) const {
+    return node_[entry_.at(i)].op == Num;
+}
 
 } // namespace rt::cal

@@ -10,27 +10,32 @@ namespace {
 
 // Ken Perlin's permutation of 0..255 from his reference implementation of improved noise.
 constexpr unsigned char kPerm[256] = {
-    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,   225, 140, 36,
-    103, 30,  69,  142, 8,   99,  37,  240, 21,  10,  23,  190, 6,   148, 247, 120, 234, 75,
-    0,   26,  197, 62,  94,  252, 219, 203, 117, 35,  11,  32,  57,  177, 33,  88,  237, 149,
-    56,  87,  174, 20,  125, 136, 171, 168, 68,  175, 74,  165, 71,  134, 139, 48,  27,  166,
-    77,  146, 158, 231, 83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,  55,  46,
-    245, 40,  244, 102, 143, 54,  65,  25,  63,  161, 1,   216, 80,  73,  209, 76,  132, 187,
-    208, 89,  18,  169, 200, 196, 135, 130, 116, 188, 159, 86,  164, 100, 109, 198, 173, 186,
-    3,   64,  52,  217, 226, 250, 124, 123, 5,   202, 38,  147, 118, 126, 255, 82,  85,  212,
-    207, 206, 59,  227, 47,  16,  58,  17,  182, 189, 28,  42,  223, 183, 170, 213, 119, 248,
-    152, 2,   44,  154, 163, 70,  221, 153, 101, 155, 167, 43,  172, 9,   129, 22,  39,  253,
-    19,  98,  108, 110, 79,  113, 224, 232, 178, 185, 112, 104, 218, 246, 97,  228, 251, 34,
-    242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,  51,  145, 235, 249, 14,  239, 107,
-    49,  192, 214, 31,  181, 199, 106, 157, 184, 84,  204, 176, 115, 121, 50,  45,  127, 4,
-    150, 254, 138, 236, 205, 93,  222, 114, 67,  29,  24,  72,  243, 141, 128, 195, 78,  66,
-    215, 61,  156, 180};
+    151, 160, 137, 91,  90,  15,  131, 13,  201, 95,  96,  53,  194, 233, 7,   225, 140, 36,  103,
+    30,  69,  142, 8,   99,  37,  240, 21,  10,  23,  190, 6,   148, 247, 120, 234, 75,  0,   26,
+    197, 62,  94,  252, 219, 203, 117, 35,  11,  32,  57,  177, 33,  88,  237, 149, 56,  87,  174,
+    20,  125, 136, 171, 168, 68,  175, 74,  165, 71,  134, 139, 48,  27,  166, 77,  146, 158, 231,
+    83,  111, 229, 122, 60,  211, 133, 230, 220, 105, 92,  41,  55,  46,  245, 40,  244, 102, 143,
+    54,  65,  25,  63,  161, 1,   216, 80,  73,  209, 76,  132, 187, 208, 89,  18,  169, 200, 196,
+    135, 130, 116, 188, 159, 86,  164, 100, 109, 198, 173, 186, 3,   64,  52,  217, 226, 250, 124,
+    123, 5,   202, 38,  147, 118, 126, 255, 82,  85,  212, 207, 206, 59,  227, 47,  16,  58,  17,
+    182, 189, 28,  42,  223, 183, 170, 213, 119, 248, 152, 2,   44,  154, 163, 70,  221, 153, 101,
+    155, 167, 43,  172, 9,   129, 22,  39,  253, 19,  98,  108, 110, 79,  113, 224, 232, 178, 185,
+    112, 104, 218, 246, 97,  228, 251, 34,  242, 193, 238, 210, 144, 12,  191, 179, 162, 241, 81,
+    51,  145, 235, 249, 14,  239, 107, 49,  192, 214, 31,  181, 199, 106, 157, 184, 84,  204, 176,
+    115, 121, 50,  45,  127, 4,   150, 254, 138, 236, 205, 93,  222, 114, 67,  29,  24,  72,  243,
+    141, 128, 195, 78,  66,  215, 61,  156, 180};
 
-int perm(int i) { return kPerm[i & 0xff]; }
+int perm(int i) {
+    return kPerm[i & 0xff];
+}
 
 // Quintic fade 6t^5 - 15t^4 + 10t^3, in the nesting Perlin gives it.
-double fade(double t) { return t * t * t * (t * (t * 6. - 15.) + 10.); }
-double mix(double t, double a, double b) { return a + t * (b - a); }
+double fade(double t) {
+    return t * t * t * (t * (t * 6. - 15.) + 10.);
+}
+double mix(double t, double a, double b) {
+    return a + t * (b - a);
+}
 
 // Dot product of (x,y,z) with one of the 12 edge directions picked by the low 4 bits.
 double gradient(int hash, double x, double y, double z) {
@@ -56,7 +61,9 @@ double lattice_random(std::int64_t x, std::int64_t y, std::int64_t z) {
 // result there is undefined; ours is 0 for fnoise3, and noise3 uses its period of 256 beyond 1e9.
 constexpr double kHuge = 1e15;
 
-double wrap256(double x) { return std::fabs(x) < 1e9 ? x : std::fmod(x, 256.0); }
+double wrap256(double x) {
+    return std::fabs(x) < 1e9 ? x : std::fmod(x, 256.0);
+}
 
 } // namespace
 
@@ -78,14 +85,13 @@ double perlin_noise(double x, double y, double z) {
     // Hashes of the cube's corners.
     int a = perm(ix) + iy, aa = perm(a) + iz, ab = perm(a + 1) + iz;
     int b = perm(ix + 1) + iy, ba = perm(b) + iz, bb = perm(b + 1) + iz;
-    double near_z = mix(v, mix(u, gradient(perm(aa), x, y, z), gradient(perm(ba), x - 1, y, z)),
-                        mix(u, gradient(perm(ab), x, y - 1, z),
-                            gradient(perm(bb), x - 1, y - 1, z)));
-    double far_z = mix(v,
-                       mix(u, gradient(perm(aa + 1), x, y, z - 1),
-                           gradient(perm(ba + 1), x - 1, y, z - 1)),
-                       mix(u, gradient(perm(ab + 1), x, y - 1, z - 1),
-                           gradient(perm(bb + 1), x - 1, y - 1, z - 1)));
+    double near_z =
+        mix(v, mix(u, gradient(perm(aa), x, y, z), gradient(perm(ba), x - 1, y, z)),
+            mix(u, gradient(perm(ab), x, y - 1, z), gradient(perm(bb), x - 1, y - 1, z)));
+    double far_z =
+        mix(v, mix(u, gradient(perm(aa + 1), x, y, z - 1), gradient(perm(ba + 1), x - 1, y, z - 1)),
+            mix(u, gradient(perm(ab + 1), x, y - 1, z - 1),
+                gradient(perm(bb + 1), x - 1, y - 1, z - 1)));
     return mix(w, near_z, far_z);
 }
 
@@ -110,12 +116,14 @@ double fractal_noise(double x, double y, double z) {
     // Corner values, corner j having bit i set when it lies on the high side of axis i.
     double corner[8];
     for (int j = 0; j < 8; ++j) {
-        for (int i = 0; i < 3; ++i) v[i] = lo[i] + ((j >> i & 1) ? side : 0);
+        for (int i = 0; i < 3; ++i)
+            v[i] = lo[i] + ((j >> i & 1) ? side : 0);
         corner[j] = lattice_random(v[0], v[1], v[2]);
     }
     for (;;) {
         double mean = 0;
-        for (double c : corner) mean += c;
+        for (double c : corner)
+            mean += c;
         mean *= 0.125;
         if ((side >>= 1) == 0) return mean;
         // The centre of the cube, perturbed in proportion to the cube's size.

@@ -23,7 +23,9 @@ const Definition* Unit::find(const std::string& name) const {
 
 namespace {
 
-bool is_id_char(int c) { return std::isalnum(c) || c == '_' || c == '.' || c == '`'; }
+bool is_id_char(int c) {
+    return std::isalnum(c) || c == '_' || c == '.' || c == '`';
+}
 
 class Parser {
   public:
@@ -97,7 +99,8 @@ class Parser {
     // Skips white space and comments; comments are {braced} and nest.
     void skip() {
         for (;;) {
-            while (!at_end() && std::isspace(peek())) advance();
+            while (!at_end() && std::isspace(peek()))
+                advance();
             if (peek() != '{') return;
             SrcLoc open = here();
             int level = 0;

@@ -13,10 +13,12 @@ Transform inverse_transform(const Transform& t) {
     Transform inv;
     double s2 = t.sca * t.sca;
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) inv.m[i][j] = t.m[j][i] / s2;
+        for (int j = 0; j < 3; ++j)
+            inv.m[i][j] = t.m[j][i] / s2;
     for (int j = 0; j < 3; ++j) {
         double v = 0;
-        for (int i = 0; i < 3; ++i) v -= t.m[3][i] * inv.m[i][j];
+        for (int i = 0; i < 3; ++i)
+            v -= t.m[3][i] * inv.m[i][j];
         inv.m[3][j] = v;
     }
     inv.sca = 1.0 / t.sca;
@@ -28,7 +30,8 @@ Pattern Pattern::compile(CalFiles& files, const Spec& spec) {
     std::shared_ptr<const Unit> global = files.global();
     std::shared_ptr<const Unit> file = files.unit(spec.file);
     std::vector<Ast> entries;
-    for (const std::string& e : spec.exprs) entries.push_back(parse_expression(e, spec.source));
+    for (const std::string& e : spec.exprs)
+        entries.push_back(parse_expression(e, spec.source));
     CompileOptions opt;
     opt.real_args = spec.real_args;
     opt.extra_channels = spec.extra_channels;

@@ -14,13 +14,13 @@ namespace rt::cal {
 
 // What the renderer knows at a hit, in world coordinates.
 struct RayState {
-    Vec3 dir;                // ray direction (unit)
-    Vec3 normal;             // surface normal at the hit (unit, facing as the renderer has it)
-    Vec3 point;              // the hit point
-    double dist = 0;         // distance from the eye along the ray path (T)
-    double rdot = 0;         // cosine between ray and normal, -dir . normal (Rdot)
-    double shadow_dist = 0;  // length of this single ray (Ts)
-    double u = 0, v = 0;     // local coordinates on meshes (Lu, Lv)
+    Vec3 dir;               // ray direction (unit)
+    Vec3 normal;            // surface normal at the hit (unit, facing as the renderer has it)
+    Vec3 point;             // the hit point
+    double dist = 0;        // distance from the eye along the ray path (T)
+    double rdot = 0;        // cosine between ray and normal, -dir . normal (Rdot)
+    double shadow_dist = 0; // length of this single ray (Ts)
+    double u = 0, v = 0;    // local coordinates on meshes (Lu, Lv)
 };
 
 // The inverse of a similarity transform (stock's invxf result for the same options).
@@ -29,11 +29,11 @@ Transform inverse_transform(const Transform& t);
 class Pattern {
   public:
     struct Spec {
-        std::string file = ".";              // the .cal file; "." for none
-        std::vector<std::string> exprs;      // expressions (a name is an expression)
-        std::vector<std::string> xform;      // transform options (-t -s -rx ... -i)
-        std::vector<double> real_args;       // the primitive's real arguments: arg(1)..
-        std::string source = "pattern";      // how errors name the expressions' place
+        std::string file = ".";                  // the .cal file; "." for none
+        std::vector<std::string> exprs;          // expressions (a name is an expression)
+        std::vector<std::string> xform;          // transform options (-t -s -rx ... -i)
+        std::vector<double> real_args;           // the primitive's real arguments: arg(1)..
+        std::string source = "pattern";          // how errors name the expressions' place
         std::vector<std::string> extra_channels; // host-set names beyond the ray's
     };
     // Compiles once (at scene load); throws rt::Error naming the place of a problem.
@@ -41,7 +41,8 @@ class Pattern {
 
     // Fills ctx from a ray and starts a new evaluation. world_to_object is the inverse of the
     // object's instance transform, when the object sits in an instance (stock's r->rox).
-    void set_ray(Context& ctx, const RayState& ray, const Transform* world_to_object = nullptr) const;
+    void set_ray(Context& ctx, const RayState& ray,
+                 const Transform* world_to_object = nullptr) const;
     // Entry i's value for the ray last set in ctx.
     double eval(Context& ctx, std::size_t i) const { return program_.eval(ctx, i); }
     const Program& program() const { return program_; }

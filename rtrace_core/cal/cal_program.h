@@ -11,8 +11,33 @@ namespace rt::cal {
 
 // The ray channels in stock's numbering ($1..$27); Program channel n reads Context::chan[n].
 enum Channel : int {
-    kDx = 1, kDy, kDz, kNx, kNy, kNz, kPx, kPy, kPz, kT, kRdot, kS, kTx, kTy, kTz,
-    kIx, kIy, kIz, kJx, kJy, kJz, kKx, kKy, kKz, kTs, kLu, kLv,
+    kDx = 1,
+    kDy,
+    kDz,
+    kNx,
+    kNy,
+    kNz,
+    kPx,
+    kPy,
+    kPz,
+    kT,
+    kRdot,
+    kS,
+    kTx,
+    kTy,
+    kTz,
+    kIx,
+    kIy,
+    kIz,
+    kJx,
+    kJy,
+    kJz,
+    kKx,
+    kKy,
+    kKz,
+    kTs,
+    kLu,
+    kLv,
     kStandardChannels = kLv
 };
 // "Dx" for kDx etc.; null outside 1..kStandardChannels.
@@ -78,7 +103,20 @@ class Program {
 
     // Compiled form: a tree in arrays, references resolved to indices.
     enum Op : std::uint8_t {
-        Num, Chan, Var, Param, FuncRef, Call, CallParam, Builtin, Neg, Add, Sub, Mul, Div, Pow
+        Num,
+        Chan,
+        Var,
+        Param,
+        FuncRef,
+        Call,
+        CallParam,
+        Builtin,
+        Neg,
+        Add,
+        Sub,
+        Mul,
+        Div,
+        Pow
     };
     struct Node {
         Op op = Num;
@@ -86,7 +124,7 @@ class Program {
         std::int32_t a = 0;     // channel, variable, parameter, function or built-in index
         std::uint32_t kids = 0; // first kid's index in kid_
         double num = 0;
-        std::uint32_t loc = 0;  // index in loc_
+        std::uint32_t loc = 0; // index in loc_
     };
     struct Function {
         std::string name;

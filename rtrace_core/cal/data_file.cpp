@@ -24,7 +24,8 @@ class Words {
             while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_])))
                 if (s_[pos_++] == '\n') ++line_;
             if (pos_ < s_.size() && s_[pos_] == '#') {
-                while (pos_ < s_.size() && s_[pos_] != '\n') ++pos_;
+                while (pos_ < s_.size() && s_[pos_] != '\n')
+                    ++pos_;
                 continue;
             }
             break;
@@ -51,6 +52,7 @@ class Words {
         if (w.empty() || *end) fail(std::string("bad ") + what + " \"" + w + "\"");
         return v;
     }
+
   private:
     const std::string& s_;
     const std::string& name_;
@@ -82,18 +84,21 @@ DataFile DataFile::parse(const std::string& text, const std::string& name) {
         total *= static_cast<std::size_t>(n);
         dim.siz = end - dim.org;
         if (dim.siz == 0) { // the points are listed
-            for (long j = 0; j < n; ++j) dim.p.push_back(w.real("point"));
+            for (long j = 0; j < n; ++j)
+                dim.p.push_back(w.real("point"));
             for (long j = 1; j + 1 < n; ++j)
                 if ((dim.p[j - 1] < dim.p[j]) != (dim.p[j] < dim.p[j + 1]))
                     w.fail("points of dimension " + std::to_string(i + 1) + " are not monotonic");
             dim.org = dim.p[0];
             dim.siz = dim.p[n - 1] - dim.p[0];
-            if (dim.siz == 0) w.fail("points of dimension " + std::to_string(i + 1) + " are all equal");
+            if (dim.siz == 0)
+                w.fail("points of dimension " + std::to_string(i + 1) + " are all equal");
         }
         d.dim_.push_back(std::move(dim));
     }
     d.data_.reserve(total);
-    for (std::size_t i = 0; i < total; ++i) d.data_.push_back(w.real("data value"));
+    for (std::size_t i = 0; i < total; ++i)
+        d.data_.push_back(w.real("data value"));
     // Anything after the values is ignored, as stock ignores it.
     return d;
 }
@@ -104,13 +109,16 @@ DataFile DataFile::load(const SearchPath& path, const std::string& name) {
     return parse(read_text_file(p), p);
 }
 
-double DataFile::value(const double* pt) const { return interp(0, 0, pt, 1.0); }
+double DataFile::value(const double* pt) const {
+    return interp(0, 0, pt, 1.0);
+}
 
 double DataFile::interp(int d, std::size_t offset, const double* pt, double coef) const {
     if (-kTiny <= coef && coef <= kTiny) return 0;
     const Dim& dim = dim_[d];
     std::size_t stride = 1;
-    for (std::size_t j = d + 1; j < dim_.size(); ++j) stride *= static_cast<std::size_t>(dim_[j].n);
+    for (std::size_t j = d + 1; j < dim_.size(); ++j)
+        stride *= static_cast<std::size_t>(dim_[j].n);
     // The coordinate in units of divisions, and the division it falls in (clamped to the ends).
     double x;
     int i;

@@ -29,9 +29,9 @@ class DataFile {
 
   private:
     struct Dim {
-        float org = 0, siz = 0;  // first point, last minus first
-        int n = 0;               // number of points
-        std::vector<float> p;    // the points when not evenly spaced
+        float org = 0, siz = 0; // first point, last minus first
+        int n = 0;              // number of points
+        std::vector<float> p;   // the points when not evenly spaced
     };
     std::string name_;
     std::vector<Dim> dim_;

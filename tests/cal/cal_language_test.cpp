@@ -13,7 +13,8 @@ using namespace rt::cal;
 namespace {
 // Compiles `expr` against `defs` (a file) and the repository's rayinit.cal.
 Program compile(const std::string& defs, const std::string& expr, CompileOptions opt = {}) {
-    static Unit global = parse_unit(read_text_file(QSR_SOURCE_DIR "/lib/rayinit.cal"), "rayinit.cal");
+    static Unit global =
+        parse_unit(read_text_file(QSR_SOURCE_DIR "/lib/rayinit.cal"), "rayinit.cal");
     Unit file = parse_unit(defs, "test.cal");
     return Program::compile(&global, {&file}, {parse_expression(expr, "expr")}, opt);
 }
@@ -22,7 +23,9 @@ double value(const std::string& defs, const std::string& expr, CompileOptions op
     Context c;
     return p.eval(c, 0);
 }
-double value(const std::string& expr) { return value("", expr); }
+double value(const std::string& expr) {
+    return value("", expr);
+}
 std::string error_of(const std::string& defs, const std::string& expr) {
     try {
         value(defs, expr);
@@ -35,10 +38,10 @@ std::string error_of(const std::string& defs, const std::string& expr) {
 
 TEST_CASE("operators have calcomp's precedence and associativity", "[cal]") {
     CHECK(value("1+2*3") == 7);
-    CHECK(value("2^3^2") == 512);     // right-associative
-    CHECK(value("-2^2") == 4);        // unary minus binds tighter than ^
+    CHECK(value("2^3^2") == 512); // right-associative
+    CHECK(value("-2^2") == 4);    // unary minus binds tighter than ^
     CHECK(value("2^-1") == 0.5);
-    CHECK(value("8/4/2") == 1);       // left-associative
+    CHECK(value("8/4/2") == 1); // left-associative
     CHECK(value("10-4-3") == 3);
     CHECK(value("+3 - -2") == 5);
     CHECK(value("(1+2)*3") == 9);
@@ -145,7 +148,7 @@ TEST_CASE("built-ins agree with libm", "[cal]") {
     CHECK(value("min(3, 9, -1, 4)") == -1);
     CHECK(value("select(2, 10, 20, 30)") == 20);
     CHECK(value("select(0, 10, 20, 30)") == 3); // asks how many
-    CHECK(value("if(0, 1, 2)") == 2);          // true only when positive
+    CHECK(value("if(0, 1, 2)") == 2);           // true only when positive
     CHECK(value("hermite(0, 1, 0, 0, .5)") == 0.5);
 }
 
@@ -154,10 +157,10 @@ TEST_CASE("domain errors warn as stock does and give 0, never NaN", "[cal]") {
         const char* expr;
         const char* warning;
     } cases[] = {
-        {"log(Dx-2)", "log(): domain error"},     {"sqrt(Dx-2)", "sqrt(): domain error"},
-        {"acos(Dx+1)", "acos(): domain error"},   {"log(Dx-1)", "log(): range error"},
-        {"exp(Dx*1000)", "exp(): range error"},   {"1/(Dx-1)", "Division by zero"},
-        {"(Dx-2)^.5", "Illegal power"},           {"select(Dx+5, 1, 2)", "select(): domain error"},
+        {"log(Dx-2)", "log(): domain error"},   {"sqrt(Dx-2)", "sqrt(): domain error"},
+        {"acos(Dx+1)", "acos(): domain error"}, {"log(Dx-1)", "log(): range error"},
+        {"exp(Dx*1000)", "exp(): range error"}, {"1/(Dx-1)", "Division by zero"},
+        {"(Dx-2)^.5", "Illegal power"},         {"select(Dx+5, 1, 2)", "select(): domain error"},
     };
     for (const Case& k : cases) {
         INFO(k.expr);
@@ -174,9 +177,9 @@ TEST_CASE("constant folding", "[cal]") {
     CHECK(compile("", "2*PI*3").is_constant(0));
     CHECK(compile("", "DEGREE*180").is_constant(0));
     CHECK(compile("c : sqrt(16)+hermite(0,1,0,0,.25);", "c").is_constant(0));
-    CHECK(compile("f(x) = x*x+1;", "f(3)").is_constant(0));       // pure function, numbers
+    CHECK(compile("f(x) = x*x+1;", "f(3)").is_constant(0));               // pure function, numbers
     CHECK(compile("", "turbulence(1.1, 2.2, 3.3, .125)").is_constant(0)); // recursion folds too
-    CHECK(compile("", "arg(2)*2", {{5, 7}, {}}).is_constant(0));   // real args are known
+    CHECK(compile("", "arg(2)*2", {{5, 7}, {}}).is_constant(0));          // real args are known
     CHECK(value("", "arg(2)*2", {{5, 7}, {}}) == 14);
     CHECK(value("", "arg(0)", {{5, 7, 9}, {}}) == 3);
     CHECK(!compile("", "Px*2").is_constant(0));
@@ -206,7 +209,8 @@ TEST_CASE("undefined names are errors at compile time, where referenced", "[cal]
     CHECK(value("unused = nothere; x = 2;", "x") == 2);
     // Run-time only: too few arguments to a user function, an argument that is not one.
     CHECK(error_of("f(a,b) = a+b;", "f(Px)") == "expr:1:1: f(): too few arguments");
-    CHECK(error_of("ap(f,x) = f(x);", "ap(Px, 1)") == "test.cal:1:11: ap(): argument not a function");
+    CHECK(error_of("ap(f,x) = f(x);", "ap(Px, 1)") ==
+          "test.cal:1:11: ap(): argument not a function");
     CHECK(error_of("f(a) = a;", "f + Px") ==
           "expr:1:1: a function is used as a variable (call it with arguments)");
     CHECK(error_of("", "arg(3)+Px") == "expr:1:1: missing real argument 3");
@@ -252,7 +256,10 @@ TEST_CASE("one program evaluates on many threads at once with the same results",
     run(serial);
     std::vector<std::vector<double>> results(4, std::vector<double>(n));
     std::vector<std::thread> threads;
-    for (auto& r : results) threads.emplace_back(run, std::ref(r));
-    for (auto& t : threads) t.join();
-    for (const auto& r : results) CHECK(r == serial);
+    for (auto& r : results)
+        threads.emplace_back(run, std::ref(r));
+    for (auto& t : threads)
+        t.join();
+    for (const auto& r : results)
+        CHECK(r == serial);
 }

@@ -27,8 +27,8 @@ TEST_CASE("2-D data interpolates and extrapolates as stock Radiance", "[cal][dat
     // glow of radiance 1 over z=0, rays from (x,y,1) down, `rtrace -h -ov -ab 0`.
     struct Ref {
         double x, y, v;
-    } refs[] = {{0.5, 1.2, 3.400000}, {1, 2, 6.333333},     {1.9, 6.5, 13.95},
-                {2.5, 3, 14.5},       {3.7, 1.1, 3.567568}, {-1.5, 8, 0.1666667},
+    } refs[] = {{0.5, 1.2, 3.400000}, {1, 2, 6.333333},        {1.9, 6.5, 13.95},
+                {2.5, 3, 14.5},       {3.7, 1.1, 3.567568},    {-1.5, 8, 0.1666667},
                 {0, 0.2, 0},          {40, -30, 4.838710e-03}, {0.25, 15, 1.5}};
     for (const Ref& r : refs) {
         INFO(r.x << " " << r.y);
@@ -43,7 +43,7 @@ TEST_CASE("1-D data: decreasing given points and even spacing", "[cal][data]") {
     DataFile even = DataFile::parse("1\n10 20 3\n0 1 4\n", "e.dat");
     CHECK(even.value({15}) == 1);
     CHECK(even.value({17.5}) == 2.5);
-    CHECK(even.value({25}) == 7);   // one division beyond: linear
+    CHECK(even.value({25}) == 7); // one division beyond: linear
     DataFile down = DataFile::parse("1 0 0 3 5 2 1  10 20 30", "d.dat");
     CHECK(down.value({2}) == 20);
     CHECK(down.value({3.5}) == 15);
@@ -55,8 +55,7 @@ TEST_CASE(".dat errors name the file and line", "[cal][data]") {
     CHECK(error_of("1\n0 1 1\n5") == "t.dat:2: a dimension needs at least 2 points");
     CHECK(error_of("1\n0 1 3\n1 2") == "t.dat:3: unexpected end of file (expected data value)");
     CHECK(error_of("1\n0 1 2\n1 x") == "t.dat:3: bad data value \"x\"");
-    CHECK(error_of("1\n0 0 3 1 3 2\n1 2 3") ==
-          "t.dat:2: points of dimension 1 are not monotonic");
+    CHECK(error_of("1\n0 0 3 1 3 2\n1 2 3") == "t.dat:2: points of dimension 1 are not monotonic");
     CHECK(error_of("2\n0 1 20000\n0 1 20000\n") == "t.dat:3: data array too large");
     CHECK(error_of("1 0 1 2  4 5 # comment\n") == "(no error)");
     CHECK_THROWS_WITH(DataFile::load(SearchPath{{"/nonexistent"}}, "none.dat"),

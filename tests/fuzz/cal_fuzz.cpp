@@ -25,7 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             }
             Program p = Program::compile(nullptr, {&u}, {entry}, opt);
             Context c;
-            for (int i = 1; i <= kStandardChannels; ++i) c.chan[i] = 0.25 * i - 3;
+            for (int i = 1; i <= kStandardChannels; ++i)
+                c.chan[i] = 0.25 * i - 3;
             double v = p.eval(c, 0);
             if (std::isnan(v)) __builtin_trap(); // a NaN must never come out
         } catch (const rt::Error&) {

@@ -13,7 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         const double probes[] = {-1e6, -1.5, 0, 0.37, 1, 2.5, 1e6};
         for (double a : probes) {
             double pt[rt::cal::DataFile::kMaxDimensions];
-            for (int i = 0; i < d.dimensions(); ++i) pt[i] = a * (i + 1) * 0.7;
+            for (int i = 0; i < d.dimensions(); ++i)
+                pt[i] = a * (i + 1) * 0.7;
             double v = d.value(pt);
             (void)v;
         }
