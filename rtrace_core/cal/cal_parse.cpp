@@ -159,6 +159,7 @@ class Parser {
     Definition definition() {
         Definition d;
         d.loc = here();
+        if (peek() == '$') fail("illegal variable name (output channels $n = ... are rcalc's)");
         if (!std::isalpha(peek()) && peek() != '`') fail("illegal variable name");
         d.name = name();
         if (peek() == '(') {

@@ -71,6 +71,8 @@ TEST_CASE("parse errors carry file:line:column and say what", "[cal]") {
     CHECK(parse_error("x = 1\ny = 2;") == "f.cal:2:1: ';' expected");
     CHECK(parse_error("x 1;") == "f.cal:1:3: '=' or ':' expected");
     CHECK(parse_error("3x = 1;") == "f.cal:1:1: illegal variable name");
+    CHECK(parse_error("$1 = 2;") ==
+          "f.cal:1:1: illegal variable name (output channels $n = ... are rcalc's)");
     CHECK(parse_error("f(a,2) = 1;") == "f.cal:1:5: illegal parameter name");
     CHECK(parse_error("x = 1 {open") == "f.cal:1:7: '}' expected (comment not closed)");
     CHECK(parse_error("x = a < b;") ==

@@ -138,3 +138,50 @@ TEST_CASE("inverse_transform undoes the transform", "[cal][pattern]") {
     CHECK(back.z == Approx(p.z));
     CHECK(std::fabs(inv.sca) == Approx(1 / 3.0));
 }
+
+TEST_CASE("qsr's skybright.cal gives stock's gensky skies", "[cal][pattern]") {
+    // Made with stock Radiance 6.1: `gensky 3 21 12 -a 40 -o 0 -m 0 <type>`, its skyfunc on a
+    // glow of radiance 1 on sources for sky and ground, `rtrace -h -ov -ab 0` from the origin in
+    // these directions (stock's own skybright.cal). The ray at the sun is left out (it sees the
+    // sun itself where the sky has one).
+    const Vec3 dirs[] = {{0, 0, 1},     {0.3, -0.5, 0.4},  {0.032292, -0.647833, 0.761097},
+                         {1, 0, 0.005}, {-0.2, 0.7, -0.3}, {-1, -1, 0.2}};
+    struct Sky {
+        const char* type;
+        std::vector<double> args;
+        double v[6]; // 0 where not compared
+    } skies[] = {
+        {"+s",
+         {1, 1.090e+01, 2.300e+01, 6.505e-01, 0.032292, -0.647833, 0.761097},
+         {1.089430e+01, 2.825276e+01, 0, 1.951964e+01, 2.299982e+01, 2.306991e+01}},
+        {"-c",
+         {2, 3.285e+01, 5.110e+00},
+         {3.284998e+01, 2.333646e+01, 2.761779e+01, 8.524403e+00, 5.109765e+00, 1.350399e+01}},
+        {"+i",
+         {4, 2.187e+01, 7.683e+00, 9.717e-01, 0.032292, -0.647833, 0.761097},
+         {2.186587e+01, 4.272033e+01, 0, 1.145270e+01, 7.682908e+00, 2.305413e+01}},
+        {"-u",
+         {3, 3.285e+01, 6.570e+00},
+         {3.284998e+01, 3.284705e+01, 3.284972e+01, 2.165203e+01, 6.572469e+00, 3.133744e+01}},
+    };
+    CalFiles files(lib_only());
+    for (const Sky& s : skies) {
+        Pattern::Spec spec;
+        spec.file = "skybright.cal";
+        spec.exprs = {"skybr"};
+        spec.real_args = s.args;
+        Pattern p = Pattern::compile(files, spec);
+        Context c;
+        for (int i = 0; i < 6; ++i) {
+            if (s.v[i] == 0) continue;
+            INFO(s.type << " direction " << i);
+            RayState r;
+            r.dir = normalized(dirs[i]);
+            r.normal = -r.dir;
+            r.rdot = 1;
+            p.set_ray(c, r);
+            CHECK(p.eval(c, 0) == Approx(s.v[i]).epsilon(2e-6));
+        }
+        CHECK(c.warning_count == 0);
+    }
+}
