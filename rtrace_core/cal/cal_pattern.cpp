@@ -38,13 +38,7 @@ Pattern Pattern::compile(CalFiles& files, const Spec& spec) {
     std::vector<const Unit*> units;
     if (file) units.push_back(file.get());
     p.program_ = Program::compile(global.get(), units, entries, opt);
-    Transform forward;
-    try {
-        forward = transform_from_args(spec.xform);
-    } catch (const Error& e) {
-        throw Error(ErrorKind::User, spec.source + ": " + e.what());
-    }
-    p.inverse_ = inverse_transform(forward);
+    p.inverse_ = inverse_transform(transform_from_args(spec.xform));
     return p;
 }
 

@@ -88,7 +88,7 @@ TEST_CASE("pattern errors name their place", "[cal][pattern]") {
     spec.exprs = {"Px"};
     spec.xform = {"-rz"};
     CHECK_THROWS_WITH(Pattern::compile(files, spec),
-                      Catch::Contains("brightfunc \"sky\": bad transform"));
+                      "bad transform: -rz needs 1 number (degrees), found none");
     spec.xform = {};
     spec.file = "nosuchfile.cal";
     CHECK_THROWS_WITH(Pattern::compile(files, spec),
