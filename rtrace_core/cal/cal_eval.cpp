@@ -57,7 +57,21 @@ void Evaluator::enter(const SrcLoc& at, const std::string& name) {
     }
 }
 
+// The nesting of node evaluations is bounded too, so that deep expressions inside deep
+// recursion stay well within a thread's stack.
 double Evaluator::node(std::uint32_t i) {
+    if (++c_.nodes_deep_ > kMaxNodeDepth) {
+        c_.nodes_deep_ = 0;
+        if (c_.folding_) throw FoldAbort{false};
+        fail(p_.node_[i].loc, "evaluation nested deeper than " + std::to_string(kMaxNodeDepth) +
+                                  " levels (infinite recursion?)");
+    }
+    double r = node_value(i);
+    --c_.nodes_deep_;
+    return r;
+}
+
+double Evaluator::node_value(std::uint32_t i) {
     const Program::Node& n = p_.node_[i];
     if (c_.folding_ && --c_.budget_ < 0) throw FoldAbort{false};
     const std::uint32_t* k = p_.kid_.data() + n.kids;
@@ -105,7 +119,7 @@ double Evaluator::node(std::uint32_t i) {
         return r;
     }
     }
-    fail(n.loc, "internal error: bad node");
+    throw Error(ErrorKind::Internal, p_.loc_[n.loc].str() + ": bad node in a compiled program");
 }
 
 double Evaluator::variable(int v) {

@@ -32,6 +32,7 @@ class Evaluator {
     Context& c_;
     Activation* act_ = nullptr;
 
+    double node_value(std::uint32_t i);
     double param(int i);
     double call_user(int fn, const std::uint32_t* args, int nargs, std::uint32_t at);
     double call_param(const Program::Node& n);

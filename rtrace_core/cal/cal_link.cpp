@@ -336,6 +336,7 @@ double Program::eval(Context& ctx, std::size_t i) const {
     const Node& n = node_[entry_.at(i)];
     if (n.op == Num) return n.num;
     ctx.depth_ = 0;
+    ctx.nodes_deep_ = 0;
     Evaluator ev(*this, ctx);
     double r = ev.node(entry_[i]);
     if (r != r) { // cannot happen with the checks above; never hand on a NaN

@@ -72,14 +72,17 @@ class Context {
     std::uint64_t tick_ = 1, bound_tick_ = 0;
     std::vector<std::uint64_t> var_tick_;
     std::vector<double> var_value_;
-    int depth_ = 0;
+    int depth_ = 0;      // calls and variables being evaluated
+    int nodes_deep_ = 0; // nested node evaluations
     // Compile-time folding: channel reads abort, and the work is bounded.
     bool folding_ = false;
     long budget_ = 0;
 };
 
-// User-defined functions and variables may nest this deep in one evaluation; deeper is an error.
+// User-defined functions and variables may nest this deep in one evaluation, and evaluation
+// of nodes this deep (a few MB of stack at most); deeper is an error.
 constexpr int kMaxCallDepth = 1000;
+constexpr int kMaxNodeDepth = 20000;
 
 class Program {
   public:

@@ -223,6 +223,13 @@ TEST_CASE("recursion has a depth limit with a clear error", "[cal]") {
           "test.cal:1:8: f(): recursion deeper than 1000 calls (infinite recursion?)");
     CHECK(error_of("a = a + Px;", "a") ==
           "test.cal:1:1: a: recursion deeper than 1000 calls (infinite recursion?)");
+    // Deep expressions inside deep recursion meet the nesting limit, not the end of the stack.
+    std::string deep = "f(x) = if(x, ";
+    for (int i = 0; i < 150; ++i)
+        deep += "1*(";
+    deep += "f(x-1)" + std::string(150, ')') + " + Px, 0);";
+    CHECK(error_of(deep, "f(Px+900)").find("evaluation nested deeper than 20000 levels") !=
+          std::string::npos);
     // Deep but finite recursion within the limit works.
     CHECK(value("s(n) = if(n, n + s(n-1), 0);", "s(Dx+900)") == 900 * 901 / 2);
 }
