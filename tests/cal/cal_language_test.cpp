@@ -36,6 +36,7 @@ std::string error_of(const std::string& defs, const std::string& expr) {
 }
 } // namespace
 
+// Stock rcalc gives the same for -2^2 (4), 2^3^2 (512), 10-4-3 (3) and select(0,5,6,7) (3).
 TEST_CASE("operators have calcomp's precedence and associativity", "[cal]") {
     CHECK(value("1+2*3") == 7);
     CHECK(value("2^3^2") == 512); // right-associative

@@ -63,3 +63,12 @@ TEST_CASE("rand is in [0,1) and a pure function of its argument", "[cal][noise]"
     }
     CHECK(cal_rand(1) != cal_rand(2));
 }
+
+TEST_CASE("rand gives stock's values", "[cal][noise]") {
+    // Made with stock Radiance 6.1's rcalc:
+    //   rcalc -n -od -e '$1=rand(.37);$2=rand(-12.5);$3=rand(1e6);$4=rand(0)' | od -t f8
+    CHECK(cal_rand(.37) == 0.87737918109633029);
+    CHECK(cal_rand(-12.5) == 0.0057098908291663975);
+    CHECK(cal_rand(1e6) == 0.31236551299662096);
+    CHECK(cal_rand(0) == 0.95447351649636403);
+}
