@@ -59,7 +59,7 @@ std::string SearchPath::find(const std::string& name) const {
     if (name.empty()) return "";
     if (name.find('/') != std::string::npos) return readable(name) ? name : "";
     for (const std::string& d : dirs) {
-        std::string p = d + "/" + name;
+        std::string p = d == "." ? name : d + "/" + name;
         if (readable(p)) return p;
     }
     return "";
