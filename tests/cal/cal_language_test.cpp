@@ -273,3 +273,30 @@ TEST_CASE("one program evaluates on many threads at once with the same results",
     for (const auto& r : results)
         CHECK(r == serial);
 }
+
+TEST_CASE("photometric helpers source_theta, source_phi, source_corr", "[cal]") {
+    CompileOptions opt;
+    opt.real_args = {2, 0.5, 0.25, 0.1}; // multiplier, then box sizes (x y z)
+    Program p = Program::compile(
+        nullptr, {},
+        {parse_expression("source_theta(0)", "e"), parse_expression("source_phi(360)", "e"),
+         parse_expression("source_phi(180)", "e"), parse_expression("source_phi(90)", "e"),
+         parse_expression("source_corr(3, 0)", "e"), parse_expression("source_corr(3, 1)", "e"),
+         parse_expression("source_corr(3, 2)", "e")},
+        opt);
+    Context c;
+    double d[3] = {0.48, -0.6, 0.64}; // unit
+    c.chan[kDx] = d[0], c.chan[kDy] = d[1], c.chan[kDz] = d[2], c.chan[kRdot] = 0.8;
+    double phi = std::atan2(-d[1], -d[0]) * 180 / M_PI;
+    if (phi < 0) phi += 360;
+    CHECK(p.eval(c, 0) == Approx(std::acos(0.64) * 180 / M_PI));
+    CHECK(p.eval(c, 1) == Approx(phi));
+    CHECK(p.eval(c, 2) == Approx(phi < 180 ? phi : 360 - phi));
+    double quad = phi >= 180 ? phi - 180 : phi;
+    CHECK(p.eval(c, 3) == Approx(quad < 90 ? quad : 180 - quad));
+    CHECK(p.eval(c, 4) == 6);               // times arg(1)
+    CHECK(p.eval(c, 5) == Approx(6 / 0.8)); // flat emitter: over the cosine
+    double area = 0.48 * 0.25 * 0.1 + 0.6 * 0.5 * 0.1 + 0.64 * 0.5 * 0.25;
+    CHECK(p.eval(c, 6) == Approx(6 / area)); // box: over the projected area
+    CHECK(!p.is_constant(0));
+}
