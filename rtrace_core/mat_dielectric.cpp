@@ -1,6 +1,7 @@
 // mat_dielectric.cpp: dielectric and interface after Radiance's dielectric.c: Fresnel refraction
 // and reflection, with the extinction of the medium a ray travels.
 #include "rtrace_core/mat_common.h"
+#include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/render.h"
 
 #include <cmath>
@@ -19,19 +20,21 @@ void Renderer::shade_dielectric(Ray& r, const Material& m) const {
         return Color(mylog(c.r), mylog(c.g), mylog(c.b));
     };
     Color ctrans, rext = r.ext;
+    // Patterns scale the media's transmission.
+    const Color pcol = pattern_color(scene_, m, r);
     if (cos1 < 0) { // inside, leaving
         cos1 = -cos1;
         dnorm = -dnorm;
         // The reflected ray stays inside: its medium is this one.
-        rext = extinction(m.color);
+        rext = extinction(m.color * pcol);
         if (iface)
-            ctrans = extinction(m.color2);
+            ctrans = extinction(m.color2 * pcol);
         else
             ctrans = Color(); // back to the (clear) outside medium
     } else {                  // outside, entering
         nratio = 1.0 / nratio;
-        ctrans = extinction(m.color);
-        if (iface) rext = extinction(m.color2);
+        ctrans = extinction(m.color * pcol);
+        if (iface) rext = extinction(m.color2 * pcol);
     }
     r.col = Color();
     double d1 = cos1 * cos1;

@@ -1,6 +1,7 @@
 // mat_glass.cpp: the thin glass material after Radiance's m_glass.c: multiple reflections between
 // the two faces folded into one transmitted and one reflected ray.
 #include "rtrace_core/mat_common.h"
+#include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/render.h"
 
 #include <algorithm>
@@ -30,6 +31,7 @@ void Renderer::shade_glass(Ray& r, const Material& m) const {
         trans[i] = 0.5 * (1 - r1e) * (1 - r1e) * d / (1 - r1e * r1e * d * d) +
                    0.5 * (1 - r1m) * (1 - r1m) * d / (1 - r1m * r1m * d * d);
     }
+    trans = trans * pattern_color(scene_, m, r); // patterns modify the transmission only
     r.col = Color();
     Ray p;
     if (spawn(p, r, kTransmitted, trans)) {

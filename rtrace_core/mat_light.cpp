@@ -1,5 +1,6 @@
 // mat_light.cpp: the emitting materials light, illum, glow and spotlight, after Radiance's
 // m_light() (source.c): what a ray sees where it hits an emitter.
+#include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/render.h"
 
 #include <cmath>
@@ -31,7 +32,7 @@ void Renderer::shade_light(Ray& r, const Material& m) const {
         Vec3 aim = normalized(m.spot_dir);
         if (dot(-r.dir, aim) < std::cos(m.spot_angle * kPi / 360.0)) return;
     }
-    r.col = m.color;
+    r.col = m.color * pattern_color(scene_, m, r); // patterns: a sky's distribution etc.
 }
 
 } // namespace rt

@@ -1,6 +1,7 @@
 // mat_normal.cpp: plastic, metal and trans after Radiance's normal.c: diffuse and Gaussian specular
 // reflection and transmission, with rough specular lobes sampled by rays (gaussamp).
 #include "rtrace_core/mat_common.h"
+#include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/render.h"
 
 #include <algorithm>
@@ -134,7 +135,7 @@ void Renderer::shade_normal(Ray& r, const Material& m) const {
     } // shade the side the ray sees
     nd.pnorm = n;
     nd.pdot = std::max(rod, 0.001);
-    nd.mcolor = m.color;
+    nd.mcolor = m.color * pattern_color(scene_, m, r);
     nd.rspec = m.spec;
     nd.alpha2 = m.rough * m.rough;
     nd.pure = nd.alpha2 <= kFtiny;

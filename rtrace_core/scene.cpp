@@ -3,6 +3,7 @@
 #include "rtrace_core/scene.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/pattern_mods.h"
 
 #include <algorithm>
 #include <fstream>
@@ -14,12 +15,11 @@ namespace {
 
 // Every primitive type name of stock Radiance 6.1 (otypes.h) that we do not render yet.
 const char* const kUnsupported[] = {
-    "instance",  "mesh",       "antimatter", "texfunc",   "texdata",    "colorfunc", "brightfunc",
-    "colordata", "brightdata", "colorpict",  "colortext", "brighttext", "spectrum",  "specfile",
-    "specfunc",  "specdata",   "specpict",   "mixfunc",   "mixdata",    "mixpict",   "mixtext",
-    "prism1",    "prism2",     "mist",       "plastic2",  "metal2",     "trans2",    "ashik2",
-    "WGMDfunc",  "plasfunc",   "metfunc",    "transfunc", "BRTDfunc",   "plasdata",  "metdata",
-    "transdata", "BSDF",       "aBSDF"};
+    "instance",   "mesh",     "antimatter", "texfunc",   "texdata",  "colorpict", "colortext",
+    "brighttext", "spectrum", "specfile",   "specfunc",  "specdata", "specpict",  "mixfunc",
+    "mixdata",    "mixpict",  "mixtext",    "prism1",    "prism2",   "mist",      "plastic2",
+    "metal2",     "trans2",   "ashik2",     "WGMDfunc",  "plasfunc", "metfunc",   "transfunc",
+    "BRTDfunc",   "plasdata", "metdata",    "transdata", "BSDF",     "aBSDF"};
 
 struct SurfName {
     const char* name;
@@ -130,6 +130,7 @@ class Builder {
     Scene& scene_;
     std::map<std::string, const Material*> mods_; // current definition of each modifier name
     std::map<std::string, bool> is_surface_;
+    std::map<std::string, const PatternModifier*> patterns_; // current pattern of each name
 
     [[noreturn]] void fail(const RawRecord& r, const std::string& what) {
         throw user_error(r.loc.file, r.loc.line, r.type + " \"" + r.id + "\": " + what);
@@ -139,7 +140,8 @@ class Builder {
     }
     void check_args(const RawRecord& r, size_t smin, size_t smax,
                     std::initializer_list<size_t> nreal);
-    void check_material_modifier(const RawRecord& r, const std::string& mod);
+    const PatternModifier* check_material_modifier(const RawRecord& r, const std::string& mod);
+    void add_pattern(const RawRecord& r);
     const Material* lookup_alt(const RawRecord& r, const std::string& name);
     void material_args(const RawRecord& r, Material& m);
     void add_material(const RawRecord& r, const MatName& mn);
@@ -155,6 +157,7 @@ void Builder::add(RawRecord&& r) {
         if (r.type == s.name) return add_surface(r, s.type);
     for (auto& m : kMatNames)
         if (r.type == m.name) return add_material(r, m);
+    if (PatternSet::is_pattern_type(r.type)) return add_pattern(r);
     for (auto* u : kUnsupported)
         if (r.type == u)
             throw user_error(r.loc.file, r.loc.line,
@@ -178,12 +181,33 @@ void Builder::check_args(const RawRecord& r, size_t smin, size_t smax,
                 want + ")");
 }
 
-// Checks a material's own modifier: patterns and textures are not supported yet.
-void Builder::check_material_modifier(const RawRecord& r, const std::string& mod) {
-    if (mod == "void") return;
+// A material's own modifier: void or a pattern (textures and mixtures are not supported yet).
+// Returns the pattern chain.
+const PatternModifier* Builder::check_material_modifier(const RawRecord& r,
+                                                        const std::string& mod) {
+    if (mod == "void") return nullptr;
+    auto p = patterns_.find(mod);
+    if (p != patterns_.end()) return p->second;
     auto it = mods_.find(mod);
     if (it == mods_.end()) fail(r, "undefined modifier \"" + mod + "\"");
-    fail(r, "modifier \"" + mod + "\" on a material (patterns, textures) is not supported yet");
+    fail(r, "modifier \"" + mod + "\" on a material (textures, mixtures) is not supported yet");
+}
+
+// A pattern (pattern_mods.h), compiled now; its own modifier is void or another pattern.
+void Builder::add_pattern(const RawRecord& r) {
+    const PatternModifier* next = nullptr;
+    if (r.modifier != "void") {
+        auto p = patterns_.find(r.modifier);
+        if (p == patterns_.end()) {
+            if (mods_.count(r.modifier))
+                fail(r, "modifier \"" + r.modifier + "\" of a pattern is a material");
+            fail(r, "undefined modifier \"" + r.modifier + "\"");
+        }
+        next = p->second;
+    }
+    if (!scene_.patterns) scene_.patterns = std::make_shared<PatternSet>();
+    patterns_[r.id] = scene_.patterns->add(r, next);
+    mods_.erase(r.id); // the latest definition of a name wins
 }
 
 const Material* Builder::lookup_alt(const RawRecord& r, const std::string& name) {
@@ -240,7 +264,7 @@ void Builder::material_args(const RawRecord& r, Material& m) {
 }
 
 void Builder::add_material(const RawRecord& r, const MatName& mn) {
-    check_material_modifier(r, r.modifier);
+    const PatternModifier* pattern = check_material_modifier(r, r.modifier);
     if (mn.reals[1])
         check_args(r, 0, mn.max_strings, {mn.reals[0], mn.reals[1]});
     else
@@ -252,6 +276,7 @@ void Builder::add_material(const RawRecord& r, const MatName& mn) {
     m->loc = r.loc;
     m->sargs = r.sargs;
     m->rargs = r.rargs;
+    m->pattern = pattern;
     material_args(r, *m);
     for (int c = 0; c < 3; ++c)
         if (m->color[c] < 0 && t != MatType::Light && t != MatType::Glow)
@@ -262,11 +287,19 @@ void Builder::add_material(const RawRecord& r, const MatName& mn) {
                     "slow)");
     m->index = static_cast<int>(scene_.materials.size());
     mods_[r.id] = m.get();
+    patterns_.erase(r.id);
     scene_.materials.push_back(std::move(m));
 }
 
 void Builder::add_alias(const RawRecord& r) {
     auto it = mods_.find(r.alias_of);
+    if (auto p = patterns_.find(r.alias_of); p != patterns_.end() && it == mods_.end()) {
+        if (r.modifier != "inherit")
+            fail(r, "an alias of a pattern with a modifier of its own is not supported yet");
+        patterns_[r.id] = p->second;
+        mods_.erase(r.id);
+        return;
+    }
     if (it == mods_.end()) {
         if (is_surface_.count(r.alias_of))
             throw user_error(r.loc.file, r.loc.line,
@@ -275,12 +308,13 @@ void Builder::add_alias(const RawRecord& r) {
         throw user_error(r.loc.file, r.loc.line,
                          "alias \"" + r.id + "\": undefined modifier \"" + r.alias_of + "\"");
     }
-    if (r.modifier != "inherit") check_material_modifier(r, r.modifier);
     auto m = std::make_unique<Material>(*it->second);
+    if (r.modifier != "inherit") m->pattern = check_material_modifier(r, r.modifier);
     m->name = r.id;
     m->loc = r.loc;
     m->index = static_cast<int>(scene_.materials.size());
     mods_[r.id] = m.get();
+    patterns_.erase(r.id);
     scene_.materials.push_back(std::move(m));
 }
 

@@ -10,6 +10,9 @@
 
 namespace rt {
 
+struct PatternModifier;
+class PatternSet;
+
 enum class SurfType { Polygon, Sphere, Bubble, Cone, Cup, Cylinder, Tube, Ring, Source };
 enum class MatType {
     Plastic,
@@ -53,6 +56,8 @@ struct Material {
     // Alternate material of illum/mirror ("void" = invisible / pass through), resolved when read.
     bool has_alt = false;
     const Material* alt = nullptr; // nullptr with has_alt = void
+    // Patterns scaling the colour at each hit (Scene::patterns evaluates them); null for none.
+    const PatternModifier* pattern = nullptr;
 
     bool is_emitter() const {
         return type == MatType::Light || type == MatType::Illum || type == MatType::Glow ||
@@ -96,6 +101,8 @@ struct Scene {
     Vec3 cube_min;
     double cube_size = 0;
     std::vector<std::string> warnings;
+    // The patterns materials point at, with their function and data files.
+    std::shared_ptr<PatternSet> patterns;
 };
 
 // Reads and resolves scene files ("-" = stdin) in order, as oconv would. Throws rt::Error with

@@ -1,0 +1,108 @@
+// pattern_mods_test.cpp: pattern records in scenes (brightfunc, colorfunc, brightdata,
+// colordata) as materials' modifiers, and the colour they give at a hit.
+#include "rtrace_core/error.h"
+#include "rtrace_core/pattern_mods.h"
+#include "rtrace_core/scene.h"
+
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <unistd.h>
+
+using namespace rt;
+
+namespace {
+const Material& material(const Scene& s, const std::string& name) {
+    for (const auto& m : s.materials)
+        if (m->name == name) return *m;
+    FAIL("no material " << name);
+    throw 0;
+}
+PatternHit sky_ray(Vec3 d) {
+    PatternHit h;
+    h.dir = normalized(d);
+    h.normal = -h.dir;
+    h.rdot = 1;
+    return h;
+}
+std::string read_error(const std::string& text) {
+    try {
+        read_scene_text(text, "t.rad");
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+} // namespace
+
+TEST_CASE("a gensky sky: brightfunc skybr over skybright.cal on a glow", "[cal][scene]") {
+    Scene s = read_scene_text("void brightfunc skyfunc\n2 skybr skybright.cal\n0\n"
+                              "7 1 1.090e+01 2.300e+01 6.505e-01 0.032292 -0.647833 0.761097\n"
+                              "skyfunc glow skyglow 0 0 4 .9 .9 1.15 0\n"
+                              "skyglow source sky 0 0 4 0 0 1 180\n",
+                              "sky.rad");
+    const Material& m = material(s, "skyglow");
+    REQUIRE(m.pattern != nullptr);
+    REQUIRE(s.patterns);
+    // Stock rtrace's skybr for this sky (see cal_pattern_test.cpp), times the glow's colour.
+    Color c = s.patterns->color(m.pattern, sky_ray({0.3, -0.5, 0.4}));
+    CHECK(c.r == Approx(2.825276e+01).epsilon(2e-6));
+    CHECK(c.b == Approx(2.825276e+01).epsilon(2e-6));
+    CHECK(s.patterns->color(nullptr, sky_ray({0, 0, 1})).g == 1);
+    CHECK(s.patterns->warning_count() == 0);
+}
+
+TEST_CASE("colorfunc chains multiply, data patterns interpolate", "[cal][scene]") {
+    char tmpl[] = "/tmp/pattern_mods_testXXXXXX";
+    REQUIRE(mkdtemp(tmpl));
+    std::string dir = tmpl;
+    std::ofstream(dir + "/ramp.dat") << "1\n0 1 3\n0 1 4\n";
+    Scene s = read_scene_text("void colorfunc tint 4 A1 A2 Dz . 0 2 .5 2\n"
+                              "tint brightfunc stripe 4 if(sin(PI*Px),1,.25) . -s 2 0 0\n"
+                              "stripe plastic red 0 0 5 .5 .2 .1 0 0\n"
+                              "void brightdata ramp 4 noop " +
+                                  dir +
+                                  "/ramp.dat . Px 0 0\n"
+                                  "ramp glow lamp 0 0 4 1 1 1 0\n"
+                                  "void colordata rgb 8 noop noop grey " +
+                                  dir + "/ramp.dat " + dir + "/ramp.dat " + dir +
+                                  "/ramp.dat . Py 0 0\n"
+                                  "rgb glow lamp2 0 0 4 1 1 1 0\n",
+                              "c.rad");
+    PatternHit h;
+    h.dir = Vec3(0, 0, 1);
+    h.point = Vec3(1, 0.75, 0); // stripe: Px = 0.5 in the pattern's space (scaled by 2)
+    Color c = s.patterns->color(material(s, "red").pattern, h);
+    CHECK(c.r == Approx(0.5));
+    CHECK(c.g == Approx(2));
+    CHECK(c.b == Approx(1));
+    h.point = Vec3(3, 0.75, 0); // Px = 1.5: sin < 0
+    CHECK(s.patterns->color(material(s, "red").pattern, h).r == Approx(0.125));
+    h.point = Vec3(0.75, 0.25, 0);
+    CHECK(s.patterns->color(material(s, "lamp").pattern, h).g == Approx(2.5));
+    // colordata: red and green through noop (own value), blue through grey of all three.
+    Color d = s.patterns->color(material(s, "lamp2").pattern, h);
+    CHECK(d.r == Approx(0.5));
+    CHECK(d.g == Approx(0.5));
+    CHECK(d.b == Approx(0.5 * (.265074126 + .670114631 + .064811243)));
+    std::remove((dir + "/ramp.dat").c_str());
+    rmdir(dir.c_str());
+}
+
+TEST_CASE("pattern errors name the record and the place in the expression or file",
+          "[cal][scene]") {
+    CHECK(read_error("void brightfunc p 2 nothere . 0 0\n") ==
+          "t.rad:1: brightfunc \"p\": expression:1:1: undefined variable \"nothere\"");
+    CHECK(read_error("void brightfunc p 1 x 0 0\n") ==
+          "t.rad:1: brightfunc \"p\": too few string arguments");
+    CHECK(read_error("void brightfunc p 2 x nofile.cal 0 0\n") ==
+          "t.rad:1: brightfunc \"p\": cannot find function file \"nofile.cal\"");
+    CHECK(read_error("void plastic m 0 0 5 1 1 1 0 0\nm brightfunc p 2 Px . 0 0\n") ==
+          "t.rad:2: brightfunc \"p\": modifier \"m\" of a pattern is a material");
+    CHECK(read_error("void brightfunc p 3 Px . -rz 0 0\n") ==
+          "t.rad:1: brightfunc \"p\": bad transform: -rz needs 1 number (degrees), found none");
+    CHECK(read_error("void brightdata p 4 noop /nonexistent.dat . Px 0 0\n") ==
+          "t.rad:1: brightdata \"p\": cannot find data file \"/nonexistent.dat\"");
+    CHECK(read_error("void texfunc p 4 a b c . 0 0\nm plastic x 0 0 5 1 1 1 0 0\n") ==
+          "t.rad:1: type \"texfunc\" (p) is not supported yet");
+}
