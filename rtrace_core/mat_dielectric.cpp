@@ -27,6 +27,8 @@ void Renderer::shade_dielectric(Ray& r, const Material& m) const {
         dnorm = -dnorm;
         // The reflected ray stays inside: its medium is this one.
         rext = extinction(m.color * pcol);
+        // As stock, the medium the ray crossed takes the pattern where the ray leaves it.
+        if (m.pattern) r.ext = rext;
         if (iface)
             ctrans = extinction(m.color2 * pcol);
         else

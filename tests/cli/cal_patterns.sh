@@ -1,7 +1,8 @@
 #!/bin/bash
 # cal_patterns.sh: patterns written in the function language, end to end: a gensky-style sky
 # (brightfunc skybr over skybright.cal on glow sources) seen by qsrtrace as stock rtrace sees it,
-# .cal files found in the current folder and on RAYPATH, and one-line errors naming the record.
+# every material family under patterns as stock rpict renders it, .cal files found in the current
+# folder and on RAYPATH, and one-line errors naming the record.
 set -u
 . "$(dirname "$0")/lib/qsrpict_test.sh"
 t="$bin/qsrtrace"
@@ -54,6 +55,14 @@ if "$t" -h -ov -ab 0 sky.rad < rays > ours.txt 2> err.txt; then
 		ok "gensky sky: sky, ground and sun radiance as stock rtrace"
 	else bad "sky radiance differs from stock: $(paste ours.txt stock.txt)"; fi
 else bad "qsrtrace sky.rad: $(cat err.txt)"; fi
+
+# Every material family under patterns, against stock rpict's picture (per pixel: -pj 0 -ps 1).
+ref="$data/reference/patterns"
+if "$q" -vp 0 -7 3 -vd 0 1 -0.35 -vh 55 -vv 45 -x 160 -y 120 -ab 0 -pj 0 -ps 1 "$ref/patterns.rad" > pat.hdr 2> err.txt; then
+	if out=$("$bin/pcompare" -m 0.01 -r 0.01 "$ref/patterns_ab0_pj0.hdr" pat.hdr); then
+		ok "patterns on every material family as stock rpict: $(echo "$out" | tail -1)"
+	else bad "patterns picture differs from stock: $(echo "$out" | tr '\n' ' ')"; fi
+else bad "qsrpict patterns.rad: $(cat err.txt)"; fi
 
 # A .cal file in the current folder, then the same name on RAYPATH (which replaces '.').
 printf 'level = 3;\n' > lev.cal
