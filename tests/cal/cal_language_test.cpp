@@ -49,7 +49,7 @@ TEST_CASE("operators have calcomp's precedence and associativity", "[cal]") {
     CHECK(value(" 1 {a {nested} comment} + 1") == 2);
 }
 
-TEST_CASE("numbers in stock's forms; hexadecimal and glued names refused", "[cal]") {
+TEST_CASE("numbers in stock's forms and hexadecimal or glued names refused", "[cal]") {
     CHECK(value("1.5e2") == 150);
     CHECK(value(".5") == 0.5);
     CHECK(value("5.") == 5);
@@ -89,7 +89,7 @@ TEST_CASE("parse errors carry file:line:column and say what", "[cal]") {
     CHECK(parse_error("x = 1") == "(no error)"); // the last ';' may be left out
 }
 
-TEST_CASE("definitions, constants, functions, recursion and arguments", "[cal]") {
+TEST_CASE("definitions and constants and functions with recursion and arguments", "[cal]") {
     const char* defs = "a = 2; b : a*3; f(x,y) = x*10 + y; g(x) = if(x, x*g(x-1), 1);"
                        "later = 1; later = 5;";
     CHECK(value(defs, "b") == 6);
@@ -106,7 +106,7 @@ TEST_CASE("definitions, constants, functions, recursion and arguments", "[cal]")
     CHECK(value("ap(f,x) = f(x); twice(f,x) = ap(f,ap(f,x));", "twice(sqrt, 16)") == 2);
 }
 
-TEST_CASE("arguments are evaluated only when used, once per call", "[cal]") {
+TEST_CASE("arguments are evaluated only when used and once per call", "[cal]") {
     // The untaken branch would divide by zero; no warning comes from it.
     Program p = compile("h(x) = if(x, 1, 1/(x-x));", "h(Dx)");
     Context c;
@@ -155,7 +155,7 @@ TEST_CASE("built-ins agree with libm", "[cal]") {
     CHECK(value("hermite(0, 1, 0, 0, .5)") == 0.5);
 }
 
-TEST_CASE("domain errors warn as stock does and give 0, never NaN", "[cal]") {
+TEST_CASE("domain errors warn as stock does and give 0 and never NaN", "[cal]") {
     struct Case {
         const char* expr;
         const char* warning;
@@ -201,7 +201,7 @@ TEST_CASE("constant folding", "[cal]") {
     CHECK(error_of("", "sqrt(-1)") == "expr:1:1: bad constant expression");
 }
 
-TEST_CASE("undefined names are errors at compile time, where referenced", "[cal]") {
+TEST_CASE("undefined names are errors at compile time where referenced", "[cal]") {
     CHECK(error_of("", "E") == "expr:1:1: undefined variable \"E\"");
     CHECK(error_of("x = 1 + nothere;", "x") == "test.cal:1:9: undefined variable \"nothere\"");
     CHECK(error_of("", "nofun(1)") == "expr:1:1: undefined function \"nofun\"");
@@ -274,7 +274,7 @@ TEST_CASE("one program evaluates on many threads at once with the same results",
         CHECK(r == serial);
 }
 
-TEST_CASE("photometric helpers source_theta, source_phi, source_corr", "[cal]") {
+TEST_CASE("photometric helpers source_theta and source_phi and source_corr", "[cal]") {
     CompileOptions opt;
     opt.real_args = {2, 0.5, 0.25, 0.1}; // multiplier, then box sizes (x y z)
     Program p = Program::compile(

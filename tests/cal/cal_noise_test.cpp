@@ -29,7 +29,7 @@ bool close(double got, double want) {
 }
 } // namespace
 
-TEST_CASE("noise3, noise3x/y/z and fnoise3 give stock Radiance's values", "[cal][noise]") {
+TEST_CASE("noise3 and noise3x/y/z and fnoise3 give stock Radiance's values", "[cal][noise]") {
     for (const Ref& r : kRef) {
         double z = r.x * .37 + r.y * 1.3;
         INFO("at " << r.x << " " << r.y << " " << z);
@@ -54,7 +54,7 @@ TEST_CASE("noise3 is zero on the integer lattice and bounded", "[cal][noise]") {
     }
 }
 
-TEST_CASE("rand is in [0,1) and a pure function of its argument", "[cal][noise]") {
+TEST_CASE("rand is in 0 to 1 and a pure function of its argument", "[cal][noise]") {
     for (int i = -500; i < 500; ++i) {
         double r = cal_rand(i * 0.173);
         REQUIRE(r >= 0);

@@ -95,8 +95,9 @@ TEST_CASE("pattern errors name their place", "[cal][pattern]") {
                       "cannot find function file \"nosuchfile.cal\"");
 }
 
-TEST_CASE("function files are found in ., RAYPATH and qsr's lib, and parsed once",
-          "[cal][pattern]") {
+TEST_CASE(
+    "function files are found in the current folder then RAYPATH then qsr's lib and parsed once",
+    "[cal][pattern]") {
     char tmpl[] = "/tmp/cal_pattern_testXXXXXX";
     REQUIRE(mkdtemp(tmpl));
     std::string dir = tmpl;

@@ -52,7 +52,7 @@ TEST_CASE("a gensky sky: brightfunc skybr over skybright.cal on a glow", "[cal][
     CHECK(s.patterns->warning_count() == 0);
 }
 
-TEST_CASE("colorfunc chains multiply, data patterns interpolate", "[cal][scene]") {
+TEST_CASE("colorfunc chains multiply and data patterns interpolate", "[cal][scene]") {
     char tmpl[] = "/tmp/pattern_mods_testXXXXXX";
     REQUIRE(mkdtemp(tmpl));
     std::string dir = tmpl;
