@@ -4,6 +4,7 @@
 #include "qsrpict/external.h"
 #include "qsrpict/selective.h"
 #include "qsrpict/sparse_ambient.h"
+#include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/tool_main.h"
 #include "rtrace_core/error.h"
 #include "rtrace_core/frame.h"
@@ -608,6 +609,9 @@ int run(int argc, char** argv) {
     finished = true;
     if (reporter.joinable()) reporter.join();
     ren.ambient().finish(); // -af: the last records, also when interrupted
+    if (o.warnings)
+        if (std::string w = rt::pattern_warning(scene); !w.empty())
+            std::fprintf(stderr, "%s: warning - %s\n", kTool, w.c_str());
     out->flush();
     if (!*out) throw rt::system_error(std::string(kTool) + ": write error");
     if (g_stop.load()) {

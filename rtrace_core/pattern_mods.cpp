@@ -186,6 +186,13 @@ Color pattern_color(const Scene& scene, const Material& m, const Ray& r) {
     return scene.patterns->color(m.pattern, h);
 }
 
+std::string pattern_warning(const Scene& scene) {
+    if (!scene.patterns || scene.patterns->warning_count() == 0) return "";
+    std::uint64_t n = scene.patterns->warning_count();
+    return std::to_string(n) + " pattern evaluation" + (n == 1 ? "" : "s") +
+           " met a domain error (0 was used); the first: " + scene.patterns->first_warning();
+}
+
 std::string PatternSet::first_warning() const {
     std::lock_guard<std::mutex> lock(warn_mutex_);
     return first_warning_;

@@ -63,5 +63,8 @@ class PatternSet {
 // The colour factor of a material's patterns for the ray's hit (Radiance's r->pcol after
 // raytexture()): 1 1 1 for a material without patterns.
 Color pattern_color(const Scene& scene, const Material& m, const Ray& r);
+// A one-line summary of the domain errors the scene's patterns met while rendering, for the
+// tools' warnings ("" when none): stock warns at each one and uses 0, as we do.
+std::string pattern_warning(const Scene& scene);
 
 } // namespace rt

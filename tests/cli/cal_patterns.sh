@@ -92,4 +92,10 @@ printf 'void brightfunc p\n2 arg(2)*Px .\n0\n1 5\np glow g\n0\n0\n4 1 1 1 0\ng s
 echo '0 0 0 0 0 1' | "$t" -h -ov -ab 0 noarg.rad > out.txt 2> err.txt; rc=$?
 if [ $rc -eq 1 ] && [ "$(cat err.txt)" = 'qsrtrace: fatal - noarg.rad:1: brightfunc "p": expression:1:1: missing real argument 2' ]; then
 	ok "run-time pattern error names the record"; else bad "run-time pattern error: rc $rc $(cat err.txt)"; fi
+# A domain error while rendering gives 0 as in stock, and one warning line at the end.
+printf 'void brightfunc p\n2 1+log(Dx-2) .\n0\n0\np glow g\n0\n0\n4 1 1 1 0\ng source s\n0\n0\n4 0 0 1 180\n' > dom.rad
+v=$(printf '0 0 0 0 0 1\n0 0 0 0 0.1 1\n' | "$t" -h -ov -ab 0 dom.rad 2> err.txt | awk '{ s = s $1 + 0 " " } END { print s }')
+want='qsrtrace: warning - 2 pattern evaluations met a domain error (0 was used); the first: dom.rad:1: brightfunc "p": log(): domain error'
+if [ "$v" = "1 1 " ] && [ "$(cat err.txt)" = "$want" ]; then ok "domain error: 0 used, one warning"
+else bad "domain error: values '$v', stderr '$(cat err.txt)'"; fi
 exit $fail
