@@ -206,6 +206,9 @@ class Converter {
 std::string Converter::material(const rt::Material* m) {
     auto it = declared_.find(m);
     if (it != declared_.end()) return it->second;
+    if (m->pattern)
+        note("patterns (brightfunc, colorfunc...) are not converted: their materials keep their "
+             "own colour");
     std::string id = identifier("M", m->index, m->name);
     std::string tex, interior;
     const rt::Color& c = m->color;
