@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace rt::cal {
@@ -66,6 +67,11 @@ std::string SearchPath::find(const std::string& name) const {
 }
 
 std::string read_text_file(const std::string& path) {
+    // Only regular files: a device or a pipe named by a scene (/dev/zero) would never end.
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0) throw system_error("cannot open \"" + path + "\"");
+    if (!S_ISREG(st.st_mode))
+        throw Error(ErrorKind::User, "\"" + path + "\" is not a regular file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw system_error("cannot open \"" + path + "\"");
     std::ostringstream ss;

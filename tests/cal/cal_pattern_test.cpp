@@ -93,6 +93,8 @@ TEST_CASE("pattern errors name their place", "[cal][pattern]") {
     spec.file = "nosuchfile.cal";
     CHECK_THROWS_WITH(Pattern::compile(files, spec),
                       "cannot find function file \"nosuchfile.cal\"");
+    spec.file = "/dev/zero";
+    CHECK_THROWS_WITH(Pattern::compile(files, spec), "\"/dev/zero\" is not a regular file");
 }
 
 TEST_CASE(
