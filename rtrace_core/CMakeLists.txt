@@ -6,7 +6,7 @@ target_link_libraries(rtrace_core PUBLIC Threads::Threads ${CMAKE_DL_LIBS})
 # The function language, a part of its own (rtrace_core/cal).
 add_subdirectory(cal)
 target_link_libraries(rtrace_core PUBLIC qsr_cal)
-# Image formats beyond Radiance and PNM: OpenImageIO in a module loaded on demand (guide.cpp).
+# The OpenImageIO module that image_file.cpp loads on demand (formats beyond Radiance and PNM).
 add_subdirectory(oiio)
 add_dependencies(rtrace_core qsr_oiio)
 target_compile_definitions(rtrace_core PRIVATE QSR_OIIO_MODULE="$<TARGET_FILE:qsr_oiio>")

@@ -1,5 +1,5 @@
 // guide.cpp: guide images: any picture read as one value per pixel (image_file.h).
-#include "rtrace_core/guide.h"
+#include "selective/guide.h"
 
 #include <utility>
 
