@@ -98,4 +98,7 @@ v=$(printf '0 0 0 0 0 1\n0 0 0 0 0.1 1\n' | "$t" -h -ov -ab 0 dom.rad 2> err.txt
 want='qsrtrace: warning - 2 pattern evaluations met a domain error (0 was used); the first: dom.rad:1: brightfunc "p": log(): domain error'
 if [ "$v" = "1 1 " ] && [ "$(cat err.txt)" = "$want" ]; then ok "domain error: 0 used, one warning"
 else bad "domain error: values '$v', stderr '$(cat err.txt)'"; fi
+"$q" -vp 0 0 0 -vd 0 0 1 -vu 0 1 0 -x 4 -y 4 -ab 0 dom.rad > dom.hdr 2> err.txt
+if grep -q '^qsrpict: warning - [0-9]* pattern evaluations met a domain error (0 was used); the first: dom.rad:1: brightfunc "p": log(): domain error$' err.txt
+then ok "qsrpict warns of the domain errors"; else bad "qsrpict domain warning: $(cat err.txt)"; fi
 exit $fail
