@@ -96,6 +96,29 @@ void flat_divisions(const LightSource& s, double d, double w, double ds, int& nu
     }
 }
 
+// Whether a point X of a flat mirror's plane lies on the mirror: a shadow ray toward one of its
+// virtual sources that crosses the plane elsewhere cannot reach that source (stock Radiance culls
+// these by the virtual source's spot cone; this is the exact test).
+bool on_mirror(const Surface& m, const Vec3& X) {
+    if (m.type == SurfType::Ring) {
+        const double d2 = length2(X - m.p0);
+        return d2 <= m.r1 * m.r1 && d2 >= m.r0 * m.r0;
+    }
+    if (m.type != SurfType::Polygon || m.verts.size() < 3) return true;
+    // Crossing test in the plane of the two axes the normal leans on least.
+    const Vec3 an(std::fabs(m.normal.x), std::fabs(m.normal.y), std::fabs(m.normal.z));
+    const int drop = an.x >= an.y && an.x >= an.z ? 0 : an.y >= an.z ? 1 : 2;
+    const int a = drop == 0 ? 1 : 0, b = drop == 2 ? 1 : 2;
+    const double u = X[a], v = X[b];
+    bool in = false;
+    const auto& p = m.verts;
+    for (size_t i = 0, j = p.size() - 1; i < p.size(); j = i++)
+        if ((p[i][b] > v) != (p[j][b] > v) &&
+            u < p[j][a] + (v - p[j][b]) * (p[i][a] - p[j][a]) / (p[i][b] - p[j][b]))
+            in = !in;
+    return in;
+}
+
 } // namespace
 
 void Renderer::direct(Ray& r, const DirectFn& f) const {
@@ -118,7 +141,14 @@ void Renderer::direct(Ray& r, const DirectFn& f) const {
         const bool virt = s.flags & LightSource::kVirtual;
         if (virt && (dot(P, s.mirror_n) - s.mirror_d <= kFtiny || s.surf == r.hit.surf)) continue;
         Color rad = virt ? s.radiance * s.mirror_color : s.radiance;
+        const Surface* mirror = virt ? &scene_.surfaces[s.surf] : nullptr;
         auto add = [&](const Vec3& dir, double dom, double dist) {
+            if (mirror) { // the shadow ray must reach the source through its mirror
+                const double dn = dot(dir, s.mirror_n);
+                if (dn >= 0) return;
+                const double t = (s.mirror_d - dot(P, s.mirror_n)) / dn;
+                if (t <= 0 || t >= dist || !on_mirror(*mirror, P + dir * t)) return;
+            }
             if (s.flags & LightSource::kSpot) {
                 if (dot(-dir, s.aim) < s.spot_cos) return;
                 if (dist < kHuge) dom *= dist * dist / ((dist + s.flen) * (dist + s.flen));

@@ -154,20 +154,19 @@ void Renderer::shade_normal(Ray& r, const Material& m) const {
             if (!nd.pure && opt_.st >= nd.tspec - kFtiny) nd.tblt = true;
         }
     }
-    Color ctotal;
+    // Everything found before direct() goes into r.col, as in Radiance's normal.c: direct()'s
+    // adaptive shadow test compares the untested sources with the ray's value so far.
+    r.col = Color();
     if (nd.tran && nd.pure && !nd.tblt) { // transmitted ray
         Color c = nd.mcolor * nd.tspec;
         Ray lr;
         if (spawn(lr, r, kTransmitted, c)) {
             lr.dir = nd.prdir;
             trace(lr);
-            ctotal += lr.col * c;
+            r.col += lr.col * c;
         }
     }
-    if (r.crtype & kShadow) { // the rest is shadow
-        r.col = ctotal;
-        return;
-    }
+    if (r.crtype & kShadow) return; // the rest is shadow
     if (nd.rspec > kFtiny) {
         nd.refl = true;
         if (m.type != MatType::Metal)
@@ -186,27 +185,22 @@ void Renderer::shade_normal(Ray& r, const Material& m) const {
         if (spawn(lr, r, kReflected, nd.scolor)) {
             lr.dir = nd.vrefl;
             trace(lr);
-            ctotal += lr.col * nd.scolor;
+            r.col += lr.col * nd.scolor;
         }
     }
     nd.rdiff = 1 - nd.trans - nd.rspec;
-    if (nd.pure && nd.rdiff <= kFtiny && nd.tdiff <= kFtiny) {
-        r.col = ctotal;
-        return;
-    }
-    r.col = Color();
+    if (nd.pure && nd.rdiff <= kFtiny && nd.tdiff <= kFtiny) return;
     if (!nd.pure) gaussamp(*this, r, nd, rod, opt_);
     if (nd.rdiff > kFtiny) {
         Color ctmp = nd.mcolor * nd.rdiff;
         if (nd.rblt) ctmp += nd.scolor;
-        ctotal += ambient_->multambient(r, nd.pnorm, ctmp);
+        r.col += ambient_->multambient(r, nd.pnorm, ctmp);
     }
     if (nd.tdiff > kFtiny) {
         Color ctmp = nd.mcolor * (nd.tblt ? nd.trans : nd.tdiff);
-        ctotal += ambient_->multambient(r, -nd.pnorm, ctmp);
+        r.col += ambient_->multambient(r, -nd.pnorm, ctmp);
     }
     direct(r, nd);
-    r.col += ctotal;
 }
 
 } // namespace rt
