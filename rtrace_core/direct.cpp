@@ -13,6 +13,7 @@ struct Contr {
     Vec3 dir;
     int src;
     double brt;
+    double lim; // a surface hit before this distance lies between the point and the source
 };
 
 // Square [-1,1]^2 to disk, radially, so partition centres and jittered points stay on a disk
@@ -119,6 +120,160 @@ bool on_mirror(const Surface& m, const Vec3& X) {
     return in;
 }
 
+// Radiance's shadow cache (source.c, SHADCACHE), per thread: for each source and patch of
+// directions (local sources) or of positions across the beam (distant ones), the opaque surface
+// that last blocked a shadow ray. A shadow ray that hits it before the source is blocked whatever
+// it hits first, so testing that one surface gives what tracing would: the picture does not depend
+// on the cache. Not for virtual sources (their rays turn at the mirror), nor where shadow rays
+// pass through back faces (-bv-); a ray that may meet a refracting surface (dielectric: its
+// shadow rays turn) before the blocker is traced.
+class ShadowCache {
+  public:
+    static ShadowCache& get(const Renderer& ren) {
+        thread_local ShadowCache c;
+        if (c.owner_ != &ren || c.scene_ != &ren.scene()) c.reset(ren);
+        return c;
+    }
+    bool on() const { return on_; }
+    // The slot for a shadow ray from p toward source s (nullptr: not cached).
+    int* slot(const LightSource& s, int src, const Vec3& p, const Vec3& dir) {
+        if (!on_ || (s.flags & LightSource::kVirtual)) return nullptr;
+        int64_t a, b;
+        if (s.flags & LightSource::kDistant) { // position across the beam
+            const Vec3 u = perpendicular(dir), v = cross(dir, u);
+            a = static_cast<int64_t>(std::floor(dot(p, u) / cell_));
+            b = static_cast<int64_t>(std::floor(dot(p, v) / cell_));
+        } else { // direction from the source, octahedral map
+            const double l1 = std::fabs(dir.x) + std::fabs(dir.y) + std::fabs(dir.z);
+            double x = -dir.x / l1, y = -dir.y / l1;
+            if (dir.z > 0) { // the lower half folds out
+                const double fx = (1 - std::fabs(y)) * (x >= 0 ? 1 : -1);
+                y = (1 - std::fabs(x)) * (y >= 0 ? 1 : -1);
+                x = fx;
+            }
+            a = static_cast<int64_t>((x + 1) * (kDirCells / 2));
+            b = static_cast<int64_t>((y + 1) * (kDirCells / 2));
+        }
+        const uint64_t key = (static_cast<uint64_t>(src) << 42) ^
+                             (static_cast<uint64_t>(a & 0x1FFFFF) << 21) ^
+                             static_cast<uint64_t>(b & 0x1FFFFF);
+        uint64_t h = key * 0x9E3779B97F4A7C15ull;
+        Entry& e = table_[(h >> 52) & (kSlots - 1)];
+        if (e.key != key) {
+            e.key = key;
+            e.surf = -1;
+        }
+        return &e.surf;
+    }
+    // Whether the segment from org along dir to distance t may cross a refracting surface.
+    bool may_refract(const Vec3& org, const Vec3& dir, double t) const {
+        for (size_t i = 0; i < lo_.size(); ++i) {
+            double t0 = 0, t1 = t;
+            for (int a = 0; a < 3 && t0 <= t1; ++a) {
+                const double inv = 1.0 / dir[a];
+                double ta = (lo_[i][a] - org[a]) * inv, tb = (hi_[i][a] - org[a]) * inv;
+                if (ta > tb) std::swap(ta, tb);
+                if (!(ta == ta)) ta = -kHuge; // 0 x inf in a slab the ray runs along
+                if (!(tb == tb)) tb = kHuge;
+                t0 = std::max(t0, ta);
+                t1 = std::min(t1, tb);
+            }
+            if (t0 <= t1) return true;
+        }
+        return false;
+    }
+    // Whether surface i blocks every shadow ray that crosses it.
+    bool opaque(int i) const {
+        if (i < 0 || i >= static_cast<int>(scene_->surfaces.size())) return false;
+        const MatType t = scene_->surfaces[static_cast<size_t>(i)].mat->type;
+        return t == MatType::Plastic || t == MatType::Metal;
+    }
+
+  private:
+    static constexpr int kSlots = 4096, kDirCells = 64;
+    struct Entry {
+        uint64_t key = ~0ull;
+        int surf = -1;
+    };
+    const Renderer* owner_ = nullptr;
+    const Scene* scene_ = nullptr;
+    bool on_ = false;
+    double cell_ = 1;
+    std::vector<Entry> table_;
+    std::vector<Vec3> lo_, hi_; // bounds of the refracting surfaces (a few, slightly widened)
+
+    void reset(const Renderer& ren) {
+        owner_ = &ren;
+        scene_ = &ren.scene();
+        on_ = ren.options().backvis;
+        lo_.clear();
+        hi_.clear();
+        for (const Surface& f : scene_->surfaces) {
+            if (f.mat->type != MatType::Dielectric && f.mat->type != MatType::Interface) continue;
+            Vec3 lo, hi;
+            surface_bounds(f, lo, hi);
+            const double pad = 1e-6 * (length(hi - lo) + 1);
+            lo_.push_back(lo - Vec3(pad, pad, pad));
+            hi_.push_back(hi + Vec3(pad, pad, pad));
+        }
+        if (lo_.size() > 64) on_ = false; // testing them all costs about as much as tracing
+        cell_ = (scene_->cube_size > 0 ? scene_->cube_size : 1.0) / 64;
+        table_.assign(kSlots, Entry());
+    }
+};
+
+// The second half of Radiance's direct(): contributions sorted, the brightest shadow-tested until
+// what is left to test falls below -dt of the value so far (-dc: how many ahead count), the rest
+// added at the hit rate of those tested.
+void test_shadows(const Renderer& ren, Ray& r, std::vector<Contr>& cs, double w) {
+    const RenderOptions& opt = ren.options();
+    std::sort(cs.begin(), cs.end(), [](const Contr& a, const Contr& b) {
+        if (a.brt != b.brt) return a.brt > b.brt;
+        return a.src < b.src;
+    });
+    size_t ncnts = cs.size();
+    while (ncnts > 0 && cs[ncnts - 1].brt <= 0)
+        --ncnts;
+    if (ncnts == 0) {
+        return;
+    }
+    // Tail sums: tail[k] = sum of brt over k..ncnts-1.
+    std::vector<double> tail(ncnts + 1, 0.0);
+    for (size_t k = ncnts; k-- > 0;)
+        tail[k] = tail[k + 1] + cs[k].brt;
+    const size_t nshadcheck =
+        static_cast<size_t>(std::pow(static_cast<double>(ncnts), opt.dc) + 0.5);
+    const double ourthresh = opt.dt / w;
+    ShadowCache& cache = ShadowCache::get(ren);
+    size_t sn = 0, nhits = 0;
+    for (; sn < ncnts; ++sn) {
+        double potential = sn + nshadcheck >= ncnts ? tail[sn] : tail[sn] - tail[sn + nshadcheck];
+        if (sn >= 2 && potential < ourthresh * bright(r.col)) break;
+        const Contr& k = cs[sn];
+        Ray sr;
+        if (!ren.spawn(sr, r, kShadow, k.coef)) break;
+        sr.dir = k.dir;
+        sr.src = k.src;
+        int* block = cache.slot(ren.sources()[static_cast<size_t>(k.src)], k.src, sr.org, k.dir);
+        double tb = 0;
+        if (block && *block >= 0 && ren.bvh().hits(*block, sr.org, sr.dir, k.lim, sr.skip, tb) &&
+            !cache.may_refract(sr.org, sr.dir, tb))
+            continue; // tested: blocked
+        ren.stats().shadow_rays.fetch_add(1, std::memory_order_relaxed);
+        ren.trace(sr);
+        if (block && intens(sr.col) <= 0 && sr.hit.surf != sr.skip && cache.opaque(sr.hit.surf) &&
+            sr.t < k.lim)
+            *block = sr.hit.surf;
+        Color c = sr.col * k.coef;
+        if (intens(sr.col) > 0) ++nhits;
+        r.col += c;
+    }
+    // Untested contributions, scaled by this point's hit rate.
+    double prob = sn > 0 ? static_cast<double>(nhits) / sn : 0.5;
+    for (; sn < ncnts; ++sn)
+        r.col += cs[sn].val * prob;
+}
+
 } // namespace
 
 void Renderer::direct(Ray& r, const DirectFn& f) const {
@@ -161,6 +316,8 @@ void Renderer::direct(Ray& r, const DirectFn& f) const {
             k.dir = dir;
             k.src = static_cast<int>(si);
             k.brt = bright(k.val);
+            const bool round = s.flags & (LightSource::kSphere | LightSource::kCylinder);
+            k.lim = round ? std::max(0.0, dist - 2 * s.radius) : dist * (1 - 1e-9);
             cs.push_back(k);
         };
         if (s.flags & LightSource::kDistant) {
@@ -232,43 +389,7 @@ void Renderer::direct(Ray& r, const DirectFn& f) const {
         --depth;
         return;
     }
-    std::sort(cs.begin(), cs.end(), [](const Contr& a, const Contr& b) {
-        if (a.brt != b.brt) return a.brt > b.brt;
-        return a.src < b.src;
-    });
-    size_t ncnts = cs.size();
-    while (ncnts > 0 && cs[ncnts - 1].brt <= 0)
-        --ncnts;
-    if (ncnts == 0) {
-        --depth;
-        return;
-    }
-    // Tail sums: tail[k] = sum of brt over k..ncnts-1.
-    std::vector<double> tail(ncnts + 1, 0.0);
-    for (size_t k = ncnts; k-- > 0;)
-        tail[k] = tail[k + 1] + cs[k].brt;
-    const size_t nshadcheck =
-        static_cast<size_t>(std::pow(static_cast<double>(ncnts), opt_.dc) + 0.5);
-    const double ourthresh = opt_.dt / w;
-    size_t sn = 0, nhits = 0;
-    for (; sn < ncnts; ++sn) {
-        double potential = sn + nshadcheck >= ncnts ? tail[sn] : tail[sn] - tail[sn + nshadcheck];
-        if (sn >= 2 && potential < ourthresh * bright(r.col)) break;
-        const Contr& k = cs[sn];
-        Ray sr;
-        if (!spawn(sr, r, kShadow, k.coef)) break;
-        sr.dir = k.dir;
-        sr.src = k.src;
-        stats_.shadow_rays.fetch_add(1, std::memory_order_relaxed);
-        trace(sr);
-        Color c = sr.col * k.coef;
-        if (intens(sr.col) > 0) ++nhits;
-        r.col += c;
-    }
-    // Untested contributions, scaled by this point's hit rate.
-    double prob = sn > 0 ? static_cast<double>(nhits) / sn : 0.5;
-    for (; sn < ncnts; ++sn)
-        r.col += cs[sn].val * prob;
+    test_shadows(*this, r, cs, w);
     --depth;
 }
 

@@ -32,6 +32,14 @@ class Bvh {
     // hit it again); curved surfaces are re-tested with a relative epsilon.
     bool intersect(const Vec3& org, const Vec3& dir, double tmax, int skip, Hit& hit) const;
     size_t node_count() const { return nodes_.size(); }
+    // Whether the ray hits surface `surf` with t in (0, tmax), as intersect() would test it;
+    // t gets the distance.
+    bool hits(int surf, const Vec3& org, const Vec3& dir, double tmax, int skip, double& t) const {
+        Hit h;
+        if (!hit_surface(surf, org, dir, 0.0, tmax, skip, h)) return false;
+        t = h.t;
+        return true;
+    }
 
   private:
     struct Node {
