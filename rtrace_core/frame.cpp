@@ -283,14 +283,27 @@ void FrameRenderer::warm_up(int threads) const {
     const RenderOptions& o = ren_.options();
     if (warm_ || o.ab < 2 || !(o.aa > kFtiny)) return;
     warm_ = true;
+    // An 8 x 8 grid of pixels: first its 3 x 3 points (1, 4, 7) in one chunk, whose secondary
+    // records every later chunk sees, then the rest in one chunk per grid row, in parallel.
     constexpr int kGrid = 8;
     const int W = fo_.xres, H = fo_.yres;
+    auto point = [&](int i, int j) {
+        pixel((2 * i + 1) * W / (2 * kGrid), H - 1 - (2 * j + 1) * H / (2 * kGrid));
+    };
+    auto seed = [](int i) { return i % 3 == 1; };
     run_chunks(
         1, 1, threads,
         [&](int, int) {
             for (int j = 0; j < kGrid; ++j)
                 for (int i = 0; i < kGrid; ++i)
-                    pixel((2 * i + 1) * W / (2 * kGrid), H - 1 - (2 * j + 1) * H / (2 * kGrid));
+                    if (seed(i) && seed(j)) point(i, j);
+        },
+        nullptr, nullptr);
+    run_chunks(
+        1, kGrid, threads,
+        [&](int, int j) {
+            for (int i = 0; i < kGrid; ++i)
+                if (!seed(i) || !seed(j)) point(i, j);
         },
         nullptr, nullptr);
 }

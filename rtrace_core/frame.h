@@ -46,8 +46,10 @@ struct FrameRecord {
 uint64_t pixel_seed(int x, int y, uint64_t seed);
 
 // Pixels across a work chunk (run_chunks): fixed, so that the chunks, and what the ambient
-// cache's records each chunk sees, do not depend on the thread count.
-constexpr int kChunkWidth = 64;
+// cache's records each chunk sees, do not depend on the thread count. Narrow enough that the
+// costliest column of chunks (each waits for the one above it) does not hold up two threads
+// (scenes/room 256 at -ab 2: one 64-pixel column was 60% of the work).
+constexpr int kChunkWidth = 32;
 
 class FrameRenderer {
   public:
