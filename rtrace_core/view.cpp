@@ -2,6 +2,7 @@
 #include "rtrace_core/view.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/text_lines.h"
 
 #include <cerrno>
 #include <cstdlib>
@@ -172,12 +173,18 @@ std::string View::str() const {
 
 namespace {
 
+// "where: " in front of a message, or nothing when the caller has no place to name.
+std::string at(const std::string& where) {
+    return where.empty() ? where : where + ": ";
+}
+
 double number(const std::vector<std::string>& args, size_t i, const std::string& tool) {
-    if (i >= args.size()) throw user_error(tool + ": missing value for option " + args[i - 1]);
+    if (i >= args.size())
+        throw user_error(at(tool) + "missing value for option " + args[i - 1]);
     char* end = nullptr;
     double v = std::strtod(args[i].c_str(), &end);
     if (end == args[i].c_str() || *end != '\0' || !std::isfinite(v))
-        throw user_error(tool + ": bad number \"" + args[i] + "\"");
+        throw user_error(at(tool) + "bad number \"" + args[i] + "\"");
     return v;
 }
 
@@ -188,11 +195,11 @@ int parse_view_option(View& v, const std::vector<std::string>& args, size_t i,
     const std::string& a = args[i];
     if (a.size() < 3 || a[0] != '-' || a[1] != 'v') return -1;
     auto need = [&](size_t n) {
-        if (i + n >= args.size()) throw user_error(tool + ": missing value for option " + a);
+        if (i + n >= args.size()) throw user_error(at(tool) + "missing value for option " + a);
     };
     if (a.size() == 4 && a[2] == 't') {
         if (std::string("vlchas").find(a[3]) == std::string::npos)
-            throw user_error(tool + ": unknown view type \"" + a + "\"");
+            throw user_error(at(tool) + "unknown view type \"" + a + "\"");
         v.type = a[3];
         return 0;
     }
@@ -239,19 +246,13 @@ void read_view_file(View& v, const std::string& path) {
     if (!f)
         throw Error(ErrorKind::System,
                     "cannot open view file \"" + path + "\": " + std::strerror(errno));
+    TextLines lines(f, "#?");
     std::string line;
-    int lineno = 0;
     bool found = false;
-    bool header = false;
-    while (std::getline(f, line)) {
-        ++lineno;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (lineno == 1 && line.rfind("#?", 0) == 0) {
-            header = true;
-            continue;
-        }
+    while (lines.next(line)) {
+        const bool header = lines.in_header();
         if (header && line.empty()) break; // end of a picture's header
-        std::string where = path + ":" + std::to_string(lineno);
+        std::string where = path + ":" + std::to_string(lines.number());
         size_t p = line.find_first_not_of(" \t");
         if (p == std::string::npos) continue;
         std::string rest;

@@ -1,101 +1,14 @@
-// sampling_plan.cpp: the quadtree over a guide (paper section 4.2), srpict's 4x4 adaptive plan
-// (paper section 5) and the position of each sample within its leaf.
-#include "rtrace_core/sampling_plan.h"
+// adaptive_plan.cpp: srpict's 4x4 adaptive plan over a guide (paper section 5) and the
+// interpolation of its blocks from their corners.
+#include "selective/adaptive_plan.h"
 
 #include "rtrace_core/error.h"
-#include "rtrace_core/frame.h"
+#include "selective/edge_count.h"
 
-#include <algorithm>
-#include <cmath>
 #include <functional>
+#include <utility>
 
 namespace rt {
-
-EdgeCount::EdgeCount(const Guide& g, double threshold) : w_(g.width), h_(g.height) {
-    sat_.assign(static_cast<size_t>(w_ + 1) * (h_ + 1), 0);
-    const size_t stride = static_cast<size_t>(w_) + 1;
-    for (int r = 0; r < h_; ++r) {
-        uint32_t run = 0;
-        for (int x = 0; x < w_; ++x) {
-            run += g.at(x, r) > threshold ? 1 : 0;
-            sat_[(r + 1) * stride + x + 1] = sat_[r * stride + x + 1] + run;
-        }
-    }
-}
-
-uint32_t EdgeCount::count(int x0, int r0, int x1, int r1) const {
-    x0 = std::max(x0, 0), r0 = std::max(r0, 0);
-    x1 = std::min(x1, w_), r1 = std::min(r1, h_);
-    if (x1 <= x0 || r1 <= r0) return 0;
-    const size_t stride = static_cast<size_t>(w_) + 1;
-    return sat_[r1 * stride + x1] - sat_[r0 * stride + x1] - sat_[r1 * stride + x0] +
-           sat_[r0 * stride + x0];
-}
-
-namespace {
-
-bool power_of_two(int v) { return v > 0 && (v & (v - 1)) == 0; }
-
-} // namespace
-
-std::string check(const QuadtreeOptions& o) {
-    if (!(o.threshold == o.threshold)) return "the guide threshold is not a number";
-    if (!power_of_two(o.min_leaf))
-        return "minimum leaf size " + std::to_string(o.min_leaf) + " is not a power of two";
-    if (!power_of_two(o.max_leaf))
-        return "maximum leaf size " + std::to_string(o.max_leaf) + " is not a power of two";
-    if (o.max_leaf < o.min_leaf)
-        return "maximum leaf size " + std::to_string(o.max_leaf) + " is smaller than the minimum " +
-               std::to_string(o.min_leaf);
-    if (o.max_leaf > 4096) return "maximum leaf size " + std::to_string(o.max_leaf) + " is over 4096";
-    return "";
-}
-
-std::vector<Leaf> quadtree_leaves(const Guide& g, const QuadtreeOptions& o) {
-    if (std::string err = check(o); !err.empty()) throw Error(ErrorKind::User, err);
-    const int W = g.width, H = g.height;
-    EdgeCount edges(g, o.threshold);
-    std::vector<Leaf> leaves;
-    // A node is the square of side s at (x, r), clipped to the picture.
-    std::function<void(int, int, int)> node = [&](int x, int r, int s) {
-        const int w = std::min(s, W - x), h = std::min(s, H - r);
-        if (w <= 0 || h <= 0) return;
-        if (s > o.min_leaf && edges.any(x, r, x + w, r + h)) {
-            const int q = s / 2;
-            node(x, r, q);
-            node(x + q, r, q);
-            node(x, r + q, q);
-            node(x + q, r + q, q);
-        } else {
-            leaves.push_back(Leaf{x, r, w, h});
-        }
-    };
-    for (int r = 0; r < H; r += o.max_leaf)
-        for (int x = 0; x < W; x += o.max_leaf) node(x, r, o.max_leaf);
-    return leaves;
-}
-
-Sample leaf_sample(const Leaf& leaf, int height, double pj, uint64_t frame_seed) {
-    const int yb0 = height - (leaf.row + leaf.h); // the leaf's bottom pixel row, counted from the bottom
-    Sample s;
-    s.seed = pixel_seed(leaf.x, yb0, frame_seed);
-    pj = std::min(1.0, std::max(0.0, pj));
-    double jx = 0, jy = 0;
-    if (pj > 0) {
-        // The same draws, in the same order, as FrameRenderer::pixel().
-        Rng jr(s.seed ^ 0xA5A5A5A5ull);
-        jx = pj * (0.5 - jr.next());
-        jy = pj * (0.5 - jr.next());
-    }
-    // Written so that a one-pixel leaf computes x + 0.5 + jx exactly as pixel() does.
-    s.px = (leaf.x + 0.5 * leaf.w) + leaf.w * jx;
-    s.py = (yb0 + 0.5 * leaf.h) + leaf.h * jy;
-    const int col = std::min(leaf.x + leaf.w - 1, std::max(leaf.x, static_cast<int>(std::floor(s.px))));
-    const int yb = std::min(yb0 + leaf.h - 1, std::max(yb0, static_cast<int>(std::floor(s.py))));
-    s.x = col;
-    s.row = height - 1 - yb;
-    return s;
-}
 
 void AdaptivePlan::weights(const Cell& c, int x, int row, double w[4]) const {
     const double u = c.xb > c.xa ? static_cast<double>(x - c.xa) / (c.xb - c.xa) : 0.0;
