@@ -124,8 +124,8 @@ bool on_mirror(const Surface& m, const Vec3& X) {
 // directions (local sources) or of positions across the beam (distant ones), the opaque surface
 // that last blocked a shadow ray. A shadow ray that hits it before the source is blocked whatever
 // it hits first, so testing that one surface gives what tracing would: the picture does not depend
-// on the cache. Not for virtual sources (their rays turn at the mirror), nor where shadow rays
-// pass through back faces (-bv-); a ray that may meet a refracting surface (dielectric: its
+// on the cache. For a virtual source only what lies before its mirror counts (the ray turns
+// there). Not where shadow rays pass through back faces (-bv-); a ray that may meet a refracting surface (dielectric: its
 // shadow rays turn) before the blocker is traced.
 class ShadowCache {
   public:
@@ -137,7 +137,7 @@ class ShadowCache {
     bool on() const { return on_; }
     // The slot for a shadow ray from p toward source s (nullptr: not cached).
     int* slot(const LightSource& s, int src, const Vec3& p, const Vec3& dir) {
-        if (!on_ || (s.flags & LightSource::kVirtual)) return nullptr;
+        if (!on_) return nullptr;
         int64_t a, b;
         if (s.flags & LightSource::kDistant) { // position across the beam
             const Vec3 u = perpendicular(dir), v = cross(dir, u);
@@ -298,11 +298,13 @@ void Renderer::direct(Ray& r, const DirectFn& f) const {
         Color rad = virt ? s.radiance * s.mirror_color : s.radiance;
         const Surface* mirror = virt ? &scene_.surfaces[s.surf] : nullptr;
         auto add = [&](const Vec3& dir, double dom, double dist) {
+            double at_mirror = kHuge;
             if (mirror) { // the shadow ray must reach the source through its mirror
                 const double dn = dot(dir, s.mirror_n);
                 if (dn >= 0) return;
-                const double t = (s.mirror_d - dot(P, s.mirror_n)) / dn;
-                if (t <= 0 || t >= dist || !on_mirror(*mirror, P + dir * t)) return;
+                at_mirror = (s.mirror_d - dot(P, s.mirror_n)) / dn;
+                if (at_mirror <= 0 || at_mirror >= dist || !on_mirror(*mirror, P + dir * at_mirror))
+                    return;
             }
             if (s.flags & LightSource::kSpot) {
                 if (dot(-dir, s.aim) < s.spot_cos) return;
@@ -318,6 +320,7 @@ void Renderer::direct(Ray& r, const DirectFn& f) const {
             k.brt = bright(k.val);
             const bool round = s.flags & (LightSource::kSphere | LightSource::kCylinder);
             k.lim = round ? std::max(0.0, dist - 2 * s.radius) : dist * (1 - 1e-9);
+            if (mirror) k.lim = at_mirror * (1 - 1e-9); // the straight part of its path
             cs.push_back(k);
         };
         if (s.flags & LightSource::kDistant) {
