@@ -1,5 +1,6 @@
 // direct.cpp: the direct calculation after Radiance's source.c/srcsamp.c: sources partitioned by
-// -ds, jittered by -dj, contributions sorted and shadow-tested adaptively by -dt and -dc.
+// -ds, jittered by -dj, mirror images culled where their mirror is missed, contributions sorted
+// and shadow-tested adaptively by -dt and -dc, through a shadow cache.
 #include "rtrace_core/render.h"
 
 #include <algorithm>
