@@ -9,7 +9,7 @@
 # qsrpict with a tight cache and cached in $QSR_BENCH_CACHE), and both peak memories. Stock reads
 # an octree made here by its own oconv (untimed); qsrpict reads the scene files, as users run it.
 # Environment: REPEAT (runs per program, default 3), SCENES (names to keep), SETTINGS (ab0 ab1 ab2),
-# QSR_THREADS (default: all cores), SHARED (default: ../shared beside the repository), STOCK_RAYPATH
+# QSR_THREADS (default: all cores), CONVERGED_OPTS (the converged pictures' options), SHARED (default: ../shared beside the repository), STOCK_RAYPATH
 # (stock's library folder with rayinit.cal; default: lib beside STOCK_RADIANCE, else SHARED/radiance-lib).
 set -eu
 if [ -z "${STOCK_RADIANCE:-}" ]; then
@@ -53,7 +53,8 @@ setting_opts() { # setting -> "res options"
 	esac
 }
 # The converged picture: same bounces, a cache four times as dense and 8x the hemisphere samples.
-converged_opts="-aa 0.03 -ar 2048 -ad 4096 -as 2048 -lw 1e-5 -ds 0.05 -dt 0 -st 0.01"
+# This takes long (scenes/room 512 -ab 1: hours on 2 cores): make the cache once on an idle machine.
+converged_opts=${CONVERGED_OPTS:-"-aa 0.03 -ar 2048 -ad 4096 -as 2048 -lw 1e-5 -ds 0.05 -dt 0 -st 0.01"}
 
 measure() { # out-file command... -> prints "wall cpu maxrss_kb"
 	local out=$1; shift
@@ -79,6 +80,9 @@ for line in $scenes; do
 		read -r res opts <<< "$(setting_opts "$set")"
 		common="-vf $view -x $res -y $res -pj 0 -ps 1 $opts"
 		conv="$cache/${name}_${set}_$res.hdr"
+		# the shared converged one-bounce Cornell box (-aa 0 -ad 2048), where it is the same setting
+		[ "$name.$set" = cornell.ab1 ] && [ -s "$shared/reference/cornell/cornell_512_ab1_pj0_converged_qsr.hdr" ] &&
+			conv=$shared/reference/cornell/cornell_512_ab1_pj0_converged_qsr.hdr
 		if [ ! -s "$conv" ]; then
 			( cd "$dir" && "$bin/qsrpict" $common $converged_opts -n "$threads" -w- "$scene" > "$conv.tmp" ) &&
 				mv "$conv.tmp" "$conv"
