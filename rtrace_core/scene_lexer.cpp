@@ -151,13 +151,23 @@ bool plain_pipeline(const std::string& command, std::vector<std::vector<std::str
     return !stages.back().empty();
 }
 
-// "genbox ..." and "genbox ... | xform ..." with our own genbox and xform first on PATH: run
-// in this process (rt::genbox, rt::xform), as the shell would run them but without starting
+// "genbox ...", "genbox ... | xform ..." and "gensky ..." with our own tools first on PATH: run
+// in this process (rt::genbox, rt::xform, rt::gensky), as the shell would run them but without starting
 // three processes (3-4 ms a command: the room scene's 83 took 0.3 s). False where the command
 // is anything else, or fails: the shell then runs it, so its errors are exactly the shell's.
 bool run_in_process(const std::string& command, const std::string& tools_dir, std::string& out) {
     std::vector<std::vector<std::string>> st;
-    if (tools_dir.empty() || !plain_pipeline(command, st) || st[0][0] != "genbox") return false;
+    if (tools_dir.empty() || !plain_pipeline(command, st)) return false;
+    if (st.size() == 1 && st[0][0] == "gensky") {
+        if (::access((tools_dir + "/gensky").c_str(), X_OK) != 0) return false;
+        try {
+            gensky(st[0], out);
+            return true;
+        } catch (const Error&) {
+            return false;
+        }
+    }
+    if (st[0][0] != "genbox") return false;
     if (st.size() == 2 && st[1][0] != "xform") return false;
     for (const auto& s : st)
         if (::access((tools_dir + "/" + s[0]).c_str(), X_OK) != 0) return false;
