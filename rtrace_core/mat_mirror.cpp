@@ -17,10 +17,20 @@ void Renderer::shade_mirror(Ray& r, const Material& m) const {
     if (r.src >= 0 && !aimed) return; // shadow ray for another source: blocked
     double rod = -dot(r.dir, r.hit.normal);
     if (rod < 0) return; // back is black
-    const Color mcolor = m.color * pattern_color(scene_, m, r);
+    Vec3 pert;
+    const Color mcolor = m.color * pattern_color(scene_, m, r, &pert);
     Ray nr;
     if (!spawn(nr, r, kReflected, mcolor)) return;
-    nr.dir = normalized(reflect_about(r.dir, r.hit.normal, rod));
+    nr.dir = reflect_about(r.dir, r.hit.normal, rod);
+    // Textures bend the reflection, except toward a relayed source and for ambient rays; a
+    // reflection they would send into the surface stays unperturbed.
+    if (!aimed && !(r.crtype & kAmbientRay) && dot(pert, pert) > kFtiny * kFtiny) {
+        Vec3 pn;
+        double pdot = perturbed_normal(r.hit.normal, rod, pert, r.dir, pn);
+        Vec3 d = reflect_about(r.dir, pn, pdot);
+        if (dot(d, r.hit.normal) > kFtiny) nr.dir = d;
+    }
+    nr.dir = normalized(nr.dir);
     if (aimed) nr.src = sources_[r.src].parent;
     trace(nr);
     r.col = nr.col * mcolor;

@@ -19,7 +19,7 @@ inline double fresne(double ci) {
 struct NormData : Renderer::DirectFn {
     const Ray* rp = nullptr;
     Color mcolor, scolor;
-    Vec3 pnorm, prdir, vrefl;
+    Vec3 ron, pnorm, prdir, vrefl; // the normal facing the ray; perturbed by textures
     double pdot = 0, rspec = 0, alpha2 = 0, rdiff = 0, trans = 0, tspec = 0, tdiff = 0;
     bool pure = false, flat = false, refl = false, tran = false, rblt = false, tblt = false;
 
@@ -96,7 +96,7 @@ void gauss_lobe(const Renderer& ren, Ray& r, const NormData& nd, const Vec3& u, 
             sx.dir = r.dir + h * (-2 * dot(h, r.dir) / (1 + d * d));
         }
         // Cosine to the side the lobe leaves by: samples below that side are rejected.
-        const double c = transmit ? -dot(sx.dir, nd.pnorm) : dot(sx.dir, nd.pnorm);
+        const double c = transmit ? -dot(sx.dir, nd.ron) : dot(sx.dir, nd.ron);
         if (c <= kFtiny) continue;
         normalize(sx.dir);
         ren.trace(sx);
@@ -127,25 +127,33 @@ void Renderer::shade_normal(Ray& r, const Material& m) const {
     NormData nd;
     nd.rp = &r;
     const Surface& s = scene_.surfaces[r.hit.surf];
-    Vec3 n = r.hit.normal;
+    Vec3 n = r.hit.normal, pert;
+    nd.mcolor = m.color * pattern_color(scene_, m, r, &pert);
     double rod = -dot(r.dir, n);
     if (rod < 0) {
         n = -n;
         rod = -rod;
+        pert = -pert;
     } // shade the side the ray sees
+    const bool tex = dot(pert, pert) > kFtiny * kFtiny;
+    nd.ron = n;
     nd.pnorm = n;
-    nd.pdot = std::max(rod, 0.001);
-    nd.mcolor = m.color * pattern_color(scene_, m, r);
+    nd.pdot = tex ? perturbed_normal(n, rod, pert, r.dir, nd.pnorm) : rod;
+    nd.pdot = std::max(nd.pdot, 0.001);
     nd.rspec = m.spec;
     nd.alpha2 = m.rough * m.rough;
     nd.pure = nd.alpha2 <= kFtiny;
-    nd.flat = s.is_flat();
+    nd.flat = !tex && s.is_flat();
     double fest = 0;
     if (nd.pure && nd.rspec >= kFtiny) {
-        fest = fresne(rod);
+        fest = fresne(tex ? nd.pdot : rod);
         nd.rspec += fest * (1 - nd.rspec);
     }
     nd.prdir = r.dir;
+    if (tex && !(r.crtype & (kShadow | kAmbientRay))) { // a texture bends the transmitted ray
+        Vec3 d = r.dir - pert;
+        if (dot(d, n) < -kFtiny) nd.prdir = normalized(d);
+    }
     if (m.type == MatType::Trans) {
         nd.trans = m.trans * (1 - nd.rspec);
         nd.tspec = nd.trans * m.tspec;
@@ -180,7 +188,9 @@ void Renderer::shade_normal(Ray& r, const Material& m) const {
         } else
             nd.scolor = nd.mcolor * nd.rspec;
         if (!nd.pure && opt_.st >= nd.rspec - kFtiny) nd.rblt = true;
-        nd.vrefl = normalized(reflect_about(r.dir, nd.pnorm, nd.pdot));
+        nd.vrefl = reflect_about(r.dir, nd.pnorm, nd.pdot);
+        if (tex && dot(nd.vrefl, n) <= kFtiny) nd.vrefl = reflect_about(r.dir, n, rod);
+        nd.vrefl = normalized(nd.vrefl);
     }
     if (nd.refl && nd.pure && !nd.rblt) { // mirror-like reflection
         Ray lr;

@@ -1,11 +1,13 @@
-// pattern_mods.cpp: reading pattern records as stock's getfunc() does (expressions, file,
-// transform in the string arguments; the real arguments are arg(1)..) and evaluating chains.
+// pattern_mods.cpp: reading pattern and texture records as stock's getfunc() does (expressions,
+// file, transform in the string arguments; the real arguments are arg(1)..) and evaluating chains.
 #include "rtrace_core/pattern_mods.h"
 
 #include "rtrace_core/cal/cal_program.h"
 #include "rtrace_core/error.h"
 #include "rtrace_core/render.h"
 #include "rtrace_core/scene.h"
+
+#include <cmath>
 
 namespace rt {
 
@@ -26,6 +28,14 @@ cal::Context& thread_context() {
     return ctx;
 }
 
+// A texture's displacement (entries first..first+2, pattern space) added to pert in world space,
+// divided by the transform's scale as stock does.
+void add_perturbation(const PatternModifier& m, cal::Context& ctx, std::size_t first, Vec3& pert) {
+    Vec3 d(m.pattern.eval(ctx, first), m.pattern.eval(ctx, first + 1),
+           m.pattern.eval(ctx, first + 2));
+    pert += m.to_world.vector(d) / std::fabs(m.to_world.sca);
+}
+
 } // namespace
 
 PatternSet::PatternSet(cal::SearchPath path) : files_(std::move(path)) {}
@@ -43,7 +53,8 @@ int PatternSet::arity(const std::string& file, const std::string& fn) {
 }
 
 bool PatternSet::is_pattern_type(const std::string& t) {
-    return t == "brightfunc" || t == "colorfunc" || t == "brightdata" || t == "colordata";
+    return t == "brightfunc" || t == "colorfunc" || t == "brightdata" || t == "colordata" ||
+           t == "texfunc" || t == "texdata";
 }
 
 const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier* next) {
@@ -56,15 +67,20 @@ const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier
     const auto& s = r.sargs;
     if (!r.iargs.empty()) throw Error(ErrorKind::User, where + "takes no integer arguments");
     // brightfunc: expr file; colorfunc: r g b file; brightdata: func data file x1..xn;
-    // colordata: rfunc gfunc bfunc rdata gdata bdata file x1..xn. Then the transform.
+    // colordata: rfunc gfunc bfunc rdata gdata bdata file x1..xn; texfunc: xpert ypert zpert
+    // file; texdata: xfunc yfunc zfunc xdata ydata zdata file x1..xn. Then the transform.
     std::size_t nfuncs = 1, ndata = 0;
-    if (r.type == "colorfunc") nfuncs = 3;
+    if (r.type == "colorfunc" || r.type == "texfunc") nfuncs = 3;
     if (r.type == "brightdata") ndata = 1;
-    if (r.type == "colordata") nfuncs = ndata = 3;
+    if (r.type == "colordata" || r.type == "texdata") nfuncs = ndata = 3;
     m->kind = r.type == "brightfunc"   ? PatternModifier::Kind::BrightFunc
               : r.type == "colorfunc"  ? PatternModifier::Kind::ColorFunc
               : r.type == "brightdata" ? PatternModifier::Kind::BrightData
-                                       : PatternModifier::Kind::ColorData;
+              : r.type == "colordata"  ? PatternModifier::Kind::ColorData
+              : r.type == "texfunc"    ? PatternModifier::Kind::TexFunc
+                                       : PatternModifier::Kind::TexData;
+    const bool texdata = m->kind == PatternModifier::Kind::TexData;
+    m->texture = texdata || m->kind == PatternModifier::Kind::TexFunc || (next && next->texture);
     std::size_t file_at = nfuncs + ndata;
     if (s.size() <= file_at) throw Error(ErrorKind::User, where + "too few string arguments");
     std::size_t xf_at = file_at + 1;
@@ -80,14 +96,14 @@ const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier
     } else {
         // The data coordinates, then the functions of the data values ($28 $29 $30). As in
         // stock, red's function gets all three values, green's and blue's their own unless
-        // they take three arguments.
+        // they take three arguments; texdata's functions all get the three.
         m->ncoords = static_cast<int>(xf_at - file_at - 1);
         spec.exprs.assign(s.begin() + static_cast<long>(file_at) + 1,
                           s.begin() + static_cast<long>(xf_at));
         const int c0 = cal::kStandardChannels + 1;
         auto chan = [&](int k) { return "$" + std::to_string(c0 + k); };
         for (std::size_t i = 0; i < nfuncs; ++i) {
-            bool all = nfuncs == 3 && (i == 0 || arity(spec.file, s[i]) >= 3);
+            bool all = texdata || (nfuncs == 3 && (i == 0 || arity(spec.file, s[i]) >= 3));
             spec.exprs.push_back(
                 s[i] + "(" +
                 (all ? chan(0) + "," + chan(1) + "," + chan(2) : chan(static_cast<int>(i))) + ")");
@@ -96,6 +112,7 @@ const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier
     }
     try {
         m->pattern = cal::Pattern::compile(files_, spec);
+        m->to_world = cal::inverse_transform(m->pattern.to_pattern());
         for (std::size_t i = 0; i < ndata; ++i) {
             const std::string& name = s[nfuncs + i];
             auto it = data_files_.find(name);
@@ -118,8 +135,9 @@ const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier
     return mods_.back().get();
 }
 
-void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit, Color& c) const {
-    if (m.next) apply(*m.next, hit, c);
+void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit, Color& c,
+                          Vec3& pert) const {
+    if (m.next) apply(*m.next, hit, c, pert);
     cal::Context& ctx = thread_context();
     std::uint64_t before = ctx.warning_count;
     m.pattern.set_ray(ctx, hit);
@@ -130,6 +148,9 @@ void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit, Color
     case PatternModifier::Kind::ColorFunc:
         c = Color(c[0] * m.pattern.eval(ctx, 0), c[1] * m.pattern.eval(ctx, 1),
                   c[2] * m.pattern.eval(ctx, 2));
+        break;
+    case PatternModifier::Kind::TexFunc:
+        add_perturbation(m, ctx, 0, pert);
         break;
     default: {
         double pt[cal::DataFile::kMaxDimensions];
@@ -143,6 +164,8 @@ void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit, Color
         std::size_t f0 = static_cast<std::size_t>(m.ncoords);
         if (m.kind == PatternModifier::Kind::BrightData)
             c = c * m.pattern.eval(ctx, f0);
+        else if (m.kind == PatternModifier::Kind::TexData)
+            add_perturbation(m, ctx, f0, pert);
         else
             c = Color(c[0] * m.pattern.eval(ctx, f0), c[1] * m.pattern.eval(ctx, f0 + 1),
                       c[2] * m.pattern.eval(ctx, f0 + 2));
@@ -158,15 +181,18 @@ void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit, Color
     }
 }
 
-Color PatternSet::color(const PatternModifier* chain, const PatternHit& hit) const {
+Color PatternSet::color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert) const {
     Color c(1, 1, 1);
-    if (chain) apply(*chain, hit, c);
+    Vec3 p;
+    if (chain) apply(*chain, hit, c, p);
+    if (pert) *pert = p;
     return c;
 }
 
-void PatternSet::apply(const PatternModifier& m, const PatternHit& hit, Color& c) const {
+void PatternSet::apply(const PatternModifier& m, const PatternHit& hit, Color& c,
+                       Vec3& pert) const {
     try {
-        evaluate(m, hit, c);
+        evaluate(m, hit, c, pert);
     } catch (const Error& e) { // errors met while rendering (a missing real argument...)
         std::string where = m.loc.str() + ": " + m.type + " \"" + m.name + "\": ";
         if (std::string(e.what()).compare(0, where.size(), where) == 0) throw;
@@ -174,7 +200,8 @@ void PatternSet::apply(const PatternModifier& m, const PatternHit& hit, Color& c
     }
 }
 
-Color pattern_color(const Scene& scene, const Material& m, const Ray& r) {
+Color pattern_color(const Scene& scene, const Material& m, const Ray& r, Vec3* pert) {
+    if (pert) *pert = Vec3();
     if (!m.pattern || !scene.patterns) return Color(1, 1, 1);
     PatternHit h;
     h.dir = r.dir;
@@ -183,7 +210,24 @@ Color pattern_color(const Scene& scene, const Material& m, const Ray& r) {
     h.rdot = -dot(r.dir, r.hit.normal);
     h.shadow_dist = r.t < kHuge ? r.t : 0;
     h.dist = r.primary_dist();
-    return scene.patterns->color(m.pattern, h);
+    return scene.patterns->color(m.pattern, h, pert);
+}
+
+double perturbed_normal(const Vec3& ron, double rod, const Vec3& pert, const Vec3& dir,
+                        Vec3& pnorm) {
+    pnorm = ron + pert;
+    double len = std::sqrt(dot(pnorm, pnorm));
+    if (len == 0) {
+        pnorm = ron;
+        return rod;
+    }
+    pnorm = pnorm / len;
+    double newdot = -dot(pnorm, dir);
+    if ((newdot > 0) != (rod > 0)) { // the perturbation would turn the surface: mirror it back
+        pnorm += dir * (2 * newdot);
+        newdot = -newdot;
+    }
+    return newdot;
 }
 
 std::string pattern_warning(const Scene& scene) {

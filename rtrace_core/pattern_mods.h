@@ -1,6 +1,6 @@
-// pattern_mods.h: patterns in front of materials (brightfunc, colorfunc, brightdata,
-// colordata): compiled once when the scene is read, evaluated per hit to scale the material's
-// colour (Radiance's raytexture() for patterns).
+// pattern_mods.h: patterns and textures in front of materials (brightfunc, colorfunc,
+// brightdata, colordata; texfunc, texdata): compiled once when the scene is read, evaluated per
+// hit to scale the material's colour and perturb its normal (Radiance's raytexture()).
 #pragma once
 #include "rtrace_core/cal/cal_pattern.h"
 #include "rtrace_core/cal/data_file.h"
@@ -21,7 +21,7 @@ struct Ray;
 struct Scene;
 
 struct PatternModifier {
-    enum class Kind { BrightFunc, ColorFunc, BrightData, ColorData };
+    enum class Kind { BrightFunc, ColorFunc, BrightData, ColorData, TexFunc, TexData };
     Kind kind = Kind::BrightFunc;
     std::string type, name;
     SourceLoc loc;
@@ -29,6 +29,8 @@ struct PatternModifier {
     std::vector<std::shared_ptr<const cal::DataFile>> data; // one, or three for colordata
     int ncoords = 0;                       // data coordinates (entries 0..ncoords-1)
     const PatternModifier* next = nullptr; // this pattern's own modifier (applied first)
+    bool texture = false;                  // a texture here or further down the chain
+    Transform to_world;                    // textures: pattern space to world, for the vector
 };
 
 // What a pattern sees of a hit, world space.
@@ -42,8 +44,9 @@ class PatternSet {
     // Compiles a pattern record modified by `next` (null for void). Throws rt::Error (user or
     // system) "file:line: type \"id\": what".
     const PatternModifier* add(const RawRecord& r, const PatternModifier* next);
-    // The colour factor of a modifier chain at a hit (1 1 1 for null). Thread-safe.
-    Color color(const PatternModifier* chain, const PatternHit& hit) const;
+    // The colour factor of a modifier chain at a hit (1 1 1 for null), and with `pert` the sum of
+    // its textures' normal perturbations (world space; Radiance's r->pert). Thread-safe.
+    Color color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert = nullptr) const;
     // Domain errors met while evaluating (stock warns and uses 0): count and the first message.
     std::uint64_t warning_count() const { return warnings_.load(); }
     std::string first_warning() const;
@@ -55,14 +58,20 @@ class PatternSet {
     mutable std::atomic<std::uint64_t> warnings_{0};
     mutable std::mutex warn_mutex_;
     mutable std::string first_warning_;
-    void apply(const PatternModifier& m, const PatternHit& hit, Color& c) const;
-    void evaluate(const PatternModifier& m, const PatternHit& hit, Color& c) const;
+    void apply(const PatternModifier& m, const PatternHit& hit, Color& c, Vec3& pert) const;
+    void evaluate(const PatternModifier& m, const PatternHit& hit, Color& c, Vec3& pert) const;
     int arity(const std::string& file, const std::string& fn); // parameters of a function
 };
 
 // The colour factor of a material's patterns for the ray's hit (Radiance's r->pcol after
 // raytexture()): 1 1 1 for a material without patterns.
-Color pattern_color(const Scene& scene, const Material& m, const Ray& r);
+// With `pert`, also the textures' normal perturbation (0 0 0 without textures).
+Color pattern_color(const Scene& scene, const Material& m, const Ray& r, Vec3* pert = nullptr);
+// Radiance's raynormal(): the normal `ron` (facing the ray: rod = -dir . ron > 0) perturbed by
+// `pert`, into `pnorm`; returns its cosine with the ray, turned to the ray's side where the
+// perturbation would flip the surface. An illegal (zero) normal falls back to ron.
+double perturbed_normal(const Vec3& ron, double rod, const Vec3& pert, const Vec3& dir,
+                        Vec3& pnorm);
 // A one-line summary of the domain errors the scene's patterns met while rendering, for the
 // tools' warnings ("" when none): stock warns at each one and uses 0, as we do.
 std::string pattern_warning(const Scene& scene);

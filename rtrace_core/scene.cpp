@@ -15,11 +15,11 @@ namespace {
 
 // Every primitive type name of stock Radiance 6.1 (otypes.h) that we do not render yet.
 const char* const kUnsupported[] = {
-    "instance",   "mesh",     "antimatter", "texfunc",   "texdata",  "colorpict", "colortext",
-    "brighttext", "spectrum", "specfile",   "specfunc",  "specdata", "specpict",  "mixfunc",
-    "mixdata",    "mixpict",  "mixtext",    "prism1",    "prism2",   "mist",      "plastic2",
-    "metal2",     "trans2",   "ashik2",     "WGMDfunc",  "plasfunc", "metfunc",   "transfunc",
-    "BRTDfunc",   "plasdata", "metdata",    "transdata", "BSDF",     "aBSDF"};
+    "instance", "mesh",     "antimatter", "colorpict", "colortext", "brighttext", "spectrum",
+    "specfile", "specfunc", "specdata",   "specpict",  "mixfunc",   "mixdata",    "mixpict",
+    "mixtext",  "prism1",   "prism2",     "mist",      "plastic2",  "metal2",     "trans2",
+    "ashik2",   "WGMDfunc", "plasfunc",   "metfunc",   "transfunc", "BRTDfunc",   "plasdata",
+    "metdata",  "transdata", "BSDF",      "aBSDF"};
 
 struct SurfName {
     const char* name;
@@ -74,6 +74,8 @@ std::string did_you_mean(const std::string& t) {
         consider(m.name);
     for (auto* u : kUnsupported)
         consider(u);
+    for (auto* p : {"brightfunc", "colorfunc", "brightdata", "colordata", "texfunc", "texdata"})
+        consider(p);
     consider("alias");
     return best.empty() ? "" : " (did you mean \"" + best + "\"?)";
 }
@@ -141,6 +143,7 @@ class Builder {
     void check_args(const RawRecord& r, size_t smin, size_t smax,
                     std::initializer_list<size_t> nreal);
     const PatternModifier* check_material_modifier(const RawRecord& r, const std::string& mod);
+    void check_texture(const RawRecord& r, MatType t, const PatternModifier* pattern);
     void add_pattern(const RawRecord& r);
     const Material* lookup_alt(const RawRecord& r, const std::string& name);
     void material_args(const RawRecord& r, Material& m);
@@ -263,8 +266,17 @@ void Builder::material_args(const RawRecord& r, Material& m) {
     }
 }
 
+// Textures perturb the normal of plastic, metal, trans and mirror (and do nothing to emitters,
+// as in stock); on the refracting materials they are refused.
+void Builder::check_texture(const RawRecord& r, MatType t, const PatternModifier* pattern) {
+    if (pattern && pattern->texture &&
+        (t == MatType::Glass || t == MatType::Dielectric || t == MatType::Interface))
+        fail(r, "a texture on " + r.type + " is not supported yet");
+}
+
 void Builder::add_material(const RawRecord& r, const MatName& mn) {
     const PatternModifier* pattern = check_material_modifier(r, r.modifier);
+    check_texture(r, mn.type, pattern);
     if (mn.reals[1])
         check_args(r, 0, mn.max_strings, {mn.reals[0], mn.reals[1]});
     else
@@ -310,6 +322,7 @@ void Builder::add_alias(const RawRecord& r) {
     }
     auto m = std::make_unique<Material>(*it->second);
     if (r.modifier != "inherit") m->pattern = check_material_modifier(r, r.modifier);
+    check_texture(r, m->type, m->pattern);
     m->name = r.id;
     m->loc = r.loc;
     m->index = static_cast<int>(scene_.materials.size());

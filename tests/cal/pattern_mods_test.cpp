@@ -1,11 +1,12 @@
-// pattern_mods_test.cpp: pattern records in scenes (brightfunc, colorfunc, brightdata,
-// colordata) as materials' modifiers, and the colour they give at a hit.
+// pattern_mods_test.cpp: pattern and texture records in scenes (brightfunc, colorfunc, brightdata,
+// colordata, texfunc, texdata) as materials' modifiers: the colour and normal perturbation at a hit.
 #include "rtrace_core/error.h"
 #include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/scene.h"
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <unistd.h>
 
@@ -103,6 +104,43 @@ TEST_CASE("pattern errors name the record and the place in the expression or fil
           "t.rad:1: brightfunc \"p\": bad transform: -rz needs 1 number (degrees), found none");
     CHECK(read_error("void brightdata p 4 noop /nonexistent.dat . Px 0 0\n") ==
           "t.rad:1: brightdata \"p\": cannot find data file \"/nonexistent.dat\"");
-    CHECK(read_error("void texfunc p 4 a b c . 0 0\nm plastic x 0 0 5 1 1 1 0 0\n") ==
-          "t.rad:1: type \"texfunc\" (p) is not supported yet");
+    CHECK(read_error("void specfunc p 2 a . 0 0\nm plastic x 0 0 5 1 1 1 0 0\n") ==
+          "t.rad:1: type \"specfunc\" (p) is not supported yet");
+    CHECK(read_error("void texfunc p 4 0 0 Px . 0 0\np dielectric x 0 0 5 1 1 1 1.5 0\n") ==
+          "t.rad:2: dielectric \"x\": a texture on dielectric is not supported yet");
+}
+
+TEST_CASE("texfunc perturbations: transformed to world space, summed along the chain", "[cal][scene]") {
+    // -s 2 -rz 90: pattern x becomes world y, twice as long; stock divides by the scale again.
+    Scene s = read_scene_text("void texfunc a 8 .2 0 0 . -s 2 -rz 90 0 0\n"
+                              "a texfunc b 4 0 0 A1 . 0 1 .3\n"
+                              "b colorfunc c 4 .5 1 1 . 0 0\n"
+                              "c plastic m 0 0 5 1 1 1 0 0\n",
+                              "t.rad");
+    const Material& m = material(s, "m");
+    REQUIRE(m.pattern != nullptr);
+    CHECK(m.pattern->texture);
+    Vec3 pert;
+    Color c = s.patterns->color(m.pattern, sky_ray({0, 0, -1}), &pert);
+    CHECK(pert.x == Approx(0).margin(1e-12));
+    CHECK(pert.y == Approx(0.2));
+    CHECK(pert.z == Approx(0.3));
+    CHECK(c.r == Approx(0.5));
+    CHECK(c.g == 1);
+}
+
+TEST_CASE("perturbed_normal: normalised, kept on the ray's side as stock's raynormal", "[cal]") {
+    const Vec3 dir(0, 0, -1), ron(0, 0, 1);
+    Vec3 pn;
+    double d = perturbed_normal(ron, 1, Vec3(1, 0, 0), dir, pn);
+    CHECK(pn.x == Approx(std::sqrt(0.5)));
+    CHECK(d == Approx(std::sqrt(0.5)));
+    // A perturbation that turns the normal away from the ray is mirrored back to its side.
+    d = perturbed_normal(ron, 1, Vec3(0, 0, -2), dir, pn);
+    CHECK(d == Approx(1));
+    CHECK(pn.z == Approx(1));
+    // A zero normal falls back to the surface's.
+    d = perturbed_normal(ron, 1, Vec3(0, 0, -1), dir, pn);
+    CHECK(d == 1);
+    CHECK(pn.z == 1);
 }

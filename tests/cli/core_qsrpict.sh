@@ -23,8 +23,8 @@ expect 1 "qsrpict: fatal - command line error at '-bogus'" $q -bogus cornell.rad
 expect 1 'qsrpict: fatal - bad integer "x" for option -ab' $q -ab x cornell.rad
 expect 2 'qsrpict: fatal - cannot open scene file "nothere.rad": No such file or directory' $q nothere.rad
 expect 1 'qsrpict: fatal - unknown view type "-vtq"' $q -vtq cornell.rad
-printf 'void texfunc f 4 r g b . 0 0\n' > pattern.rad
-expect 1 'qsrpict: fatal - pattern.rad:1: type "texfunc" (f) is not supported yet' $q pattern.rad
+printf 'void specfunc f 2 r . 0 0\n' > pattern.rad
+expect 1 'qsrpict: fatal - pattern.rad:1: type "specfunc" (f) is not supported yet' $q pattern.rad
 printf '#?RADIANCE\noconv cornell.rad\nFORMAT=Radiance_octree\n\n' > scene.oct
 expect 1 'qsrpict: fatal - scene.oct: octrees made by stock oconv are not read yet; give the .rad scene files instead' $q scene.oct
 

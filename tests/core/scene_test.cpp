@@ -95,7 +95,7 @@ TEST_CASE("errors name file, line and what was wrong") {
          "t.rad:3: sphere \"s\": undefined modifier \"nomat\""},
         {"void colorfunc f 4 r g b . 0 0\n",
          "t.rad:1: colorfunc \"f\": expression:1:1: undefined variable \"r\""},
-        {"void texfunc f 4 r g b . 0 0\n", "t.rad:1: type \"texfunc\" (f) is not supported yet"},
+        {"void specfunc f 2 r . 0 0\n", "t.rad:1: type \"specfunc\" (f) is not supported yet"},
         {"void instance i 1 x.oct 0 0\n", "t.rad:1: type \"instance\" (i) is not supported yet"},
         {"!exit 3\n", "t.rad:1: command failed (exit status 3): exit 3"},
         {"void alias a nothing\n", "t.rad:1: alias \"a\": undefined modifier \"nothing\""},
