@@ -29,4 +29,10 @@ inline Error user_error(const std::string& what) {
 // A system error appends the system's reason (strerror(errno)).
 Error system_error(const std::string& what);
 
+// A message as it may go to a terminal: control characters and bytes that are not UTF-8 written
+// as C escapes (\r, \t, \x01, \xff), so that a scene's binary bytes or a stray carriage return
+// cannot garble or hide it. Newlines are kept where keep_newlines (a usage text's lines).
+// Printable text is left as it is, so escaping twice changes nothing.
+std::string printable(const std::string& message, bool keep_newlines = false);
+
 } // namespace rt

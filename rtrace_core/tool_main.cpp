@@ -17,13 +17,13 @@ int tool_main(const char* tool, int (*run)(int, char**), int argc, char** argv) 
         std::string msg = e.what();
         for (const std::string& p : {std::string(tool) + ": ", std::string("fatal - ")})
             if (msg.rfind(p, 0) == 0) msg = msg.substr(p.size());
-        std::fprintf(stderr, "%s: fatal - %s\n", tool, msg.c_str());
+        std::fprintf(stderr, "%s: fatal - %s\n", tool, printable(msg, true).c_str());
         return e.exit_code();
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "%s: fatal - out of memory\n", tool);
         return 2;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "%s: internal error - %s\n", tool, e.what());
+        std::fprintf(stderr, "%s: internal error - %s\n", tool, printable(e.what()).c_str());
         return 3;
     }
 }

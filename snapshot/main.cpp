@@ -59,10 +59,10 @@ int main(int argc, char** argv) {
         }
         return 0;
     } catch (const rt::Error& e) {
-        std::fprintf(stderr, "snapshot: fatal - %s\n", e.what());
+        std::fprintf(stderr, "snapshot: fatal - %s\n", rt::printable(e.what()).c_str());
         return e.exit_code();
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "snapshot: fatal - internal error: %s\n", e.what());
+        std::fprintf(stderr, "snapshot: fatal - internal error: %s\n", rt::printable(e.what()).c_str());
         return 3;
     }
 }

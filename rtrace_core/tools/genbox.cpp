@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
     try {
         rt::genbox(av, out);
     } catch (const rt::Error& e) {
-        std::fprintf(stderr, "genbox: fatal - %s\n", e.what());
+        std::fprintf(stderr, "genbox: fatal - %s\n", rt::printable(e.what()).c_str());
         return e.exit_code();
     }
     std::fwrite(out.data(), 1, out.size(), stdout);
