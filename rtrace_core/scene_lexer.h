@@ -43,10 +43,19 @@ void lex_scene(std::istream& in, const std::string& name, const LexOptions& opt,
                const RecordSink& sink);
 // Lexes a file; "-" reads standard input.
 void lex_scene_file(const std::string& path, const LexOptions& opt, const RecordSink& sink);
-// Runs a shell command (tools_dir first on PATH) and returns its standard output; a failing
-// command is a user error at `where`.
+// Runs a shell command (tools_dir first on PATH) in a process group of its own and returns its
+// standard output; a failing command is a user error at `where`. Whatever the command started is
+// killed when it ends, when this process gets a signal that ends it, or when this process dies
+// (also killed outright: the group's leader watches this process).
 std::string run_scene_command(const std::string& command, const SourceLoc& where,
                               const std::string& tools_dir);
+
+// How deep !commands may nest (a command's output running commands, also through a qsr tool
+// the command runs, such as "!xform part.rad"): deeper is an error that shows the chain.
+constexpr int kMaxCommandDepth = 64;
+// Runs `command` (the !command at `where`) and lexes its output with `opt`, one level deeper.
+void lex_command_output(const std::string& command, const SourceLoc& where, const LexOptions& opt,
+                        const RecordSink& sink);
 
 // Radiance's word quoting for output: quotes a word holding blanks.
 std::string quote_word(const std::string& w);

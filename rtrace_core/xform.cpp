@@ -48,9 +48,13 @@ struct Options {
     std::size_t xfa = 0, xac = 0; // the transform is args[xfa..xac); files follow
 };
 
-thread_local std::string* g_out = nullptr; // where rt::xform() writes
+thread_local std::ostream* g_out = nullptr; // where rt::xform() writes, as it goes
 
-void out(const std::string& s) { g_out->append(s); }
+// Written at once, not kept: "xform -a 100000000 ... | head" ends when its reader does.
+void out(const std::string& s) {
+    g_out->write(s.data(), static_cast<std::streamsize>(s.size()));
+    if (!*g_out) throw rt::system_error("error writing standard output");
+}
 
 // Reals as stock xform prints them.
 std::string real(double v) {
@@ -177,9 +181,7 @@ void transform_stream(std::istream& in, const std::string& name, const Options& 
     lex.on_command = [&](const std::string& command, const rt::SourceLoc& at) {
         ++items;
         if (o.expand) {
-            std::string text = rt::run_scene_command(command, at, ctx.tools_dir);
-            std::istringstream ss(text);
-            rt::lex_scene(ss, at.str() + ": output of \"!" + command + "\"", lex, sink);
+            rt::lex_command_output(command, at, lex, sink);
             return;
         }
         // Copied: the transform is applied when the command is run, by a later xform -e.
@@ -399,7 +401,7 @@ void run(const Args& av, Context& ctx) {
 
 namespace rt {
 
-void xform(const std::vector<std::string>& argv, const std::string* input, std::string& output,
+void xform(const std::vector<std::string>& argv, const std::string* input, std::ostream& output,
            const std::string& tools_dir) {
     Args av = argv;
     if (av.empty()) av.push_back(kProgram);
@@ -408,12 +410,11 @@ void xform(const std::vector<std::string>& argv, const std::string* input, std::
     ctx.tools_dir = tools_dir;
     ctx.input = input;
     ctx.start_dir = ::open(".", O_RDONLY | O_DIRECTORY);
-    output.clear();
     // Whatever happens, back to where we started (an input file's folder may be current), and
     // to the caller's output: an xform's !commands may run another in this process.
     struct Restore {
         Context& c;
-        std::string* caller_out;
+        std::ostream* caller_out;
         ~Restore() {
             g_out = caller_out;
             if (c.start_dir >= 0) {
@@ -424,6 +425,17 @@ void xform(const std::vector<std::string>& argv, const std::string* input, std::
     } restore{ctx, g_out};
     g_out = &output;
     run(av, ctx);
+}
+
+void xform(const std::vector<std::string>& argv, const std::string* input, std::string& output,
+           const std::string& tools_dir) {
+    std::ostringstream os;
+    struct Keep { // what was written before a failure, too
+        std::ostringstream& os;
+        std::string& output;
+        ~Keep() { output = os.str(); }
+    } keep{os, output};
+    xform(argv, input, os, tools_dir);
 }
 
 } // namespace rt

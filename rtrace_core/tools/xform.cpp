@@ -6,22 +6,21 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <iostream>
 #include <string>
 #include <vector>
 
 int main(int argc, char** argv) {
     std::vector<std::string> av(argv, argv + argc);
-    std::string out;
     try {
-        rt::xform(av, nullptr, out, rt::executable_dir());
+        rt::xform(av, nullptr, std::cout, rt::executable_dir()); // written as it goes
     } catch (const rt::Error& e) {
-        std::fwrite(out.data(), 1, out.size(), stdout); // what it wrote before failing, as stock
-        std::fflush(stdout);
-        std::fprintf(stderr, "xform: fatal - %s\n", e.what());
+        std::cout.flush(); // what it wrote before failing, as stock
+        std::fprintf(stderr, "xform: fatal - %s\n", rt::printable(e.what()).c_str());
         return e.exit_code();
     }
-    std::fwrite(out.data(), 1, out.size(), stdout);
-    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::cout.flush();
+    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
         std::fprintf(stderr, "xform: fatal - error writing standard output: %s\n", std::strerror(errno));
         return 2;
     }
