@@ -356,6 +356,8 @@ int run(int argc, char** argv) {
     if (o.warnings)
         for (auto& w : scene.warnings) std::fprintf(stderr, "%s: warning - %s\n", kTool, w.c_str());
     rt::Renderer ren(scene, o.render);
+    if (o.warnings && !external)
+        for (auto& w : ren.warnings()) std::fprintf(stderr, "%s: warning - %s\n", kTool, w.c_str());
     if (o.warnings)
         for (auto& w : ren.ambient().warnings()) std::fprintf(stderr, "%s: warning - %s\n", kTool, w.c_str());
 
@@ -608,6 +610,8 @@ int run(int argc, char** argv) {
     finished = true;
     if (reporter.joinable()) reporter.join();
     ren.ambient().finish(); // -af: the last records, also when interrupted
+    if (o.warnings && o.colours_in.empty() && !g_stop.load())
+        for (auto& w : ren.render_warnings()) std::fprintf(stderr, "%s: warning - %s\n", kTool, w.c_str());
     out->flush();
     if (!*out) throw rt::system_error(std::string(kTool) + ": write error");
     if (g_stop.load()) {

@@ -33,6 +33,8 @@ Color FrameRenderer::trace_point(double px, double py, uint64_t seed) const {
     Ray r = ren_.primary(org, dir, tmax, &rng);
     ren_.stats().primary_rays.fetch_add(1, std::memory_order_relaxed);
     ren_.trace(r);
+    if (!ren_.stats().primary_hit.load(std::memory_order_relaxed) && (r.t < kHuge || !r.col.is_black()))
+        ren_.stats().primary_hit.store(true, std::memory_order_relaxed);
     Color c = r.col;
     for (int i = 0; i < 3; ++i)
         if (!(c[i] >= 0) || !std::isfinite(c[i]))

@@ -52,6 +52,26 @@ std::string Renderer::engaged() const {
     return e;
 }
 
+std::vector<std::string> Renderer::warnings() const {
+    bool direct = false;
+    for (auto& s : sources_)
+        direct = direct || !(s.flags & LightSource::kSkip);
+    // A glow that is no direct source (no proximity radius, or distant) still lights the scene
+    // through interreflection, as stock counts it.
+    bool indirect = false;
+    if (opt_.ab > 0)
+        for (auto& s : scene_.surfaces)
+            indirect = indirect || (s.mat->type == MatType::Glow && !s.mat->color.is_black());
+    if (direct || indirect) return {};
+    return {"no light sources found"};
+}
+
+std::vector<std::string> Renderer::render_warnings() const {
+    if (stats_.primary_rays.load() == 0 || stats_.primary_hit.load()) return {};
+    return {"no ray from the view met the scene: the picture is black (is the view outside the "
+            "scene, or the scene scaled to nothing?)"};
+}
+
 bool Renderer::spawn(Ray& c, const Ray& p, unsigned type, const Color& coef) const {
     c.org = p.org + p.dir * p.t;
     c.org = p.hit.point;

@@ -117,6 +117,9 @@ std::unique_ptr<Ambient> make_ambient(const Renderer& r);
 // What the renderer engaged, for -t reports ("leave out what a scene does not need").
 struct RenderStats {
     std::atomic<uint64_t> rays{0}, shadow_rays{0}, primary_rays{0};
+    // Whether any primary ray met a surface or a distant source (set once, so threads do not
+    // contend): a scene scaled or placed so that every ray misses it renders black.
+    std::atomic<bool> primary_hit{false};
 };
 
 class Renderer {
@@ -140,6 +143,11 @@ class Renderer {
     void set_ambient(std::unique_ptr<Ambient> a) { ambient_ = std::move(a); }
     // Which features the scene engages, for -t reports.
     std::string engaged() const;
+    // What the tool should warn of before rendering, as stock rpict does ("no light sources
+    // found": nothing emits, and no glow lights the scene through the ambient calculation).
+    std::vector<std::string> warnings() const;
+    // What it should warn of after rendering (no primary ray met the scene).
+    std::vector<std::string> render_warnings() const;
     bool has_transparency() const { return has_transparency_; }
 
     // Direct calculation with a material's coefficient function (Radiance's direct()).

@@ -135,7 +135,7 @@ class Builder {
         throw user_error(r.loc.file, r.loc.line, r.type + " \"" + r.id + "\": " + what);
     }
     void warn(const RawRecord& r, const std::string& what) {
-        scene_.warnings.push_back(r.loc.str() + ": " + r.type + " \"" + r.id + "\"" + what);
+        scene_.warnings.push_back(printable(r.loc.str() + ": " + r.type + " \"" + r.id + "\"" + what));
     }
     void check_args(const RawRecord& r, size_t smin, size_t smax,
                     std::initializer_list<size_t> nreal);
@@ -463,7 +463,13 @@ Scene read_scene(const std::vector<std::string>& files, const SceneReadOptions& 
         if (f != "-" && is_octree(f))
             throw user_error(f + ": octrees made by stock oconv are not read yet; give the .rad "
                                  "scene files instead");
-        lex_scene_file(f, lo, [&](RawRecord&& r) { b.add(std::move(r)); });
+        size_t records = 0;
+        lex_scene_file(f, lo, [&](RawRecord&& r) {
+            ++records;
+            b.add(std::move(r));
+        });
+        if (records == 0) // as oconv warns: a wrong file name or a failed generator, likely
+            scene.warnings.push_back(printable(f == "-" ? "<stdin>" : f) + ": empty file");
         scene.files.push_back(f);
     }
     finish(scene);
@@ -476,7 +482,12 @@ Scene read_scene_text(const std::string& text, const std::string& name,
     Builder b(scene);
     LexOptions lo = lex_options(opt);
     std::istringstream in(text);
-    lex_scene(in, name, lo, [&](RawRecord&& r) { b.add(std::move(r)); });
+    size_t records = 0;
+    lex_scene(in, name, lo, [&](RawRecord&& r) {
+        ++records;
+        b.add(std::move(r));
+    });
+    if (records == 0) scene.warnings.push_back(printable(name) + ": empty file");
     scene.files.push_back(name);
     finish(scene);
     return scene;

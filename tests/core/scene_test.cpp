@@ -99,7 +99,12 @@ TEST_CASE("errors name file, line and what was wrong") {
         {"!exit 3\n", "t.rad:1: command failed (exit status 3): exit 3"},
         {"void alias a nothing\n", "t.rad:1: alias \"a\": undefined modifier \"nothing\""},
         {"void plastic m 0 0 5 1 1 1 0 0\nm sphere s 0 0 4 0 0 0 -1\n",
-         "t.rad:2: sphere \"s\": illegal radius -1"}};
+         "t.rad:2: sphere \"s\": illegal radius -1"},
+        // Radiance's number syntax only: strtod() would read these.
+        {"void plastic m 0 0 5 0x10 .5 .5 0 0\n", "t.rad:1: bad real argument \"0x10\" for plastic \"m\""},
+        {"void plastic m 0 0 5 .5 inf .5 0 0\n", "t.rad:1: bad real argument \"inf\" for plastic \"m\""},
+        {"void plastic m 0 0 5 .5 .5 1e 0 0\n", "t.rad:1: bad real argument \"1e\" for plastic \"m\""},
+        {"void plastic m 0 0 5 .5 .5 . 0 0\n", "t.rad:1: bad real argument \".\" for plastic \"m\""}};
     for (const auto& [text, message] : exact)
         CHECK(error_of(text) == message);
     CHECK(error_of("!cat /nonexistent/include.rad\n").find("t.rad:1: command failed") == 0);
@@ -169,4 +174,42 @@ TEST_CASE("physical materials and bright emitters give no warning") {
                                                 "void spotlight spot 0 0 7 50 50 50 40 0 0 -1\n",
                         "t.rad");
     CHECK(s.warnings.empty());
+}
+
+TEST_CASE("numbers in Radiance's forms read; an empty scene is warned of") {
+    auto s = read_scene_text("void plastic m 0 0 5 +.5 5e-1 -0.5E+0 1. 0\n", "t.rad");
+    REQUIRE(s.materials.size() == 1);
+    CHECK(s.materials[0]->color.g == 0.5);
+    CHECK(s.materials[0]->color.b == -0.5);
+    CHECK(s.materials[0]->spec == 1);
+    CHECK(read_scene_text("# only a comment\n", "e.rad").warnings ==
+          std::vector<std::string>{"e.rad: empty file"});
+}
+
+TEST_CASE("a scene that includes itself ends at the nesting limit, with the chain") {
+    const std::string path = "/tmp/qsr_scene_test_self_" + std::to_string(::getpid()) + ".rad";
+    {
+        std::ofstream f(path);
+        f << "# includes itself\n!cat " << path << "\n";
+    }
+    try {
+        rt::read_scene({path}, {});
+        FAIL("no error");
+    } catch (const rt::Error& e) {
+        const std::string m = e.what();
+        CHECK(e.exit_code() == 1);
+        CHECK(m.find("!commands nested more than 64 deep (does a file include itself?): " + path +
+                     ":2: !cat " + path + ", then its output:2: !cat " + path + " (64 times)") !=
+              std::string::npos);
+    }
+    std::remove(path.c_str());
+}
+
+TEST_CASE("messages are printable: control characters and stray bytes escaped") {
+    CHECK(rt::printable("plas\rtic") == "plas\\rtic");
+    CHECK(rt::printable("a\x01" "b\xff\tc\n") == "a\\x01b\\xff\\tc\\n");
+    CHECK(rt::printable("line\nnext", true) == "line\nnext");
+    CHECK(rt::printable("caf\xc3\xa9 \xe2\x82\xac") == "caf\xc3\xa9 \xe2\x82\xac"); // UTF-8 kept
+    CHECK(rt::printable("\xc3(\xed\xa0\x80") == "\\xc3(\\xed\\xa0\\x80");    // not UTF-8
+    CHECK(rt::printable(rt::printable("x\ry")) == rt::printable("x\ry"));
 }
