@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <deque>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -188,7 +190,17 @@ void FrameRenderer::run_chunks(int waves, int per_wave, int threads,
                          : chunk_key(next_wave_, 0);
     };
     done_before_.store(key(0), std::memory_order_release);
-    std::vector<uint8_t> state(total, 0); // 0 waiting, 1 running, 2 done
+    // Chunk states, 0 waiting, 1 running, 2 done, from the first one not done on (those before
+    // it are done): a window some waves deep, not the whole picture's.
+    std::deque<uint8_t> window;
+    size_t window_base = 0;
+    uint8_t done = 2;
+    auto state = [&](size_t i) -> uint8_t& {
+        if (i < window_base) return done = 2;
+        while (window_base + window.size() <= i)
+            window.push_back(0);
+        return window[i - window_base];
+    };
     std::vector<size_t> left(static_cast<size_t>(waves), pw);
     size_t first_todo = 0, first_undone = 0;
     std::mutex mu;
@@ -202,7 +214,7 @@ void FrameRenderer::run_chunks(int waves, int per_wave, int threads,
         if (i < pw) return true;
         const size_t w = i / pw, k = i % pw, row = (w - 1) * pw;
         for (size_t j = row + (k > 0 ? k - 1 : 0); j <= row + std::min(pw - 1, k + 1); ++j)
-            if (state[j] != 2) return false;
+            if (state(j) != 2) return false;
         return true;
     };
     auto worker = [&] {
@@ -212,13 +224,13 @@ void FrameRenderer::run_chunks(int waves, int per_wave, int threads,
             const size_t limit = std::min(total, (first_undone / pw + pw) * pw);
             size_t pick = total;
             for (size_t i = first_todo; i < limit && pick == total; ++i)
-                if (state[i] == 0 && ready(i)) pick = i;
+                if (state(i) == 0 && ready(i)) pick = i;
             if (pick == total) { // a running chunk will finish and wake us
                 cv.wait(lk);
                 continue;
             }
-            state[pick] = 1;
-            while (first_todo < total && state[first_todo] != 0)
+            state(pick) = 1;
+            while (first_todo < total && state(first_todo) != 0)
                 ++first_todo;
             lk.unlock();
             try {
@@ -237,10 +249,12 @@ void FrameRenderer::run_chunks(int waves, int per_wave, int threads,
                 break;
             }
             lk.lock();
-            state[pick] = 2;
+            state(pick) = 2;
             --left[pick / pw];
-            while (first_undone < total && state[first_undone] == 2)
+            while (first_undone < total && state(first_undone) == 2)
                 ++first_undone;
+            for (; window_base < first_undone; ++window_base)
+                if (!window.empty()) window.pop_front();
             done_before_.store(key(first_undone), std::memory_order_release);
             cv.notify_all();
         }
@@ -311,11 +325,12 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
     const int span = step == 1 ? kChunkWidth : step * std::max(1, kChunkWidth / step);
     const int per_wave =
         step == 1 ? (W + span - 1) / span : std::max(1, (W - 1 + span - 1) / span);
-    std::vector<std::vector<float>> bands(static_cast<size_t>(nb));
-    // What each band traced on its last grid row, the next band's first (chunk (b, k) starts once
-    // chunks (b-1, k-1..k+1) are done, so the columns it reads are all there).
-    std::vector<EdgeRow> edges(step == 1 ? 0 : static_cast<size_t>(nb));
-    for (auto& e : edges) e.rgb.assign(static_cast<size_t>(3) * W, 0.0f), e.traced.assign(static_cast<size_t>(W), 0);
+    // A band's pixels from its first finished chunk until it is written, and what it traced on
+    // its last grid row (the next band's first) until the next band is done: only the bands in
+    // flight hold memory, whatever the picture's height. (Chunk (b, k) starts once chunks
+    // (b-1, k-1..k+1) are done, so the columns of the row above it reads are all there.)
+    std::map<int, std::vector<float>> bands;
+    std::map<int, EdgeRow> edges;
     std::mutex mu;
     if (record_) {
         record_->traced.assign(static_cast<size_t>(W) * H, 0);
@@ -331,13 +346,22 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
             const int x0 = k * span, x1 = k + 1 == per_wave ? W : (k + 1) * span;
             const int xend = step == 1 || k + 1 == per_wave ? x1 - 1 : x1;
             std::vector<float> out;
-            const EdgeRow* top = step > 1 && b > 0 ? &edges[static_cast<size_t>(b - 1)] : nullptr;
-            EdgeRow* bottom = step > 1 ? &edges[static_cast<size_t>(b)] : nullptr;
+            const EdgeRow* top = nullptr;
+            EdgeRow* bottom = nullptr;
+            if (step > 1) {
+                std::lock_guard<std::mutex> lk(mu); // map nodes stay put while others are added
+                if (b > 0) top = &edges.at(b - 1);
+                bottom = &edges[b];
+                if (bottom->traced.empty()) {
+                    bottom->rgb.assign(static_cast<size_t>(3) * W, 0.0f);
+                    bottom->traced.assign(static_cast<size_t>(W), 0);
+                }
+            }
             render_chunk(r0, r1, rlast, x0, x1, xend, top, bottom, out);
             float* band;
             {
                 std::lock_guard<std::mutex> lk(mu);
-                std::vector<float>& v = bands[static_cast<size_t>(b)];
+                std::vector<float>& v = bands[b];
                 if (v.empty()) v.assign(static_cast<size_t>(3) * W * (r1 - r0 + 1), 0.0f);
                 band = v.data();
             }
@@ -353,7 +377,9 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
             std::vector<float> band;
             {
                 std::lock_guard<std::mutex> lk(mu);
-                band.swap(bands[static_cast<size_t>(b)]);
+                band.swap(bands[b]);
+                bands.erase(b);
+                if (b > 0) edges.erase(b - 1); // read by band b only
             }
             for (int r = std::max(r0, first_row); r <= r1; ++r) {
                 emit(r, &band[3 * static_cast<size_t>(r - r0) * W]);
