@@ -10,6 +10,23 @@
 
 namespace rt::recon {
 
+size_t count_nonfinite(const Image& img) {
+    size_t n = 0;
+    for (float v : img.rgb)
+        n += !std::isfinite(v);
+    return n;
+}
+
+size_t zero_nonfinite(Image& img) {
+    size_t n = 0;
+    for (float& v : img.rgb)
+        if (!std::isfinite(v)) {
+            v = 0.0f;
+            ++n;
+        }
+    return n;
+}
+
 double rmse(const std::vector<float>& t, const std::vector<float>& r) {
     double s = 0.0;
     for (size_t i = 0; i < t.size(); ++i) {

@@ -29,6 +29,11 @@ struct Metrics {
     double yee_share = 0;
 };
 
+// Channel values that are not finite (NaN, infinities): every metric of a picture holding one
+// would be NaN. zero_nonfinite() sets them to 0 and returns how many there were.
+size_t count_nonfinite(const Image& img);
+size_t zero_nonfinite(Image& img);
+
 // Root mean square difference over pixels and channels, on the values as given.
 double rmse(const std::vector<float>& test, const std::vector<float>& ref);
 // sqrt(mean((t - r)^2 / (r^2 + epsilon))) (Rousselle et al. 2011's relative MSE, rooted).

@@ -221,3 +221,16 @@ TEST_CASE("reading pictures: Radiance through rtrace_core, divided by EXPOSURE",
         CHECK(e.kind() == rt::ErrorKind::System);
     }
 }
+
+TEST_CASE("non-finite values are counted and can be set to 0", "[metrics]") {
+    Image img = constant(4, 2, 0.5f, 0.5f, 0.5f, true);
+    img.rgb[1] = std::nanf("");
+    img.rgb[7] = INFINITY;
+    img.rgb[8] = -INFINITY;
+    CHECK(count_nonfinite(img) == 3);
+    CHECK(std::isnan(rmse(img.rgb, constant(4, 2, 0.5f, 0.5f, 0.5f, true).rgb)));
+    CHECK(zero_nonfinite(img) == 3);
+    CHECK(count_nonfinite(img) == 0);
+    CHECK(img.rgb[1] == 0.0f);
+    CHECK(img.rgb[0] == 0.5f);
+}
