@@ -311,8 +311,10 @@ void rgb_to_rgbe_sample(const float rgb[3], uint8_t out[4]) {
 // ---------------------------------------------------------------------------------------------
 // Reading
 
-Picture read_picture(std::istream& in, const std::string& name, bool allow_truncated) {
-    Picture pic;
+namespace {
+
+// The header and the resolution string: into pic's header and size.
+Resolution read_head(std::istream& in, const std::string& name, Picture& pic) {
     // Header: line by line, up to the first empty line.
     std::string line;
     bool first = true;
@@ -372,8 +374,6 @@ Picture read_picture(std::istream& in, const std::string& name, bool allow_trunc
     }
     Resolution res;
     if (!parse_resolution(line, res)) throw user_error(name + ": bad resolution string");
-    if (static_cast<long long>(res.nmajor) * res.nminor > (1LL << 31))
-        throw user_error(name + ": picture too large");
     if (res.y_major) {
         pic.height = res.nmajor;
         pic.width = res.nminor;
@@ -381,6 +381,16 @@ Picture read_picture(std::istream& in, const std::string& name, bool allow_trunc
         pic.width = res.nmajor;
         pic.height = res.nminor;
     }
+    return res;
+}
+
+} // namespace
+
+Picture read_picture(std::istream& in, const std::string& name, bool allow_truncated) {
+    Picture pic;
+    const Resolution res = read_head(in, name, pic);
+    if (static_cast<long long>(res.nmajor) * res.nminor > (1LL << 31))
+        throw user_error(name + ": picture too large");
     const size_t npix = static_cast<size_t>(pic.width) * pic.height;
     std::vector<uint8_t> data = slurp(in);
     // Run-length data packs at most about 16 pixels per byte: a resolution far beyond what the data
@@ -424,6 +434,53 @@ Picture read_picture(std::istream& in, const std::string& name, bool allow_trunc
         throw user_error(name + ": truncated picture: " + std::to_string(nscan) + " of " +
                          std::to_string(res.nmajor) + " scanlines");
     return pic;
+}
+
+PictureReader::PictureReader(std::istream& in, const std::string& name) : in_(in), name_(name) {
+    Picture head;
+    const Resolution res = read_head(in, name, head);
+    if (!res.y_major || !res.major_dec || res.minor_dec)
+        throw user_error(name + ": scanlines not in the order qsrpict writes (-Y " +
+                         std::to_string(head.height) + " +X " + std::to_string(head.width) + ")");
+    header_ = std::move(head.header);
+    width_ = head.width;
+    height_ = head.height;
+    sparse_ = header_.is_sparse();
+    // The most bytes one scanline can take: new-style RLE, a count byte per 128 literal bytes in
+    // each of the four planes; old-style, four bytes a pixel.
+    max_scan_ = 4 + 4 * (static_cast<size_t>(width_) + width_ / 128 + 2);
+    scan_.resize(4 * static_cast<size_t>(width_));
+}
+
+bool PictureReader::read_row(float* rgb, uint8_t* sampled) {
+    if (rows_ >= height_) return false;
+    // Enough bytes in the buffer for any scanline, unless the file ends first.
+    if (buf_.size() - pos_ < max_scan_ && !eof_) {
+        buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(pos_));
+        pos_ = 0;
+        const size_t want = std::max(max_scan_, static_cast<size_t>(1) << 16);
+        while (buf_.size() < want && !eof_) {
+            const size_t have = buf_.size();
+            buf_.resize(want);
+            in_.read(reinterpret_cast<char*>(buf_.data() + have), static_cast<std::streamsize>(want - have));
+            buf_.resize(have + static_cast<size_t>(in_.gcount()));
+            if (!in_) eof_ = true;
+        }
+    }
+    Bytes bytes{buf_.data() + pos_, buf_.data() + buf_.size()};
+    const ScanResult r = read_scan(bytes, scan_.data(), width_);
+    if (r == ScanResult::Corrupt)
+        throw user_error(name_ + ": bad run-length data in scanline " + std::to_string(rows_));
+    if (r == ScanResult::Eof) return false; // truncated: the rows so far are what there is
+    pos_ = static_cast<size_t>(bytes.p - buf_.data());
+    for (int x = 0; x < width_; ++x) {
+        const uint8_t* p = &scan_[4 * static_cast<size_t>(x)];
+        const bool none = sparse_ && (p[0] | p[1] | p[2] | p[3]) == 0;
+        if (sampled) sampled[x] = !none;
+        rgbe_to_rgb(p, rgb + 3 * x);
+    }
+    ++rows_;
+    return true;
 }
 
 Picture read_picture_file(const std::string& path, bool allow_truncated) {

@@ -49,6 +49,31 @@ void rgb_to_rgbe_sample(const float rgb[3], uint8_t out[4]);
 Picture read_picture(std::istream& in, const std::string& name, bool allow_truncated = false);
 Picture read_picture_file(const std::string& path, bool allow_truncated = false);
 
+// Reads a picture a scanline at a time, in the memory of a few scanlines whatever its size (the
+// recovery of an interrupted render): the header and size first, then rows from the top. Only
+// the usual orientation ("-Y h +X w", as every qsr tool writes) is read. Throws rt::Error (User)
+// for a file that is not such a picture or holds corrupt run-length data.
+class PictureReader {
+  public:
+    PictureReader(std::istream& in, const std::string& name);
+    const PictureHeader& header() const { return header_; }
+    int width() const { return width_; }
+    int height() const { return height_; }
+    // The next row into rgb (3 * width floats) and, if not null, sampled (width flags: 0 for "no
+    // sample" in a sparse picture, else 1); false at the end or where the file stops (truncated).
+    bool read_row(float* rgb, uint8_t* sampled = nullptr);
+    int rows_read() const { return rows_; }
+
+  private:
+    std::istream& in_;
+    std::string name_;
+    PictureHeader header_;
+    int width_ = 0, height_ = 0, rows_ = 0;
+    bool sparse_ = false, eof_ = false;
+    size_t max_scan_ = 0, pos_ = 0;
+    std::vector<uint8_t> buf_, scan_;
+};
+
 // Streams a picture out scanline by scanline, top row first ("-Y h +X w"), new-style RLE.
 class PictureWriter {
   public:

@@ -442,3 +442,45 @@ TEST_CASE("large pictures encode in bands with the same bytes as row by row", "[
         w.write_row(p.px(0, row));
     CHECK(whole == os.str());
 }
+
+TEST_CASE("PictureReader streams the rows read_picture reads, also of truncated and sparse files", "[picture]") {
+    for (int w : {5, 64, 300, 40000}) { // flat, RLE, RLE with long literal runs, beyond one buffer
+        Picture p = random_picture(w, 7, static_cast<unsigned>(w));
+        p.header.lines = {"qsrpict -x 1", "VIEW= -vtv -vp 1 2 3"};
+        if (w == 64) {
+            p.header.lines.push_back("SAMPLED_PIXELS= 1");
+            p.sampled.assign(static_cast<size_t>(w) * 7, 0);
+            for (size_t i = 0; i < p.sampled.size(); i += 3)
+                p.sampled[i] = 1;
+        }
+        const std::string bytes = to_bytes(p);
+        const Picture whole = from_bytes(bytes);
+        // Whole, and cut in the middle of the fifth row's data.
+        for (size_t cut : {bytes.size(), bytes.size() - (bytes.size() - bytes.find("\n-Y")) / 4}) {
+            std::istringstream is(bytes.substr(0, cut));
+            rt::PictureReader r(is, "pic");
+            CHECK(r.width() == w);
+            CHECK(r.height() == 7);
+            CHECK(r.header().view() == whole.header.view());
+            std::vector<float> rgb(3 * static_cast<size_t>(w));
+            std::vector<uint8_t> sampled(static_cast<size_t>(w));
+            int row = 0;
+            while (r.read_row(rgb.data(), sampled.data())) {
+                for (int x = 0; x < w; ++x) {
+                    REQUIRE(rgb[3 * x] == whole.px(x, row)[0]);
+                    REQUIRE(rgb[3 * x + 2] == whole.px(x, row)[2]);
+                    if (!whole.sampled.empty())
+                        REQUIRE(sampled[x] == whole.sampled[static_cast<size_t>(row) * w + x]);
+                }
+                ++row;
+            }
+            CHECK(row == r.rows_read());
+            CHECK(row == from_bytes(bytes.substr(0, cut), true).rows_read);
+            if (cut == bytes.size()) CHECK(row == 7);
+            else CHECK(row < 7);
+        }
+    }
+    std::istringstream flipped(std::string(kHead) + "+Y 2 +X 2\n" + std::string(16, '\x10'));
+    CHECK_THROWS_WITH(rt::PictureReader(flipped, "f.hdr"),
+                      "f.hdr: scanlines not in the order qsrpict writes (-Y 2 +X 2)");
+}
