@@ -610,8 +610,11 @@ int run(int argc, char** argv) {
     finished = true;
     if (reporter.joinable()) reporter.join();
     ren.ambient().finish(); // -af: the last records, also when interrupted
-    if (o.warnings && o.colours_in.empty() && !g_stop.load())
+    if (o.warnings && !g_stop.load())
         for (auto& w : ren.render_warnings()) std::fprintf(stderr, "%s: warning - %s\n", kTool, w.c_str());
+    // A NaN is a defect to hear of, also with -w-.
+    if (const uint64_t bad = ren.stats().nonfinite.load() + writer.nonfinite())
+        std::fprintf(stderr, "%s: warning - %s\n", kTool, rt::nonfinite_warning(bad).c_str());
     out->flush();
     if (!*out) throw rt::system_error(std::string(kTool) + ": write error");
     if (g_stop.load()) {

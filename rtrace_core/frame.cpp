@@ -38,9 +38,12 @@ Color FrameRenderer::trace_point(double px, double py, uint64_t seed) const {
     if (!ren_.stats().primary_hit.load(std::memory_order_relaxed) && (r.t < kHuge || !r.col.is_black()))
         ren_.stats().primary_hit.store(true, std::memory_order_relaxed);
     Color c = r.col;
-    for (int i = 0; i < 3; ++i)
-        if (!(c[i] >= 0) || !std::isfinite(c[i]))
-            c[i] = 0; // never a NaN or a negative in a picture
+    bool finite = true;
+    for (int i = 0; i < 3; ++i) {
+        finite = finite && std::isfinite(c[i]);
+        if (!(c[i] >= 0) || !std::isfinite(c[i])) c[i] = 0; // never a NaN or a negative in a picture
+    }
+    if (!finite) ren_.stats().nonfinite.fetch_add(1, std::memory_order_relaxed); // warned of
     return c;
 }
 

@@ -511,21 +511,32 @@ std::string header_text(const PictureHeader& header, int width, int height) {
     return h;
 }
 
-// Appends one encoded scanline to out; scan is 4*width bytes of scratch.
-void encode_scanline(const float* rgb, const uint8_t* sampled, int width, uint8_t* scan,
-                     std::string& out) {
+// Appends one encoded scanline to out; scan is 4*width bytes of scratch. Returns the pixels
+// written with a non-finite channel (encoded as 0).
+size_t encode_scanline(const float* rgb, const uint8_t* sampled, int width, uint8_t* scan,
+                       std::string& out) {
+    size_t nonfinite = 0;
     for (int x = 0; x < width; ++x) {
         uint8_t* p = &scan[4 * static_cast<size_t>(x)];
-        if (!sampled)
-            rgb_to_rgbe(rgb + 3 * x, p);
-        else if (sampled[x])
-            rgb_to_rgbe_sample(rgb + 3 * x, p);
-        else
+        if (sampled && !sampled[x]) {
             p[0] = p[1] = p[2] = p[3] = 0;
+            continue;
+        }
+        const float* v = rgb + 3 * x;
+        float c[3] = {v[0], v[1], v[2]};
+        if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2])) {
+            ++nonfinite;
+            for (float& f : c)
+                if (!std::isfinite(f)) f = 0.0f;
+        }
+        if (!sampled)
+            rgb_to_rgbe(c, p);
+        else
+            rgb_to_rgbe_sample(c, p);
     }
     if (width < kMinElen || width > kMaxElen) {
         out.append(reinterpret_cast<const char*>(scan), 4 * static_cast<size_t>(width));
-        return;
+        return nonfinite;
     }
     out.push_back(2);
     out.push_back(2);
@@ -533,7 +544,17 @@ void encode_scanline(const float* rgb, const uint8_t* sampled, int width, uint8_
     out.push_back(static_cast<char>(width & 255));
     for (int c = 0; c < 4; ++c)
         encode_plane(scan, width, c, out);
+    return nonfinite;
 }
+
+} // namespace
+
+std::string nonfinite_warning(uint64_t n) {
+    return std::to_string(n) + " non-finite pixel" + (n == 1 ? "" : "s") +
+           " (NaN or infinite values) written as 0";
+}
+
+namespace {
 
 } // namespace
 
@@ -553,13 +574,13 @@ void PictureWriter::write_row(const float* rgb, const uint8_t* sampled) {
         throw Error(ErrorKind::Internal, "PictureWriter: more rows than the picture's height");
     std::string buf;
     buf.reserve(5 * static_cast<size_t>(width_) + 4);
-    encode_scanline(rgb, sampled, width_, scan_.data(), buf);
+    nonfinite_ += encode_scanline(rgb, sampled, width_, scan_.data(), buf);
     out_.write(buf.data(), static_cast<std::streamsize>(buf.size()));
     if (!out_) throw Error(ErrorKind::System, "picture write error");
     ++rows_;
 }
 
-void write_picture(std::ostream& out, const Picture& pic) {
+uint64_t write_picture(std::ostream& out, const Picture& pic) {
     const size_t npix = static_cast<size_t>(pic.width) * pic.height;
     if (pic.rgb.size() != 3 * npix)
         throw Error(ErrorKind::Internal, "write_picture: rgb size does not match the picture size");
@@ -600,6 +621,7 @@ void write_picture(std::ostream& out, const Picture& pic) {
     const int band = 64;
     std::vector<std::string> chunks(static_cast<size_t>((pic.height + band - 1) / band));
     std::atomic<size_t> next{0};
+    std::atomic<uint64_t> nonfinite{0};
     auto work = [&] {
         std::vector<uint8_t> scan(4 * static_cast<size_t>(pic.width));
         for (size_t c; (c = next++) < chunks.size();) {
@@ -607,7 +629,7 @@ void write_picture(std::ostream& out, const Picture& pic) {
             std::string& buf = chunks[c];
             buf.reserve(static_cast<size_t>(y1 - y0) * (4 * static_cast<size_t>(pic.width) + 4));
             for (int row = y0; row < y1; ++row)
-                encode_scanline(pic.px(0, row),
+                nonfinite += encode_scanline(pic.px(0, row),
                                 sparse ? &pic.sampled[static_cast<size_t>(row) * pic.width]
                                        : nullptr,
                                 pic.width, scan.data(), buf);
@@ -626,6 +648,7 @@ void write_picture(std::ostream& out, const Picture& pic) {
         out.write(c.data(), static_cast<std::streamsize>(c.size()));
     out.flush();
     if (!out) throw Error(ErrorKind::System, "picture write error");
+    return nonfinite.load();
 }
 
 void write_picture_file(const std::string& path, const Picture& pic) {

@@ -79,16 +79,23 @@ class PictureWriter {
   public:
     PictureWriter(std::ostream& out, const PictureHeader& header, int width, int height);
     // rgb: 3*width floats. sampled: nullptr for a full picture, else width flags (sparse picture).
+    // Non-finite values are written as 0 (so are negatives), and counted.
     void write_row(const float* rgb, const uint8_t* sampled = nullptr);
     int rows_written() const { return rows_; }
+    // Pixels written so far with a NaN or infinite channel, for the tool's warning.
+    uint64_t nonfinite() const { return nonfinite_; }
 
   private:
     std::ostream& out_;
     int width_, height_, rows_ = 0;
+    uint64_t nonfinite_ = 0;
     std::vector<uint8_t> scan_;
 };
 
-void write_picture(std::ostream& out, const Picture& pic);
+// Returns the pixels written with a NaN or infinite channel (as 0).
+uint64_t write_picture(std::ostream& out, const Picture& pic);
+// The warning a tool prints when a picture it wrote held such pixels: "N non-finite pixels ...".
+std::string nonfinite_warning(uint64_t n);
 // Writes to path through a temporary file renamed into place when complete.
 void write_picture_file(const std::string& path, const Picture& pic);
 

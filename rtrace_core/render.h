@@ -120,6 +120,8 @@ struct RenderStats {
     // Whether any primary ray met a surface or a distant source (set once, so threads do not
     // contend): a scene scaled or placed so that every ray misses it renders black.
     std::atomic<bool> primary_hit{false};
+    // Primary rays whose value came out NaN or infinite (set to 0; the tool warns, whatever -w).
+    std::atomic<uint64_t> nonfinite{0};
 };
 
 class Renderer {
@@ -146,7 +148,8 @@ class Renderer {
     // What the tool should warn of before rendering, as stock rpict does ("no light sources
     // found": nothing emits, and no glow lights the scene through the ambient calculation).
     std::vector<std::string> warnings() const;
-    // What it should warn of after rendering (no primary ray met the scene).
+    // What it should warn of after rendering (no primary ray met the scene). Pixels that came
+    // out non-finite are counted in stats().nonfinite.
     std::vector<std::string> render_warnings() const;
     bool has_transparency() const { return has_transparency_; }
 

@@ -484,3 +484,23 @@ TEST_CASE("PictureReader streams the rows read_picture reads, also of truncated 
     CHECK_THROWS_WITH(rt::PictureReader(flipped, "f.hdr"),
                       "f.hdr: scanlines not in the order qsrpict writes (-Y 2 +X 2)");
 }
+
+TEST_CASE("non-finite values are written as 0 and counted", "[picture]") {
+    Picture p = random_picture(16, 2, 5);
+    p.px(3, 0)[1] = std::nanf("");
+    p.px(4, 1)[0] = INFINITY;
+    p.px(4, 1)[2] = -INFINITY;
+    std::ostringstream os;
+    CHECK(rt::write_picture(os, p) == 2);
+    const Picture back = from_bytes(os.str());
+    CHECK(back.px(3, 0)[1] == 0.0f);
+    CHECK(back.px(3, 0)[0] == from_bytes(to_bytes(p)).px(3, 0)[0]); // the other channels kept
+    CHECK(back.px(4, 1)[0] == 0.0f);
+    CHECK(back.px(4, 1)[2] == 0.0f);
+    std::ostringstream rows;
+    rt::PictureWriter w(rows, {}, 16, 2);
+    w.write_row(p.px(0, 0));
+    w.write_row(p.px(0, 1));
+    CHECK(w.nonfinite() == 2);
+    CHECK(rt::nonfinite_warning(2) == "2 non-finite pixels (NaN or infinite values) written as 0");
+}
