@@ -492,11 +492,9 @@ TEST_CASE("non-finite values are written as 0 and counted", "[picture]") {
     p.px(4, 1)[2] = -INFINITY;
     std::ostringstream os;
     CHECK(rt::write_picture(os, p) == 2);
-    const Picture back = from_bytes(os.str());
-    CHECK(back.px(3, 0)[1] == 0.0f);
-    CHECK(back.px(3, 0)[0] == from_bytes(to_bytes(p)).px(3, 0)[0]); // the other channels kept
-    CHECK(back.px(4, 1)[0] == 0.0f);
-    CHECK(back.px(4, 1)[2] == 0.0f);
+    Picture zeroed = p; // the same picture with those channels 0: the same bytes
+    zeroed.px(3, 0)[1] = zeroed.px(4, 1)[0] = zeroed.px(4, 1)[2] = 0.0f;
+    CHECK(os.str() == to_bytes(zeroed));
     std::ostringstream rows;
     rt::PictureWriter w(rows, {}, 16, 2);
     w.write_row(p.px(0, 0));
