@@ -1,16 +1,5 @@
 # recon: nconv and the image metrics; the maths lives in the `recon` library the tests reach.
-# Debian 12's OpenImageIO CMake config lists /usr/include/opencv4, which is not installed (OIIO's
-# headers need none of it); drop it so that CMake accepts the imported target.
-get_target_property(_oiio_alias OpenImageIO::OpenImageIO ALIASED_TARGET)
-if(NOT _oiio_alias)
-  foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
-    get_target_property(_dirs OpenImageIO::OpenImageIO ${_prop})
-    if(_dirs)
-      list(FILTER _dirs EXCLUDE REGEX "opencv4")
-      set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${_prop} "${_dirs}")
-    endif()
-  endforeach()
-endif()
+# (rtrace_core/oiio/CMakeLists.txt makes OpenImageIO's imported target usable on Debian 12.)
 
 # The maths, free of OpenImageIO: everything it needs from OIIO goes through oiio_api(). Compiled
 # once, into both libraries below. The filter's inner loops are where nconv's time goes; -O3
@@ -18,17 +7,17 @@ endif()
 set_source_files_properties(filter.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 add_library(recon_objects OBJECT filter.cpp nconv.cpp image_io.cpp metrics.cpp flip.cpp sampling.cpp)
 target_include_directories(recon_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(recon_objects PUBLIC rtrace_core Threads::Threads)
+target_link_libraries(recon_objects PUBLIC qsr_selective rtrace_core Threads::Threads)
 
 # `recon`: the maths with OpenImageIO bound in directly (tests, imgcmp, sparsify).
 add_library(recon STATIC $<TARGET_OBJECTS:recon_objects> oiio_bridge.cpp oiio_direct.cpp)
 target_include_directories(recon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(recon PUBLIC rtrace_core OpenImageIO::OpenImageIO Threads::Threads)
+target_link_libraries(recon PUBLIC qsr_selective rtrace_core OpenImageIO::OpenImageIO Threads::Threads)
 
 # `recon_core`: the maths alone, for nconv, which binds OIIO lazily (tools/oiio_lazy.cpp).
 add_library(recon_core STATIC $<TARGET_OBJECTS:recon_objects>)
 target_include_directories(recon_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(recon_core PUBLIC rtrace_core Threads::Threads)
+target_link_libraries(recon_core PUBLIC qsr_selective rtrace_core Threads::Threads)
 
 # The same binding as a module that nconv loads only when a run needs it: loading OIIO's
 # libraries costs ~0.2 s, ten times nconv's whole budget for a 512x512 picture.

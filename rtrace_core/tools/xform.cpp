@@ -2,27 +2,29 @@
 #include "rtrace_core/error.h"
 #include "rtrace_core/scene_lexer.h"
 #include "rtrace_core/scene_tools.h"
+#include "rtrace_core/tool_main.h"
 
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
 
-int main(int argc, char** argv) {
-    std::vector<std::string> av(argv, argv + argc);
+namespace {
+
+int run(int argc, char** argv) {
     try {
-        rt::xform(av, nullptr, std::cout, rt::executable_dir()); // written as it goes
-    } catch (const rt::Error& e) {
+        // Written as it goes: an endless array into head ends when head does.
+        rt::xform(std::vector<std::string>(argv, argv + argc), nullptr, std::cout, rt::executable_dir());
+    } catch (const rt::Error&) {
         std::cout.flush(); // what it wrote before failing, as stock
-        std::fprintf(stderr, "xform: fatal - %s\n", rt::printable(e.what()).c_str());
-        return e.exit_code();
+        throw;
     }
     std::cout.flush();
-    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
-        std::fprintf(stderr, "xform: fatal - error writing standard output: %s\n", std::strerror(errno));
-        return 2;
-    }
+    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout))
+        throw rt::system_error("error writing standard output");
     return 0;
 }
+
+} // namespace
+
+int main(int argc, char** argv) { return rt::tool_main("xform", run, argc, argv); }

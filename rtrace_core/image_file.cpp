@@ -1,18 +1,19 @@
-// guide.cpp: guide images: Radiance and PNM read and written here, other formats through the
-// qsr_oiio module (rtrace_core/oiio), opened with dlopen only when such a file comes along, so that
-// no tool pays OpenImageIO's start-up unless it reads or writes such a format.
-#include "rtrace_core/guide.h"
+// image_file.cpp: pictures of any format as one plane of values, and images written in any format:
+// Radiance and PNM here, other formats through the qsr_oiio module (rtrace_core/oiio), opened only
+// when such a file comes along, so that no tool pays OpenImageIO's start-up unless it needs it.
+#include "rtrace_core/image_file.h"
 
 #include "rtrace_core/error.h"
 #include "rtrace_core/oiio/oiio_module.h"
+#include "rtrace_core/output_file.h"
 #include "rtrace_core/picture.h"
+#include "rtrace_core/plugin.h"
 #include "rtrace_core/scene_lexer.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <dlfcn.h>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -48,22 +49,16 @@ const OiioModule& oiio() {
     std::call_once(once, [] {
         // Next to the executable (an installed layout and the build's bin/), else where it was built.
         std::string tried;
-        void* h = nullptr;
-        for (const std::string& p : {executable_dir() + "/libqsr_oiio.so", std::string(QSR_OIIO_MODULE)}) {
-            h = dlopen(p.c_str(), RTLD_NOW | RTLD_LOCAL);
-            if (h) break;
-            const char* e = dlerror();
-            tried += (tried.empty() ? "" : "; ") + std::string(e ? e : p);
-        }
+        void* h = open_plugin({executable_dir() + "/libqsr_oiio.so", std::string(QSR_OIIO_MODULE)}, tried);
         if (!h) {
             m.error = "OpenImageIO module not found (" + tried + ")";
             return;
         }
-        auto abi = reinterpret_cast<decltype(&qsr_oiio_abi)>(dlsym(h, "qsr_oiio_abi"));
-        m.read = reinterpret_cast<decltype(m.read)>(dlsym(h, "qsr_oiio_read"));
-        m.free = reinterpret_cast<decltype(m.free)>(dlsym(h, "qsr_oiio_free"));
-        m.writable = reinterpret_cast<decltype(m.writable)>(dlsym(h, "qsr_oiio_writable"));
-        m.write = reinterpret_cast<decltype(m.write)>(dlsym(h, "qsr_oiio_write"));
+        auto abi = reinterpret_cast<decltype(&qsr_oiio_abi)>(plugin_symbol(h, "qsr_oiio_abi"));
+        m.read = reinterpret_cast<decltype(m.read)>(plugin_symbol(h, "qsr_oiio_read"));
+        m.free = reinterpret_cast<decltype(m.free)>(plugin_symbol(h, "qsr_oiio_free"));
+        m.writable = reinterpret_cast<decltype(m.writable)>(plugin_symbol(h, "qsr_oiio_writable"));
+        m.write = reinterpret_cast<decltype(m.write)>(plugin_symbol(h, "qsr_oiio_write"));
         if (!abi || abi() != QSR_OIIO_ABI || !m.read || !m.free || !m.writable || !m.write) {
             m = OiioModule{};
             m.error = "OpenImageIO module is of another version";
@@ -242,12 +237,33 @@ void write_native(Native kind, const std::string& path, int w, int h, int nch, c
     if (!out) throw system_error(path + ": cannot write image");
 }
 
+// Writes tmp through the qsr_oiio module in the format path's name asks for.
+void write_with_oiio(const std::string& path, const std::string& tmp, int width, int height,
+                     int channels, const float* data, PixelType type, int alpha,
+                     const ImageMeta& meta) {
+    const OiioModule& m = need_oiio(path);
+    const int t = type == PixelType::UInt8    ? QSR_PIXEL_UINT8
+                  : type == PixelType::UInt16 ? QSR_PIXEL_UINT16
+                  : type == PixelType::Float  ? QSR_PIXEL_FLOAT
+                                              : QSR_PIXEL_AUTO;
+    std::vector<const char*> names, attrs;
+    for (const std::string& n : meta.channel_names)
+        names.push_back(n.c_str());
+    for (const auto& a : meta.attributes)
+        attrs.insert(attrs.end(), {a.first.c_str(), a.second.c_str()});
+    attrs.push_back(nullptr);
+    QsrImageMeta q{names.empty() ? nullptr : names.data(), attrs.data(),
+                   static_cast<float>(meta.pixel_aspect)};
+    char err[512] = "";
+    if (m.write(tmp.c_str(), width, height, channels, data, t, alpha, &q, err, sizeof err) != 0)
+        throw Error(ErrorKind::System, path + ": cannot write image (" + err + ")");
+}
+
 } // namespace
 
-Guide read_guide(const std::string& path) {
-    struct stat st;
-    if (::stat(path.c_str(), &st) != 0) throw system_error(path + ": cannot open guide");
-    Guide g;
+ImagePlane read_image_plane(const std::string& path, const std::string& what) {
+    if (!file_exists(path)) throw system_error(path + ": cannot open " + what);
+    ImagePlane g;
     if (is_radiance(path)) {
         Picture p = read_picture_file(path);
         g.width = p.width, g.height = p.height;
@@ -262,7 +278,7 @@ Guide read_guide(const std::string& path) {
         QsrImage q{};
         char err[512] = "";
         if (m.read(path.c_str(), &q, err, sizeof err) != 0)
-            throw Error(ErrorKind::User, path + ": cannot read guide" + (*err ? std::string(" (") + err + ")" : ""));
+            throw Error(ErrorKind::User, path + ": cannot read " + what + (*err ? std::string(" (") + err + ")" : ""));
         img.width = q.width, img.height = q.height, img.channels = q.nchannels;
         img.data.assign(q.data, q.data + static_cast<size_t>(q.width) * q.height * q.nchannels);
         m.free(&q);
@@ -283,6 +299,13 @@ Guide read_guide(const std::string& path) {
     return g;
 }
 
+void write_oiio_image(const std::string& path, int width, int height, int channels,
+                      const float* data, PixelType type, const ImageMeta& meta) {
+    OutputFile file(path);
+    write_with_oiio(path, file.temp_path(), width, height, channels, data, type, -1, meta);
+    file.commit();
+}
+
 void check_image_name(const std::string& path) {
     if (native_writer(path) != Native::None) return;
     const OiioModule& m = need_oiio(path);
@@ -292,38 +315,20 @@ void check_image_name(const std::string& path) {
 
 void write_image_file(const std::string& path, int width, int height, int channels,
                       const std::vector<float>& data, const std::string& software, PixelType type, int alpha) {
-    struct stat st;
-    if (::stat(path.c_str(), &st) == 0) throw Error(ErrorKind::User, path + ": exists (never overwritten)");
+    if (file_exists(path)) throw Error(ErrorKind::User, path + ": exists (never overwritten)");
     if (data.size() != static_cast<size_t>(width) * height * channels)
         throw Error(ErrorKind::Internal, path + ": image data of the wrong size");
-    // The temporary keeps the extension: the format goes by it.
-    const size_t slash = path.find_last_of('/');
-    const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
-    const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-    const std::string tmp = dir + ".tmp-" + std::to_string(getpid()) + "-" + base;
+    OutputFile file(path); // the temporary keeps the extension: the format goes by it
+    const std::string& tmp = file.temp_path();
     const Native kind = native_writer(path);
-    try {
-        if (kind != Native::None) {
-            write_native(kind, tmp, width, height, channels, data, software, type);
-        } else {
-            const OiioModule& m = need_oiio(path);
-            const int t = type == PixelType::UInt8 ? QSR_PIXEL_UINT8 : type == PixelType::UInt16 ? QSR_PIXEL_UINT16
-                          : type == PixelType::Float ? QSR_PIXEL_FLOAT : QSR_PIXEL_AUTO;
-            char err[512] = "";
-            if (m.write(tmp.c_str(), width, height, channels, data.data(), t, alpha, software.c_str(), err, sizeof err) != 0)
-                throw Error(ErrorKind::System, path + ": cannot write image (" + err + ")");
-        }
-    } catch (...) {
-        std::remove(tmp.c_str());
-        throw;
+    if (kind != Native::None) {
+        write_native(kind, tmp, width, height, channels, data, software, type);
+    } else {
+        ImageMeta meta;
+        if (!software.empty()) meta.attributes.push_back({"Software", software});
+        write_with_oiio(path, tmp, width, height, channels, data.data(), type, alpha, meta);
     }
-    // link() fails where the target appeared meanwhile: still never a clobber.
-    if (::link(tmp.c_str(), path.c_str()) != 0) {
-        Error e = system_error(path + ": cannot write image");
-        std::remove(tmp.c_str());
-        throw e;
-    }
-    std::remove(tmp.c_str());
+    file.commit(false); // a file that appeared meanwhile is still never replaced
 }
 
 } // namespace rt
