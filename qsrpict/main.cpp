@@ -46,12 +46,6 @@ void open_error_file(const Options& o) {
         throw rt::system_error("cannot open error file \"" + o.error_file + "\"");
 }
 
-// The rows of the picture being recovered that are already done, copied as they were.
-void write_recovered_rows(rt::PictureWriter& writer, const rt::Picture& old, int first_row) {
-    for (int r = 0; r < first_row; ++r)
-        writer.write_row(old.px(0, r), old.sampled.empty() ? nullptr : &old.sampled[static_cast<size_t>(r) * old.width]);
-}
-
 void warn(const Options& o, const std::vector<std::string>& warnings) {
     if (o.warnings)
         for (auto& w : warnings) std::fprintf(stderr, "%s: warning - %s\n", kTool, w.c_str());
@@ -89,14 +83,14 @@ int run(int argc, char** argv) {
     Options o = parse(rt::expand_option_args(argc, argv), done);
     if (done) return 0;
     open_error_file(o);
+    Recovery recovery; // -r, -ro: the picture's view and size are the render's (as rpict)
+    recovery.open(o);
     check_options(o); // the options against each other, the scene files and the outputs
     const PictureSize size = picture_size(o);
     const int xres = size.xres, yres = size.yres;
     const bool external = o.external(); // another renderer traces (-Er, -Ec): no scene is read
     std::unique_ptr<qsr::Stage> stage;  // the selective stage: reads the guide
     if (o.selective()) stage = std::make_unique<qsr::Stage>(o.sel, xres, yres);
-    rt::Picture old; // recovery: the finished scanlines of an interrupted picture are kept
-    const int first_row = read_recovered(o, xres, yres, old);
 
     const rt::Scene scene = read_scenes(o);
     rt::Renderer ren(scene, o.render);
@@ -127,13 +121,13 @@ int run(int argc, char** argv) {
     }
     const std::vector<float> colours = o.colours_in.empty() ? std::vector<float>() : read_colours(o, *plan);
 
-    rt::PictureHeader header = picture_header(o, old, size.pa, plan, anchored);
+    rt::PictureHeader header = picture_header(o, recovery.head(), size.pa, plan, anchored);
     StatsLine stats; // a fresh selective picture gets its rays and time in the header when done
     if (stage && o.recover.empty()) stats.reserve(o, header);
     PictureOutput out(o);
     std::ios::sync_with_stdio(false);
     rt::PictureWriter writer(out.stream(), header, xres, yres);
-    write_recovered_rows(writer, old, first_row);
+    const int first_row = recovery.copy_rows(writer); // the rows done, as they were
     out.stream().flush();
     if (plan && !corners) qsr::write_plan_pictures(o.sel, *plan, o.command_line);
 

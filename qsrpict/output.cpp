@@ -2,6 +2,7 @@
 #include "qsrpict/output.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/view.h"
 #include "selective/external.h"
 #include "selective/plan_pictures.h"
 
@@ -50,17 +51,48 @@ void PictureOutput::commit() {
     }
 }
 
-int read_recovered(const Options& o, int xres, int yres, rt::Picture& old) {
-    if (o.recover.empty()) return 0;
-    old = rt::read_picture_file(o.recover, true);
-    if (old.width != xres || old.height != yres)
-        usage_error(std::string(kTool) + ": " + o.recover + ": picture is " + std::to_string(old.width) + "x" +
-                    std::to_string(old.height) + ", this render is " + std::to_string(xres) + "x" +
-                    std::to_string(yres));
-    if (o.selective() && old.header.is_sparse() != (o.sel.mode == qsr::Mode::Quadtree))
+void Recovery::open(Options& o) {
+    if (o.recover.empty()) return;
+    const std::string flag = o.recover_in_place ? "-ro " : "-r ";
+    in_.open(o.recover, std::ios::binary);
+    if (!in_) throw rt::system_error(std::string(kTool) + ": " + o.recover + ": cannot open");
+    reader_ = std::make_unique<rt::PictureReader>(in_, o.recover);
+    head_.header = reader_->header();
+    head_.width = reader_->width();
+    head_.height = reader_->height();
+    if (!o.selective() && head_.header.is_sparse())
+        usage_error(std::string(kTool) + ": " + flag + o.recover +
+                    ": a sparse sample picture (SAMPLED_PIXELS=): recover it with the -E options that made it");
+    if (o.selective() && head_.header.is_sparse() != (o.sel.mode == qsr::Mode::Quadtree))
         usage_error(std::string(kTool) + ": " + o.recover + ": not a picture of the " +
                     qsr::mode_name(o.sel.mode) + " mode");
-    return old.rows_read;
+    const std::string pv_text = head_.header.view();
+    if (!pv_text.empty()) {
+        rt::View pv;
+        rt::parse_view_string(pv, pv_text, o.recover);
+        // The command line's own view where it is the picture's (its numbers in full).
+        if (o.pic.view.str() != pv.str()) {
+            if (o.pic.view.str() != rt::View().str())
+                usage_error(std::string(kTool) + ": " + flag + o.recover +
+                            ": the picture was rendered with another view (VIEW=" + pv.str() +
+                            "); give no view options to recover it, or that view");
+            o.pic.view = pv;
+        }
+    }
+    o.pic.xres = head_.width;
+    o.pic.yres = head_.height;
+    o.pic.pa = 0; // the resolution as it is
+}
+
+int Recovery::copy_rows(rt::PictureWriter& writer) {
+    if (!reader_) return 0;
+    const int w = head_.width;
+    std::vector<float> rgb(3 * static_cast<size_t>(w));
+    std::vector<uint8_t> sampled(static_cast<size_t>(w));
+    const bool sparse = head_.header.is_sparse();
+    while (reader_->read_row(rgb.data(), sampled.data()))
+        writer.write_row(rgb.data(), sparse ? sampled.data() : nullptr);
+    return reader_->rows_read();
 }
 
 void write_rays(const Options& o, const qsr::Plan& plan) {

@@ -8,6 +8,7 @@
 #include "selective/plan.h"
 
 #include <fstream>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -36,9 +37,26 @@ class PictureOutput {
     std::ostream* out_;
 };
 
-// Reads the picture to recover (-r, -ro) into `old`, checked against this render, and returns
-// the first row still to render (0 without recovery).
-int read_recovered(const Options& o, int xres, int yres, rt::Picture& old);
+// The picture being recovered (-r, -ro), read a scanline at a time: its header first, its rows
+// as they are copied into the new picture, so that memory does not grow with its size.
+class Recovery {
+  public:
+    // Opens o.recover (nothing to do without -r or -ro). As rpict, the render takes its view and
+    // resolution from the picture: o.pic's view, size and pixel aspect are set from it; a view
+    // on the command line other than the picture's is a user error, and so is a sparse sample
+    // picture without -E, or one of another selective mode. Call before check_options().
+    void open(Options& o);
+    // The picture's header and size (no pixels); empty without recovery.
+    const rt::Picture& head() const { return head_; }
+    // Copies the rows the picture holds to the writer and returns how many (the first row still
+    // to render; 0 without recovery).
+    int copy_rows(rt::PictureWriter& writer);
+
+  private:
+    std::ifstream in_;
+    std::unique_ptr<rt::PictureReader> reader_;
+    rt::Picture head_;
+};
 
 // -Er: writes the plan's rays (to standard output for -), and the plan's pictures as a render
 // would.

@@ -4,7 +4,7 @@
 # they are read; a sparse sample picture is recovered only as one (with -E).
 set -u
 . "$(dirname "$0")/lib/qsrpict_test.sh"
-V="-vf cornell.vf -x 64 -y 48 -w-"
+V="-vf cornell.vf -x 48 -y 48 -w-"
 "$q" $V -o full.hdr cornell.rad || bad "the reference render failed"
 size=$(stat -c %s full.hdr)
 head -c $((size / 2)) full.hdr > part.hdr
@@ -26,7 +26,7 @@ out=$("$q" -vf cornell.vf -vp 1 2 3 -w- -r part.hdr -o rec4.hdr cornell.rad 2>&1
 "$q" -w- -ro part2.hdr cornell.rad 2> ro.err && cmp -s <(body full.hdr) <(body part2.hdr) &&
 	ok "-ro in place: the same pixels" || bad "-ro: $(cat ro.err)"
 # A sparse sample picture: only with the guide that made it.
-pgm 64 48 0 > guide.pgm
+pgm 48 48 0 > guide.pgm
 "$q" $V -E guide.pgm -o sparse.hdr cornell.rad || bad "the sparse render failed"
 ssize=$(stat -c %s sparse.hdr)
 head -c $((ssize * 2 / 3)) sparse.hdr > sparse_part.hdr
