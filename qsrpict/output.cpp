@@ -54,8 +54,7 @@ void PictureOutput::commit() {
 void Recovery::open(Options& o) {
     if (o.recover.empty()) return;
     const std::string flag = o.recover_in_place ? "-ro " : "-r ";
-    in_.open(o.recover, std::ios::binary);
-    if (!in_) throw rt::system_error(std::string(kTool) + ": " + o.recover + ": cannot open");
+    rt::open_picture_file(in_, o.recover);
     reader_ = std::make_unique<rt::PictureReader>(in_, o.recover);
     head_.header = reader_->header();
     head_.width = reader_->width();

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-
+#include <iostream>
 
 namespace rt::recon {
 
@@ -23,8 +23,8 @@ bool is_radiance_file(const std::string& path) {
 
 Image read_image(const std::string& path) {
     Image img;
-    if (is_radiance_file(path)) {
-        Picture p = read_picture_file(path);
+    if (path == "-" || is_radiance_file(path)) {
+        Picture p = path == "-" ? read_picture(std::cin, "standard input") : read_picture_file(path);
         img.width = p.width;
         img.height = p.height;
         img.hdr = true;

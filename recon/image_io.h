@@ -22,7 +22,8 @@ struct Image {
 // True when the file starts with a Radiance "#?" line.
 bool is_radiance_file(const std::string& path);
 // Reads any picture: Radiance pictures (divided by their EXPOSURE) or anything OIIO reads (the
-// first three channels; one channel is repeated). Throws rt::Error (User) naming the file.
+// first three channels; one channel is repeated); "-" reads a Radiance picture from standard
+// input. Throws rt::Error (User) naming the file.
 Image read_image(const std::string& path);
 
 // Whether a file name's format stores display values (8-bit PNG, JPEG, ...), so that linear

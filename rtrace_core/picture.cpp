@@ -10,6 +10,7 @@
 #include "rtrace_core/threads.h"
 
 #include <algorithm>
+#include <sys/stat.h>
 #include <atomic>
 #include <cctype>
 #include <cerrno>
@@ -485,9 +486,20 @@ bool PictureReader::read_row(float* rgb, uint8_t* sampled) {
     return true;
 }
 
-Picture read_picture_file(const std::string& path, bool allow_truncated) {
-    std::ifstream in(path, std::ios::binary);
+void open_picture_file(std::ifstream& in, const std::string& path) {
+    // A folder opens as a stream on Linux and fails at the first read: the system's reason.
+    struct stat st;
+    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+        errno = EISDIR;
+        throw system_error(path + ": cannot read");
+    }
+    in.open(path, std::ios::binary);
     if (!in) throw system_error(path + ": cannot open");
+}
+
+Picture read_picture_file(const std::string& path, bool allow_truncated) {
+    std::ifstream in;
+    open_picture_file(in, path);
     return read_picture(in, path, allow_truncated);
 }
 
@@ -550,6 +562,20 @@ size_t encode_scanline(const float* rgb, const uint8_t* sampled, int width, uint
 }
 
 } // namespace
+
+uint64_t zero_nonfinite(Picture& pic) {
+    uint64_t n = 0;
+    for (size_t i = 0; i + 2 < pic.rgb.size(); i += 3) {
+        bool bad = false;
+        for (size_t c = i; c < i + 3; ++c)
+            if (!std::isfinite(pic.rgb[c])) {
+                pic.rgb[c] = 0.0f;
+                bad = true;
+            }
+        n += bad;
+    }
+    return n;
+}
 
 std::string nonfinite_warning(uint64_t n) {
     return std::to_string(n) + " non-finite pixel" + (n == 1 ? "" : "s") +

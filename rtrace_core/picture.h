@@ -1,6 +1,7 @@
 // picture.h: Radiance RGBE pictures (header, resolution string, RLE scanlines) and the sparse sample picture.
 #pragma once
 #include <cstdint>
+#include <fstream>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -48,6 +49,9 @@ void rgb_to_rgbe_sample(const float rgb[3], uint8_t out[4]);
 // Any resolution string orientation is accepted and the result is stored top-down, left-right.
 Picture read_picture(std::istream& in, const std::string& name, bool allow_truncated = false);
 Picture read_picture_file(const std::string& path, bool allow_truncated = false);
+// Opens a picture file for reading; a system error (exit 2) where it cannot be read (missing,
+// unreadable, a folder).
+void open_picture_file(std::ifstream& in, const std::string& path);
 
 // Reads a picture a scanline at a time, in the memory of a few scanlines whatever its size (the
 // recovery of an interrupted render): the header and size first, then rows from the top. Only
@@ -96,6 +100,9 @@ class PictureWriter {
 uint64_t write_picture(std::ostream& out, const Picture& pic);
 // The warning a tool prints when a picture it wrote held such pixels: "N non-finite pixels ...".
 std::string nonfinite_warning(uint64_t n);
+// Sets the NaN and infinite channels of a picture to 0 and returns the pixels that had one (for
+// a writer that does not count them itself, such as an OpenEXR one).
+uint64_t zero_nonfinite(Picture& pic);
 // Writes to path through a temporary file renamed into place when complete.
 void write_picture_file(const std::string& path, const Picture& pic);
 

@@ -22,6 +22,8 @@ class Stage {
     Stage(const SelectiveOptions& o, int xres, int yres);
 
     const SelectiveOptions& options() const { return o_; }
+    // Guide values that were NaN or infinite, read as 0 (no edge): the tool warns of them.
+    size_t guide_nonfinite() const { return guide_.nonfinite; }
     bool corners() const { return o_.mode == Mode::Corners; }
     Plan& plan() { return plan_; }
     const Plan& plan() const { return plan_; }

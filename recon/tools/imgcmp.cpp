@@ -7,6 +7,7 @@
 #include "rtrace_core/output_file.h"
 #include "rtrace_core/tool_main.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -21,6 +22,7 @@ struct Options {
     bool json = false;
     std::string map; // per-pixel FLIP error image
     bool overwrite = false;
+    bool ignore_nonfinite = false; // -if: NaN and infinite values read as 0
     std::string reference;
     std::vector<std::string> tests;
 };
@@ -28,7 +30,7 @@ struct Options {
 [[noreturn]] void usage_error(const std::string& what) {
     throw rt::user_error(what +
                          " (usage: imgcmp [-j][-ppd n][-ft t][-e stops][-yl cd/m2][-yf deg]"
-                         "[-nf][-ny][-n threads][-E map.ext [-ow]] reference test [test ...])");
+                         "[-nf][-ny][-if][-n threads][-E map.ext [-ow]] reference test [test ...]; - is standard input)");
 }
 
 Options parse(const std::vector<std::string>& a) {
@@ -61,6 +63,8 @@ Options parse(const std::vector<std::string>& a) {
             o.m.flip = false;
         else if (s == "-ny")
             o.m.yee = false;
+        else if (s == "-if")
+            o.ignore_nonfinite = true;
         else if (s == "-E")
             o.map = rt::arg_value(a, i++);
         else if (s.size() > 1 && s[0] == '-')
@@ -71,6 +75,7 @@ Options parse(const std::vector<std::string>& a) {
     if (files.size() < 2) usage_error("need a reference and at least one test picture");
     if (!(o.m.ppd > 0)) usage_error("-ppd must be positive");
     if (o.m.threads < 0) usage_error("-n must not be negative");
+    if (std::count(files.begin(), files.end(), "-") > 1) usage_error("standard input (-) can be read once only");
     o.reference = files[0];
     o.tests.assign(files.begin() + 1, files.end());
     if (!o.map.empty() && o.tests.size() != 1) usage_error("-E needs exactly one test picture");
@@ -102,9 +107,29 @@ std::string json_number(double v) {
     return buf;
 }
 
+// NaN and infinite values: every metric would be NaN. Counted and warned of; a failure of the
+// picture unless -if reads them as 0.
+bool finite_or_ignored(const Options& o, const std::string& name, rt::recon::Image& img) {
+    const size_t n = rt::recon::count_nonfinite(img);
+    if (n == 0) return true;
+    size_t pixels = 0;
+    for (size_t i = 0; i < img.rgb.size(); i += 3)
+        pixels += !(std::isfinite(img.rgb[i]) && std::isfinite(img.rgb[i + 1]) && std::isfinite(img.rgb[i + 2]));
+    const std::string what = name + ": " + std::to_string(pixels) + " non-finite pixel" + (pixels == 1 ? "" : "s") +
+                             " (NaN or infinite values)";
+    if (!o.ignore_nonfinite) {
+        std::fprintf(stderr, "%s: warning - %s: no metrics (-if reads them as 0)\n", kTool, rt::printable(what).c_str());
+        return false;
+    }
+    std::fprintf(stderr, "%s: warning - %s read as 0\n", kTool, rt::printable(what).c_str());
+    rt::recon::zero_nonfinite(img);
+    return true;
+}
+
 int run(const std::vector<std::string>& args) {
     Options o = parse(args);
     rt::recon::Image ref = rt::recon::read_image(o.reference);
+    if (!finite_or_ignored(o, o.reference, ref)) return 1;
     struct Row {
         std::string name;
         rt::recon::Metrics m;
@@ -114,6 +139,10 @@ int run(const std::vector<std::string>& args) {
     for (const auto& t : o.tests) {
         try {
             rt::recon::Image img = rt::recon::read_image(t);
+            if (!finite_or_ignored(o, t, img)) {
+                ++failures;
+                continue;
+            }
             std::vector<float> map;
             rt::recon::Metrics m;
             try {

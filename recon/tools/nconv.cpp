@@ -185,6 +185,8 @@ int run(const std::vector<std::string>& args) {
     const auto t2 = Clock::now();
     const std::string command = rt::join_args(args);
     out.header.lines.push_back(command);
+    if (const uint64_t bad = rt::zero_nonfinite(out)) // never a NaN in a picture, whatever the format
+        std::fprintf(stderr, "%s: warning - %s\n", kTool, rt::nonfinite_warning(bad).c_str());
     if (o.output.empty()) {
         std::ios::sync_with_stdio(false);
         rt::write_picture(std::cout, out);

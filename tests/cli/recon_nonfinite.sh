@@ -19,6 +19,11 @@ bad[4] = float('nan')   # pixel 1, green
 bad[10] = float('inf')  # pixel 3, red
 bad[11] = float('nan')  # pixel 3, blue
 pfm('nan.pfm', bad)
+w, h = 8, 8
+g = [0.0] * (w * h * 3)
+g[0] = g[1] = g[2] = float('nan')
+g[30] = g[31] = g[32] = float('inf')
+pfm('guide.pfm', g)
 PY
 ic="$bin/imgcmp"
 out=$("$ic" -nf -ny ref.pfm nan.pfm 2>&1); rc=$?
@@ -38,6 +43,10 @@ out=$("$ic" -nf -ny nan.pfm ref.pfm 2>&1); rc=$?
 [ $rc -eq 0 ] && [ "$(tail -n 1 stdin.txt | awk '{print $2}')" = 0 ] && ok "imgcmp - reads the reference from standard input" ||
 	bad "imgcmp -: rc $rc: $(cat stdin.txt)"
 "$ic" -nf -ny a.hdr - < a.hdr > stdin2.txt && grep -q '^- ' stdin2.txt && ok "and a test picture" || bad "imgcmp a -: $(cat stdin2.txt)"
+# A guide: NaN and infinite values read as no edge, and said so.
+"$q" -vf cornell.vf -x 8 -y 8 -E guide.pfm cornell.rad > g.hdr 2> g.err; rc=$?
+[ $rc -eq 0 ] && grep -qx 'qsrpict: warning - guide.pfm: 2 non-finite guide values (NaN or infinite) read as 0, no edge there' g.err &&
+	ok "a guide's non-finite values: warned of" || bad "guide: rc $rc: $(cat g.err)"
 # nconv on a folder.
 mkdir folder
 out=$("$bin/nconv" folder 2>&1 >/dev/null); rc=$?
