@@ -93,7 +93,7 @@ int run(int argc, char** argv) {
     if (o.selective()) stage = std::make_unique<qsr::Stage>(o.sel, xres, yres);
     if (stage && stage->guide_nonfinite())
         warn(o, {o.sel.guide + ": " + std::to_string(stage->guide_nonfinite()) +
-                 " non-finite guide values (NaN or infinite) read as 0, no edge there"});
+                 " non-finite guide pixels (NaN or infinite) read as 0, no edge there"});
 
     const rt::Scene scene = read_scenes(o);
     rt::Renderer ren(scene, o.render);

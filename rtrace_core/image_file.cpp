@@ -292,8 +292,14 @@ ImagePlane read_image_plane(const std::string& path, const std::string& what) {
     g.v.resize(static_cast<size_t>(g.width) * g.height);
     for (size_t i = 0; i < g.v.size(); ++i) {
         float v = -INFINITY;
+        bool finite = true;
         for (int c = 0; c < img.channels; ++c)
-            if (img.colour[c]) v = std::max(v, clean(img.data[i * img.channels + c]));
+            if (img.colour[c]) {
+                const float x = img.data[i * img.channels + c];
+                finite = finite && std::isfinite(x);
+                v = std::max(v, std::isfinite(x) ? x : 0.0f);
+            }
+        g.nonfinite += !finite;
         g.v[i] = v;
     }
     return g;

@@ -12,6 +12,7 @@ namespace rt {
 struct ImagePlane {
     int width = 0, height = 0;
     std::vector<float> v; // width * height
+    size_t nonfinite = 0; // pixels with a NaN or infinite value in the file, read as 0
 };
 
 // Reads a picture: Radiance pictures (any orientation) and the PNM family (PGM, PPM: ASCII or

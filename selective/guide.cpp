@@ -1,7 +1,6 @@
 // guide.cpp: guide images: any picture read as one value per pixel (image_file.h).
 #include "selective/guide.h"
 
-#include <cmath>
 #include <utility>
 
 namespace rt {
@@ -11,11 +10,7 @@ Guide read_guide(const std::string& path) {
     Guide g;
     g.width = p.width, g.height = p.height;
     g.v = std::move(p.v);
-    for (float& x : g.v)
-        if (!std::isfinite(x)) {
-            x = 0.0f;
-            ++g.nonfinite;
-        }
+    g.nonfinite = p.nonfinite;
     return g;
 }
 

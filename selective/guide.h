@@ -13,12 +13,12 @@ namespace rt {
 struct Guide {
     int width = 0, height = 0;
     std::vector<float> v; // width * height
-    // Values that were NaN or infinite in the file: read as 0 (no edge), for the tool to warn of.
+    // Pixels that were NaN or infinite in the file: read as 0 (no edge), for the tool to warn of.
     size_t nonfinite = 0;
     float at(int x, int row) const { return v[static_cast<size_t>(row) * width + x]; }
 };
 
-// Reads a guide: any picture as read_image_plane reads it; non-finite values become 0 (counted in
+// Reads a guide: any picture as read_image_plane reads it (non-finite values as 0, counted in
 // nonfinite). Throws rt::Error naming the file.
 Guide read_guide(const std::string& path);
 

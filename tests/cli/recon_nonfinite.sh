@@ -45,7 +45,7 @@ out=$("$ic" -nf -ny nan.pfm ref.pfm 2>&1); rc=$?
 "$ic" -nf -ny a.hdr - < a.hdr > stdin2.txt && grep -q '^- ' stdin2.txt && ok "and a test picture" || bad "imgcmp a -: $(cat stdin2.txt)"
 # A guide: NaN and infinite values read as no edge, and said so.
 "$q" -vf cornell.vf -x 8 -y 8 -E guide.pfm cornell.rad > g.hdr 2> g.err; rc=$?
-[ $rc -eq 0 ] && grep -qx 'qsrpict: warning - guide.pfm: 2 non-finite guide values (NaN or infinite) read as 0, no edge there' g.err &&
+[ $rc -eq 0 ] && grep -qx 'qsrpict: warning - guide.pfm: 2 non-finite guide pixels (NaN or infinite) read as 0, no edge there' g.err &&
 	ok "a guide's non-finite values: warned of" || bad "guide: rc $rc: $(cat g.err)"
 # nconv on a folder.
 mkdir folder
