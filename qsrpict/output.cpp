@@ -32,11 +32,23 @@ PictureOutput::PictureOutput(const Options& o) : o_(o), out_(&std::cout) {
     }
 }
 
+PictureOutput::~PictureOutput() {
+    if (ended_) return;
+    // A render that failed (an error, out of memory): no half picture is left behind; the -o
+    // file was made by this run (O_EXCL), so it is this run's to remove.
+    file_.close();
+    if (o_.recover_in_place)
+        std::remove(tmp_path_.c_str());
+    else if (!o_.output.empty())
+        std::remove(o_.output.c_str());
+}
+
 void PictureOutput::close_file() {
     if (!o_.output.empty()) file_.close();
 }
 
 void PictureOutput::abandon() {
+    ended_ = true; // an interrupted -o picture stays, to be recovered
     if (o_.recover_in_place) {
         file_.close();
         std::remove(tmp_path_.c_str());
@@ -44,6 +56,7 @@ void PictureOutput::abandon() {
 }
 
 void PictureOutput::commit() {
+    ended_ = true;
     if (o_.recover_in_place) {
         file_.close();
         if (std::rename(tmp_path_.c_str(), o_.recover.c_str()) != 0)

@@ -22,6 +22,11 @@ void open_new_file(std::ofstream& f, const std::string& path, const std::string&
 class PictureOutput {
   public:
     explicit PictureOutput(const Options& o);
+    // Neither committed nor abandoned (the render failed): the -o file, or -ro's temporary one,
+    // is removed.
+    ~PictureOutput();
+    PictureOutput(const PictureOutput&) = delete;
+    PictureOutput& operator=(const PictureOutput&) = delete;
     std::ostream& stream() { return *out_; }
     // Closes the -o file (before its header is completed in place).
     void close_file();
@@ -35,6 +40,7 @@ class PictureOutput {
     std::ofstream file_;
     std::string tmp_path_;
     std::ostream* out_;
+    bool ended_ = false;
 };
 
 // The picture being recovered (-r, -ro), read a scanline at a time: its header first, its rows

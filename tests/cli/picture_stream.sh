@@ -18,4 +18,9 @@ for opts in "-ps 1" "-ps 4" "-ps 8" "-ab 1 -aa 0.3 -ad 16 -as 0"; do
 		bad "$opts: rc $rc, ${rows:-no} rows, $size bytes: $(tail -n 2 huge.err)"
 done
 rm -f huge.hdr
+# A band of a picture 20 million pixels wide does not fit the limit: out of memory, and no file.
+(ulimit -v 700000; exec timeout 120 "$q" -vf cornell.vf -x 20000000 -y 20000000 -n 2 -w- -o oom.hdr cornell.rad) 2> oom.err
+rc=$?
+[ $rc -eq 2 ] && grep -qx 'qsrpict: fatal - out of memory' oom.err && [ ! -e oom.hdr ] &&
+	ok "a run that fails leaves no output file" || bad "failed run: rc $rc, file $(ls oom.hdr 2>&1): $(cat oom.err)"
 exit $fail
