@@ -20,6 +20,11 @@ void AdaptivePlan::weights(const Cell& c, int x, int row, double w[4]) const {
 }
 
 void AdaptivePlan::fill_row(int row, const float* rgb, float* out) const {
+    const size_t W = static_cast<size_t>(width);
+    fill_row(row, [&](int r) { return rgb + 3 * static_cast<size_t>(r) * W; }, out);
+}
+
+void AdaptivePlan::fill_row(int row, const std::function<const float*(int)>& row_at, float* out) const {
     const int W = width;
     for (int x = 0; x < W; ++x) {
         const int32_t k = owner[static_cast<size_t>(row) * W + x];
@@ -27,10 +32,12 @@ void AdaptivePlan::fill_row(int row, const float* rgb, float* out) const {
         const Cell& c = cells[static_cast<size_t>(k)];
         double w[4];
         weights(c, x, row, w);
-        const float* c00 = &rgb[3 * (static_cast<size_t>(c.ra) * W + c.xa)];
-        const float* c10 = &rgb[3 * (static_cast<size_t>(c.ra) * W + c.xb)];
-        const float* c01 = &rgb[3 * (static_cast<size_t>(c.rb) * W + c.xa)];
-        const float* c11 = &rgb[3 * (static_cast<size_t>(c.rb) * W + c.xb)];
+        const float* top = row_at(c.ra);
+        const float* bottom = row_at(c.rb);
+        const float* c00 = &top[3 * static_cast<size_t>(c.xa)];
+        const float* c10 = &top[3 * static_cast<size_t>(c.xb)];
+        const float* c01 = &bottom[3 * static_cast<size_t>(c.xa)];
+        const float* c11 = &bottom[3 * static_cast<size_t>(c.xb)];
         for (int i = 0; i < 3; ++i)
             out[3 * x + i] = static_cast<float>(w[0] * c00[i] + w[1] * c10[i] + w[2] * c01[i] + w[3] * c11[i]);
     }

@@ -5,6 +5,7 @@
 #include "selective/guide.h"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace rt {
@@ -29,6 +30,8 @@ struct AdaptivePlan {
     // Interpolates the untraced pixels of picture row `row` (into out, 3 floats per pixel) from
     // their cells' corners in rgb (the whole picture, 3 floats per pixel, row 0 at the top).
     void fill_row(int row, const float* rgb, float* out) const;
+    // The same with the rows at hand only: row_at(r) gives picture row r (3 floats per pixel).
+    void fill_row(int row, const std::function<const float*(int)>& row_at, float* out) const;
 };
 
 AdaptivePlan adaptive_plan(const Guide& g, double threshold, int step = 4);

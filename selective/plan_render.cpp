@@ -4,6 +4,8 @@
 #include "selective/plan_render.h"
 
 #include <algorithm>
+#include <map>
+#include <mutex>
 
 namespace qsr {
 
@@ -11,17 +13,44 @@ namespace {
 
 int chunks_across(int width) { return (width + rt::kChunkWidth - 1) / rt::kChunkWidth; }
 
-// Traces one sample (told to the hook around it) into rgb, 3 floats per pixel of a width-W picture.
-void trace_sample(const rt::FrameRenderer& frame, const rt::Sample& s, bool first, int W, SampleHook* hook,
-                  std::vector<float>& rgb) {
+// Traces one sample (told to the hook around it) into px, its pixel's 3 floats.
+void trace_sample(const rt::FrameRenderer& frame, const rt::Sample& s, bool first, SampleHook* hook, float* px) {
     if (hook) hook->begin(s, first);
     const rt::Color c = frame.trace_point(s.px, s.py, s.seed);
     if (hook) hook->end();
-    float* px = &rgb[3 * (static_cast<size_t>(s.row) * W + s.x)];
     px[0] = static_cast<float>(c.r);
     px[1] = static_cast<float>(c.g);
     px[2] = static_cast<float>(c.b);
 }
+
+// Traces one sample into rgb, 3 floats per pixel of a width-W picture.
+void trace_sample(const rt::FrameRenderer& frame, const rt::Sample& s, bool first, int W, SampleHook* hook,
+                  std::vector<float>& rgb) {
+    trace_sample(frame, s, first, hook, &rgb[3 * (static_cast<size_t>(s.row) * W + s.x)]);
+}
+
+// The picture's rows while they are in flight: made when the first sample lands in one, dropped
+// once written out (and no longer a corner row of one still to write), so that memory holds the
+// units being traced, not the whole picture.
+class RowStore {
+  public:
+    explicit RowStore(int width) : width_(width) {}
+    float* row(int r) {
+        std::lock_guard<std::mutex> lk(mu_);
+        std::vector<float>& v = rows_[r];
+        if (v.empty()) v.assign(3 * static_cast<size_t>(width_), 0.0f);
+        return v.data(); // a map's nodes stay put while others come and go
+    }
+    void drop_below(int r) {
+        std::lock_guard<std::mutex> lk(mu_);
+        rows_.erase(rows_.begin(), rows_.lower_bound(r));
+    }
+
+  private:
+    int width_;
+    std::mutex mu_;
+    std::map<int, std::vector<float>> rows_;
+};
 
 } // namespace
 
@@ -43,9 +72,11 @@ void render_plan(const rt::FrameRenderer& frame, const Plan& plan, int threads, 
     // above, whose corner row the first rows may be interpolated from.
     size_t u0 = unit_of(plan, first_row);
     if (plan.needs_next() && u0 > 0) --u0;
-    std::vector<float> rgb(static_cast<size_t>(3) * W * H, 0.0f);
+    RowStore rows(W);
     const int waves = static_cast<int>(nu - u0), per_wave = chunks_across(W);
-    auto trace = [&](const rt::Sample& s, bool first) { trace_sample(frame, s, first, W, hook, rgb); };
+    auto trace = [&](const rt::Sample& s, bool first) {
+        trace_sample(frame, s, first, hook, rows.row(s.row) + 3 * static_cast<size_t>(s.x));
+    };
     // A chunk: its unit's samples in its span of columns, in the unit's order. Each pass traces
     // its own chunks, so the second sees everything the first made.
     auto chunk = [&](int w, int k, bool first_pass) {
@@ -61,13 +92,23 @@ void render_plan(const rt::FrameRenderer& frame, const Plan& plan, int threads, 
     if (!plan.unit_first.empty()) // the first pass: every unit's first samples, before any row is out
         frame.run_chunks(waves, per_wave, threads, [&](int w, int k) { chunk(w, k, true); }, nullptr, stop);
     const auto& ap = plan.adaptive;
+    auto row_at = [&](int r) -> const float* { return rows.row(r); };
     auto emit_unit = [&](size_t u) {
         for (int r = std::max(plan.unit_row[u], first_row); r < plan.unit_row[u + 1]; ++r) {
-            float* row = &rgb[3 * static_cast<size_t>(r) * W];
-            if (plan.interpolated()) ap.fill_row(r, rgb.data(), row);
+            float* row = rows.row(r);
+            if (plan.interpolated()) ap.fill_row(r, row_at, row);
             emit(r, row, plan.sparse() ? &plan.sampled[static_cast<size_t>(r) * W] : nullptr);
             if (progress) progress->rows_done.fetch_add(1);
         }
+        // What the next unit's interpolated pixels read is kept: its cells' top corner rows.
+        int keep = plan.unit_row[u + 1];
+        if (plan.interpolated() && u + 1 < nu)
+            for (int r = plan.unit_row[u + 1]; r < plan.unit_row[u + 2]; ++r)
+                for (int x = 0; x < W; ++x) {
+                    const int32_t k = ap.owner[static_cast<size_t>(r) * W + x];
+                    if (k >= 0) keep = std::min(keep, ap.cells[static_cast<size_t>(k)].ra);
+                }
+        rows.drop_below(keep);
     };
     // A unit's rows go out once it is traced; the adaptive mode's once the next is too.
     int done = 0;
