@@ -2,6 +2,7 @@
 #include "qsrpict/output.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/view.h"
 #include "selective/external.h"
 #include "selective/plan_pictures.h"
 
@@ -31,11 +32,23 @@ PictureOutput::PictureOutput(const Options& o) : o_(o), out_(&std::cout) {
     }
 }
 
+PictureOutput::~PictureOutput() {
+    if (ended_) return;
+    // A render that failed (an error, out of memory): no half picture is left behind; the -o
+    // file was made by this run (O_EXCL), so it is this run's to remove.
+    file_.close();
+    if (o_.recover_in_place)
+        std::remove(tmp_path_.c_str());
+    else if (!o_.output.empty())
+        std::remove(o_.output.c_str());
+}
+
 void PictureOutput::close_file() {
     if (!o_.output.empty()) file_.close();
 }
 
 void PictureOutput::abandon() {
+    ended_ = true; // an interrupted -o picture stays, to be recovered
     if (o_.recover_in_place) {
         file_.close();
         std::remove(tmp_path_.c_str());
@@ -43,6 +56,7 @@ void PictureOutput::abandon() {
 }
 
 void PictureOutput::commit() {
+    ended_ = true;
     if (o_.recover_in_place) {
         file_.close();
         if (std::rename(tmp_path_.c_str(), o_.recover.c_str()) != 0)
@@ -50,17 +64,47 @@ void PictureOutput::commit() {
     }
 }
 
-int read_recovered(const Options& o, int xres, int yres, rt::Picture& old) {
-    if (o.recover.empty()) return 0;
-    old = rt::read_picture_file(o.recover, true);
-    if (old.width != xres || old.height != yres)
-        usage_error(std::string(kTool) + ": " + o.recover + ": picture is " + std::to_string(old.width) + "x" +
-                    std::to_string(old.height) + ", this render is " + std::to_string(xres) + "x" +
-                    std::to_string(yres));
-    if (o.selective() && old.header.is_sparse() != (o.sel.mode == qsr::Mode::Quadtree))
+void Recovery::open(Options& o) {
+    if (o.recover.empty()) return;
+    const std::string flag = o.recover_in_place ? "-ro " : "-r ";
+    rt::open_picture_file(in_, o.recover);
+    reader_ = std::make_unique<rt::PictureReader>(in_, o.recover);
+    head_.header = reader_->header();
+    head_.width = reader_->width();
+    head_.height = reader_->height();
+    if (!o.selective() && head_.header.is_sparse())
+        usage_error(std::string(kTool) + ": " + flag + o.recover +
+                    ": a sparse sample picture (SAMPLED_PIXELS=): recover it with the -E options that made it");
+    if (o.selective() && head_.header.is_sparse() != (o.sel.mode == qsr::Mode::Quadtree))
         usage_error(std::string(kTool) + ": " + o.recover + ": not a picture of the " +
                     qsr::mode_name(o.sel.mode) + " mode");
-    return old.rows_read;
+    const std::string pv_text = head_.header.view();
+    if (!pv_text.empty()) {
+        rt::View pv;
+        rt::parse_view_string(pv, pv_text, o.recover);
+        // The command line's own view where it is the picture's (its numbers in full).
+        if (o.pic.view.str() != pv.str()) {
+            if (o.pic.view.str() != rt::View().str())
+                usage_error(std::string(kTool) + ": " + flag + o.recover +
+                            ": the picture was rendered with another view (VIEW=" + pv.str() +
+                            "); give no view options to recover it, or that view");
+            o.pic.view = pv;
+        }
+    }
+    o.pic.xres = head_.width;
+    o.pic.yres = head_.height;
+    o.pic.pa = 0; // the resolution as it is
+}
+
+int Recovery::copy_rows(rt::PictureWriter& writer) {
+    if (!reader_) return 0;
+    const int w = head_.width;
+    std::vector<float> rgb(3 * static_cast<size_t>(w));
+    std::vector<uint8_t> sampled(static_cast<size_t>(w));
+    const bool sparse = head_.header.is_sparse();
+    while (reader_->read_row(rgb.data(), sampled.data()))
+        writer.write_row(rgb.data(), sparse ? sampled.data() : nullptr);
+    return reader_->rows_read();
 }
 
 void write_rays(const Options& o, const qsr::Plan& plan) {

@@ -10,6 +10,7 @@
 #include "rtrace_core/threads.h"
 
 #include <algorithm>
+#include <sys/stat.h>
 #include <atomic>
 #include <cctype>
 #include <cerrno>
@@ -313,8 +314,10 @@ void rgb_to_rgbe_sample(const float rgb[3], uint8_t out[4]) {
 // ---------------------------------------------------------------------------------------------
 // Reading
 
-Picture read_picture(std::istream& in, const std::string& name, bool allow_truncated) {
-    Picture pic;
+namespace {
+
+// The header and the resolution string: into pic's header and size.
+Resolution read_head(std::istream& in, const std::string& name, Picture& pic) {
     // Header: line by line, up to the first empty line.
     std::string line;
     bool first = true;
@@ -374,8 +377,6 @@ Picture read_picture(std::istream& in, const std::string& name, bool allow_trunc
     }
     Resolution res;
     if (!parse_resolution(line, res)) throw user_error(name + ": bad resolution string");
-    if (static_cast<long long>(res.nmajor) * res.nminor > (1LL << 31))
-        throw user_error(name + ": picture too large");
     if (res.y_major) {
         pic.height = res.nmajor;
         pic.width = res.nminor;
@@ -383,6 +384,16 @@ Picture read_picture(std::istream& in, const std::string& name, bool allow_trunc
         pic.width = res.nmajor;
         pic.height = res.nminor;
     }
+    return res;
+}
+
+} // namespace
+
+Picture read_picture(std::istream& in, const std::string& name, bool allow_truncated) {
+    Picture pic;
+    const Resolution res = read_head(in, name, pic);
+    if (static_cast<long long>(res.nmajor) * res.nminor > (1LL << 31))
+        throw user_error(name + ": picture too large");
     const size_t npix = static_cast<size_t>(pic.width) * pic.height;
     std::vector<uint8_t> data = slurp(in);
     // Run-length data packs at most about 16 pixels per byte: a resolution far beyond what the data
@@ -428,9 +439,67 @@ Picture read_picture(std::istream& in, const std::string& name, bool allow_trunc
     return pic;
 }
 
-Picture read_picture_file(const std::string& path, bool allow_truncated) {
-    std::ifstream in(path, std::ios::binary);
+PictureReader::PictureReader(std::istream& in, const std::string& name) : in_(in), name_(name) {
+    Picture head;
+    const Resolution res = read_head(in, name, head);
+    if (!res.y_major || !res.major_dec || res.minor_dec)
+        throw user_error(name + ": scanlines not in the order qsrpict writes (-Y " +
+                         std::to_string(head.height) + " +X " + std::to_string(head.width) + ")");
+    header_ = std::move(head.header);
+    width_ = head.width;
+    height_ = head.height;
+    sparse_ = header_.is_sparse();
+    // The most bytes one scanline can take: new-style RLE, a count byte per 128 literal bytes in
+    // each of the four planes; old-style, four bytes a pixel.
+    max_scan_ = 4 + 4 * (static_cast<size_t>(width_) + width_ / 128 + 2);
+    scan_.resize(4 * static_cast<size_t>(width_));
+}
+
+bool PictureReader::read_row(float* rgb, uint8_t* sampled) {
+    if (rows_ >= height_) return false;
+    // Enough bytes in the buffer for any scanline, unless the file ends first.
+    if (buf_.size() - pos_ < max_scan_ && !eof_) {
+        buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(pos_));
+        pos_ = 0;
+        const size_t want = std::max(max_scan_, static_cast<size_t>(1) << 16);
+        while (buf_.size() < want && !eof_) {
+            const size_t have = buf_.size();
+            buf_.resize(want);
+            in_.read(reinterpret_cast<char*>(buf_.data() + have), static_cast<std::streamsize>(want - have));
+            buf_.resize(have + static_cast<size_t>(in_.gcount()));
+            if (!in_) eof_ = true;
+        }
+    }
+    Bytes bytes{buf_.data() + pos_, buf_.data() + buf_.size()};
+    const ScanResult r = read_scan(bytes, scan_.data(), width_);
+    if (r == ScanResult::Corrupt)
+        throw user_error(name_ + ": bad run-length data in scanline " + std::to_string(rows_));
+    if (r == ScanResult::Eof) return false; // truncated: the rows so far are what there is
+    pos_ = static_cast<size_t>(bytes.p - buf_.data());
+    for (int x = 0; x < width_; ++x) {
+        const uint8_t* p = &scan_[4 * static_cast<size_t>(x)];
+        const bool none = sparse_ && (p[0] | p[1] | p[2] | p[3]) == 0;
+        if (sampled) sampled[x] = !none;
+        rgbe_to_rgb(p, rgb + 3 * x);
+    }
+    ++rows_;
+    return true;
+}
+
+void open_picture_file(std::ifstream& in, const std::string& path) {
+    // A folder opens as a stream on Linux and fails at the first read: the system's reason.
+    struct stat st;
+    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+        errno = EISDIR;
+        throw system_error(path + ": cannot read");
+    }
+    in.open(path, std::ios::binary);
     if (!in) throw system_error(path + ": cannot open");
+}
+
+Picture read_picture_file(const std::string& path, bool allow_truncated) {
+    std::ifstream in;
+    open_picture_file(in, path);
     return read_picture(in, path, allow_truncated);
 }
 
@@ -456,21 +525,32 @@ std::string header_text(const PictureHeader& header, int width, int height) {
     return h;
 }
 
-// Appends one encoded scanline to out; scan is 4*width bytes of scratch.
-void encode_scanline(const float* rgb, const uint8_t* sampled, int width, uint8_t* scan,
-                     std::string& out) {
+// Appends one encoded scanline to out; scan is 4*width bytes of scratch. Returns the pixels
+// written with a non-finite channel (encoded as 0).
+size_t encode_scanline(const float* rgb, const uint8_t* sampled, int width, uint8_t* scan,
+                       std::string& out) {
+    size_t nonfinite = 0;
     for (int x = 0; x < width; ++x) {
         uint8_t* p = &scan[4 * static_cast<size_t>(x)];
-        if (!sampled)
-            rgb_to_rgbe(rgb + 3 * x, p);
-        else if (sampled[x])
-            rgb_to_rgbe_sample(rgb + 3 * x, p);
-        else
+        if (sampled && !sampled[x]) {
             p[0] = p[1] = p[2] = p[3] = 0;
+            continue;
+        }
+        const float* v = rgb + 3 * x;
+        float c[3] = {v[0], v[1], v[2]};
+        if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2])) {
+            ++nonfinite;
+            for (float& f : c)
+                if (!std::isfinite(f)) f = 0.0f;
+        }
+        if (!sampled)
+            rgb_to_rgbe(c, p);
+        else
+            rgb_to_rgbe_sample(c, p);
     }
     if (width < kMinElen || width > kMaxElen) {
         out.append(reinterpret_cast<const char*>(scan), 4 * static_cast<size_t>(width));
-        return;
+        return nonfinite;
     }
     out.push_back(2);
     out.push_back(2);
@@ -478,7 +558,31 @@ void encode_scanline(const float* rgb, const uint8_t* sampled, int width, uint8_
     out.push_back(static_cast<char>(width & 255));
     for (int c = 0; c < 4; ++c)
         encode_plane(scan, width, c, out);
+    return nonfinite;
 }
+
+} // namespace
+
+uint64_t zero_nonfinite(Picture& pic) {
+    uint64_t n = 0;
+    for (size_t i = 0; i + 2 < pic.rgb.size(); i += 3) {
+        bool bad = false;
+        for (size_t c = i; c < i + 3; ++c)
+            if (!std::isfinite(pic.rgb[c])) {
+                pic.rgb[c] = 0.0f;
+                bad = true;
+            }
+        n += bad;
+    }
+    return n;
+}
+
+std::string nonfinite_warning(uint64_t n) {
+    return std::to_string(n) + " non-finite pixel" + (n == 1 ? "" : "s") +
+           " (NaN or infinite values) written as 0";
+}
+
+namespace {
 
 } // namespace
 
@@ -498,13 +602,13 @@ void PictureWriter::write_row(const float* rgb, const uint8_t* sampled) {
         throw Error(ErrorKind::Internal, "PictureWriter: more rows than the picture's height");
     std::string buf;
     buf.reserve(5 * static_cast<size_t>(width_) + 4);
-    encode_scanline(rgb, sampled, width_, scan_.data(), buf);
+    nonfinite_ += encode_scanline(rgb, sampled, width_, scan_.data(), buf);
     out_.write(buf.data(), static_cast<std::streamsize>(buf.size()));
     if (!out_) throw Error(ErrorKind::System, "picture write error");
     ++rows_;
 }
 
-void write_picture(std::ostream& out, const Picture& pic) {
+uint64_t write_picture(std::ostream& out, const Picture& pic) {
     const size_t npix = static_cast<size_t>(pic.width) * pic.height;
     if (pic.rgb.size() != 3 * npix)
         throw Error(ErrorKind::Internal, "write_picture: rgb size does not match the picture size");
@@ -545,6 +649,7 @@ void write_picture(std::ostream& out, const Picture& pic) {
     const int band = 64;
     std::vector<std::string> chunks(static_cast<size_t>((pic.height + band - 1) / band));
     std::atomic<size_t> next{0};
+    std::atomic<uint64_t> nonfinite{0};
     auto work = [&] {
         std::vector<uint8_t> scan(4 * static_cast<size_t>(pic.width));
         for (size_t c; (c = next++) < chunks.size();) {
@@ -552,7 +657,7 @@ void write_picture(std::ostream& out, const Picture& pic) {
             std::string& buf = chunks[c];
             buf.reserve(static_cast<size_t>(y1 - y0) * (4 * static_cast<size_t>(pic.width) + 4));
             for (int row = y0; row < y1; ++row)
-                encode_scanline(pic.px(0, row),
+                nonfinite += encode_scanline(pic.px(0, row),
                                 sparse ? &pic.sampled[static_cast<size_t>(row) * pic.width]
                                        : nullptr,
                                 pic.width, scan.data(), buf);
@@ -563,6 +668,7 @@ void write_picture(std::ostream& out, const Picture& pic) {
         out.write(c.data(), static_cast<std::streamsize>(c.size()));
     out.flush();
     if (!out) throw Error(ErrorKind::System, "picture write error");
+    return nonfinite.load();
 }
 
 void write_picture_file(const std::string& path, const Picture& pic) {

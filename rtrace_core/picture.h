@@ -1,6 +1,7 @@
 // picture.h: Radiance RGBE pictures (header, resolution string, RLE scanlines) and the sparse sample picture.
 #pragma once
 #include <cstdint>
+#include <fstream>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -48,22 +49,60 @@ void rgb_to_rgbe_sample(const float rgb[3], uint8_t out[4]);
 // Any resolution string orientation is accepted and the result is stored top-down, left-right.
 Picture read_picture(std::istream& in, const std::string& name, bool allow_truncated = false);
 Picture read_picture_file(const std::string& path, bool allow_truncated = false);
+// Opens a picture file for reading; a system error (exit 2) where it cannot be read (missing,
+// unreadable, a folder).
+void open_picture_file(std::ifstream& in, const std::string& path);
+
+// Reads a picture a scanline at a time, in the memory of a few scanlines whatever its size (the
+// recovery of an interrupted render): the header and size first, then rows from the top. Only
+// the usual orientation ("-Y h +X w", as every qsr tool writes) is read. Throws rt::Error (User)
+// for a file that is not such a picture or holds corrupt run-length data.
+class PictureReader {
+  public:
+    PictureReader(std::istream& in, const std::string& name);
+    const PictureHeader& header() const { return header_; }
+    int width() const { return width_; }
+    int height() const { return height_; }
+    // The next row into rgb (3 * width floats) and, if not null, sampled (width flags: 0 for "no
+    // sample" in a sparse picture, else 1); false at the end or where the file stops (truncated).
+    bool read_row(float* rgb, uint8_t* sampled = nullptr);
+    int rows_read() const { return rows_; }
+
+  private:
+    std::istream& in_;
+    std::string name_;
+    PictureHeader header_;
+    int width_ = 0, height_ = 0, rows_ = 0;
+    bool sparse_ = false, eof_ = false;
+    size_t max_scan_ = 0, pos_ = 0;
+    std::vector<uint8_t> buf_, scan_;
+};
 
 // Streams a picture out scanline by scanline, top row first ("-Y h +X w"), new-style RLE.
 class PictureWriter {
   public:
     PictureWriter(std::ostream& out, const PictureHeader& header, int width, int height);
     // rgb: 3*width floats. sampled: nullptr for a full picture, else width flags (sparse picture).
+    // Non-finite values are written as 0 (so are negatives), and counted.
     void write_row(const float* rgb, const uint8_t* sampled = nullptr);
     int rows_written() const { return rows_; }
+    // Pixels written so far with a NaN or infinite channel, for the tool's warning.
+    uint64_t nonfinite() const { return nonfinite_; }
 
   private:
     std::ostream& out_;
     int width_, height_, rows_ = 0;
+    uint64_t nonfinite_ = 0;
     std::vector<uint8_t> scan_;
 };
 
-void write_picture(std::ostream& out, const Picture& pic);
+// Returns the pixels written with a NaN or infinite channel (as 0).
+uint64_t write_picture(std::ostream& out, const Picture& pic);
+// The warning a tool prints when a picture it wrote held such pixels: "N non-finite pixels ...".
+std::string nonfinite_warning(uint64_t n);
+// Sets the NaN and infinite channels of a picture to 0 and returns the pixels that had one (for
+// a writer that does not count them itself, such as an OpenEXR one).
+uint64_t zero_nonfinite(Picture& pic);
 // Writes to path through a temporary file renamed into place when complete.
 void write_picture_file(const std::string& path, const Picture& pic);
 

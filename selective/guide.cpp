@@ -10,6 +10,7 @@ Guide read_guide(const std::string& path) {
     Guide g;
     g.width = p.width, g.height = p.height;
     g.v = std::move(p.v);
+    g.nonfinite = p.nonfinite;
     return g;
 }
 

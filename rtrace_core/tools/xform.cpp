@@ -5,21 +5,23 @@
 #include "rtrace_core/tool_main.h"
 
 #include <cstdio>
+#include <iostream>
 #include <string>
 #include <vector>
 
 namespace {
 
 int run(int argc, char** argv) {
-    std::string out;
     try {
-        rt::xform(std::vector<std::string>(argv, argv + argc), nullptr, out, rt::executable_dir());
+        // Written as it goes: an endless array into head ends when head does.
+        rt::xform(std::vector<std::string>(argv, argv + argc), nullptr, std::cout, rt::executable_dir());
     } catch (const rt::Error&) {
-        std::fwrite(out.data(), 1, out.size(), stdout); // what it wrote before failing, as stock
-        std::fflush(stdout);
+        std::cout.flush(); // what it wrote before failing, as stock
         throw;
     }
-    rt::write_stdout(out);
+    std::cout.flush();
+    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout))
+        throw rt::system_error("error writing standard output");
     return 0;
 }
 
