@@ -280,12 +280,6 @@ int run(int argc, char** argv) {
         if (f == "-" || external) continue;
         std::ifstream in(f, std::ios::binary);
         if (!in) throw rt::system_error(std::string(kTool) + ": cannot open scene file \"" + f + "\"");
-        char head[512] = {0};
-        in.read(head, sizeof(head) - 1);
-        std::string h(head, static_cast<size_t>(in.gcount()));
-        if (h.rfind("#?RADIANCE", 0) == 0 && h.find("FORMAT=Radiance_octree") != std::string::npos)
-            usage_error(std::string(kTool) + ": fatal - " + f +
-                        ": octrees made by stock oconv are not read yet; give the .rad scene files instead");
     }
     // Check the options against each other before any work.
     if (std::string err = o.pic.view.setup(); !err.empty()) usage_error(std::string(kTool) + ": " + err);

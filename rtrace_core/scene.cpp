@@ -3,6 +3,7 @@
 #include "rtrace_core/scene.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/octree_file.h"
 
 #include <algorithm>
 #include <map>
@@ -456,7 +457,11 @@ Scene read_scene(const std::vector<std::string>& files, const SceneReadOptions& 
     Builder b(scene);
     LexOptions lo = lex_options(opt);
     for (auto& f : files) {
-        lex_scene_file(f, lo, [&](RawRecord&& r) { b.add(std::move(r)); });
+        RecordSink sink = [&](RawRecord&& r) { b.add(std::move(r)); };
+        if (f != "-" && is_octree_file(f))
+            read_octree(f, lo, sink); // an octree made by oconv: the records it holds or names
+        else
+            lex_scene_file(f, lo, sink);
         scene.files.push_back(f);
     }
     finish(scene);

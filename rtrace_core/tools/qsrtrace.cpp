@@ -454,13 +454,6 @@ int run(int argc, char** argv) {
         std::ifstream in(f, std::ios::binary);
         if (!in)
             throw rt::system_error(std::string(kTool) + ": cannot open scene file \"" + f + "\"");
-        char head[512] = {0};
-        in.read(head, sizeof(head) - 1);
-        std::string h(head, static_cast<size_t>(in.gcount()));
-        if (h.rfind("#?RADIANCE", 0) == 0 && h.find("FORMAT=Radiance_octree") != std::string::npos)
-            usage_error(std::string(kTool) + ": fatal - " + f +
-                        ": octrees made by stock oconv are not read yet; give the .rad scene files "
-                        "instead");
     }
     rt::SceneReadOptions so;
     so.tools_dir = rt::executable_dir();

@@ -1,0 +1,48 @@
+// binary_io.h: Radiance's portable binary input (headers, big-endian integers, 5-byte reals,
+// null-terminated strings) and the object list that frozen octrees and compiled meshes carry.
+#pragma once
+#include "rtrace_core/scene_lexer.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rt {
+
+// Reads a file held in memory. Every problem is a user error "name: what" (a truncated file
+// says `truncated`, e.g. "truncated octree").
+class BinReader {
+  public:
+    BinReader(std::string data, std::string name, std::string truncated)
+        : data_(std::move(data)), name_(std::move(name)), truncated_(std::move(truncated)) {}
+    // A Radiance header ("#?RADIANCE" ... blank line): its lines without the newline; `ok` false
+    // when the data does not start like one (nothing is consumed then).
+    std::vector<std::string> header(bool& ok);
+    int byte();                  // one unsigned byte
+    int64_t integer(int size);   // size-byte big-endian integer, sign-extended (portio getint)
+    double real();               // 4-byte mantissa + 1-byte exponent (portio getflt)
+    std::string str();           // null-terminated string
+    bool at_end() const { return pos_ >= data_.size(); }
+    size_t pos() const { return pos_; }
+    [[noreturn]] void fail(const std::string& what) const;
+    const std::string& name() const { return name_; }
+
+  private:
+    std::string data_, name_, truncated_;
+    size_t pos_ = 0;
+};
+
+// Reads a whole file; a file that cannot be read is a system error naming `what` ("octree").
+std::string read_binary_file(const std::string& path, const std::string& what);
+// The value of the header's FORMAT= line, "" when there is none.
+std::string header_format(const std::vector<std::string>& header);
+
+// The object list of a frozen octree or a mesh (sceneio's readscene): a type-name table, then
+// records until the terminator. Modifiers are object indices (objsize bytes) into this list;
+// each record is given its modifier's name. `loc.line` is the object's number (from 1).
+std::vector<RawRecord> read_binary_objects(BinReader& in, int objsize);
+
+// Formats a real for RawRecord::rarg_text so that it reads back exactly.
+std::string real_text(double v);
+
+} // namespace rt
