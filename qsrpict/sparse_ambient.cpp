@@ -48,7 +48,7 @@ void SparseAmbient::end() { t_current = Current{}; }
 bool SparseAmbient::primary_hit(const rt::Ray& r) const {
     if (r.parent || r.amb_level != 0 || t_current.x < 0 || !cache_) return false;
     if (r.hit.surf < 0) return false;
-    const rt::Material* m = ren_.scene().surfaces[r.hit.surf].mat;
+    const rt::Material* m = rt::hit_material(ren_.scene(), r.hit);
     return !(m && excluded_[m->index]);
 }
 

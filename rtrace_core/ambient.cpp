@@ -235,7 +235,7 @@ Color IrradianceCache::dumb(const Color& coef) const {
 Color IrradianceCache::multambient(Ray& r, const Vec3& normal, const Color& coef) {
     if (opt_.ad <= 0 || r.amb_level >= opt_.ab) return dumb(coef);
     if (r.hit.surf >= 0) {
-        const Material* m = ren_.scene().surfaces[r.hit.surf].mat;
+        const Material* m = hit_material(ren_.scene(), r.hit);
         if (m && !ambient_on_[m->index]) return dumb(coef);
     }
     if (!cache_) { // -aa 0: a fresh hemisphere every time

@@ -2,6 +2,8 @@
 // BVH.
 #include "rtrace_core/geometry.h"
 
+#include "rtrace_core/instance.h"
+
 #include <algorithm>
 #include <cstring>
 
@@ -59,8 +61,17 @@ void Bvh::build(const Scene& scene) {
     prims_.clear();
     poly_.assign(scene.surfaces.size(), PolyData());
     std::vector<int> ids;
-    std::vector<Vec3> lo(scene.surfaces.size()), hi(scene.surfaces.size()),
-        c(scene.surfaces.size());
+    const size_t nprim = scene.surfaces.size() + scene.instances.size();
+    std::vector<Vec3> lo(nprim), hi(nprim), c(nprim);
+    for (size_t k = 0; k < scene.instances.size(); ++k) { // instances follow the surfaces
+        const Instance& in = *scene.instances[k];
+        if (in.lo.x > in.hi.x) continue; // nothing in it
+        int id = static_cast<int>(scene.surfaces.size() + k);
+        ids.push_back(id);
+        lo[id] = in.lo;
+        hi[id] = in.hi;
+        c[id] = (in.lo + in.hi) * 0.5;
+    }
     for (const auto& s : scene.surfaces) {
         if (s.type == SurfType::Source) continue;
         ids.push_back(s.index);
@@ -214,6 +225,12 @@ bool inside_polygon(const PolyData& pd, const Surface& s, const Vec3& p) {
 
 bool Bvh::hit_surface(int id, const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
                       Hit& h) const {
+    if (id >= static_cast<int>(scene_->surfaces.size())) {
+        const Instance& in = *scene_->instances[id - scene_->surfaces.size()];
+        if (!in.intersect(org, dir, tmin, tmax, id == skip, h)) return false;
+        h.surf = id;
+        return true;
+    }
     const Surface& s = scene_->surfaces[id];
     switch (s.type) {
     case SurfType::Polygon:
@@ -323,7 +340,20 @@ bool Bvh::hit_surface(int id, const Vec3& org, const Vec3& dir, double tmin, dou
     return false;
 }
 
+double Bvh::tie_limit(int best_id, int id, double best) const {
+    // Stock tests an instance before the surfaces beside it and keeps the first of equal hits, so
+    // an instance wins a (near) tie with a plain surface, whichever comes first here.
+    const int ns = static_cast<int>(scene_->surfaces.size());
+    if (best_id < 0 || (best_id >= ns) == (id >= ns)) return best;
+    return id >= ns ? best * (1 + 1e-12) : best * (1 - 1e-12);
+}
+
 bool Bvh::intersect(const Vec3& org, const Vec3& dir, double tmax, int skip, Hit& hit) const {
+    return intersect(org, dir, 0.0, tmax, skip, hit);
+}
+
+bool Bvh::intersect(const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
+                    Hit& hit) const {
     if (nodes_.empty()) return false;
     hit.surf = -1;
     double best = tmax > 0 ? tmax : kHuge;
@@ -331,7 +361,6 @@ bool Bvh::intersect(const Vec3& org, const Vec3& dir, double tmax, int skip, Hit
     int stack[128];
     int sp = 0;
     stack[sp++] = 0;
-    const double tmin = 0.0;
     while (sp) {
         const Node& nd = nodes_[stack[--sp]];
         double t0 = tmin, t1 = best;
@@ -351,7 +380,8 @@ bool Bvh::intersect(const Vec3& org, const Vec3& dir, double tmax, int skip, Hit
         if (nd.count > 0) {
             for (int i = nd.first; i < nd.first + nd.count; ++i) {
                 Hit h;
-                if (hit_surface(prims_[i], org, dir, tmin, best, skip, h)) {
+                if (hit_surface(prims_[i], org, dir, tmin, tie_limit(hit.surf, prims_[i], best),
+                                skip, h)) {
                     best = h.t;
                     hit = h;
                 }

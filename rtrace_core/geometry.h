@@ -14,7 +14,19 @@ struct Hit {
     Vec3 point;
     Vec3 normal; // unit surface normal, oriented as the surface's front (outward, or inward for
                  // bubble/cup/tube)
+    // Inside an instance or mesh (surf = its id, past the surfaces): the material it shades with
+    // and whether the surface hit is flat. Null for a plain surface: its own material applies.
+    const Material* mat = nullptr;
+    bool flat = false;
 };
+
+// The material a hit shades with, and whether it is on a flat surface (polygon, ring, triangle).
+inline const Material* hit_material(const Scene& scene, const Hit& h) {
+    return h.mat ? h.mat : scene.surfaces[h.surf].mat;
+}
+inline bool hit_is_flat(const Scene& scene, const Hit& h) {
+    return h.mat ? h.flat : scene.surfaces[h.surf].is_flat();
+}
 
 // Precomputed per-polygon data for the point-in-polygon test: 2-D vertices relative to the first
 // vertex, projected along the normal's dominant axis.
@@ -31,6 +43,9 @@ class Bvh {
     // Closest hit with t in (tmin, tmax). `skip` is a flat surface the ray leaves from (it cannot
     // hit it again); curved surfaces are re-tested with a relative epsilon.
     bool intersect(const Vec3& org, const Vec3& dir, double tmax, int skip, Hit& hit) const;
+    // Same, with hits nearer than tmin left out (rays inside an instance).
+    bool intersect(const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
+                   Hit& hit) const;
     size_t node_count() const { return nodes_.size(); }
 
   private:
@@ -45,6 +60,7 @@ class Bvh {
     std::vector<PolyData> poly_;
     int build_node(std::vector<int>& ids, std::vector<Vec3>& lo, std::vector<Vec3>& hi,
                    std::vector<Vec3>& c, int begin, int end);
+    double tie_limit(int best_id, int id, double best) const;
     bool hit_surface(int id, const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
                      Hit& h) const;
 };

@@ -331,7 +331,7 @@ bool Renderer::source_hit(Ray& r) const {
 }
 
 void Renderer::shade(Ray& r) const {
-    const Material& m = *scene_.surfaces[r.hit.surf].mat;
+    const Material& m = *hit_material(scene_, r.hit);
     if (!opt_.backvis && dot(r.dir, r.hit.normal) > 0 && !m.is_emitter()) {
         pass_through(r);
         return;
@@ -563,7 +563,6 @@ void gaussamp(const Renderer& ren, Ray& r, const NormData& nd, double rod,
 void Renderer::shade_normal(Ray& r, const Material& m) const {
     NormData nd;
     nd.rp = &r;
-    const Surface& s = scene_.surfaces[r.hit.surf];
     Vec3 n = r.hit.normal;
     double rod = -dot(r.dir, n);
     if (rod < 0) {
@@ -576,7 +575,7 @@ void Renderer::shade_normal(Ray& r, const Material& m) const {
     nd.rspec = m.spec;
     nd.alpha2 = m.rough * m.rough;
     nd.pure = nd.alpha2 <= kFtiny;
-    nd.flat = s.is_flat();
+    nd.flat = hit_is_flat(scene_, r.hit);
     double fest = 0;
     if (nd.pure && nd.rspec >= kFtiny) {
         fest = fresne(rod);

@@ -3,6 +3,7 @@
 #include "rtrace_core/scene.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/instance.h"
 #include "rtrace_core/octree_file.h"
 
 #include <algorithm>
@@ -14,7 +15,7 @@ namespace {
 
 // Every primitive type name of stock Radiance 6.1 (otypes.h) that we do not render yet.
 const char* const kUnsupported[] = {
-    "instance",  "mesh",       "antimatter", "texfunc",   "texdata",    "colorfunc", "brightfunc",
+    "antimatter", "texfunc",   "texdata",    "colorfunc", "brightfunc",
     "colordata", "brightdata", "colorpict",  "colortext", "brighttext", "spectrum",  "specfile",
     "specfunc",  "specdata",   "specpict",   "mixfunc",   "mixdata",    "mixpict",   "mixtext",
     "prism1",    "prism2",     "mist",       "plastic2",  "metal2",     "trans2",    "ashik2",
@@ -118,10 +119,11 @@ const NonPhysical* non_physical(MatType t, const std::vector<double>& a) {
 
 class Builder {
   public:
-    explicit Builder(Scene& s) : scene_(s) {}
+    explicit Builder(Scene& s, const SceneReadOptions& opt = {}) : scene_(s), opt_(opt) {}
 
     void add(RawRecord&& r) {
         if (r.is_alias()) return add_alias(r);
+        if (r.type == "instance" || r.type == "mesh") return add_placed(r);
         for (auto& s : kSurfNames)
             if (r.type == s.name) return add_surface(r, s.type);
         for (auto& m : kMatNames)
@@ -136,6 +138,7 @@ class Builder {
 
   private:
     Scene& scene_;
+    SceneReadOptions opt_;
     std::map<std::string, const Material*> mods_; // current definition of each modifier name
     std::map<std::string, bool> is_surface_;
 
@@ -262,6 +265,18 @@ class Builder {
         m->index = static_cast<int>(scene_.materials.size());
         mods_[r.id] = m.get();
         scene_.materials.push_back(std::move(m));
+    }
+
+    // An instance of an octree or a mesh (instance.cpp), with its modifier (void allowed).
+    void add_placed(const RawRecord& r) {
+        const Material* m = nullptr;
+        if (r.modifier != "void") {
+            auto it = mods_.find(r.modifier);
+            if (it == mods_.end()) fail(r, "undefined modifier \"" + r.modifier + "\"");
+            m = it->second;
+        }
+        add_instance(scene_, r, m, opt_);
+        is_surface_[r.id] = true;
     }
 
     void add_alias(const RawRecord& r) {
@@ -419,6 +434,12 @@ void finish(Scene& scene) {
         }
         any = true;
     }
+    for (auto& in : scene.instances) {
+        if (in->lo.x > in->hi.x) continue;
+        lo = vmin(lo, in->lo);
+        hi = vmax(hi, in->hi);
+        any = true;
+    }
     if (!any) {
         lo = Vec3(-1, -1, -1);
         hi = Vec3(1, 1, 1);
@@ -454,7 +475,7 @@ const char* mat_type_name(MatType t) {
 
 Scene read_scene(const std::vector<std::string>& files, const SceneReadOptions& opt) {
     Scene scene;
-    Builder b(scene);
+    Builder b(scene, opt);
     LexOptions lo = lex_options(opt);
     for (auto& f : files) {
         RecordSink sink = [&](RawRecord&& r) { b.add(std::move(r)); };
@@ -471,10 +492,21 @@ Scene read_scene(const std::vector<std::string>& files, const SceneReadOptions& 
 Scene read_scene_text(const std::string& text, const std::string& name,
                       const SceneReadOptions& opt) {
     Scene scene;
-    Builder b(scene);
+    Builder b(scene, opt);
     LexOptions lo = lex_options(opt);
     std::istringstream in(text);
     lex_scene(in, name, lo, [&](RawRecord&& r) { b.add(std::move(r)); });
+    scene.files.push_back(name);
+    finish(scene);
+    return scene;
+}
+
+Scene scene_from_records(std::vector<RawRecord> records, const std::string& name,
+                         const SceneReadOptions& opt) {
+    Scene scene;
+    Builder b(scene, opt);
+    for (auto& r : records)
+        b.add(std::move(r));
     scene.files.push_back(name);
     finish(scene);
     return scene;

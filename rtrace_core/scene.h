@@ -88,6 +88,8 @@ struct SceneReadOptions {
     bool allow_commands = true; // false: a !command is an error (fuzzing, untrusted input)
 };
 
+struct Instance; // instance.h
+
 struct Scene {
     std::vector<std::unique_ptr<Material>> materials;
     std::vector<Surface> surfaces;
@@ -96,11 +98,17 @@ struct Scene {
     Vec3 cube_min;
     double cube_size = 0;
     std::vector<std::string> warnings;
+    // Instances of octrees and meshes (instance.h), apart from the surfaces: each is one primitive
+    // of the hierarchy, with id surfaces.size() + its index.
+    std::vector<std::shared_ptr<const Instance>> instances;
 };
 
 // Reads and resolves scene files ("-" = stdin) in order, as oconv would. Throws rt::Error with
 // "file:line: what" for every problem; unsupported Radiance types are named as such.
 Scene read_scene(const std::vector<std::string>& files, const SceneReadOptions& opt);
+// Builds a scene from records already read (an octree's or a mesh's own), `name` for headers.
+Scene scene_from_records(std::vector<RawRecord> records, const std::string& name,
+                         const SceneReadOptions& opt = {});
 // Same, from text (tests).
 Scene read_scene_text(const std::string& text, const std::string& name,
                       const SceneReadOptions& opt = {});
