@@ -4,6 +4,7 @@
 
 #include "rtrace_core/error.h"
 #include "rtrace_core/mesh_file.h"
+#include "rtrace_core/octree_file.h"
 
 #include <climits>
 #include <cstdlib>
@@ -31,7 +32,8 @@ std::string find_file(const std::string& name, const std::string& from) {
     for (;;) {
         size_t e = path.find(':', p);
         std::string dir = path.substr(p, e == std::string::npos ? std::string::npos : e - p);
-        std::string cand = dir.empty() ? name : (dir.back() == '/' ? dir : dir + "/") + name;
+        std::string cand =
+            dir.empty() || dir == "." ? name : (dir.back() == '/' ? dir : dir + "/") + name;
         if (readable_file(cand, st)) return cand;
         if (e == std::string::npos) break;
         p = e + 1;
@@ -95,6 +97,8 @@ std::shared_ptr<const InstanceObject> load_object(const std::string& path, bool 
         ob->scene = scene_from_records(std::move(m.materials), path, opt);
         add_triangles(*ob, m);
     } else {
+        if (!is_octree_file(path))
+            throw user_error(path + ": not an octree (an instance places an octree made by oconv)");
         ob->scene = read_scene({path}, opt);
     }
     ob->bvh.build(ob->scene);

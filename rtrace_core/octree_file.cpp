@@ -93,7 +93,7 @@ void read_octree(const std::string& path, const LexOptions& lex, const RecordSin
 }
 
 void read_octree_data(std::string data, const std::string& name, const LexOptions& lex,
-                      const RecordSink& sink) {
+                      const RecordSink& sink, bool scene_files) {
     BinReader in(std::move(data), name, "truncated octree");
     bool radiance = false;
     std::vector<std::string> header = in.header(radiance);
@@ -120,6 +120,7 @@ void read_octree_data(std::string data, const std::string& name, const LexOption
             in.fail("bad object count (" + std::to_string(recs.size()) + " objects stored, " +
                     std::to_string(nobjects) + " expected)");
     } else {
+        if (!scene_files) in.fail("unfrozen octree: its scene files are not read here");
         recs = read_scene_files(files, name, lex);
         if (static_cast<int64_t>(recs.size()) != nobjects)
             in.fail("bad object count (the scene files have " + std::to_string(recs.size()) +

@@ -17,9 +17,9 @@ bool is_octree_file(const std::string& path);
 // does) or, failing that, relative to the octree's folder. Throws rt::Error "file: what".
 void read_octree(const std::string& path, const LexOptions& lex, const RecordSink& sink);
 // The same from the file's bytes (fuzzing, tests); `name` is used in errors and for finding the
-// scene files of an unfrozen octree.
+// scene files of an unfrozen octree (`scene_files` false: an unfrozen octree is an error).
 void read_octree_data(std::string data, const std::string& name, const LexOptions& lex,
-                      const RecordSink& sink);
+                      const RecordSink& sink, bool scene_files = true);
 
 // Radiance's octree magic number (oconv writes OCTMAGIC + the size of an object index).
 constexpr int kOctreeMagic = 4 * 8 + 251;

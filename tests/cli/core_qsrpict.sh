@@ -34,7 +34,7 @@ expect 1 'qsrpict: fatal - unknown view type "-vtq"' $q -vtq cornell.rad
 printf 'void colorfunc f 4 r g b . 0 0\n' > pattern.rad
 expect 1 'qsrpict: fatal - pattern.rad:1: type "colorfunc" (f) is not supported yet' $q pattern.rad
 printf '#?RADIANCE\noconv cornell.rad\nFORMAT=Radiance_octree\n\n' > scene.oct
-expect 1 'qsrpict: fatal - scene.oct: octrees made by stock oconv are not read yet; give the .rad scene files instead' $q scene.oct
+expect 1 'qsrpict: fatal - scene.oct: truncated octree' $q scene.oct
 
 # -o never clobbers an existing file
 echo keep > exists.hdr

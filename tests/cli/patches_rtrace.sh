@@ -233,7 +233,7 @@ err $? 1 "option -x .*not supported yet" "qsrtrace -x"
 err $? 1 "no scene file given" "qsrtrace without a scene"
 printf '#?RADIANCE\nFORMAT=Radiance_octree\n\n' > s.oct
 "$t" -h s.oct < /dev/null 2> e.txt
-err $? 1 "s.oct: octrees made by stock oconv are not read yet" "qsrtrace with an octree"
+err $? 1 "s.oct: truncated octree" "qsrtrace with a truncated octree"
 PATH="$bin:$PATH" RTRACE=qsrtrace "$src/patches/rtrace-selective.sh" $V -E cornell.pgm -bogus cornell.rad > /dev/null 2> e.txt; rc=$?
 [ $rc -eq 1 ] && grep -q "command line error at '-bogus'" e.txt && ok "script: qsrpict's error, exit 1" || bad "script error: rc $rc $(cat e.txt)"
 PATH="$bin:$PATH" RTRACE=no-such-rtrace "$src/patches/rtrace-selective.sh" $V -E cornell.pgm cornell.rad > /dev/null 2> e.txt
