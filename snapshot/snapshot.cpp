@@ -282,6 +282,9 @@ SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges,
     so.tools_dir = executable_dir();
     Scene scene = read_scene(opt.scenes, so);
     r.warnings = scene.warnings;
+    if (!scene.instances.empty())
+        r.warnings.push_back(std::to_string(scene.instances.size()) +
+                             " instance or mesh primitive(s) not drawn (not supported yet)");
     size_t drawable = 0;
     for (auto& s : scene.surfaces)
         drawable += s.type != SurfType::Source;

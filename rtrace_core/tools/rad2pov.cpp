@@ -711,6 +711,9 @@ int run(int argc, char** argv) {
     rt::SceneReadOptions so;
     so.tools_dir = rt::executable_dir();
     rt::Scene scene = rt::read_scene(o.scenes, so);
+    if (!scene.instances.empty())
+        scene.warnings.push_back(std::to_string(scene.instances.size()) +
+                                 " instance or mesh primitive(s) left out (not converted yet)");
     for (auto& w : scene.warnings)
         std::fprintf(stderr, "%s: warning - %s\n", kTool, w.c_str());
     Converter conv(scene, o);

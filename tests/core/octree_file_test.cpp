@@ -295,3 +295,25 @@ TEST_CASE("mesh: smooth shading blends the vertex normals at the hit") {
     std::remove(path.c_str());
     rmdir(dir);
 }
+
+TEST_CASE("instance: an instance of an octree of instances, and its modifier over all of them") {
+    const std::string dir = kData + "/octrees/";
+    for (const char* mod : {"void", "m"}) {
+        rt::Scene s = rt::read_scene_text(std::string("void plastic m 0 0 5 .5 .5 .5 0 0\n") + mod +
+                                              " instance outer 5 " + dir +
+                                              "instances.oct -t 10 0 0\n0\n0\n",
+                                          dir + "nest.rad");
+        REQUIRE(s.instances.size() == 1);
+        REQUIRE(s.instances[0]->obj->scene.instances.size() == 5);
+        rt::Bvh bvh;
+        bvh.build(s);
+        rt::Hit h;
+        // inst_d's sphere inside: its own modifier, unless the outer one replaces it
+        REQUIRE(bvh.intersect({10, 2.5, 4}, {0, 0, -1}, 0, -1, h));
+        CHECK(h.t == Approx(3.1).epsilon(1e-9));
+        CHECK(rt::hit_material(s, h)->name == (mod[0] == 'm' ? "m" : "override_blue"));
+        REQUIRE(bvh.intersect({10, -4, 0.5}, {0, 0, -1}, 0, -1, h)); // the floor in there
+        CHECK(rt::hit_material(s, h)->name == (mod[0] == 'm' ? "m" : "floor_grey"));
+        CHECK(rt::hit_is_flat(s, h) == (mod[0] != 'm'));
+    }
+}
