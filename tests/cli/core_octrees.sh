@@ -62,6 +62,9 @@ for m in mesh.oct mesh_frozen.oct mesh.rad; do
 	(cd "$oct" && "$q" -vf mesh.vf -x 256 -y 256 -ps 1 -pj 0 -ab 0 $m) > $m.hdr
 	cmpstock "$m -ab 0" "-m 0.01 -r 0.05" "$oct/mesh_ab0_pj0.hdr" $m.hdr
 done
+# Smooth shading, per-face materials from obj2mesh -a, a replacing modifier, a faceted copy.
+(cd "$oct" && "$q" -vf mesh.vf -x 256 -y 256 -ps 1 -pj 0 -ab 0 balls.oct) > balls.hdr
+cmpstock "balls.oct -ab 0" "-m 0.01 -r 0.05" "$oct/balls_ab0_pj0.hdr" balls.hdr
 # An unfrozen octree's scene files are also found beside it (instances.oct names instances.rad).
 "$q" -vf "$oct/instances.vf" -x 64 -y 64 -ps 1 -pj 0 "$oct/instances.oct" > beside.hdr 2> err.txt && [ -s beside.hdr ] &&
 	ok "scene file beside the octree" || bad "scene file beside the octree: $(cat err.txt)"
