@@ -89,7 +89,10 @@ TEST_CASE("errors name file, line and what was wrong") {
     CHECK(error_of("void colorfunc f 4 r g b . 0 0\n") ==
           "t.rad:1: type \"colorfunc\" (f) is not supported yet");
     CHECK(error_of("void instance i 1 x.oct 0 0\n") ==
-          "t.rad:1: type \"instance\" (i) is not supported yet");
+          "t.rad:1: instance \"i\": cannot find octree file \"x.oct\" (as named, on RAYPATH, or "
+          "beside t.rad)");
+    CHECK(error_of("void antimatter a 1 m 0 0\n") ==
+          "t.rad:1: type \"antimatter\" (a) is not supported yet");
     CHECK(error_of("!exit 3\n") == "t.rad:1: command failed (exit status 3): exit 3");
     CHECK(error_of("!cat /nonexistent/include.rad\n").find("t.rad:1: command failed") == 0);
     CHECK(error_of("void light l 0 0 3 1 1 1\nl cone c 0 0 8 0 0 0 0 0 1 1 0\n")

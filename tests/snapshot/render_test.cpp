@@ -514,13 +514,13 @@ TEST_CASE("Bad input: empty scene, unsupported type, a view that sees nothing",
         CHECK(e.exit_code() == 1);
         CHECK(std::string(e.what()) == "empty scene: no surfaces in " + empty.path);
     }
-    TempScene unsupported("void plastic p 0 0 5 .5 .5 .5 0 0\np instance thing 1 x.oct 0 0\n");
+    TempScene unsupported("void plastic p 0 0 5 .5 .5 .5 0 0\nvoid antimatter thing 1 p 0 0\n");
     try {
         render_snapshot(options({unsupported.path}));
-        FAIL("no error for an instance");
+        FAIL("no error for antimatter");
     } catch (const rt::Error& e) {
         CHECK(e.exit_code() == 1);
-        CHECK(std::string(e.what()).find(unsupported.path + ":2: type \"instance\"") == 0);
+        CHECK(std::string(e.what()).find(unsupported.path + ":2: type \"antimatter\"") == 0);
     }
     // Looking away from everything: a clear warning, never a silent black guide.
     TempScene sc("void light l 0 0 3 1 1 1\nvoid plastic p 0 0 5 .5 .5 .5 0 0\n"
