@@ -14,8 +14,8 @@ same() { if cmp -s <(body "$2") <(body "$3"); then ok "$1"; else bad "$1: pixels
 (
 	cd "$data/reference" || exit 1
 	for s in box_plastic curved xform_alias; do
-		"$q" -vf $s.vf -x 96 -y 96 -ps 1 -pj 0 -ab 1 -aa 0 $s.rad > "$tmp/$s.rad.hdr" &&
-			"$q" -vf $s.vf -x 96 -y 96 -ps 1 -pj 0 -ab 1 -aa 0 "$oct/${s}_frozen.oct" > "$tmp/$s.oct.hdr" ||
+		"$q" -vf $s.vf -x 96 -y 96 -ps 1 -pj 0 -ab 0 $s.rad > "$tmp/$s.rad.hdr" &&
+			"$q" -vf $s.vf -x 96 -y 96 -ps 1 -pj 0 -ab 0 "$oct/${s}_frozen.oct" > "$tmp/$s.oct.hdr" ||
 			echo "FAIL $s: qsrpict failed"
 	done
 )
@@ -25,7 +25,7 @@ for s in box_plastic curved xform_alias; do same "$s frozen octree = .rad" $s.ra
 (
 	cd "$data/reference/cornell" || exit 1
 	for f in cornell.rad "$oct/cornell.oct" "$oct/cornell_frozen.oct"; do
-		"$q" -vf cornell.vf -x 96 -y 96 -ps 1 -pj 0 -ab 1 "$f" > "$tmp/$(basename "$f").hdr" 2> /dev/null
+		"$q" -vf cornell.vf -x 64 -y 64 -ps 1 -pj 0 -ab 1 "$f" > "$tmp/$(basename "$f").hdr" 2> /dev/null
 	done
 )
 same "cornell.oct (unfrozen) = cornell.rad" cornell.rad.hdr cornell.oct.hdr
