@@ -236,6 +236,8 @@ bool Renderer::spawn(Ray& c, const Ray& p, unsigned type, const Color& coef) con
     c.skip = p.hit.surf;
     c.parent = &p;
     c.rng = p.rng;
+    c.clip = (type & (kShadow | kReflected | kAmbientRay | kSpecular)) ? p.clip : p.newclip;
+    c.newclip = c.clip;
     c.rtype = type;
     c.crtype = p.crtype | type;
     // Reflection depth as Radiance's rayorigin() counts it (RAYREFL: shadow, reflected, ambient and
@@ -289,7 +291,10 @@ void Renderer::trace(Ray& r) const {
     if (bvh_.intersect(r.org, r.dir, r.tmax, r.skip, h)) {
         r.t = h.t;
         r.hit = h;
-        shade(r);
+        if (r.clip && r.clip->has(hit_material(scene_, h)))
+            pass_through(r); // cut away by antimatter the ray is inside
+        else
+            shade(r);
     } else {
         r.t = kHuge;
         r.hit = Hit();
@@ -332,6 +337,7 @@ bool Renderer::source_hit(Ray& r) const {
 
 void Renderer::shade(Ray& r) const {
     const Material& m = *hit_material(scene_, r.hit);
+    if (m.type == MatType::Antimatter) return shade_antimatter(r, m); // seen from either side
     if (!opt_.backvis && dot(r.dir, r.hit.normal) > 0 && !m.is_emitter()) {
         pass_through(r);
         return;
@@ -377,7 +383,47 @@ void Renderer::shade_with(Ray& r, const Material& m) const {
     case MatType::Spotlight:
         shade_light(r, m);
         break;
+    case MatType::Antimatter:
+        shade_antimatter(r, m);
+        break;
     }
+}
+
+void Renderer::shade_antimatter(Ray& r, const Material& m) const {
+    // Entering (the ray meets the front) adds what the antimatter names to the set the ray passes
+    // through, leaving takes it away again.
+    ClipSet next;
+    if (r.clip) next = *r.clip;
+    const bool entering = -dot(r.dir, r.hit.normal) > 0;
+    for (const Material* c : m.clips) {
+        auto it = std::find(next.mods.begin(), next.mods.end(), c);
+        if (entering && it == next.mods.end())
+            next.mods.push_back(c);
+        else if (!entering && it != next.mods.end())
+            next.mods.erase(it);
+    }
+    r.newclip = &next;
+    if (m.clip_face) {
+        // Inside an object it cuts (counted over the ray's straight-through ancestors), the cut
+        // shows the first modifier, facing the ray.
+        int inside = 0;
+        for (const Ray* rp = &r; rp->parent; rp = rp->parent) {
+            const Ray& p = *rp->parent;
+            if ((rp->rtype & (kShadow | kReflected | kAmbientRay | kSpecular)) || p.hit.surf < 0)
+                continue;
+            const Material* pm = hit_material(scene_, p.hit);
+            if (std::find(m.clips.begin(), m.clips.end(), pm) == m.clips.end()) continue;
+            inside += -dot(p.dir, p.hit.normal) > 0 ? 1 : -1;
+        }
+        if (inside > 0) {
+            r.hit.normal = -r.hit.normal;
+            shade_with(r, *m.clip_face);
+            r.newclip = r.clip;
+            return;
+        }
+    }
+    pass_through(r);
+    r.newclip = r.clip; // `next` ends here
 }
 
 void Renderer::pass_through(Ray& r) const {

@@ -38,6 +38,16 @@ enum RayType : unsigned {
     kSpecular = 64 // scattered by rough specular sampling
 };
 
+// The modifiers whose surfaces a ray passes through: it is inside antimatter that cuts them away.
+struct ClipSet {
+    std::vector<const Material*> mods;
+    bool has(const Material* m) const {
+        for (const Material* c : mods)
+            if (c == m) return true;
+        return false;
+    }
+};
+
 struct Ray {
     Vec3 org, dir;
     double tmax = 0; // 0 = unlimited
@@ -52,6 +62,10 @@ struct Ray {
     Color ext; // extinction coefficient of the medium the ray travels (dielectrics)
     const Ray* parent = nullptr;
     Rng* rng = nullptr;
+    // Radiance's clipset and newcset: what this ray passes through, and what its transmitted and
+    // refracted children do (reflected ones keep clip); they differ only past antimatter.
+    const ClipSet* clip = nullptr;
+    const ClipSet* newclip = nullptr;
     // results
     Color col;
     double t = kHuge; // distance to the hit (kHuge when none)
@@ -177,6 +191,7 @@ class Renderer {
     void shade_dielectric(Ray& r, const Material& m) const;
     void shade_with(Ray& r, const Material& m) const;
     void pass_through(Ray& r) const; // Radiance's raytrans()
+    void shade_antimatter(Ray& r, const Material& m) const; // Radiance's m_clip()
     // An illum's or mirror's alternate material, or pass_through() for void.
     void shade_alternate(Ray& r, const Material& m) const;
 };

@@ -15,7 +15,7 @@ namespace {
 
 // Every primitive type name of stock Radiance 6.1 (otypes.h) that we do not render yet.
 const char* const kUnsupported[] = {
-    "antimatter", "texfunc",   "texdata",    "colorfunc", "brightfunc",
+    "texfunc",   "texdata",    "colorfunc", "brightfunc",
     "colordata", "brightdata", "colorpict",  "colortext", "brighttext", "spectrum",  "specfile",
     "specfunc",  "specdata",   "specpict",   "mixfunc",   "mixdata",    "mixpict",   "mixtext",
     "prism1",    "prism2",     "mist",       "plastic2",  "metal2",     "trans2",    "ashik2",
@@ -39,7 +39,7 @@ const MatName kMatNames[] = {{"plastic", MatType::Plastic},     {"metal", MatTyp
                              {"glass", MatType::Glass},         {"dielectric", MatType::Dielectric},
                              {"interface", MatType::Interface}, {"light", MatType::Light},
                              {"illum", MatType::Illum},         {"glow", MatType::Glow},
-                             {"spotlight", MatType::Spotlight}};
+                             {"spotlight", MatType::Spotlight}, {"antimatter", MatType::Antimatter}};
 
 int edit_distance(const std::string& a, const std::string& b) {
     std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
@@ -252,6 +252,9 @@ class Builder {
             if (!(m->spot_angle > 0 && m->spot_angle <= 360)) fail(r, "bad spotlight angle");
             if (length(m->spot_dir) == 0) fail(r, "zero spotlight direction");
             break;
+        case MatType::Antimatter:
+            add_antimatter(r, *m);
+            break;
         }
         for (int c = 0; c < 3; ++c)
             if (m->color[c] < 0 && t != MatType::Light && t != MatType::Glow)
@@ -277,6 +280,24 @@ class Builder {
         }
         add_instance(scene_, r, m, opt_);
         is_surface_[r.id] = true;
+    }
+
+    // m_clip()'s rules: names that are void or unknown (a warning) are skipped, the first one
+    // (when not void) is also the material of the cut.
+    void add_antimatter(const RawRecord& r, Material& m) {
+        check_args(r, 1, 511, {0});
+        for (size_t i = 0; i < r.sargs.size(); ++i) {
+            if (r.sargs[i] == "void") continue;
+            auto it = mods_.find(r.sargs[i]);
+            if (it == mods_.end()) {
+                scene_.warnings.push_back(r.loc.str() + ": antimatter \"" + r.id +
+                                          "\": unknown modifier \"" + r.sargs[i] + "\"");
+                continue;
+            }
+            if (i == 0) m.clip_face = it->second;
+            if (std::find(m.clips.begin(), m.clips.end(), it->second) == m.clips.end())
+                m.clips.push_back(it->second);
+        }
     }
 
     void add_alias(const RawRecord& r) {

@@ -22,7 +22,8 @@ enum class MatType {
     Light,
     Illum,
     Glow,
-    Spotlight
+    Spotlight,
+    Antimatter // not a material: what it names is cut away inside its surfaces
 };
 
 const char* surf_type_name(SurfType t);
@@ -53,6 +54,10 @@ struct Material {
     // Alternate material of illum/mirror ("void" = invisible / pass through), resolved when read.
     bool has_alt = false;
     const Material* alt = nullptr; // nullptr with has_alt = void
+    // Antimatter: the modifiers whose surfaces vanish inside it, and the material that shows where
+    // it cuts into one of them (its first modifier; nullptr = void, the cut is invisible).
+    std::vector<const Material*> clips;
+    const Material* clip_face = nullptr;
 
     bool is_emitter() const {
         return type == MatType::Light || type == MatType::Illum || type == MatType::Glow ||

@@ -282,6 +282,10 @@ SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges,
     so.tools_dir = executable_dir();
     Scene scene = read_scene(opt.scenes, so);
     r.warnings = scene.warnings;
+    for (const auto& m : scene.materials)
+        if (m->type == MatType::Antimatter)
+            throw user_error(m->loc.file, m->loc.line,
+                             "antimatter \"" + m->name + "\" is not drawn yet");
     if (!scene.instances.empty())
         r.warnings.push_back(std::to_string(scene.instances.size()) +
                              " instance or mesh primitive(s) not drawn (not supported yet)");

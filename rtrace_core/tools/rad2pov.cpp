@@ -303,6 +303,8 @@ std::string Converter::material(const rt::Material* m) {
     case rt::MatType::Glow:
     case rt::MatType::Spotlight:
         break;
+    case rt::MatType::Antimatter: // refused when the scene is read
+        break;
     }
     if (m->type != rt::MatType::Light && m->type != rt::MatType::Illum &&
         m->type != rt::MatType::Glow && m->type != rt::MatType::Spotlight) {
@@ -711,6 +713,10 @@ int run(int argc, char** argv) {
     rt::SceneReadOptions so;
     so.tools_dir = rt::executable_dir();
     rt::Scene scene = rt::read_scene(o.scenes, so);
+    for (const auto& m : scene.materials)
+        if (m->type == rt::MatType::Antimatter)
+            throw rt::user_error(m->loc.file, m->loc.line,
+                                 "antimatter \"" + m->name + "\" is not converted yet");
     if (!scene.instances.empty())
         scene.warnings.push_back(std::to_string(scene.instances.size()) +
                                  " instance or mesh primitive(s) left out (not converted yet)");

@@ -65,6 +65,9 @@ done
 # Smooth shading, per-face materials from obj2mesh -a, a replacing modifier, a faceted copy.
 (cd "$oct" && "$q" -vf mesh.vf -x 256 -y 256 -ps 1 -pj 0 -ab 0 balls.oct) > balls.hdr
 cmpstock "balls.oct -ab 0" "-m 0.01 -r 0.05" "$oct/balls_ab0_pj0.hdr" balls.hdr
+# Antimatter: a bite out of a box showing the box's material, an invisible cut through a ball.
+(cd "$oct" && "$q" -vf mesh.vf -x 256 -y 256 -ps 1 -pj 0 -ab 1 antimatter.rad) > anti.hdr
+cmpstock "antimatter -ab 1" "-m 0.01 -r 0.05" "$oct/antimatter_ab1_pj0.hdr" anti.hdr
 # An unfrozen octree's scene files are also found beside it (instances.oct names instances.rad).
 "$q" -vf "$oct/instances.vf" -x 64 -y 64 -ps 1 -pj 0 "$oct/instances.oct" > beside.hdr 2> err.txt && [ -s beside.hdr ] &&
 	ok "scene file beside the octree" || bad "scene file beside the octree: $(cat err.txt)"
@@ -110,4 +113,6 @@ sed 's/range.rtm/tri.rtm/' range.rad > tri.rad
 "$q" -vp 1 1 5 -vd 0 0 -1 -vu 0 1 0 -x 8 -y 8 tri.rad > tri.hdr 2> err.txt && [ -s tri.hdr ] && ok "the same mesh in range renders" || bad "tri.rtm: $(cat err.txt)"
 printf 'void mesh bare\n1 tri.rtm\n0\n0\n' > bare.rad
 expect 1 'qsrpict: fatal - bare.rad:1: mesh "bare": the mesh has faces without a material and the modifier is void' $q bare.rad
+cp "$oct/antimatter.rad" .
+expect 1 'rad2pov: fatal - antimatter.rad:36: antimatter "bite" is not converted yet' "$bin/rad2pov" antimatter.rad
 exit $fail

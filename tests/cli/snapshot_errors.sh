@@ -30,7 +30,7 @@ expect 1 'snapshot: fatal - empty scene: no surfaces in blank.rad (standard inpu
 printf 'void plasic m 0 0 5 1 1 1 0 0\n' > unknown.rad
 expect 1 'snapshot: fatal - unknown.rad:1: unknown type "plasic" (did you mean "plastic"?)' $s unknown.rad
 printf 'void plastic m 0 0 5 .5 .5 .5 0 0\nvoid antimatter thing 1 m 0 0\n' > inst.rad
-expect 1 'snapshot: fatal - inst.rad:2: type "antimatter" (thing) is not supported yet' $s inst.rad
+expect 1 'snapshot: fatal - inst.rad:2: antimatter "thing" is not drawn yet' $s inst.rad
 expect 1 'snapshot: fatal - unknown option "-q"' $s -q cornell.rad
 expect 1 'snapshot: fatal - bad view: illegal perspective view size' $s -vh 190 cornell.rad
 expect 1 'snapshot: fatal - option -Es takes l (luminance), g (geometry) or lg, not "x"' $s -Es x cornell.rad

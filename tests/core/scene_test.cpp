@@ -91,8 +91,8 @@ TEST_CASE("errors name file, line and what was wrong") {
     CHECK(error_of("void instance i 1 x.oct 0 0\n") ==
           "t.rad:1: instance \"i\": cannot find octree file \"x.oct\" (as named, on RAYPATH, or "
           "beside t.rad)");
-    CHECK(error_of("void antimatter a 1 m 0 0\n") ==
-          "t.rad:1: type \"antimatter\" (a) is not supported yet");
+    CHECK(error_of("void brightfunc a 2 f f.cal 0 0\n") ==
+          "t.rad:1: type \"brightfunc\" (a) is not supported yet");
     CHECK(error_of("!exit 3\n") == "t.rad:1: command failed (exit status 3): exit 3");
     CHECK(error_of("!cat /nonexistent/include.rad\n").find("t.rad:1: command failed") == 0);
     CHECK(error_of("void light l 0 0 3 1 1 1\nl cone c 0 0 8 0 0 0 0 0 1 1 0\n")

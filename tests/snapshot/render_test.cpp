@@ -520,7 +520,7 @@ TEST_CASE("Bad input: empty scene, unsupported type, a view that sees nothing",
         FAIL("no error for antimatter");
     } catch (const rt::Error& e) {
         CHECK(e.exit_code() == 1);
-        CHECK(std::string(e.what()).find(unsupported.path + ":2: type \"antimatter\"") == 0);
+        CHECK(std::string(e.what()) == unsupported.path + ":2: antimatter \"thing\" is not drawn yet");
     }
     // Looking away from everything: a clear warning, never a silent black guide.
     TempScene sc("void light l 0 0 3 1 1 1\nvoid plastic p 0 0 5 .5 .5 .5 0 0\n"
