@@ -66,12 +66,14 @@ struct LoadingGuard {
 void add_triangles(InstanceObject& ob, const MeshData& m) {
     ob.verts = m.verts;
     ob.normals = m.normals;
+    ob.scene.surfaces.reserve(m.tris.size());
+    ob.tri_verts.reserve(m.tris.size());
     for (size_t i = 0; i < m.tris.size(); ++i) {
         const MeshData::Tri& t = m.tris[i];
         Surface s;
         s.type = SurfType::Polygon;
         s.name = "M-Tri";
-        s.loc = {ob.path, static_cast<int>(i + 1)};
+        s.loc.line = static_cast<int>(i + 1); // face number (the file is the object's path)
         s.mat = t.mat >= 0 ? ob.scene.materials[static_cast<size_t>(t.mat)].get() : nullptr;
         for (int v : t.v)
             s.verts.push_back(m.verts[static_cast<size_t>(v)]);
