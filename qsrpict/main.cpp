@@ -9,6 +9,7 @@
 #include "qsrpict/stats_line.h"
 #include "rtrace_core/error.h"
 #include "rtrace_core/frame.h"
+#include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/picture.h"
 #include "rtrace_core/render.h"
 #include "rtrace_core/scene.h"
@@ -155,6 +156,7 @@ int run(int argc, char** argv) {
         frame.render(first_row, [&](int r, const float* rgb) { emit(r, rgb, nullptr); }, &g_stop);
     reporter.stop();
     ren.ambient().finish(); // -af: the last records, also when interrupted
+    if (std::string w = rt::pattern_warning(scene); !w.empty()) warn(o, {w});
     out.stream().flush();
     if (!out.stream()) throw rt::system_error(std::string(kTool) + ": write error");
     if (g_stop.load()) {

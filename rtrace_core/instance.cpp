@@ -187,6 +187,10 @@ void add_instance(Scene& scene, const RawRecord& r, const Material* mod,
         fail(std::string("cannot find ") + (mesh ? "mesh" : "octree") + " file \"" + r.sargs[0] +
              "\" (as named, on RAYPATH, or beside " + r.loc.file + ")");
     in->obj = get_object(path, mesh, opt, r);
+    // Patterns are evaluated with the top scene's pattern set, in world space: not inside yet.
+    for (const auto& m : in->obj->scene.materials)
+        if (m->pattern)
+            fail("material \"" + m->name + "\" inside has a pattern (not supported in instances yet)");
     if (!mod)
         for (const auto& s : in->obj->scene.surfaces)
             if (!s.mat) fail("the mesh has faces without a material and the modifier is void");

@@ -10,6 +10,9 @@
 
 namespace rt {
 
+struct PatternModifier;
+class PatternSet;
+
 enum class SurfType { Polygon, Sphere, Bubble, Cone, Cup, Cylinder, Tube, Ring, Source };
 enum class MatType {
     Plastic,
@@ -54,6 +57,8 @@ struct Material {
     // Alternate material of illum/mirror ("void" = invisible / pass through), resolved when read.
     bool has_alt = false;
     const Material* alt = nullptr; // nullptr with has_alt = void
+    // Patterns scaling the colour at each hit (Scene::patterns evaluates them); null for none.
+    const PatternModifier* pattern = nullptr;
     // Antimatter: the modifiers whose surfaces vanish inside it, and the material that shows where
     // it cuts into one of them (its first modifier; nullptr = void, the cut is invisible).
     std::vector<const Material*> clips;
@@ -103,6 +108,8 @@ struct Scene {
     Vec3 cube_min;
     double cube_size = 0;
     std::vector<std::string> warnings;
+    // The patterns materials point at, with their function and data files.
+    std::shared_ptr<PatternSet> patterns;
     // Instances of octrees and meshes (instance.h), apart from the surfaces: each is one primitive
     // of the hierarchy, with id surfaces.size() + its index.
     std::vector<std::shared_ptr<const Instance>> instances;

@@ -4,14 +4,6 @@
 set -u
 . "$(dirname "$0")/lib/qsrpict_test.sh"
 
-# expect STATUS "MESSAGE" command...: exit status and the exact one-line message on stderr
-expect() {
-	local want=$1 msg=$2; shift 2
-	"$@" > out.hdr 2> err.txt; local rc=$?
-	local got; got=$(cat err.txt)
-	if [ $rc -eq "$want" ] && [ "$got" = "$msg" ] && [ ! -s out.hdr ]; then ok "$msg"; else bad "$* -> rc $rc, stderr '$got' (want $want '$msg')"; fi
-}
-
 # --- bad input: one line, tool, file and line, exit 1 (2 for system errors), nothing written
 printf 'void plastic m\n0\n0\n5 .5 .5' > trunc.rad
 expect 1 'qsrpict: fatal - trunc.rad:4: unexpected end of file (missing real argument of the record begun at line 1)' $q trunc.rad
@@ -31,8 +23,8 @@ expect 1 "qsrpict: fatal - command line error at '-bogus'" $q -bogus cornell.rad
 expect 1 'qsrpict: fatal - bad integer "x" for option -ab' $q -ab x cornell.rad
 expect 2 'qsrpict: fatal - cannot open scene file "nothere.rad": No such file or directory' $q nothere.rad
 expect 1 'qsrpict: fatal - unknown view type "-vtq"' $q -vtq cornell.rad
-printf 'void colorfunc f 4 r g b . 0 0\n' > pattern.rad
-expect 1 'qsrpict: fatal - pattern.rad:1: type "colorfunc" (f) is not supported yet' $q pattern.rad
+printf 'void texfunc f 4 r g b . 0 0\n' > pattern.rad
+expect 1 'qsrpict: fatal - pattern.rad:1: type "texfunc" (f) is not supported yet' $q pattern.rad
 printf '#?RADIANCE\noconv cornell.rad\nFORMAT=Radiance_octree\n\n' > scene.oct
 expect 1 'qsrpict: fatal - scene.oct: truncated octree' $q scene.oct
 
