@@ -126,7 +126,6 @@ void gaussamp(const Renderer& ren, Ray& r, const NormData& nd, double rod,
 void Renderer::shade_normal(Ray& r, const Material& m) const {
     NormData nd;
     nd.rp = &r;
-    const Surface& s = scene_.surfaces[r.hit.surf];
     Vec3 n = r.hit.normal, pert;
     nd.mcolor = m.color * pattern_color(scene_, m, r, &pert);
     double rod = -dot(r.dir, n);
@@ -143,7 +142,7 @@ void Renderer::shade_normal(Ray& r, const Material& m) const {
     nd.rspec = m.spec;
     nd.alpha2 = m.rough * m.rough;
     nd.pure = nd.alpha2 <= kFtiny;
-    nd.flat = !tex && s.is_flat();
+    nd.flat = !tex && hit_is_flat(scene_, r.hit);
     double fest = 0;
     if (nd.pure && nd.rspec >= kFtiny) {
         fest = fresne(tex ? nd.pdot : rod);

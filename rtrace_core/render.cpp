@@ -78,6 +78,8 @@ bool Renderer::spawn(Ray& c, const Ray& p, unsigned type, const Color& coef) con
     c.skip = p.hit.surf;
     c.parent = &p;
     c.rng = p.rng;
+    c.clip = (type & (kShadow | kReflected | kAmbientRay | kSpecular)) ? p.clip : p.newclip;
+    c.newclip = c.clip;
     c.rtype = type;
     c.crtype = p.crtype | type;
     // Reflection depth as Radiance's rayorigin() counts it (RAYREFL: shadow, reflected, ambient and
@@ -131,7 +133,10 @@ void Renderer::trace(Ray& r) const {
     if (bvh_.intersect(r.org, r.dir, r.tmax, r.skip, h)) {
         r.t = h.t;
         r.hit = h;
-        shade(r);
+        if (r.clip && r.clip->has(hit_material(scene_, h)))
+            pass_through(r); // cut away by antimatter the ray is inside
+        else
+            shade(r);
     } else {
         r.t = kHuge;
         r.hit = Hit();
@@ -143,7 +148,8 @@ void Renderer::trace(Ray& r) const {
 }
 
 void Renderer::shade(Ray& r) const {
-    const Material& m = *scene_.surfaces[r.hit.surf].mat;
+    const Material& m = *hit_material(scene_, r.hit);
+    if (m.type == MatType::Antimatter) return shade_antimatter(r, m); // seen from either side
     if (!opt_.backvis && dot(r.dir, r.hit.normal) > 0 && !m.is_emitter()) {
         pass_through(r);
         return;
@@ -188,6 +194,9 @@ void Renderer::shade_with(Ray& r, const Material& m) const {
     case MatType::Glow:
     case MatType::Spotlight:
         shade_light(r, m);
+        break;
+    case MatType::Antimatter:
+        shade_antimatter(r, m);
         break;
     }
 }

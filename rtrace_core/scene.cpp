@@ -3,10 +3,11 @@
 #include "rtrace_core/scene.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/instance.h"
+#include "rtrace_core/octree_file.h"
 #include "rtrace_core/pattern_mods.h"
 
 #include <algorithm>
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -15,7 +16,7 @@ namespace {
 
 // Every primitive type name of stock Radiance 6.1 (otypes.h) that we do not render yet.
 const char* const kUnsupported[] = {
-    "instance", "mesh",     "antimatter", "colorpict", "colortext", "brighttext", "spectrum",
+    "colorpict", "colortext", "brighttext", "spectrum",
     "specfile", "specfunc", "specdata",   "specpict",  "mixfunc",   "mixdata",    "mixpict",
     "mixtext",  "prism1",   "prism2",     "mist",      "plastic2",  "metal2",     "trans2",
     "ashik2",   "WGMDfunc", "plasfunc",   "metfunc",   "transfunc", "BRTDfunc",   "plasdata",
@@ -43,7 +44,7 @@ const MatName kMatNames[] = {
     {"glass", MatType::Glass, 0, {3, 4}},         {"dielectric", MatType::Dielectric, 0, {5, 0}},
     {"interface", MatType::Interface, 0, {8, 0}}, {"light", MatType::Light, 0, {3, 0}},
     {"illum", MatType::Illum, 1, {3, 0}},         {"glow", MatType::Glow, 0, {4, 0}},
-    {"spotlight", MatType::Spotlight, 0, {7, 0}}};
+    {"spotlight", MatType::Spotlight, 0, {7, 0}}, {"antimatter", MatType::Antimatter, 511, {0, 0}}};
 
 int edit_distance(const std::string& a, const std::string& b) {
     std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
@@ -125,11 +126,12 @@ const NonPhysical* non_physical(MatType t, const std::vector<double>& a) {
 
 class Builder {
   public:
-    explicit Builder(Scene& s) : scene_(s) {}
+    explicit Builder(Scene& s, const SceneReadOptions& opt = {}) : scene_(s), opt_(opt) {}
     void add(RawRecord&& r);
 
   private:
     Scene& scene_;
+    SceneReadOptions opt_; // for the files instances and meshes read
     std::map<std::string, const Material*> mods_; // current definition of each modifier name
     std::map<std::string, bool> is_surface_;
     std::map<std::string, const PatternModifier*> patterns_; // current pattern of each name
@@ -149,6 +151,8 @@ class Builder {
     void material_args(const RawRecord& r, Material& m);
     void add_material(const RawRecord& r, const MatName& mn);
     void add_alias(const RawRecord& r);
+    void add_antimatter(const RawRecord& r, Material& m);
+    void add_placed(const RawRecord& r);
     bool polygon_args(const RawRecord& r, Surface& s);
     void surface_args(const RawRecord& r, Surface& s);
     void add_surface(const RawRecord& r, SurfType t);
@@ -156,6 +160,7 @@ class Builder {
 
 void Builder::add(RawRecord&& r) {
     if (r.is_alias()) return add_alias(r);
+    if (r.type == "instance" || r.type == "mesh") return add_placed(r);
     for (auto& s : kSurfNames)
         if (r.type == s.name) return add_surface(r, s.type);
     for (auto& m : kMatNames)
@@ -289,7 +294,10 @@ void Builder::add_material(const RawRecord& r, const MatName& mn) {
     m->sargs = r.sargs;
     m->rargs = r.rargs;
     m->pattern = pattern;
-    material_args(r, *m);
+    if (t == MatType::Antimatter)
+        add_antimatter(r, *m);
+    else
+        material_args(r, *m);
     for (int c = 0; c < 3; ++c)
         if (m->color[c] < 0 && t != MatType::Light && t != MatType::Glow)
             warn(r, ": negative colour");
@@ -301,6 +309,35 @@ void Builder::add_material(const RawRecord& r, const MatName& mn) {
     mods_[r.id] = m.get();
     patterns_.erase(r.id);
     scene_.materials.push_back(std::move(m));
+}
+
+// m_clip()'s rules: at least one modifier; names that are void or unknown (a warning) are
+// skipped; the first one (when not void) is also the material of the cut.
+void Builder::add_antimatter(const RawRecord& r, Material& m) {
+    if (r.sargs.empty()) fail(r, "wrong number of string arguments (0)");
+    for (size_t i = 0; i < r.sargs.size(); ++i) {
+        if (r.sargs[i] == "void") continue;
+        auto it = mods_.find(r.sargs[i]);
+        if (it == mods_.end()) {
+            warn(r, ": unknown modifier \"" + r.sargs[i] + "\"");
+            continue;
+        }
+        if (i == 0) m.clip_face = it->second;
+        if (std::find(m.clips.begin(), m.clips.end(), it->second) == m.clips.end())
+            m.clips.push_back(it->second);
+    }
+}
+
+// An instance of an octree or a mesh (instance.cpp), with its modifier (void allowed).
+void Builder::add_placed(const RawRecord& r) {
+    const Material* m = nullptr;
+    if (r.modifier != "void") {
+        auto it = mods_.find(r.modifier);
+        if (it == mods_.end()) fail(r, "undefined modifier \"" + r.modifier + "\"");
+        m = it->second;
+    }
+    add_instance(scene_, r, m, opt_);
+    is_surface_[r.id] = true;
 }
 
 void Builder::add_alias(const RawRecord& r) {
@@ -459,6 +496,12 @@ void finish(Scene& scene) {
             grow_box(lo, hi, s.p1 + r);
         }
     }
+    for (auto& in : scene.instances) { // their world bounds
+        if (in->lo.x > in->hi.x) continue;
+        grow_box(lo, hi, in->lo);
+        grow_box(lo, hi, in->hi);
+        any = true;
+    }
     if (!any) {
         lo = Vec3(-1, -1, -1);
         hi = Vec3(1, 1, 1);
@@ -467,15 +510,6 @@ void finish(Scene& scene) {
     if (size <= 0) size = 1;
     scene.cube_min = lo;
     scene.cube_size = size;
-}
-
-// Whether a file is an octree made by stock oconv (its header's FORMAT line says so).
-bool is_octree(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    char head[512] = {0};
-    in.read(head, sizeof(head) - 1);
-    const std::string h(head, static_cast<size_t>(in.gcount()));
-    return h.rfind("#?RADIANCE", 0) == 0 && h.find("FORMAT=Radiance_octree") != std::string::npos;
 }
 
 LexOptions lex_options(const SceneReadOptions& opt) {
@@ -503,18 +537,18 @@ const char* mat_type_name(MatType t) {
 
 Scene read_scene(const std::vector<std::string>& files, const SceneReadOptions& opt) {
     Scene scene;
-    Builder b(scene);
+    Builder b(scene, opt);
     LexOptions lo = lex_options(opt);
     for (auto& f : files) {
-        // Octrees are refused until an octree reader takes them here.
-        if (f != "-" && is_octree(f))
-            throw user_error(f + ": octrees made by stock oconv are not read yet; give the .rad "
-                                 "scene files instead");
         size_t records = 0;
-        lex_scene_file(f, lo, [&](RawRecord&& r) {
+        RecordSink sink = [&](RawRecord&& r) {
             ++records;
             b.add(std::move(r));
-        });
+        };
+        if (f != "-" && is_octree_file(f))
+            read_octree(f, lo, sink); // an octree made by oconv: the records it holds or names
+        else
+            lex_scene_file(f, lo, sink);
         if (records == 0) // as oconv warns: a wrong file name or a failed generator, likely
             scene.warnings.push_back(printable(f == "-" ? "<stdin>" : f) + ": empty file");
         scene.files.push_back(f);
@@ -526,7 +560,7 @@ Scene read_scene(const std::vector<std::string>& files, const SceneReadOptions& 
 Scene read_scene_text(const std::string& text, const std::string& name,
                       const SceneReadOptions& opt) {
     Scene scene;
-    Builder b(scene);
+    Builder b(scene, opt);
     LexOptions lo = lex_options(opt);
     std::istringstream in(text);
     size_t records = 0;
@@ -535,6 +569,17 @@ Scene read_scene_text(const std::string& text, const std::string& name,
         b.add(std::move(r));
     });
     if (records == 0) scene.warnings.push_back(printable(name) + ": empty file");
+    scene.files.push_back(name);
+    finish(scene);
+    return scene;
+}
+
+Scene scene_from_records(std::vector<RawRecord> records, const std::string& name,
+                         const SceneReadOptions& opt) {
+    Scene scene;
+    Builder b(scene, opt);
+    for (auto& r : records)
+        b.add(std::move(r));
     scene.files.push_back(name);
     finish(scene);
     return scene;

@@ -25,7 +25,8 @@ enum class MatType {
     Light,
     Illum,
     Glow,
-    Spotlight
+    Spotlight,
+    Antimatter // not a material: what it names is cut away inside its surfaces
 };
 
 const char* surf_type_name(SurfType t);
@@ -58,6 +59,10 @@ struct Material {
     const Material* alt = nullptr; // nullptr with has_alt = void
     // Patterns scaling the colour at each hit (Scene::patterns evaluates them); null for none.
     const PatternModifier* pattern = nullptr;
+    // Antimatter: the modifiers whose surfaces vanish inside it, and the material that shows where
+    // it cuts into one of them (its first modifier; nullptr = void, the cut is invisible).
+    std::vector<const Material*> clips;
+    const Material* clip_face = nullptr;
 
     bool is_emitter() const {
         return type == MatType::Light || type == MatType::Illum || type == MatType::Glow ||
@@ -93,6 +98,8 @@ struct SceneReadOptions {
     bool allow_commands = true; // false: a !command is an error (fuzzing, untrusted input)
 };
 
+struct Instance; // instance.h
+
 struct Scene {
     std::vector<std::unique_ptr<Material>> materials;
     std::vector<Surface> surfaces;
@@ -103,11 +110,17 @@ struct Scene {
     std::vector<std::string> warnings;
     // The patterns materials point at, with their function and data files.
     std::shared_ptr<PatternSet> patterns;
+    // Instances of octrees and meshes (instance.h), apart from the surfaces: each is one primitive
+    // of the hierarchy, with id surfaces.size() + its index.
+    std::vector<std::shared_ptr<const Instance>> instances;
 };
 
 // Reads and resolves scene files ("-" = stdin) in order, as oconv would. Throws rt::Error with
 // "file:line: what" for every problem; unsupported Radiance types are named as such.
 Scene read_scene(const std::vector<std::string>& files, const SceneReadOptions& opt);
+// Builds a scene from records already read (an octree's or a mesh's own), `name` for headers.
+Scene scene_from_records(std::vector<RawRecord> records, const std::string& name,
+                         const SceneReadOptions& opt = {});
 // Same, from text (tests).
 Scene read_scene_text(const std::string& text, const std::string& name,
                       const SceneReadOptions& opt = {});

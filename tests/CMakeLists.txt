@@ -38,3 +38,5 @@ foreach(t ${cli_tests})
   set_tests_properties("cli: ${name}" PROPERTIES TIMEOUT 300
     ENVIRONMENT "QSR_BIN=${CMAKE_BINARY_DIR}/bin;QSR_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;QSR_SRC=${CMAKE_SOURCE_DIR}")
 endforeach()
+# The fuzz test first builds the core again with clang and sanitizers: minutes on two cores.
+set_tests_properties("cli: fuzz_brief" PROPERTIES TIMEOUT 900)

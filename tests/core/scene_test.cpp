@@ -96,7 +96,9 @@ TEST_CASE("errors name file, line and what was wrong") {
         {"void colorfunc f 4 r g b . 0 0\n",
          "t.rad:1: colorfunc \"f\": expression:1:1: undefined variable \"r\""},
         {"void specfunc f 2 r . 0 0\n", "t.rad:1: type \"specfunc\" (f) is not supported yet"},
-        {"void instance i 1 x.oct 0 0\n", "t.rad:1: type \"instance\" (i) is not supported yet"},
+        {"void instance i 1 x.oct 0 0\n",
+         "t.rad:1: instance \"i\": cannot find octree file \"x.oct\" (as named, on RAYPATH, or "
+         "beside t.rad)"},
         {"!exit 3\n", "t.rad:1: command failed (exit status 3): exit 3"},
         {"void alias a nothing\n", "t.rad:1: alias \"a\": undefined modifier \"nothing\""},
         {"void plastic m 0 0 5 1 1 1 0 0\nm sphere s 0 0 4 0 0 0 -1\n",
@@ -113,7 +115,7 @@ TEST_CASE("errors name file, line and what was wrong") {
               .find("illegal material") != std::string::npos);
 }
 
-TEST_CASE("an octree is refused by the scene reader with the message the tools print") {
+TEST_CASE("the scene reader tells an octree by its header: one without its tree is truncated") {
     const std::string path = "/tmp/qsr_scene_test_" + std::to_string(::getpid()) + ".oct";
     {
         std::ofstream f(path, std::ios::binary);
@@ -123,9 +125,7 @@ TEST_CASE("an octree is refused by the scene reader with the message the tools p
         rt::read_scene({path}, {});
         FAIL("no error");
     } catch (const rt::Error& e) {
-        CHECK(std::string(e.what()) ==
-              path + ": octrees made by stock oconv are not read yet; give the .rad scene files "
-                     "instead");
+        CHECK(std::string(e.what()) == path + ": truncated octree");
         CHECK(e.exit_code() == 1);
     }
     std::remove(path.c_str());

@@ -505,10 +505,10 @@ TEST_CASE("Bad input: empty scene, unsupported type, a view that sees nothing",
     };
     TempScene empty("# nothing but a comment\nvoid plastic p 0 0 5 .5 .5 .5 0 0\n");
     CHECK(error_of(empty.path) == std::make_pair(1, "empty scene: no surfaces in " + empty.path));
-    TempScene unsupported("void plastic p 0 0 5 .5 .5 .5 0 0\np instance thing 1 x.oct 0 0\n");
+    TempScene unsupported("void plastic p 0 0 5 .5 .5 .5 0 0\nvoid antimatter thing 1 p 0 0\n");
     const auto [code, message] = error_of(unsupported.path);
     CHECK(code == 1);
-    CHECK(message.find(unsupported.path + ":2: type \"instance\"") == 0);
+    CHECK(message == unsupported.path + ":2: antimatter \"thing\" is not drawn yet");
     // Looking away from everything: a clear warning, never a silent black guide.
     TempScene sc("void light l 0 0 3 1 1 1\nvoid plastic p 0 0 5 .5 .5 .5 0 0\n"
                  "p sphere s 0 0 4 0 5 0 1\nl sphere b 0 0 4 0 5 3 0.2\n");
