@@ -78,6 +78,21 @@ rt::FrameOptions frame_options(const Options& o, int xres, int yres) {
     return fo;
 }
 
+// What the render itself found: patterns' domain errors, a picture that saw no scene, and
+// non-finite pixels (a defect to hear of, so said also with -w-).
+void warn_after_render(const Options& o, const rt::Scene& scene, const rt::Renderer& ren,
+                       uint64_t written_nonfinite) {
+    if (std::string w = rt::pattern_warning(scene); !w.empty()) warn(o, {w});
+    if (!g_stop.load()) warn(o, ren.render_warnings());
+    if (const uint64_t bad = ren.stats().nonfinite.load() + written_nonfinite)
+        std::fprintf(stderr, "%s: warning - %s\n", kTool, rt::nonfinite_warning(bad).c_str());
+}
+
+std::string guide_nonfinite_warning(const Options& o, const qsr::Stage& stage) {
+    return o.sel.guide + ": " + std::to_string(stage.guide_nonfinite()) +
+           " non-finite guide pixels (NaN or infinite) read as 0, no edge there";
+}
+
 int run(int argc, char** argv) {
     Times times;
     bool done = false;
@@ -92,9 +107,7 @@ int run(int argc, char** argv) {
     const bool external = o.external(); // another renderer traces (-Er, -Ec): no scene is read
     std::unique_ptr<qsr::Stage> stage;  // the selective stage: reads the guide
     if (o.selective()) stage = std::make_unique<qsr::Stage>(o.sel, xres, yres);
-    if (stage && stage->guide_nonfinite())
-        warn(o, {o.sel.guide + ": " + std::to_string(stage->guide_nonfinite()) +
-                 " non-finite guide pixels (NaN or infinite) read as 0, no edge there"});
+    if (stage && stage->guide_nonfinite()) warn(o, {guide_nonfinite_warning(o, *stage)});
 
     const rt::Scene scene = read_scenes(o);
     rt::Renderer ren(scene, o.render);
@@ -154,11 +167,7 @@ int run(int argc, char** argv) {
         frame.render(first_row, [&](int r, const float* rgb) { emit(r, rgb, nullptr); }, &g_stop);
     reporter.stop();
     ren.ambient().finish(); // -af: the last records, also when interrupted
-    if (std::string w = rt::pattern_warning(scene); !w.empty()) warn(o, {w});
-    if (!g_stop.load()) warn(o, ren.render_warnings());
-    // A NaN is a defect to hear of, also with -w-.
-    if (const uint64_t bad = ren.stats().nonfinite.load() + writer.nonfinite())
-        std::fprintf(stderr, "%s: warning - %s\n", kTool, rt::nonfinite_warning(bad).c_str());
+    warn_after_render(o, scene, ren, writer.nonfinite());
     out.stream().flush();
     if (!out.stream()) throw rt::system_error(std::string(kTool) + ": write error");
     if (g_stop.load()) {
