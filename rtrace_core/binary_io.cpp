@@ -143,4 +143,31 @@ std::vector<RawRecord> read_binary_objects(BinReader& in, int objsize) {
     return objs;
 }
 
+// The object indices held in an octree's full nodes (oconv's pre-order: 0 empty, 1 a set of
+// objects, 2 eight children). Read without recursion so a deep tree cannot overflow the stack.
+std::vector<int64_t> read_octree_tree(BinReader& in, int objsize, const std::string& what) {
+    std::vector<int64_t> refs;
+    uint64_t pending = 1;
+    while (pending > 0) {
+        --pending;
+        switch (in.byte()) {
+        case 0:
+            break;
+        case 1: {
+            int64_t n = in.integer(objsize);
+            if (n < 0 || n > 511) in.fail("bad set in the " + what + " (" + std::to_string(n) + " objects)");
+            for (int64_t i = 0; i < n; ++i)
+                refs.push_back(in.integer(objsize));
+            break;
+        }
+        case 2:
+            pending += 8;
+            break;
+        default:
+            in.fail("damaged " + what);
+        }
+    }
+    return refs;
+}
+
 } // namespace rt

@@ -45,4 +45,8 @@ std::vector<RawRecord> read_binary_objects(BinReader& in, int objsize);
 // Formats a real for RawRecord::rarg_text so that it reads back exactly.
 std::string real_text(double v);
 
+// The object indices held in an octree's full nodes (oconv's pre-order: 0 empty, 1 a set of
+// objects, 2 eight children), read without recursion; `what` names the tree in errors.
+std::vector<int64_t> read_octree_tree(BinReader& in, int objsize, const std::string& what);
+
 } // namespace rt

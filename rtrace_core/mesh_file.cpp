@@ -12,29 +12,6 @@
 namespace rt {
 namespace {
 
-void skip_tree(BinReader& in, int objsize) {
-    uint64_t pending = 1;
-    while (pending > 0) {
-        --pending;
-        switch (in.byte()) {
-        case 0:
-            break;
-        case 1: {
-            int64_t n = in.integer(objsize);
-            if (n < 0 || n > 511) in.fail("bad set in the mesh octree");
-            for (int64_t i = 0; i < n; ++i)
-                in.integer(objsize);
-            break;
-        }
-        case 2:
-            pending += 8;
-            break;
-        default:
-            in.fail("damaged mesh octree");
-        }
-    }
-}
-
 struct Patch {
     int base = 0; // index of its first vertex in MeshData::verts
     int nverts = 0;
@@ -173,7 +150,7 @@ MeshData read_mesh_data(std::string data, const std::string& name) {
         uvlim[1][i] = in.real();
     }
     const bool uv_bounded = uvlim[1][0] - uvlim[0][0] > 1e-6 && uvlim[1][1] - uvlim[0][1] > 1e-6;
-    skip_tree(in, osz);
+    read_octree_tree(in, osz, "mesh octree"); // the mesh's own tree: not needed here
     m.materials = read_binary_objects(in, osz);
     for (auto& r : m.materials) {
         const SceneTypeInfo* t = scene_type_info(r.type);

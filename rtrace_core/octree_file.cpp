@@ -24,33 +24,6 @@ std::string folder_of(const std::string& path) {
     return s == std::string::npos ? "" : path.substr(0, s + 1);
 }
 
-// The object indices held in the tree's full nodes (oconv's pre-order: 0 empty, 1 a set of
-// objects, 2 eight children). Read without recursion so a deep tree cannot overflow the stack.
-std::vector<int64_t> read_tree(BinReader& in, int objsize) {
-    std::vector<int64_t> refs;
-    uint64_t pending = 1;
-    while (pending > 0) {
-        --pending;
-        switch (in.byte()) {
-        case 0:
-            break;
-        case 1: {
-            int64_t n = in.integer(objsize);
-            if (n < 0 || n > 511) in.fail("bad set in the octree (" + std::to_string(n) + " objects)");
-            for (int64_t i = 0; i < n; ++i)
-                refs.push_back(in.integer(objsize));
-            break;
-        }
-        case 2:
-            pending += 8;
-            break;
-        default:
-            in.fail("damaged octree");
-        }
-    }
-    return refs;
-}
-
 // The records of an unfrozen octree's scene files, in order.
 std::vector<RawRecord> read_scene_files(const std::vector<std::string>& files,
                                         const std::string& octree, const LexOptions& lex) {
@@ -112,7 +85,7 @@ void read_octree_data(std::string data, const std::string& name, const LexOption
     for (std::string f = in.str(); !f.empty(); f = in.str())
         files.push_back(f);
     const int64_t nobjects = in.integer(osz);
-    const std::vector<int64_t> refs = read_tree(in, osz);
+    const std::vector<int64_t> refs = read_octree_tree(in, osz, "octree");
     std::vector<RawRecord> recs;
     if (files.empty()) {
         recs = read_binary_objects(in, osz);

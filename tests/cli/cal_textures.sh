@@ -24,18 +24,18 @@ sed 's/^waves /void /; s/^waves_xf /void /; s/^bumps /void /' tex_smooth.rad > f
 if ! "$bin/pcompare" -m 0.05 -r 0.3 tex_smooth_ab0_pj0.hdr flat.hdr > /dev/null; then
 	ok "the textures change the picture"; else bad "the picture without textures matches stock's with them"; fi
 
-# Errors: one line naming the record and the file.
-printf 'void texfunc t\n4 x y z none.cal\n0\n0\n' > nocal.rad
-expect 2 'qsrpict: fatal - nocal.rad:1: texfunc "t": cannot find function file "none.cal"' $q -vf tex.vf nocal.rad
-printf 'void texdata t\n9 tx ty tz tx.dat nodat.dat tz.dat waves.cal Px Py\n0\n1 1\n' > nodat.rad
-expect 2 'qsrpict: fatal - nodat.rad:1: texdata "t": cannot find data file "nodat.dat"' $q -vf tex.vf nodat.rad
-printf 'void texdata t\n8 tx ty tz tx.dat ty.dat tz.dat waves.cal Px\n0\n1 1\n' > dims.rad
-expect 1 'qsrpict: fatal - dims.rad:1: texdata "t": data file "tx.dat" has 2 dimensions, the pattern gives 1 coordinates' $q -vf tex.vf dims.rad
+# Errors: one line naming the record and the file. case STATUS FILE SCENE-TEXT MESSAGE-AFTER-FILE
+case_err() { printf "$3" > "$2"; expect "$1" "qsrpict: fatal - $2:$4" $q -vf tex.vf "$2"; }
+case_err 2 nocal.rad 'void texfunc t\n4 x y z none.cal\n0\n0\n' \
+	'1: texfunc "t": cannot find function file "none.cal"'
+case_err 2 nodat.rad 'void texdata t\n9 tx ty tz tx.dat nodat.dat tz.dat waves.cal Px Py\n0\n1 1\n' \
+	'1: texdata "t": cannot find data file "nodat.dat"'
+case_err 1 dims.rad 'void texdata t\n8 tx ty tz tx.dat ty.dat tz.dat waves.cal Px\n0\n1 1\n' \
+	'1: texdata "t": data file "tx.dat" has 2 dimensions, the pattern gives 1 coordinates'
 printf '2\n0 1 2\n0 1 2\n1 2\n3\n' > short.dat
-printf 'void texdata t\n9 tx ty tz short.dat ty.dat tz.dat waves.cal Px Py\n0\n1 1\n' > short.rad
-expect 1 'qsrpict: fatal - short.rad:1: texdata "t": short.dat:6: unexpected end of file (expected data value)' $q -vf tex.vf short.rad
-printf 'void texfunc t\n3 xpert ypert waves.cal\n0\n0\n' > few.rad
-expect 1 'qsrpict: fatal - few.rad:1: texfunc "t": too few string arguments' $q -vf tex.vf few.rad
-printf 'void texfunc t\n4 xpert ypert zpert waves.cal\n0\n0\nt glass g\n0\n0\n3 .9 .9 .9\n' > glass.rad
-expect 1 'qsrpict: fatal - glass.rad:5: glass "g": a texture on glass is not supported yet' $q -vf tex.vf glass.rad
+case_err 1 short.rad 'void texdata t\n9 tx ty tz short.dat ty.dat tz.dat waves.cal Px Py\n0\n1 1\n' \
+	'1: texdata "t": short.dat:6: unexpected end of file (expected data value)'
+case_err 1 few.rad 'void texfunc t\n3 xpert ypert waves.cal\n0\n0\n' '1: texfunc "t": too few string arguments'
+case_err 1 glass.rad 'void texfunc t\n4 xpert ypert zpert waves.cal\n0\n0\nt glass g\n0\n0\n3 .9 .9 .9\n' \
+	'5: glass "g": a texture on glass is not supported yet'
 exit $fail
