@@ -132,7 +132,7 @@ class ShadowCache {
   public:
     static ShadowCache& get(const Renderer& ren) {
         thread_local ShadowCache c;
-        if (c.owner_ != &ren || c.scene_ != &ren.scene()) c.reset(ren);
+        if (c.owner_ != ren.serial()) c.reset(ren);
         return c;
     }
     bool on() const { return on_; }
@@ -196,7 +196,7 @@ class ShadowCache {
         uint64_t key = ~0ull;
         int surf = -1;
     };
-    const Renderer* owner_ = nullptr;
+    uint64_t owner_ = 0; // the renderer's serial
     const Scene* scene_ = nullptr;
     bool on_ = false;
     double cell_ = 1;
@@ -204,7 +204,7 @@ class ShadowCache {
     std::vector<Vec3> lo_, hi_; // bounds of the refracting surfaces (a few, slightly widened)
 
     void reset(const Renderer& ren) {
-        owner_ = &ren;
+        owner_ = ren.serial();
         scene_ = &ren.scene();
         on_ = ren.options().backvis;
         lo_.clear();

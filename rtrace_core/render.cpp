@@ -3,6 +3,7 @@
 #include "rtrace_core/render.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace rt {
@@ -19,7 +20,12 @@ double Ray::primary_dist() const {
     return d;
 }
 
-Renderer::Renderer(const Scene& scene, const RenderOptions& opt) : scene_(scene), opt_(opt) {
+namespace {
+std::atomic<uint64_t> g_renderers{0};
+} // namespace
+
+Renderer::Renderer(const Scene& scene, const RenderOptions& opt)
+    : scene_(scene), serial_(++g_renderers), opt_(opt) {
     bvh_.build(scene);
     for (auto& m : scene.materials)
         if (m->type == MatType::Glass || m->type == MatType::Dielectric ||

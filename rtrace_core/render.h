@@ -138,6 +138,9 @@ class Renderer {
     Ray primary(const Vec3& org, const Vec3& dir, double tmax, Rng* rng) const;
 
     const Scene& scene() const { return scene_; }
+    // A number no other Renderer of this process has: per-thread state keyed by it is never
+    // taken for another renderer's (a later one may sit at the same address).
+    uint64_t serial() const { return serial_; }
     const RenderOptions& options() const { return opt_; }
     const Bvh& bvh() const { return bvh_; }
     const std::vector<LightSource>& sources() const { return sources_; }
@@ -164,6 +167,7 @@ class Renderer {
 
   private:
     const Scene& scene_;
+    const uint64_t serial_;
     RenderOptions opt_;
     Bvh bvh_;
     std::vector<LightSource> sources_;

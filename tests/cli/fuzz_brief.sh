@@ -1,6 +1,8 @@
 #!/bin/bash
 # fuzz_brief.sh: builds the libFuzzer targets with clang (sanitizers on) and runs each briefly from its
-# seed corpus. A crash, a sanitizer report or a NaN trap fails the test. Skipped (pass) without clang.
+# seed corpus. A crash, a sanitizer report or a NaN trap fails the test, and the input that did it is
+# printed in base64 (decode it and run the target on it to reproduce). The seed is fixed
+# (QSR_FUZZ_SEED), so a run is repeatable up to its time limit. Skipped (pass) without clang.
 set -u
 src=${QSR_SRC:?}
 command -v clang++ >/dev/null || { echo "clang++ not installed: fuzz targets not run"; exit 0; }
@@ -10,10 +12,15 @@ cmake --build "$build" -j2 --target scene_fuzz picture_fuzz cal_fuzz dat_fuzz oc
 fail=0
 for f in scene_fuzz picture_fuzz cal_fuzz dat_fuzz octree_fuzz; do
 	work=$(mktemp -d)
-	if "$build/bin/$f" -max_total_time=${QSR_FUZZ_SECONDS:-15} -rss_limit_mb=2048 "$work" "$src/tests/fuzz/seeds-$f" > "$work/log" 2>&1; then
+	mkdir "$work/corpus" "$work/found"
+	if "$build/bin/$f" -seed=${QSR_FUZZ_SEED:-1} -max_total_time=${QSR_FUZZ_SECONDS:-15} -rss_limit_mb=2048 \
+		-artifact_prefix="$work/found/" "$work/corpus" "$src/tests/fuzz/seeds-$f" > "$work/log" 2>&1; then
 		echo "ok   $f: $(grep -o 'Done [0-9]* runs' "$work/log")"
 	else
 		echo "FAIL $f"; tail -30 "$work/log"; fail=1
+		for a in "$work"/found/*; do
+			[ -f "$a" ] && { echo "input $(basename "$a") (base64):"; base64 -w 0 "$a"; echo; }
+		done
 	fi
 	rm -rf "$work"
 done

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 using namespace qsr_test;
@@ -369,4 +370,35 @@ TEST_CASE("the -lr limit bounds the ray tree of a non-physical trans colour (9.8
     CHECK(finite);
     CHECK(cool7 < 16 * 64);
     CHECK(rays_for(pane_stack("0.8"), 3, finite) == cool7);
+}
+
+TEST_CASE("a renderer made where an earlier one was does not take over its shadow cache") {
+    // The same blocker in both scenes, opaque in the first and glass in the second; scenes and
+    // renderers are made in the same storage, one after the other, and traced on one thread.
+    auto scene_text = [](const char* blocker) {
+        return std::string("void light lamp 0 0 3 1000 1000 1000\nlamp sphere bulb 0 0 4 0 0 1 0.01\n"
+                           "void plastic grey 0 0 5 .5 .5 .5 0 0\n"
+                           "void glass clear 0 0 3 .9 .9 .9\n"
+                           "grey polygon floor 0 0 12 -10 -10 0 10 -10 0 10 10 0 -10 10 0\n") +
+               blocker + " polygon lid 0 0 12 -.1 -.1 .5 .1 -.1 .5 .1 .1 .5 -.1 .1 .5\n";
+    };
+    const rt::View v = make_view("-vtv -vp 2 0 0.3 -vd -2 0 -0.3 -vu 0 0 1 -vh 1 -vv 1");
+    rt::Vec3 org, dir;
+    const double tmax = v.ray(0.5, 0.5, org, dir);
+    std::optional<rt::Scene> scene;
+    std::optional<rt::Renderer> ren;
+    auto centre = [&](const char* blocker) {
+        ren.reset();
+        scene.emplace(rt::read_scene_text(scene_text(blocker), "cache.rad"));
+        ren.emplace(*scene, rt::RenderOptions());
+        rt::Rng rng(1);
+        rt::Ray r = ren->primary(org, dir, tmax, &rng);
+        ren->trace(r);
+        return r.col.g;
+    };
+    CHECK(centre("grey") == 0);
+    const double through_glass = centre("clear");
+    CHECK(through_glass > 0);
+    ren.reset();
+    scene.reset();
 }
