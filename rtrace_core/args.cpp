@@ -133,6 +133,18 @@ int parse_table_option(const OptionTable& table, const Args& args, size_t i) {
     return -1;
 }
 
+std::string table_usage(const OptionTable& table) {
+    std::string s;
+    for (const OptionSpec& e : table) {
+        s += std::string("[") + e.name;
+        if (!std::holds_alternative<bool*>(e.field))
+            s += std::string(" ") +
+                 (e.words ? e.words : std::holds_alternative<Color*>(e.field) ? "r g b" : "n");
+        s += "]";
+    }
+    return s;
+}
+
 std::string table_defaults(const OptionTable& table) {
     std::string s;
     for (const OptionSpec& e : table) {

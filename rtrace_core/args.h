@@ -55,6 +55,8 @@ struct OptionSpec {
     // "number" for reals, "integer" for integers).
     double lo = -HUGE_VAL, hi = HUGE_VAL;
     const char* noun = nullptr;
+    // The value's words in the usage text ("[-G sigma]"); null: "n", and "r g b" for colours.
+    const char* words = nullptr;
 };
 using OptionTable = std::vector<OptionSpec>;
 
@@ -62,5 +64,7 @@ using OptionTable = std::vector<OptionSpec>;
 int parse_table_option(const OptionTable& table, const Args& args, size_t i);
 // The -defaults lines of a table's options, in table order.
 std::string table_defaults(const OptionTable& table);
+// The table's part of a usage text, in table order: "[-G sigma][-L]...".
+std::string table_usage(const OptionTable& table);
 
 } // namespace rt

@@ -27,36 +27,36 @@ struct Options {
     std::vector<std::string> tests;
 };
 
+// The numeric options: one table parses them and makes their part of the usage text.
+rt::OptionTable number_table(rt::recon::MetricOptions& m) {
+    return {
+        {"-ppd", &m.ppd, "", "", "", nullptr, 1e-9, HUGE_VAL, nullptr, "n"},
+        {"-ft", &m.flip_threshold, "", "", "", nullptr, -HUGE_VAL, HUGE_VAL, nullptr, "t"},
+        {"-e", &m.exposure, "", "", "", nullptr, -HUGE_VAL, HUGE_VAL, nullptr, "stops"},
+        {"-yl", &m.yee_luminance, "", "", "", nullptr, -HUGE_VAL, HUGE_VAL, nullptr, "cd/m2"},
+        {"-yf", &m.yee_fov, "", "", "", nullptr, -HUGE_VAL, HUGE_VAL, nullptr, "deg"},
+        {"-n", &m.threads, "", "", "", nullptr, 0, 4096, nullptr, "threads"},
+    };
+}
+
 [[noreturn]] void usage_error(const std::string& what) {
-    throw rt::user_error(what +
-                         " (usage: imgcmp [-j][-ppd n][-ft t][-e stops][-yl cd/m2][-yf deg]"
-                         "[-nf][-ny][-if][-n threads][-E map.ext [-ow]] reference test [test ...]; - is standard input)");
+    rt::recon::MetricOptions m;
+    throw rt::user_error(what + " (usage: imgcmp [-j]" + rt::table_usage(number_table(m)) +
+                         "[-nf][-ny][-if][-E map.ext [-ow]] reference test [test ...]; - is"
+                         " standard input)");
 }
 
 Options parse(const std::vector<std::string>& a) {
     Options o;
     std::vector<std::string> files;
+    const rt::OptionTable table = number_table(o.m);
     for (size_t i = 1; i < a.size(); ++i) {
         const std::string& s = a[i];
-        auto number = [&]() {
-            double v = rt::real_arg(a, i);
-            ++i;
-            return v;
-        };
-        if (s == "-j")
+        const int used = rt::parse_table_option(table, a, i);
+        if (used >= 0)
+            i += static_cast<size_t>(used);
+        else if (s == "-j")
             o.json = true;
-        else if (s == "-ppd")
-            o.m.ppd = number();
-        else if (s == "-ft")
-            o.m.flip_threshold = number();
-        else if (s == "-e")
-            o.m.exposure = number();
-        else if (s == "-yl")
-            o.m.yee_luminance = number();
-        else if (s == "-yf")
-            o.m.yee_fov = number();
-        else if (s == "-n")
-            o.m.threads = rt::int_arg(a, i++);
         else if (s == "-ow")
             o.overwrite = true;
         else if (s == "-nf")
@@ -73,8 +73,6 @@ Options parse(const std::vector<std::string>& a) {
             files.push_back(s);
     }
     if (files.size() < 2) usage_error("need a reference and at least one test picture");
-    if (!(o.m.ppd > 0)) usage_error("-ppd must be positive");
-    if (o.m.threads < 0) usage_error("-n must not be negative");
     if (std::count(files.begin(), files.end(), "-") > 1) usage_error("standard input (-) can be read once only");
     o.reference = files[0];
     o.tests.assign(files.begin() + 1, files.end());

@@ -8,6 +8,7 @@
 #include "rtrace_core/picture.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -37,66 +38,73 @@ bool is_radiance_name(const std::string& path) {
     return ext == ".hdr" || ext == ".pic" || ext == ".rgbe";
 }
 
+// The numeric options and switches: one table parses them and prints their -defaults.
+rt::OptionTable number_table(Options& o, rt::Color& tolerances) {
+    auto& n = o.nc;
+    return {
+        {"-G", &n.sigma, "-G %-12g# Gaussian sigma in pixels (0: from the mean sample spacing)\n", "",
+         "", nullptr, 0, HUGE_VAL, nullptr, "sigma"},
+        {"-C", &o.certainty,
+         "-C %-12g# least certainty before a coarser scale is used: in lone samples (nc, ea) or"
+         " covered share (vnc)\n",
+         "", "", nullptr, 0, HUGE_VAL, nullptr, "frac"},
+        {"-E", &tolerances, "-E %g %g %-6g# edge-aware tolerances: relative depth, normal, albedo\n",
+         "", "", nullptr, -HUGE_VAL, HUGE_VAL, nullptr, "dz dn da"},
+        {"-et", &n.edge_threshold, "-et %-11g# edge map (-e): an edge where it exceeds this\n", "",
+         "", nullptr, 0, HUGE_VAL, nullptr, "t"},
+        {"-ew", &n.edge_weight,
+         "-ew %-11g# edge map: a step onto or off an edge costs this many widths\n", "", "",
+         nullptr, 0, HUGE_VAL, nullptr, "w"},
+        {"-F", &n.first_order,
+         "-F%c%-12s# edge-aware: first-order correction where samples sit off-centre\n"},
+        {"-L", &n.log_domain, "-L%c%-12s# filter log(1 + value / median) instead of the values\n"},
+        {"-n", &n.threads, "-n %-12d# threads (0: every core)\n", "", "", nullptr, 0, 4096,
+         nullptr, "threads"},
+    };
+}
+
+std::string usage() {
+    Options o;
+    rt::Color t;
+    return "usage: nconv [-M nc|vnc|ea|pp]" + rt::table_usage(number_table(o, t)) +
+           "[-g gbuffer.exr][-e edges][-o out.ext [-ow]][-t][-defaults] [sparse.hdr]";
+}
+
 [[noreturn]] void usage_error(const std::string& what) {
-    throw rt::user_error(what + " (usage: nconv [-M nc|vnc|ea|pp][-G sigma][-C frac][-E dz dn da]"
-                                "[-L][-F][-g gbuffer.exr][-e edges][-et t][-ew w][-n threads][-o out.ext [-ow]][-t][-defaults] "
-                                "[sparse.hdr])");
+    throw rt::user_error(what + " (" + usage() + ")");
 }
 
 Options parse(const std::vector<std::string>& a) {
     Options o;
+    rt::Color tol(o.nc.depth_tolerance, o.nc.normal_tolerance, o.nc.albedo_tolerance);
+    const rt::OptionTable table = number_table(o, tol);
     for (size_t i = 1; i < a.size(); ++i) {
         const std::string& s = a[i];
-        size_t used = 1;
-        if (s == "-M") {
-            o.nc.method = rt::recon::parse_method(rt::arg_value(a, i));
-        } else if (s == "-G") {
-            o.nc.sigma = rt::real_arg(a, i);
-            if (o.nc.sigma < 0) usage_error("-G must not be negative");
-        } else if (s == "-C") {
-            o.certainty = rt::real_arg(a, i);
-            if (!(o.certainty > 0)) usage_error("-C must be positive");
-        } else if (s == "-E") {
-            o.nc.depth_tolerance = rt::real_arg(a, i, 1);
-            o.nc.normal_tolerance = rt::real_arg(a, i, 2);
-            o.nc.albedo_tolerance = rt::real_arg(a, i, 3);
-            used = 3;
-            if (!(o.nc.depth_tolerance > 0 && o.nc.normal_tolerance > 0 &&
-                  o.nc.albedo_tolerance > 0))
-                usage_error("-E tolerances must be positive");
+        const int used = rt::parse_table_option(table, a, i);
+        if (used >= 0) {
+            i += static_cast<size_t>(used);
+        } else if (s == "-M") {
+            o.nc.method = rt::recon::parse_method(rt::arg_value(a, i++));
         } else if (s == "-g" || s == "-e" || s == "-o") {
-            (s == "-g" ? o.gbuffer : s == "-e" ? o.edges : o.output) = rt::arg_value(a, i);
-        } else if (s == "-et") {
-            o.nc.edge_threshold = rt::real_arg(a, i);
-            if (!(o.nc.edge_threshold >= 0)) usage_error("-et must not be negative");
-        } else if (s == "-ew") {
-            o.nc.edge_weight = rt::real_arg(a, i);
-            if (!(o.nc.edge_weight >= 0)) usage_error("-ew must not be negative");
-        } else if (s == "-n") {
-            o.nc.threads = rt::int_arg(a, i);
-            if (o.nc.threads < 1) usage_error("-n needs a positive whole number");
+            (s == "-g" ? o.gbuffer : s == "-e" ? o.edges : o.output) = rt::arg_value(a, i++);
+        } else if (s == "-ow") {
+            o.overwrite = true;
+        } else if (s == "-t") {
+            o.report = true;
+        } else if (s == "-defaults") {
+            o.defaults = true;
+        } else if (s.size() > 1 && s[0] == '-') {
+            usage_error("unknown option \"" + s + "\"");
+        } else if (o.input.empty()) {
+            o.input = s;
         } else {
-            used = 0;
-            if (s == "-ow") {
-                o.overwrite = true;
-            } else if (s == "-L" || s == "-L-") {
-                o.nc.log_domain = s == "-L";
-            } else if (s == "-F" || s == "-F-") {
-                o.nc.first_order = s == "-F";
-            } else if (s == "-t") {
-                o.report = true;
-            } else if (s == "-defaults") {
-                o.defaults = true;
-            } else if (s.size() > 1 && s[0] == '-') {
-                usage_error("unknown option \"" + s + "\"");
-            } else if (o.input.empty()) {
-                o.input = s;
-            } else {
-                usage_error("more than one input picture");
-            }
+            usage_error("more than one input picture");
         }
-        i += used;
     }
+    if (!(tol.r > 0 && tol.g > 0 && tol.b > 0)) usage_error("-E tolerances must be positive");
+    o.nc.depth_tolerance = tol.r;
+    o.nc.normal_tolerance = tol.g;
+    o.nc.albedo_tolerance = tol.b;
     if (o.certainty > 0) {
         if (o.nc.method == rt::recon::Method::VariableScale)
             o.nc.vs_samples = o.certainty;
@@ -117,28 +125,15 @@ Options parse(const std::vector<std::string>& a) {
     return o;
 }
 
-void print_defaults(const Options& o) {
-    const auto& n = o.nc;
-    std::printf(
-        "-M %-12s# method: nc (normalized convolution), vnc (variable scale), ea (edge-aware,"
-        " needs -g or -e), pp (OIIO push-pull)\n",
-        rt::recon::method_name(n.method));
-    std::printf("-G %-12g# Gaussian sigma in pixels (0: %g x mean sample spacing)\n", n.sigma,
-                n.density_scale);
-    std::printf("-C %-12g# least certainty before a coarser scale is used: in lone samples (nc, ea;"
-                " %g) or covered share (vnc; %g)\n",
-                n.method == rt::recon::Method::VariableScale ? n.vs_samples : n.min_certainty,
-                n.min_certainty, n.vs_samples);
-    std::printf("-E %g %g %-6g# edge-aware tolerances: relative depth, normal, albedo\n",
-                n.depth_tolerance, n.normal_tolerance, n.albedo_tolerance);
-    std::printf("-et %-11g# edge map (-e): an edge where it exceeds this\n", n.edge_threshold);
-    std::printf("-ew %-11g# edge map: a step onto or off an edge costs this many widths\n",
-                n.edge_weight);
-    std::printf("%-15s# edge-aware: first-order correction where samples sit off-centre (-F- off)\n",
-                n.first_order ? "-F" : "-F-");
-    std::printf("%-15s# filter log(1 + value / median) instead of the values (-L- linear)\n",
-                n.log_domain ? "-L" : "-L-");
-    std::printf("-n %-12d# threads (0: every core)\n", n.threads);
+// The values this run would use, from the same table that parsed them.
+void print_defaults(Options o) {
+    std::printf("-M %-12s# method: nc (normalized convolution), vnc (variable scale), ea (edge-aware,"
+                " needs -g or -e), pp (OIIO push-pull)\n",
+                rt::recon::method_name(o.nc.method));
+    o.certainty =
+        o.nc.method == rt::recon::Method::VariableScale ? o.nc.vs_samples : o.nc.min_certainty;
+    rt::Color tol(o.nc.depth_tolerance, o.nc.normal_tolerance, o.nc.albedo_tolerance);
+    std::fputs(rt::table_defaults(number_table(o, tol)).c_str(), stdout);
 }
 
 int run(const std::vector<std::string>& args) {

@@ -50,4 +50,10 @@ oiiotool "$M/ref.png" --resize 256x256 -o "$T/small.png"
 msg=$("$BIN/imgcmp" "$T/none.png" "$M/test.png" 2>&1)
 [ $? -eq 2 ] || fail "missing reference: exit code"
 [ "$msg" = "imgcmp: fatal - $T/none.png: cannot open: No such file or directory" ] || fail "ref: $msg"
+# Bad options: one line, exit 1, the usage text made from the option table.
+msg=$("$BIN/imgcmp" -ppd 0 "$M/ref.png" "$M/test.png" 2>&1)
+[ $? -eq 1 ] && [ "$msg" = 'imgcmp: fatal - bad number "0" for option -ppd' ] || fail "-ppd 0: $msg"
+msg=$("$BIN/imgcmp" -q "$M/ref.png" "$M/test.png" 2>&1)
+[ $? -eq 1 ] && [ "$msg" = 'imgcmp: fatal - unknown option "-q" (usage: imgcmp [-j][-ppd n][-ft t][-e stops][-yl cd/m2][-yf deg][-n threads][-nf][-ny][-if][-E map.ext [-ow]] reference test [test ...]; - is standard input)' ] ||
+	fail "unknown option: $msg"
 echo "recon_imgcmp: ok"

@@ -83,7 +83,7 @@ IN=/dev/null
 oiiotool --pattern constant:color=5,0,0,1,1 256x256 5 --chnames Z,N.X,N.Y,N.Z,id -d float -o "$T/g2.exr"
 expect_error "nconv: fatal - $T/g2.exr: guide size 256x256 does not match the picture's 512x512" \
     "$BIN/nconv" -M ea -g "$T/g2.exr" "$T/s.hdr"
-expect_error "nconv: fatal - -M ea needs a G-buffer (-g file.exr), an edge map (-e file) or both (usage: nconv [-M nc|vnc|ea|pp][-G sigma][-C frac][-E dz dn da][-L][-F][-g gbuffer.exr][-e edges][-et t][-ew w][-n threads][-o out.ext [-ow]][-t][-defaults] [sparse.hdr])" \
+expect_error "nconv: fatal - -M ea needs a G-buffer (-g file.exr), an edge map (-e file) or both (usage: nconv [-M nc|vnc|ea|pp][-G sigma][-C frac][-E dz dn da][-et t][-ew w][-F][-L][-n threads][-g gbuffer.exr][-e edges][-o out.ext [-ow]][-t][-defaults] [sparse.hdr])" \
     "$BIN/nconv" -M ea "$T/s.hdr"
 printf 'P2\n3 2\n255\n0 0 0 0 0 0\n' > "$T/e2.pgm"
 expect_error "nconv: fatal - $T/e2.pgm: guide size 3x2 does not match the picture's 512x512" \
@@ -106,4 +106,9 @@ cmp <(tail -c 100000 "$T/exists.hdr") <(tail -c 100000 "$T/a.hdr") || fail "-ow 
 ls "$T" | grep -q tmp && fail "temporary file left behind"
 
 "$BIN/nconv" -defaults | grep -q "^-M nc " || fail "-defaults"
+# -defaults prints what the options set (the same table parses them), and -n 0 is every core.
+d=$("$BIN/nconv" -M vnc -G 1.5 -F+ -L -n 0 -defaults)
+echo "$d" | grep -q "^-G 1.5 " && echo "$d" | grep -q "^-C 0.1 " && echo "$d" | grep -q "^-F+ " &&
+	echo "$d" | grep -q "^-L+ " && echo "$d" | grep -q "^-n 0 " || fail "-defaults after options: $d"
+expect_error 'nconv: fatal - bad number "-1" for option -G' "$BIN/nconv" -G -1
 echo "recon_nconv: ok"

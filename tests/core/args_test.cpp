@@ -109,6 +109,21 @@ TEST_CASE("args: a table's ranges and the nouns of its errors", "[args]") {
     CHECK(rt::table_defaults(t) == "-c 0.5\n-l 4096\n-k 2\n");
 }
 
+TEST_CASE("args: a table's usage text names each option and its value words", "[args]") {
+    double g = 0;
+    int n = 0;
+    bool f = false;
+    rt::Color e{1, 1, 1};
+    const rt::OptionTable t = {
+        {"-G", &g, "", "", "", nullptr, 0, HUGE_VAL, nullptr, "sigma"},
+        {"-n", &n, ""},
+        {"-F", &f, ""},
+        {"-E", &e, "", "", "", nullptr, -HUGE_VAL, HUGE_VAL, nullptr, "dz dn da"},
+        {"-c", &e, ""},
+    };
+    CHECK(rt::table_usage(t) == "[-G sigma][-n n][-F][-E dz dn da][-c r g b]");
+}
+
 TEST_CASE("args: rpict's options through their tables", "[args][options]") {
     rt::RenderOptions r;
     rt::PictureOptions p;
