@@ -16,7 +16,11 @@
 namespace rt {
 
 FrameRenderer::FrameRenderer(const Renderer& ren, const View& view, const FrameOptions& fo)
-    : ren_(ren), view_(view), fo_(fo) {}
+    : ren_(ren), view_(view), fo_(fo),
+      small_sources_(ren, view, fo.xres, fo.yres, fo.seed,
+                     fo.spacing_at ? fo.spacing_at
+                                   : std::function<int(int, int, int, int)>(
+                                         [ps = std::max(1, fo.ps)](int, int, int, int) { return ps; })) {}
 
 Color FrameRenderer::trace_point(double px, double py, uint64_t seed) const {
     Rng rng(seed);
@@ -363,6 +367,7 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
                 }
             }
             render_chunk(r0, r1, rlast, x0, x1, xend, top, bottom, out);
+            if (!small_sources_.empty()) small_sources_.draw(r0, r1, x0, x1, out.data());
             float* band;
             {
                 std::lock_guard<std::mutex> lk(mu);

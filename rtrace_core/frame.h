@@ -3,6 +3,7 @@
 #pragma once
 #include "rtrace_core/render.h"
 #include "rtrace_core/rng.h"
+#include "rtrace_core/source_drawing.h"
 #include "rtrace_core/view.h"
 
 #include <atomic>
@@ -33,6 +34,10 @@ struct FrameOptions {
     // is split whatever its corners show; with contrast false only split() splits (no -pt test).
     std::function<bool(int, int, int, int)> split;
     bool contrast = true;
+    // The sampling spacing over a rectangle of pixels (columns xa..xb-1, rows ra..rb-1 from the
+    // top): sources narrower than it where they lie are painted in after sampling (rpict: its
+    // -ps everywhere; empty: ps). A guided plan is finer where its guide has edges.
+    std::function<int(int, int, int, int)> spacing_at;
 };
 
 // A cell of a -ps grid interpolated from its four traced corners: closed ranges of columns
@@ -106,6 +111,9 @@ class FrameRenderer {
     mutable std::atomic<uint64_t> done_before_{0}; // run_chunks: chunks below this key are done
     FrameRecord* record_ = nullptr;
     mutable std::mutex record_mu_;
+    // Sources too small for the -ps grid, painted into each chunk once it is sampled (rpict's
+    // SmallSourceDrawing).
+    SourceDrawing small_sources_;
 
     // A band's last grid row as it traced it: the pixels traced there, by column.
     struct EdgeRow {

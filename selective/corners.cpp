@@ -8,6 +8,10 @@ CornersFill::CornersFill(const rt::Guide& g, const SelectiveOptions& o)
 
 void CornersFill::configure(rt::FrameOptions& fo) const {
     fo.ps = max_leaf_;
+    const int max_leaf = max_leaf_;
+    fo.spacing_at = [&edges = edges_, min_cell = min_cell_, max_leaf](int xa, int ra, int xb, int rb) {
+        return edges.any(xa, ra, xb, rb) ? min_cell : max_leaf;
+    };
     fo.pt = refine_;
     fo.contrast = refine_ > 0;
     const int min_cell = min_cell_;
