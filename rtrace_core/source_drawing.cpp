@@ -200,6 +200,7 @@ void SourceDrawing::draw(int r0, int r1, int x0, int x1, float* rgb) const {
                 ren_.trace(r);
                 if (!(intens(r.col) > kFtiny) || !std::isfinite(intens(r.col)))
                     continue; // missed, or blocked
+                ren_.stats().primary_hit.store(true, std::memory_order_relaxed); // not black
                 const double w = polygon_area(part) * xres_ * yres_;
                 float* p = rgb + 3 * (static_cast<size_t>(yres_ - 1 - y - r0) * W + (x - x0));
                 const float c[3] = {static_cast<float>(r.col.r), static_cast<float>(r.col.g),

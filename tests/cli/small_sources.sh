@@ -26,4 +26,14 @@ if "$bin/pcompare" -m 0.1 daylight_ps1.hdr "$tmp/dv.hdr" > /dev/null 2>&1; then
 else
 	echo "ok   -dv- paints no source"
 fi
+# A sun in the picture's top row, alone in the scene: painted (stock leaves that row out), and the
+# picture is not reported black.
+printf 'void light solar 0 0 3 1e6 1e6 1e6\nsolar source sun 0 0 4 0.02 1 0.1655 0.5\n' > "$tmp/top.rad"
+"$bin/qsrpict" -vtv -vp 0 0 0 -vd 0 1 0 -vu 0 0 1 -vh 20 -vv 20 -x 16 -y 16 -pj 0 -ps 1 "$tmp/top.rad" > "$tmp/top.hdr" 2> "$tmp/top.err"
+mean=$("$bin/pcompare" "$tmp/top.hdr" "$tmp/top.hdr" 2>&1 | awk '/^ref mean/ { print $4 }')
+if [ -s "$tmp/top.err" ] || ! awk -v m="$mean" 'BEGIN { exit !(m > 10) }'; then
+	echo "FAIL top row: $(cat "$tmp/top.err")"; fail=1
+else
+	echo "ok   a sun in the top row is painted, without a black-picture warning"
+fi
 exit $fail
