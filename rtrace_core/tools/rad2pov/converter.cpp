@@ -144,7 +144,7 @@ std::string Converter::material(const rt::Material* m) {
     if (m->pattern)
         note("patterns (brightfunc, colorfunc...) are not converted: their materials keep their "
              "own colour");
-    std::string id = identifier("M", m->index, m->name);
+    std::string id = identifier(mat_prefix_, m->index, m->name);
     std::string tex, interior;
     const rt::Color& c = m->color;
     double amb = 0; // diffuse reflectance factor, for -av (POV-Ray's ambient = pigment * ambient *
@@ -535,6 +535,8 @@ std::string Converter::convert() {
     std::string cam = camera();
     for (const auto& s : scene_.surfaces)
         surface(s);
+    for (const auto& in : scene_.instances)
+        instance(*in, body_, false);
     int xres = opt_.pic.xres, yres = opt_.pic.yres;
     double pa = opt_.pic.pa;
     rt::normaspect(opt_.pic.view.aspect(), pa, xres, yres);

@@ -67,6 +67,17 @@ class Converter {
     std::string camera();
     std::string sky_layers_;
     int sky_count_ = 0;
+
+    // Instances and meshes (instances.cpp): each file's objects declared once as a POV-Ray union
+    // (with their materials, or as shapes only for a modifier that replaces them), each placement
+    // an object of it with its transform. Materials inside get the file's own prefix.
+    std::map<std::pair<const rt::InstanceObject*, bool>, std::string> objects_;
+    std::string mat_prefix_ = "M";
+    void instance(const rt::Instance& in, std::ostream& out, bool shapes_only);
+    std::string declare_object(const rt::InstanceObject& obj, bool shapes_only);
 };
+
+// POV-Ray's matrix for a Radiance transform, in POV-Ray's coordinates.
+std::string pov_matrix(const rt::Transform& t);
 
 } // namespace rad2pov

@@ -121,9 +121,6 @@ int run(int argc, char** argv) {
         if (m->type == rt::MatType::Antimatter)
             throw rt::user_error(m->loc.file, m->loc.line,
                                  "antimatter \"" + m->name + "\" is not converted yet");
-    if (!scene.instances.empty())
-        scene.warnings.push_back(std::to_string(scene.instances.size()) +
-                                 " instance or mesh primitive(s) left out (not converted yet)");
     for (auto& w : scene.warnings)
         std::fprintf(stderr, "%s: warning - %s\n", kTool, w.c_str());
     Converter conv(scene, o);
