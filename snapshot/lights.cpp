@@ -188,6 +188,7 @@ LightSet collect_lights(const Scene& scene, const LightOptions& opt) {
     LightSet set;
     double size = opt.piece_size > 0 ? opt.piece_size : scene.cube_size / 4;
     for (const auto& s : scene.surfaces) {
+        if (static_cast<size_t>(s.index) >= opt.lit_surfaces) break; // placed by instances
         const Material& m = *s.mat;
         if (s.type == SurfType::Source) {
             bool shows = m.type == MatType::Light || m.type == MatType::Glow ||

@@ -55,6 +55,8 @@ struct LightOptions {
     double piece_size = 0; // largest extent of a non-polygon piece; 0 = a quarter of the scene
     int max_pieces_per_light = 64;
     double distant_piece_deg = 10; // distant sources wider than this are split into directions
+    // Surfaces from this index on were placed by instances (placed.h): they light nothing.
+    size_t lit_surfaces = static_cast<size_t>(-1);
 };
 
 struct LightSet {

@@ -10,6 +10,7 @@
 #include "rtrace_core/scene_lexer.h"
 #include "snapshot/gl_context.h"
 #include "snapshot/lights.h"
+#include "snapshot/placed.h"
 #include "snapshot/outputs.h"
 
 #include <chrono>
@@ -25,6 +26,9 @@
 namespace rt {
 namespace snap {
 namespace {
+
+// Surfaces that instances and meshes may add to the preview (each a few hundred bytes of GPU data).
+constexpr size_t kMaxPlacedSurfaces = 4000000;
 
 double now() {
     using namespace std::chrono;
@@ -202,9 +206,10 @@ SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges,
         if (m->type == MatType::Antimatter)
             throw user_error(m->loc.file, m->loc.line,
                              "antimatter \"" + m->name + "\" is not drawn yet");
-    if (!scene.instances.empty())
-        r.warnings.push_back(std::to_string(scene.instances.size()) +
-                             " instance or mesh primitive(s) not drawn (not supported yet)");
+    // Instances and meshes: their surfaces placed in the world, drawn as the scene's own.
+    std::string placed_warning;
+    const size_t own_surfaces = place_instances(scene, kMaxPlacedSurfaces, &placed_warning);
+    if (!placed_warning.empty()) r.warnings.push_back(placed_warning);
     size_t drawable = 0;
     for (auto& s : scene.surfaces)
         drawable += s.type != SurfType::Source;
@@ -222,7 +227,9 @@ SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges,
     double t2 = now();
     r.times.context = t2 - t1;
 
-    LightSet lights = collect_lights(scene, LightOptions());
+    LightOptions lopt;
+    lopt.lit_surfaces = own_surfaces; // sources inside instances light nothing
+    LightSet lights = collect_lights(scene, lopt);
     r.notes = lights.notes;
     if (lights.lights.empty() && opt.render.ambient.is_black())
         r.warnings.push_back(
