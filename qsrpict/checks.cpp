@@ -2,6 +2,7 @@
 // before any work (see checks.h).
 #include "qsrpict/checks.h"
 
+#include "rtrace_core/frame.h"
 #include "rtrace_core/picture.h"
 #include "selective/guide.h"
 
@@ -54,6 +55,13 @@ void check_options(Options& o) {
         usage_error(std::string(kTool) + ": -Ed refines quadtree leaves: it needs -Em quadtree or -Em corners");
     if (o.rays_out != "" && o.rays_out != "-" && file_exists(o.rays_out))
         usage_error(std::string(kTool) + ": output file \"" + o.rays_out + "\" exists (qsrpict never overwrites)");
+    if (!o.tile.empty() && o.grid_index >= 0)
+        usage_error(std::string(kTool) + ": -pr and -pT both give the tile: give one of them");
+    if (o.tiled() && (selective || external))
+        usage_error(std::string(kTool) + ": a tile (-pr, -pT) of a selective render (-E) is not supported yet");
+    if (o.tiled() && !o.recover.empty())
+        usage_error(std::string(kTool) + ": recovering a tile (-r, -ro with -pr or -pT) is not supported yet; "
+                                         "render the tile again");
     for (const std::string& f : {o.sel.quadtree_image, o.sel.samples_image}) {
         if (f.empty()) continue;
         if (file_exists(f))
@@ -67,6 +75,16 @@ PictureSize picture_size(const Options& o) {
     rt::normaspect(o.pic.view.aspect(), s.pa, s.xres, s.yres);
     if (s.xres <= 0 || s.yres <= 0) usage_error(std::string(kTool) + ": resolution too small for this view");
     return s;
+}
+
+rt::TileRect tile_rect(const Options& o, const PictureSize& size) {
+    if (!o.tiled()) return rt::TileRect();
+    const rt::TileRect t = o.grid_index < 0 ? o.tile
+                                            : rt::grid_tile(size.xres, size.yres, o.grid_cols, o.grid_rows, o.grid_index,
+                                                            rt::chunk_span(o.pic.ps), rt::band_height(o.pic.ps));
+    if (std::string err = rt::check_tile(t, size.xres, size.yres); !err.empty())
+        usage_error(std::string(kTool) + ": " + (o.grid_index < 0 ? "-pr: " : "-pT: ") + err);
+    return t;
 }
 
 } // namespace qsrpict

@@ -16,4 +16,9 @@ struct PictureSize {
 };
 PictureSize picture_size(const Options& o);
 
+// The tile to render (-pr, or -pT's tile of its grid, with edges on the renderer's chunks and
+// bands) inside the picture of that size; empty without one. A user error where it is not inside
+// the picture.
+rt::TileRect tile_rect(const Options& o, const PictureSize& size);
+
 } // namespace qsrpict

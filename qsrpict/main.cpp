@@ -104,6 +104,7 @@ int run(int argc, char** argv) {
     check_options(o); // the options against each other, the scene files and the outputs
     const PictureSize size = picture_size(o);
     const int xres = size.xres, yres = size.yres;
+    const rt::TileRect tile = tile_rect(o, size); // -pr, -pT: the picture written is this tile
     const bool external = o.external(); // another renderer traces (-Er, -Ec): no scene is read
     std::unique_ptr<qsr::Stage> stage;  // the selective stage: reads the guide
     if (o.selective()) stage = std::make_unique<qsr::Stage>(o.sel, xres, yres);
@@ -115,6 +116,7 @@ int run(int argc, char** argv) {
     warn(o, ren.ambient().warnings());
 
     rt::FrameOptions fo = frame_options(o, xres, yres);
+    fo.region = tile;
     if (stage) stage->configure(fo);
     rt::FrameRenderer frame(ren, o.pic.view, fo);
     const Stopwatch plan_time;
@@ -139,11 +141,13 @@ int run(int argc, char** argv) {
     const std::vector<float> colours = o.colours_in.empty() ? std::vector<float>() : read_colours(o, *plan);
 
     rt::PictureHeader header = picture_header(o, recovery.head(), size.pa, plan, anchored);
+    if (!tile.empty()) header.lines.push_back(rt::tile_header_line(tile, xres, yres));
     StatsLine stats; // a fresh selective picture gets its rays and time in the header when done
     if (stage && o.recover.empty()) stats.reserve(o, header);
     PictureOutput out(o);
     std::ios::sync_with_stdio(false);
-    rt::PictureWriter writer(out.stream(), header, xres, yres);
+    rt::PictureWriter writer(out.stream(), header, tile.empty() ? xres : tile.width(),
+                             tile.empty() ? yres : tile.height());
     const int first_row = recovery.copy_rows(writer); // the rows done, as they were
     out.stream().flush();
     if (plan && !corners) qsr::write_plan_pictures(o.sel, *plan, o.command_line);
@@ -152,8 +156,8 @@ int run(int argc, char** argv) {
     times.render_begun();
     if (o.report_interval > 0) report_start(o, ren, fo, plan, corners, planned_samples, times);
     Reporter reporter(o.report_interval, [&] {
-        const double rows = stage ? stage->rows_done(frame) : frame.progress() * yres;
-        progress_line(ren, 100.0 * (first_row + rows) / yres, times.render.seconds());
+        const double rows = stage ? stage->rows_done(frame) : frame.progress() * (tile.empty() ? yres : tile.height());
+        progress_line(ren, 100.0 * (first_row + rows) / (tile.empty() ? yres : tile.height()), times.render.seconds());
     });
     auto emit = [&](int, const float* rgb, const uint8_t* sampled) {
         writer.write_row(rgb, sampled);
@@ -171,8 +175,8 @@ int run(int argc, char** argv) {
     out.stream().flush();
     if (!out.stream()) throw rt::system_error(std::string(kTool) + ": write error");
     if (g_stop.load()) {
-        std::fprintf(stderr, "%s: interrupted after %d of %d scanlines; recover with -ro or -r\n", kTool,
-                     writer.rows_written(), yres);
+        std::fprintf(stderr, "%s: interrupted after %d of %d scanlines%s\n", kTool, writer.rows_written(),
+                     tile.empty() ? yres : tile.height(), tile.empty() ? "; recover with -ro or -r" : "");
         out.abandon();
         return 3;
     }

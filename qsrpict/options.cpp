@@ -92,6 +92,21 @@ Options parse(const std::vector<std::string>& args, bool& done) {
                 o.recover = need(1);
                 o.recover_in_place = a == "-ro";
                 n = 1;
+            } else if (a == "-pr") {
+                o.tile = rt::TileRect{rt::int_arg(args, i, 1, 0, 1 << 20), rt::int_arg(args, i, 2, 0, 1 << 20),
+                                      rt::int_arg(args, i, 3, 0, 1 << 20), rt::int_arg(args, i, 4, 0, 1 << 20)};
+                if (o.tile.empty())
+                    usage_error("option -pr needs x0 y0 x1 y1 with x0 < x1 and y0 < y1 (columns x0..x1-1, rows "
+                                "y0..y1-1 from the top)");
+                n = 4;
+            } else if (a == "-pT") {
+                o.grid_cols = rt::int_arg(args, i, 1, 1, 4096);
+                o.grid_rows = rt::int_arg(args, i, 2, 1, 4096);
+                o.grid_index = rt::int_arg(args, i, 3, 0, 4096 * 4096 - 1);
+                if (o.grid_index >= o.grid_cols * o.grid_rows)
+                    usage_error("option -pT " + args[i + 1] + " " + args[i + 2] + ": tile " + args[i + 3] +
+                                " of " + std::to_string(o.grid_cols * o.grid_rows) + " (tiles count from 0)");
+                n = 3;
             } else if (a == "-n") {
                 auto v = rt::parse_int(need(1), 1, 1024);
                 if (!v) usage_error("bad thread count \"" + need(1) + "\"");

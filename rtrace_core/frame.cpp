@@ -323,13 +323,26 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
     // Bands: rows [b*step, (b+1)*step) with the next grid row as their lower sampled edge.
     // With -ps 1 a band is a few rows. Chunks: spans of a band about kChunkWidth wide; with -ps a
     // whole number of grid cells each, sharing their edge columns.
-    const int band_rows = step == 1 ? 4 : step;
+    const int band_rows = band_height(step);
     const int start = (first_row / band_rows) * band_rows;
     if (start >= H || W <= 0) return;
     const int nb = (H - start + band_rows - 1) / band_rows;
-    const int span = step == 1 ? kChunkWidth : step * std::max(1, kChunkWidth / step);
+    const int span = chunk_span(step);
     const int per_wave =
         step == 1 ? (W + span - 1) / span : std::max(1, (W - 1 + span - 1) / span);
+    // A tile: the chunks whose columns reach it, in the bands from the one above it (-ps N: that
+    // band's last grid row is the tile's first band's first row, and which of its pixels are
+    // traced there decides which the tile interpolates) to its last; the others are empty, so
+    // that every chunk keeps its place (wave, index) in the whole picture.
+    const TileRect all{0, 0, W, H};
+    const TileRect reg = fo_.region.empty() ? all : fo_.region;
+    const int band_lo = std::max(0, (reg.y0 - start) / band_rows - (step > 1 ? 1 : 0));
+    const int band_hi = (reg.y1 - 1 - start) / band_rows;
+    auto chunk_x0 = [&](int k) { return k * span; };
+    auto chunk_x1 = [&](int k) { return k + 1 == per_wave ? W : (k + 1) * span; };
+    auto wanted = [&](int b, int k) {
+        return b >= band_lo && b <= band_hi && chunk_x1(k) > reg.x0 && chunk_x0(k) < reg.x1;
+    };
     // A band's pixels from its first finished chunk until it is written, and what it traced on
     // its last grid row (the next band's first) until the next band is done: only the bands in
     // flight hold memory, whatever the picture's height. (Chunk (b, k) starts once chunks
@@ -345,17 +358,18 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
     run_chunks(
         nb, per_wave, fo_.threads,
         [&](int b, int k) {
+            if (!wanted(b, k)) return;
             const int r0 = start + b * band_rows;
             const int r1 = std::min(H - 1, r0 + band_rows - 1);
             const int rlast = step == 1 ? r1 : std::min(H - 1, r0 + band_rows);
-            const int x0 = k * span, x1 = k + 1 == per_wave ? W : (k + 1) * span;
+            const int x0 = chunk_x0(k), x1 = chunk_x1(k);
             const int xend = step == 1 || k + 1 == per_wave ? x1 - 1 : x1;
             std::vector<float> out;
             const EdgeRow* top = nullptr;
             EdgeRow* bottom = nullptr;
             if (step > 1) {
                 std::lock_guard<std::mutex> lk(mu); // map nodes stay put while others are added
-                if (b > 0) top = &edges.at(b - 1);
+                if (b > band_lo) top = &edges.at(b - 1);
                 bottom = &edges[b];
                 if (bottom->traced.empty()) {
                     bottom->rgb.assign(static_cast<size_t>(3) * W, 0.0f);
@@ -386,8 +400,9 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
                 bands.erase(b);
                 if (b > 0) edges.erase(b - 1); // read by band b only
             }
-            for (int r = std::max(r0, first_row); r <= r1; ++r) {
-                emit(r, &band[3 * static_cast<size_t>(r - r0) * W]);
+            if (band.empty()) return; // a band outside the tile
+            for (int r = std::max({r0, first_row, reg.y0}); r <= std::min(r1, reg.y1 - 1); ++r) {
+                emit(r, &band[3 * (static_cast<size_t>(r - r0) * W + reg.x0)]);
                 rows_done_.fetch_add(1);
             }
         },

@@ -3,6 +3,7 @@
 #pragma once
 #include "rtrace_core/render.h"
 #include "rtrace_core/rng.h"
+#include "rtrace_core/tile.h"
 #include "rtrace_core/view.h"
 
 #include <atomic>
@@ -33,6 +34,10 @@ struct FrameOptions {
     // is split whatever its corners show; with contrast false only split() splits (no -pt test).
     std::function<bool(int, int, int, int)> split;
     bool contrast = true;
+    // A tile of the picture (qsrpict -pr; empty: the whole picture): only the chunks that reach
+    // it are traced (and, with -ps N, the band above it, whose last grid row it takes over), in
+    // the chunks, and so with the random streams, of the whole picture (tile.h).
+    TileRect region;
 };
 
 // A cell of a -ps grid interpolated from its four traced corners: closed ranges of columns
@@ -54,6 +59,11 @@ struct FrameRecord {
 // (scenes/room 256 at -ab 2: one 64-pixel column was 60% of the work).
 constexpr int kChunkWidth = 32;
 
+// The width of a chunk and the height of a band for a -ps spacing (FrameRenderer::render): a tile
+// whose edges fall on them shares no chunk with its neighbours.
+inline int chunk_span(int ps) { return ps <= 1 ? kChunkWidth : ps * (kChunkWidth / ps > 1 ? kChunkWidth / ps : 1); }
+inline int band_height(int ps) { return ps <= 1 ? 4 : ps; }
+
 class FrameRenderer {
   public:
     FrameRenderer(const Renderer& ren, const View& view, const FrameOptions& fo);
@@ -65,6 +75,7 @@ class FrameRenderer {
 
     // Renders rows [first_row, yres) (row 0 = top) with the -ps plan and calls emit(row, rgb) for
     // every row in order from the calling thread. `stop` (may be null) aborts between bands.
+    // With a region, only its rows are emitted, rgb pointing at its first column (region.x0).
     void render(int first_row, const std::function<void(int row, const float* rgb)>& emit,
                 const std::atomic<bool>* stop = nullptr);
     // Pixels traced so far, each counted once (-ps interpolates the rest; a chunk traces its
@@ -72,7 +83,9 @@ class FrameRenderer {
     uint64_t pixels_traced() const { return traced_.load(); }
     // Keeps what render() traces and interpolates in *rec (null: not kept); call before render().
     void record(FrameRecord* rec) { record_ = rec; }
-    double progress() const { return static_cast<double>(rows_done_.load()) / fo_.yres; }
+    double progress() const {
+        return static_cast<double>(rows_done_.load()) / (fo_.region.empty() ? fo_.yres : fo_.region.height());
+    }
 
     // Runs work(wave, index) for every chunk of `waves` waves of `per_wave` chunks on `threads`
     // threads, each inside an AmbientChunkScope and only once chunks (wave-1, index-1..index+1)

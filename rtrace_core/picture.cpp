@@ -456,6 +456,17 @@ PictureReader::PictureReader(std::istream& in, const std::string& name) : in_(in
 }
 
 bool PictureReader::read_row(float* rgb, uint8_t* sampled) {
+    if (!read_row_rgbe(scan_.data())) return false;
+    for (int x = 0; x < width_; ++x) {
+        const uint8_t* p = &scan_[4 * static_cast<size_t>(x)];
+        const bool none = sparse_ && (p[0] | p[1] | p[2] | p[3]) == 0;
+        if (sampled) sampled[x] = !none;
+        rgbe_to_rgb(p, rgb + 3 * x);
+    }
+    return true;
+}
+
+bool PictureReader::read_row_rgbe(uint8_t* rgbe) {
     if (rows_ >= height_) return false;
     // Enough bytes in the buffer for any scanline, unless the file ends first.
     if (buf_.size() - pos_ < max_scan_ && !eof_) {
@@ -471,17 +482,11 @@ bool PictureReader::read_row(float* rgb, uint8_t* sampled) {
         }
     }
     Bytes bytes{buf_.data() + pos_, buf_.data() + buf_.size()};
-    const ScanResult r = read_scan(bytes, scan_.data(), width_);
+    const ScanResult r = read_scan(bytes, rgbe, width_);
     if (r == ScanResult::Corrupt)
         throw user_error(name_ + ": bad run-length data in scanline " + std::to_string(rows_));
     if (r == ScanResult::Eof) return false; // truncated: the rows so far are what there is
     pos_ = static_cast<size_t>(bytes.p - buf_.data());
-    for (int x = 0; x < width_; ++x) {
-        const uint8_t* p = &scan_[4 * static_cast<size_t>(x)];
-        const bool none = sparse_ && (p[0] | p[1] | p[2] | p[3]) == 0;
-        if (sampled) sampled[x] = !none;
-        rgbe_to_rgb(p, rgb + 3 * x);
-    }
     ++rows_;
     return true;
 }
@@ -525,6 +530,20 @@ std::string header_text(const PictureHeader& header, int width, int height) {
     return h;
 }
 
+// Appends a scanline of RGBE bytes, run-length encoded (new style) where its width allows.
+void encode_rgbe(const uint8_t* scan, int width, std::string& out) {
+    if (width < kMinElen || width > kMaxElen) {
+        out.append(reinterpret_cast<const char*>(scan), 4 * static_cast<size_t>(width));
+        return;
+    }
+    out.push_back(2);
+    out.push_back(2);
+    out.push_back(static_cast<char>(width >> 8));
+    out.push_back(static_cast<char>(width & 255));
+    for (int c = 0; c < 4; ++c)
+        encode_plane(scan, width, c, out);
+}
+
 // Appends one encoded scanline to out; scan is 4*width bytes of scratch. Returns the pixels
 // written with a non-finite channel (encoded as 0).
 size_t encode_scanline(const float* rgb, const uint8_t* sampled, int width, uint8_t* scan,
@@ -548,16 +567,7 @@ size_t encode_scanline(const float* rgb, const uint8_t* sampled, int width, uint
         else
             rgb_to_rgbe_sample(c, p);
     }
-    if (width < kMinElen || width > kMaxElen) {
-        out.append(reinterpret_cast<const char*>(scan), 4 * static_cast<size_t>(width));
-        return nonfinite;
-    }
-    out.push_back(2);
-    out.push_back(2);
-    out.push_back(static_cast<char>(width >> 8));
-    out.push_back(static_cast<char>(width & 255));
-    for (int c = 0; c < 4; ++c)
-        encode_plane(scan, width, c, out);
+    encode_rgbe(scan, width, out);
     return nonfinite;
 }
 
@@ -603,6 +613,17 @@ void PictureWriter::write_row(const float* rgb, const uint8_t* sampled) {
     std::string buf;
     buf.reserve(5 * static_cast<size_t>(width_) + 4);
     nonfinite_ += encode_scanline(rgb, sampled, width_, scan_.data(), buf);
+    out_.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+    if (!out_) throw Error(ErrorKind::System, "picture write error");
+    ++rows_;
+}
+
+void PictureWriter::write_row_rgbe(const uint8_t* rgbe) {
+    if (rows_ >= height_)
+        throw Error(ErrorKind::Internal, "PictureWriter: more rows than the picture's height");
+    std::string buf;
+    buf.reserve(5 * static_cast<size_t>(width_) + 4);
+    encode_rgbe(rgbe, width_, buf);
     out_.write(buf.data(), static_cast<std::streamsize>(buf.size()));
     if (!out_) throw Error(ErrorKind::System, "picture write error");
     ++rows_;

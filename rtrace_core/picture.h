@@ -66,6 +66,8 @@ class PictureReader {
     // The next row into rgb (3 * width floats) and, if not null, sampled (width flags: 0 for "no
     // sample" in a sparse picture, else 1); false at the end or where the file stops (truncated).
     bool read_row(float* rgb, uint8_t* sampled = nullptr);
+    // The next row as it is stored, 4 RGBE bytes a pixel (for a lossless copy); false as read_row.
+    bool read_row_rgbe(uint8_t* rgbe);
     int rows_read() const { return rows_; }
 
   private:
@@ -85,6 +87,8 @@ class PictureWriter {
     // rgb: 3*width floats. sampled: nullptr for a full picture, else width flags (sparse picture).
     // Non-finite values are written as 0 (so are negatives), and counted.
     void write_row(const float* rgb, const uint8_t* sampled = nullptr);
+    // A row of 4 RGBE bytes a pixel, written as it is (a lossless copy of another picture's row).
+    void write_row_rgbe(const uint8_t* rgbe);
     int rows_written() const { return rows_; }
     // Pixels written so far with a NaN or infinite channel, for the tool's warning.
     uint64_t nonfinite() const { return nonfinite_; }
