@@ -36,6 +36,8 @@ foreach(f ${QSR_LIB_FILES})
   get_filename_component(n ${f} NAME)
   configure_file(${f} ${CMAKE_BINARY_DIR}/lib/${n} COPYONLY)
 endforeach()
+# qsrfarm (a script: tiles of one picture on Slurm or GNU parallel) beside the tools it runs.
+configure_file(${CMAKE_SOURCE_DIR}/scripts/qsrfarm ${CMAKE_BINARY_DIR}/bin/qsrfarm COPYONLY)
 add_subdirectory(rtrace_core)
 add_subdirectory(selective)
 add_subdirectory(qsrpict)

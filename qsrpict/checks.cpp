@@ -79,6 +79,10 @@ PictureSize picture_size(const Options& o) {
 
 rt::TileRect tile_rect(const Options& o, const PictureSize& size) {
     if (!o.tiled()) return rt::TileRect();
+    if (o.grid_index >= 0 && (o.grid_cols > size.xres || o.grid_rows > size.yres))
+        usage_error(std::string(kTool) + ": -pT: a " + std::to_string(o.grid_cols) + "x" + std::to_string(o.grid_rows) +
+                    " grid of tiles over a " + std::to_string(size.xres) + "x" + std::to_string(size.yres) +
+                    " picture (at most one tile a pixel)");
     const rt::TileRect t = o.grid_index < 0 ? o.tile
                                             : rt::grid_tile(size.xres, size.yres, o.grid_cols, o.grid_rows, o.grid_index,
                                                             rt::chunk_span(o.pic.ps), rt::band_height(o.pic.ps));

@@ -133,7 +133,8 @@ TileSet check_tiles(const std::vector<std::string>& paths) {
         for (size_t j = 0; j < i; ++j) {
             const TileFile& u = set.tiles[j];
             if (t.place.rect == u.place.rect)
-                throw user_error(t.path + ": the same tile as " + u.path + " (" + rect_text(t.place.rect) + " twice)");
+                throw user_error(t.path + (t.path == u.path ? ": given twice" : ": the same tile as " + u.path) + " (" +
+                                 rect_text(t.place.rect) + " twice)");
             if (overlap(t.place.rect, u.place.rect))
                 throw user_error(t.path + ": tile " + rect_text(t.place.rect) + " overlaps " + u.path + "'s " +
                                  rect_text(u.place.rect));
