@@ -9,7 +9,7 @@ top=$PWD
 jobs=$(nproc 2>/dev/null || echo 2)
 
 packages="build-essential cmake pkg-config libopenimageio-dev openimageio-tools libopenexr-dev
- libosmesa6-dev catch2 povray gnuplot-nox clang libclang-rt-14-dev time"
+ libosmesa6-dev catch2 povray gnuplot-nox clang libclang-rt-14-dev time slurm-wlm munge parallel"
 
 deps() {
 	local missing=()

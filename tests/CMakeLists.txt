@@ -38,5 +38,9 @@ foreach(t ${cli_tests})
   set_tests_properties("cli: ${name}" PROPERTIES TIMEOUT 300
     ENVIRONMENT "QSR_BIN=${CMAKE_BINARY_DIR}/bin;QSR_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data;QSR_SRC=${CMAKE_SOURCE_DIR}")
 endforeach()
+# The farm tests exit 77 where Slurm, munge or GNU parallel is missing: ctest shows them Skipped.
+foreach(t farm_parallel farm_slurm)
+  set_tests_properties("cli: ${t}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
+endforeach()
 # The fuzz test first builds the core again with clang and sanitizers: minutes on two cores.
 set_tests_properties("cli: fuzz_brief" PROPERTIES TIMEOUT 900)

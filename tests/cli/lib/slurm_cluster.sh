@@ -11,6 +11,8 @@
 # 127.0.0.1, and the two ports are free ones of the loopback address.
 slurm_pids=()
 slurm_dir=
+slurm_up=0
+slurm_life=${SLURM_TEST_LIFE:-280} # seconds a daemon may live at most
 
 slurm_missing() {
 	local t miss=()
@@ -35,11 +37,13 @@ slurm_free_port() {
 slurm_start() {
 	slurm_dir=$1
 	mkdir -p "$slurm_dir/state" "$slurm_dir/spool" || return 1
-	chmod 755 "$slurm_dir" # munged wants its socket's folders searchable by all
+	# munged wants every folder above its socket searchable by all: the test's own folders.
+	chmod 755 "$slurm_dir" "$(dirname "$slurm_dir")"
 	PATH=$PATH:/usr/sbin
 	dd if=/dev/urandom of="$slurm_dir/munge.key" bs=1024 count=1 2>/dev/null
 	chmod 400 "$slurm_dir/munge.key"
-	munged -F --origin=127.0.0.1 --socket="$slurm_dir/munge.sock" --key-file="$slurm_dir/munge.key" \
+	# Each daemon under timeout: should the test itself be killed (ctest's timeout), they still end.
+	timeout -k 5 "$slurm_life" munged -F --origin=127.0.0.1 --socket="$slurm_dir/munge.sock" --key-file="$slurm_dir/munge.key" \
 		--pid-file="$slurm_dir/munged.pid" --log-file="$slurm_dir/munged.log" \
 		--seed-file="$slurm_dir/munged.seed" >"$slurm_dir/munged.out" 2>&1 &
 	slurm_pids+=($!)
@@ -77,14 +81,25 @@ slurm_start() {
 		PartitionName=qsr Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 	CONF
 	export SLURM_CONF=$slurm_dir/slurm.conf
-	local i
-	for i in $(seq 1 40); do [ -S "$slurm_dir/munge.sock" ] && break; sleep 0.1; done
-	slurmctld -D -i >"$slurm_dir/slurmctld.out" 2>&1 &
+	local end=$((SECONDS + 5))
+	while [ ! -S "$slurm_dir/munge.sock" ]; do
+		if [ $SECONDS -ge $end ] || ! kill -0 "${slurm_pids[0]}" 2>/dev/null; then
+			echo "slurm_start: munged did not start:"
+			tail -n 3 "$slurm_dir/munged.out"
+			return 1
+		fi
+		sleep 0.1
+	done
+	timeout -k 5 "$slurm_life" slurmctld -D -i >"$slurm_dir/slurmctld.out" 2>&1 &
 	slurm_pids+=($!)
-	slurmd -D -N localhost >"$slurm_dir/slurmd.out" 2>&1 &
+	timeout -k 5 "$slurm_life" slurmd -D -N localhost >"$slurm_dir/slurmd.out" 2>&1 &
 	slurm_pids+=($!)
-	for i in $(seq 1 80); do
-		[ "$(sinfo -h -o '%T' 2>/dev/null)" = idle ] && return 0
+	end=$((SECONDS + 20))
+	while [ $SECONDS -lt $end ]; do
+		if [ "$(timeout 3 sinfo -h -o '%T' 2>/dev/null)" = idle ]; then
+			slurm_up=1
+			return 0
+		fi
 		sleep 0.25
 	done
 	echo "slurm_start: the node did not come up idle in 20 s:"
@@ -94,9 +109,13 @@ slurm_start() {
 
 slurm_stop() {
 	[ ${#slurm_pids[@]} -eq 0 ] && return 0
-	local p i alive
-	scancel -u "$(id -un)" 2>/dev/null
-	for i in $(seq 1 50); do [ -z "$(squeue -h 2>/dev/null)" ] && break; sleep 0.1; done
+	local p i alive end
+	if [ "$slurm_up" = 1 ]; then # the jobs first, so that no task outlives the daemons
+		timeout 3 scancel -u "$(id -un)" 2>/dev/null
+		end=$((SECONDS + 5))
+		while [ $SECONDS -lt $end ] && [ -n "$(timeout 2 squeue -h 2>/dev/null)" ]; do sleep 0.1; done
+	fi
+	slurm_up=0
 	# slurmd and slurmctld first (their stepd and jobs with them), munged last.
 	for p in $(printf '%s\n' "${slurm_pids[@]}" | tac); do
 		kill -TERM "$p" 2>/dev/null || continue

@@ -1,0 +1,55 @@
+# farm_test.sh: what the qsrfarm engine tests share; sourced by tests/cli/farm_parallel.sh and
+# farm_slurm.sh. The qsrpict tests' setup (lib/qsrpict_test.sh), and:
+#   farm_skip WHY         says the test is skipped and why, and exits 77 (ctest: Skipped)
+#   farm_same ENGINE CxR  qsrfarm renders the 128x128 Cornell box (-ab 0, -ps 4) in that grid:
+#                         its pixels must be the one render's bytes
+#   farm_kill ENGINE      tile 1 of 4 (-ab 1 -aa 0, exact per pixel) is killed (SIGKILL) while
+#                         it renders; the farm retries it and the picture is still the one render's
+. "$(dirname "${BASH_SOURCE[0]}")/qsrpict_test.sh"
+farm="$bin/qsrfarm"
+farm_skip() { echo "SKIPPED: $*"; exit 77; }
+
+one_opts=(-vf cornell.vf -x 128 -y 128 -w-)
+"$q" "${one_opts[@]}" cornell.rad >one.hdr
+
+farm_same() {
+	local engine=$1 grid=$2 out="$1_$2.hdr"
+	if "$farm" -engine "$engine" -tiles "$grid" -o "$out" -- "${one_opts[@]}" cornell.rad 2>"$out.err" &&
+		cmp -s <(body one.hdr) <(body "$out"); then
+		ok "$engine, $grid tiles: the one render's bytes"
+	else
+		bad "$engine, $grid tiles: $(tail -n 3 "$out.err")"
+	fi
+	local n=${grid%x*} m=${grid#*x}
+	[ "$(grep -c "^qsrfarm: tile [0-9]* of $((n * m)): done" "$out.err")" -eq $((n * m)) ] &&
+		ok "$engine, $grid: every tile reported done" || bad "$engine, $grid: progress: $(head -n 3 "$out.err")"
+}
+
+farm_kill() {
+	local engine=$1 work="$PWD/kill_$1"
+	local o=(-vf cornell.vf -x 64 -y 64 -ab 1 -aa 0 -ad 1024 -n 1 -w-)
+	"$q" "${o[@]}" cornell.rad >one_kill.hdr
+	"$farm" -engine "$engine" -tiles 2x2 -work "$work" -keep -o "kill_$engine.hdr" -- "${o[@]}" cornell.rad 2>"kill_$engine.err" &
+	local fp=$! i pid=
+	for i in $(seq 1 1000); do
+		[ -s "$work/tile_1.pid" ] && pid=$(cat "$work/tile_1.pid") && break
+		sleep 0.02
+	done
+	sleep 0.1 # into the tile
+	if [ -n "$pid" ] && kill -KILL "$pid" 2>/dev/null; then ok "$engine: tile 1 killed while it rendered (pid $pid)"; else bad "$engine: tile 1 ended before it could be killed"; fi
+	wait "$fp"
+	local rc=$?
+	if [ $rc -eq 0 ] && cmp -s <(body one_kill.hdr) <(body "kill_$engine.hdr"); then
+		ok "$engine: the killed tile was retried; the picture is the one render's bytes"
+	else
+		bad "$engine: after the kill: rc $rc, $(tail -n 3 "kill_$engine.err")"
+	fi
+	grep -q "^qsrfarm: tile 1 of 4: failed" "kill_$engine.err" && ok "$engine: the failure of tile 1 was reported" ||
+		bad "$engine: no failure reported for tile 1: $(cat "kill_$engine.err")"
+	# The merge refuses the set without a tile: its own error, nothing written.
+	rm -f "$work/tile_2.hdr"
+	"$bin/qsrmerge" -o missing.hdr "$work"/tile_[013].hdr 2>err.txt
+	rc=$?
+	[ $rc -eq 1 ] && [ "$(cat err.txt)" = "qsrmerge: fatal - a tile is missing: pixel (0, 32) of the 64x64 picture is in none of the 3 tiles (1024 pixels in none)" ] &&
+		[ ! -e missing.hdr ] && ok "$engine: a missing tile: the merge's error, nothing written" || bad "$engine: missing tile: rc $rc $(cat err.txt)"
+}
