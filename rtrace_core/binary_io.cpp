@@ -39,16 +39,6 @@ int BinReader::byte() {
     return static_cast<unsigned char>(data_[pos_++]);
 }
 
-int64_t BinReader::integer(int size) {
-    if (pos_ + static_cast<size_t>(size) > data_.size()) fail(truncated_);
-    uint64_t r = static_cast<unsigned char>(data_[pos_]);
-    if (r & 0x80) r |= ~uint64_t(0xff); // sign-extend from the first byte
-    for (int i = 1; i < size; ++i)
-        r = (r << 8) | static_cast<unsigned char>(data_[pos_ + i]);
-    pos_ += size;
-    return static_cast<int64_t>(r);
-}
-
 double BinReader::real() {
     int64_t m = integer(4);
     int e = static_cast<int>(integer(1));

@@ -19,11 +19,22 @@ class BinReader {
     // when the data does not start like one (nothing is consumed then).
     std::vector<std::string> header(bool& ok);
     int byte();                  // one unsigned byte
-    int64_t integer(int size);   // size-byte big-endian integer, sign-extended (portio getint)
+    // size-byte big-endian integer, sign-extended (portio getint); inline: meshes read millions
+    int64_t integer(int size) {
+        if (pos_ + static_cast<size_t>(size) > data_.size()) fail(truncated_);
+        const unsigned char* p = reinterpret_cast<const unsigned char*>(data_.data()) + pos_;
+        uint64_t r = p[0];
+        if (r & 0x80) r |= ~uint64_t(0xff); // sign-extend from the first byte
+        for (int i = 1; i < size; ++i)
+            r = (r << 8) | p[i];
+        pos_ += static_cast<size_t>(size);
+        return static_cast<int64_t>(r);
+    }
     double real();               // 4-byte mantissa + 1-byte exponent (portio getflt)
     std::string str();           // null-terminated string
     bool at_end() const { return pos_ >= data_.size(); }
     size_t pos() const { return pos_; }
+    size_t size() const { return data_.size(); }
     [[noreturn]] void fail(const std::string& what) const;
     const std::string& name() const { return name_; }
 

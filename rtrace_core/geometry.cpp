@@ -1,5 +1,5 @@
-// geometry.cpp: exact double-precision intersection for Radiance's surface types and a binned-SAH
-// BVH.
+// geometry.cpp: exact double-precision intersection for Radiance's surface types and mesh
+// triangles, and the BVH's traversal (its build: bvh_build.cpp).
 #include "rtrace_core/geometry.h"
 
 #include "rtrace_core/instance.h"
@@ -53,150 +53,6 @@ void surface_bounds(const Surface& s, Vec3& lo, Vec3& hi) {
     hi += pad;
 }
 
-void Bvh::build(const Scene& scene) {
-    scene_ = &scene;
-    nodes_.clear();
-    prims_.clear();
-    poly_.assign(scene.surfaces.size(), PolyData());
-    std::vector<int> ids;
-    const size_t nprim = scene.surfaces.size() + scene.instances.size();
-    std::vector<Vec3> lo(nprim), hi(nprim), c(nprim);
-    for (size_t k = 0; k < scene.instances.size(); ++k) { // instances follow the surfaces
-        const Instance& in = *scene.instances[k];
-        if (in.lo.x > in.hi.x) continue; // nothing in it
-        int id = static_cast<int>(scene.surfaces.size() + k);
-        ids.push_back(id);
-        lo[id] = in.lo;
-        hi[id] = in.hi;
-        c[id] = (in.lo + in.hi) * 0.5;
-    }
-    for (const auto& s : scene.surfaces) {
-        if (s.type == SurfType::Source) continue;
-        ids.push_back(s.index);
-        surface_bounds(s, lo[s.index], hi[s.index]);
-        c[s.index] = (lo[s.index] + hi[s.index]) * 0.5;
-        if (s.type == SurfType::Polygon) {
-            PolyData& pd = poly_[s.index];
-            int ax = 0;
-            for (int i = 1; i < 3; ++i)
-                if (std::fabs(s.normal[i]) > std::fabs(s.normal[ax])) ax = i;
-            pd.ax0 = (ax + 1) % 3;
-            pd.ax1 = (ax + 2) % 3;
-            // A slightly non-planar polygon is intersected in its mean plane (Newell normal through
-            // the vertex average), as stock Radiance does, measured from near the first vertex.
-            pd.base = s.verts[0] - s.normal * (dot(s.normal, s.verts[0]) - s.offset);
-            for (auto& v : s.verts) {
-                pd.u.push_back(v[pd.ax0] - s.verts[0][pd.ax0]);
-                pd.v.push_back(v[pd.ax1] - s.verts[0][pd.ax1]);
-            }
-        }
-    }
-    if (ids.empty()) return;
-    nodes_.reserve(2 * ids.size());
-    build_node(ids, lo, hi, c, 0, static_cast<int>(ids.size()));
-    prims_ = ids;
-}
-
-int Bvh::build_node(std::vector<int>& ids, std::vector<Vec3>& lo, std::vector<Vec3>& hi,
-                    std::vector<Vec3>& c, int begin, int end) {
-    int me = static_cast<int>(nodes_.size());
-    nodes_.push_back(Node());
-    Vec3 blo(kHuge, kHuge, kHuge), bhi = -blo, clo = blo, chi = bhi;
-    for (int i = begin; i < end; ++i) {
-        blo = vmin(blo, lo[ids[i]]);
-        bhi = vmax(bhi, hi[ids[i]]);
-        clo = vmin(clo, c[ids[i]]);
-        chi = vmax(chi, c[ids[i]]);
-    }
-    nodes_[me].lo = blo;
-    nodes_[me].hi = bhi;
-    int n = end - begin;
-    auto area = [](const Vec3& l, const Vec3& h) {
-        Vec3 d = h - l;
-        return d.x * d.y + d.y * d.z + d.z * d.x;
-    };
-    if (n <= 2) {
-        nodes_[me].first = begin;
-        nodes_[me].count = n;
-        return me;
-    }
-    // Binned SAH over the axis of largest centroid extent.
-    constexpr int kBins = 16;
-    int best_axis = -1, best_split = -1;
-    double best_cost = n * area(blo, bhi);
-    for (int axis = 0; axis < 3; ++axis) {
-        double ext = chi[axis] - clo[axis];
-        if (ext <= 0) continue;
-        struct Bin {
-            Vec3 lo{kHuge, kHuge, kHuge}, hi{-kHuge, -kHuge, -kHuge};
-            int n = 0;
-        } bins[kBins];
-        for (int i = begin; i < end; ++i) {
-            int b =
-                std::min(kBins - 1, static_cast<int>(kBins * (c[ids[i]][axis] - clo[axis]) / ext));
-            bins[b].lo = vmin(bins[b].lo, lo[ids[i]]);
-            bins[b].hi = vmax(bins[b].hi, hi[ids[i]]);
-            bins[b].n++;
-        }
-        double right_area[kBins];
-        int right_n[kBins];
-        Vec3 rl(kHuge, kHuge, kHuge), rh = -rl;
-        int rn = 0;
-        for (int b = kBins - 1; b > 0; --b) {
-            rl = vmin(rl, bins[b].lo);
-            rh = vmax(rh, bins[b].hi);
-            rn += bins[b].n;
-            right_area[b] = rn ? area(rl, rh) : 0;
-            right_n[b] = rn;
-        }
-        Vec3 ll(kHuge, kHuge, kHuge), lh = -ll;
-        int ln = 0;
-        for (int b = 0; b < kBins - 1; ++b) {
-            ll = vmin(ll, bins[b].lo);
-            lh = vmax(lh, bins[b].hi);
-            ln += bins[b].n;
-            if (ln == 0 || right_n[b + 1] == 0) continue;
-            double cost =
-                0.125 * area(blo, bhi) + ln * area(ll, lh) + right_n[b + 1] * right_area[b + 1];
-            if (cost < best_cost) {
-                best_cost = cost;
-                best_axis = axis;
-                best_split = b;
-            }
-        }
-    }
-    int mid;
-    if (best_axis < 0) {
-        if (n <= 4) {
-            nodes_[me].first = begin;
-            nodes_[me].count = n;
-            return me;
-        }
-        // No useful split: halve by centroid order along the longest axis.
-        int axis = 0;
-        Vec3 d = chi - clo;
-        if (d.y > d[axis]) axis = 1;
-        if (d.z > d[axis]) axis = 2;
-        mid = (begin + end) / 2;
-        std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end,
-                         [&](int a, int b) { return c[a][axis] < c[b][axis]; });
-    } else {
-        double ext = chi[best_axis] - clo[best_axis];
-        auto it = std::partition(ids.begin() + begin, ids.begin() + end, [&](int id) {
-            int b = std::min(kBins - 1,
-                             static_cast<int>(kBins * (c[id][best_axis] - clo[best_axis]) / ext));
-            return b <= best_split;
-        });
-        mid = static_cast<int>(it - ids.begin());
-        if (mid == begin || mid == end) mid = (begin + end) / 2;
-    }
-    build_node(ids, lo, hi, c, begin, mid);
-    int right = build_node(ids, lo, hi, c, mid, end);
-    nodes_[me].first = right;
-    nodes_[me].count = 0;
-    return me;
-}
-
 namespace {
 
 // Relative epsilon for re-hitting a curved surface the ray starts on.
@@ -221,8 +77,44 @@ bool inside_polygon(const PolyData& pd, const Surface& s, const Vec3& p) {
 
 } // namespace
 
+bool Bvh::hit_triangle(int id, const Vec3& org, const Vec3& dir, double tmin, double tmax,
+                       Hit& h) const {
+    // The polygon's test (below) on a face's record: the same arithmetic, so a mesh face and the
+    // same triangle as a polygon are hit alike.
+    const MeshTriangle& tr = mesh_->tris[id];
+    double dn = dot(tr.normal, dir);
+    if (dn == 0) return false;
+    double t = dot(tr.normal, tr.base - org) / dn;
+    if (!(t > std::max(tmin, 1e-12 * (std::fabs(org.x) + std::fabs(org.y) + std::fabs(org.z) +
+                                      1e-3)) &&
+          t < tmax))
+        return false;
+    Vec3 p = org + dir * t;
+    const Vec3& v0 = mesh_->verts[tr.v[0]];
+    double px = p[tr.ax0] - v0[tr.ax0], py = p[tr.ax1] - v0[tr.ax1];
+    double u[3], v[3];
+    for (int i = 0; i < 3; ++i) {
+        const Vec3& w = mesh_->verts[tr.v[i]];
+        u[i] = w[tr.ax0] - v0[tr.ax0];
+        v[i] = w[tr.ax1] - v0[tr.ax1];
+    }
+    bool in = false;
+    for (int i = 0, j = 2; i < 3; j = i++)
+        if ((v[i] > py) != (v[j] > py)) {
+            double x = u[j] + (py - v[j]) * (u[i] - u[j]) / (v[i] - v[j]);
+            if (px < x) in = !in;
+        }
+    if (!in) return false;
+    h.t = t;
+    h.surf = id;
+    h.point = p;
+    h.normal = tr.normal;
+    return true;
+}
+
 bool Bvh::hit_surface(int id, const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
                       Hit& h) const {
+    if (mesh_) return hit_triangle(id, org, dir, tmin, tmax, h);
     if (id >= static_cast<int>(scene_->surfaces.size())) {
         const Instance& in = *scene_->instances[id - scene_->surfaces.size()];
         if (!in.intersect(org, dir, tmin, tmax, id == skip, h)) return false;

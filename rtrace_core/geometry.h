@@ -3,10 +3,13 @@
 #pragma once
 #include "rtrace_core/scene.h"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
 namespace rt {
+
+struct InstanceFrame; // instance.h
 
 struct Hit {
     double t = kHuge;
@@ -18,6 +21,10 @@ struct Hit {
     // and whether the surface hit is flat. Null for a plain surface: its own material applies.
     const Material* mat = nullptr;
     bool flat = false;
+    // The instance frame patterns are evaluated in (null: the world, the top scene's patterns),
+    // and a mesh's (u,v) at the hit (Lu, Lv; 0 0 where the face has none).
+    const InstanceFrame* frame = nullptr;
+    double u = 0, v = 0;
 };
 
 // The material a hit shades with, and whether it is on a flat surface (polygon, ring, triangle).
@@ -36,10 +43,30 @@ struct PolyData {
     std::vector<double> u, v;
 };
 
-// Bounding-volume hierarchy over the finite surfaces (binned SAH, flattened, double precision).
+// A mesh's faces, one flat record each instead of a Surface (no allocation per face). The
+// intersection is the polygon's: the face's plane, then the inside test projected along the
+// normal's dominant axis.
+struct MeshTriangle {
+    std::array<int, 3> v;          // indices into TriangleMesh::verts
+    const Material* mat = nullptr; // null: the mesh's modifier applies
+    Vec3 normal;                   // unit (v0 - v2) x (v1 - v0), as stock's mesh faces
+    Vec3 base;                     // a point of its plane near v0
+    int ax0 = 0, ax1 = 1;          // projection axes of the inside test
+};
+struct TriangleMesh {
+    std::vector<Vec3> verts;
+    std::vector<Vec3> normals; // per vertex, zero length where it has none
+    std::vector<std::array<double, 2>> uv;
+    std::vector<char> has_uv;
+    std::vector<MeshTriangle> tris; // the non-degenerate faces, in the file's order
+};
+
+// Bounding-volume hierarchy over the finite surfaces (binned SAH, flattened, double precision),
+// or over a mesh's triangles. Built in parallel over subtrees.
 class Bvh {
   public:
-    void build(const Scene& scene);
+    // `mesh`: the primitives are its triangles (ids into mesh->tris), not the scene's surfaces.
+    void build(const Scene& scene, const TriangleMesh* mesh = nullptr);
     // Closest hit with t in (tmin, tmax). `skip` is a flat surface the ray leaves from (it cannot
     // hit it again); curved surfaces are re-tested with a relative epsilon.
     bool intersect(const Vec3& org, const Vec3& dir, double tmax, int skip, Hit& hit) const;
@@ -62,18 +89,22 @@ class Bvh {
         int32_t first = 0, count = 0; // leaf: primitives [first, first+count); inner: count = 0,
                                       // first = right child
     };
+    struct BuildData; // bvh_build.cpp
     const Scene* scene_ = nullptr;
+    const TriangleMesh* mesh_ = nullptr;
     std::vector<Node> nodes_;
     std::vector<int> prims_;
     std::vector<PolyData> poly_;
-    int build_node(std::vector<int>& ids, std::vector<Vec3>& lo, std::vector<Vec3>& hi,
-                   std::vector<Vec3>& c, int begin, int end);
     double tie_limit(int best_id, int id, double best) const;
     bool hit_surface(int id, const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
                      Hit& h) const;
+    bool hit_triangle(int id, const Vec3& org, const Vec3& dir, double tmin, double tmax,
+                      Hit& h) const;
 };
 
 // Bounds of one finite surface.
 void surface_bounds(const Surface& s, Vec3& lo, Vec3& hi);
+// Bounds of a triangle, padded as surface_bounds pads a polygon's.
+void triangle_bounds(const Vec3& a, const Vec3& b, const Vec3& c, Vec3& lo, Vec3& hi);
 
 } // namespace rt

@@ -63,29 +63,49 @@ struct LoadingGuard {
     ~LoadingGuard() { t_loading.pop_back(); }
 };
 
-void add_triangles(InstanceObject& ob, const MeshData& m) {
-    ob.verts = m.verts;
-    ob.normals = m.normals;
-    ob.scene.surfaces.reserve(m.tris.size());
-    ob.tri_verts.reserve(m.tris.size());
-    for (size_t i = 0; i < m.tris.size(); ++i) {
-        const MeshData::Tri& t = m.tris[i];
-        Surface s;
-        s.type = SurfType::Polygon;
-        s.name = "M-Tri";
-        s.loc.line = static_cast<int>(i + 1); // face number (the file is the object's path)
-        s.mat = t.mat >= 0 ? ob.scene.materials[static_cast<size_t>(t.mat)].get() : nullptr;
-        for (int v : t.v)
-            s.verts.push_back(m.verts[static_cast<size_t>(v)]);
+// The mesh's faces as triangle records; its vertex arrays move over. `names` are the mesh's
+// object names: a face's material is the object of its index (the list also holds patterns).
+void add_triangles(InstanceObject& ob, MeshData& m, const std::vector<std::string>& names) {
+    std::vector<const Material*> by_object(names.size(), nullptr);
+    for (const auto& mat : ob.scene.materials)
+        if (mat->loc.line >= 1 && static_cast<size_t>(mat->loc.line) <= names.size())
+            by_object[static_cast<size_t>(mat->loc.line - 1)] = mat.get();
+    TriangleMesh& tm = ob.mesh;
+    tm.verts = std::move(m.verts);
+    tm.normals = std::move(m.normals);
+    tm.uv = std::move(m.uv);
+    tm.has_uv = std::move(m.has_uv);
+    tm.tris.reserve(m.tris.size());
+    for (const MeshData::Tri& t : m.tris) {
+        MeshTriangle tr;
+        tr.v = t.v;
+        tr.mat = t.mat >= 0 ? by_object[static_cast<size_t>(t.mat)] : nullptr;
+        if (t.mat >= 0 && !tr.mat)
+            throw user_error(ob.path + ": face material \"" + names[static_cast<size_t>(t.mat)] +
+                             "\" is not a material");
+        const Vec3 &a = tm.verts[t.v[0]], &b = tm.verts[t.v[1]], &c = tm.verts[t.v[2]];
         // The face normal is (v0 - v2) x (v1 - v0), as stock's mesh intersection.
-        Vec3 n = cross(s.verts[0] - s.verts[2], s.verts[1] - s.verts[0]);
-        s.area = 0.5 * length(n);
-        if (!(s.area > 0)) continue; // a degenerate face is never hit
-        s.normal = normalized(n);
-        s.offset = dot(s.normal, (s.verts[0] + s.verts[1] + s.verts[2]) / 3.0);
-        s.index = static_cast<int>(ob.scene.surfaces.size());
-        ob.scene.surfaces.push_back(std::move(s));
-        ob.tri_verts.push_back(t.v);
+        Vec3 n = cross(a - c, b - a);
+        if (!(0.5 * length(n) > 0)) continue; // a degenerate face is never hit
+        tr.normal = normalized(n);
+        const double offset = dot(tr.normal, (a + b + c) / 3.0);
+        tr.base = a - tr.normal * (dot(tr.normal, a) - offset);
+        int ax = 0;
+        for (int i = 1; i < 3; ++i)
+            if (std::fabs(tr.normal[i]) > std::fabs(tr.normal[ax])) ax = i;
+        tr.ax0 = (ax + 1) % 3;
+        tr.ax1 = (ax + 2) % 3;
+        tm.tris.push_back(tr);
+    }
+    std::vector<MeshData::Tri>().swap(m.tris);
+}
+
+// The frames a hit inside the object can carry, each instance's own then those inside it.
+void list_frames(InstanceObject& ob) {
+    for (const auto& in : ob.scene.instances) {
+        ob.frames.push_back(&in->frame);
+        for (const auto& f : in->nested)
+            ob.frames.push_back(&f);
     }
 }
 
@@ -96,15 +116,25 @@ std::shared_ptr<const InstanceObject> load_object(const std::string& path, bool 
     ob->is_mesh = mesh;
     if (mesh) {
         MeshData m = read_mesh(path);
+        std::vector<std::string> names;
+        for (const auto& r : m.materials)
+            names.push_back(r.id);
         ob->scene = scene_from_records(std::move(m.materials), path, opt);
-        add_triangles(*ob, m);
+        add_triangles(*ob, m, names);
+        ob->bvh.build(ob->scene, &ob->mesh);
+        ob->lo = Vec3(kHuge, kHuge, kHuge);
+        ob->hi = -ob->lo;
+        for (const MeshTriangle& t : ob->mesh.tris)
+            for (int v : t.v)
+                grow_box(ob->lo, ob->hi, ob->mesh.verts[static_cast<size_t>(v)]);
     } else {
         if (!is_octree_file(path))
             throw user_error(path + ": not an octree (an instance places an octree made by oconv)");
         ob->scene = read_scene({path}, opt);
+        ob->bvh.build(ob->scene);
+        scene_bounds(ob->scene, ob->lo, ob->hi);
+        list_frames(*ob);
     }
-    ob->bvh.build(ob->scene);
-    scene_bounds(ob->scene, ob->lo, ob->hi);
     return ob;
 }
 
@@ -141,6 +171,36 @@ Transform inverse(const Transform& t) {
         r.m[3][j] = -(t.m[3][0] * r.m[0][j] + t.m[3][1] * r.m[1][j] + t.m[3][2] * r.m[2][j]);
     r.sca = 1 / t.sca;
     return r;
+}
+
+// A mesh face's smoothed normal (its vertex normals blended by the hit's barycentric weights,
+// o_mesh.c) and its (u,v), blended alike where all three vertices have them.
+void mesh_hit(const TriangleMesh& tm, const MeshTriangle& tr, const Vec3& p_obj, const Vec3& dir,
+              const Transform& fwd, Hit& h, bool& flat) {
+    const auto& tv = tr.v;
+    const Vec3 &a = tm.verts[tv[0]], &b = tm.verts[tv[1]], &c = tm.verts[tv[2]];
+    Vec3 nab = cross(b - a, c - a);
+    double den = length2(nab);
+    double w1 = dot(cross(p_obj - a, c - a), nab) / den;
+    double w2 = dot(cross(b - a, p_obj - a), nab) / den;
+    double w0 = 1 - w1 - w2;
+    if (tm.has_uv[tv[0]] && tm.has_uv[tv[1]] && tm.has_uv[tv[2]]) {
+        h.u = w0 * tm.uv[tv[0]][0] + w1 * tm.uv[tv[1]][0] + w2 * tm.uv[tv[2]][0];
+        h.v = w0 * tm.uv[tv[0]][1] + w1 * tm.uv[tv[1]][1] + w2 * tm.uv[tv[2]][1];
+    } else {
+        h.u = h.v = 0;
+    }
+    const Vec3 &n0 = tm.normals[tv[0]], &n1 = tm.normals[tv[1]], &n2 = tm.normals[tv[2]];
+    if (!(length2(n0) > 0 && length2(n1) > 0 && length2(n2) > 0)) return;
+    Vec3 ns = fwd.vector(n0 * w0 + n1 * w1 + n2 * w2);
+    if (normalize(ns) > 0) {
+        // raynormal(): a blended normal on the other side of the ray than the face's is
+        // reflected about the ray so the face keeps its orientation.
+        double nd = -dot(ns, dir), fd = -dot(h.normal, dir);
+        if ((nd > 0) != (fd > 0)) ns = normalized(ns + dir * (2 * nd));
+        h.normal = ns;
+        flat = false;
+    }
 }
 
 } // namespace
@@ -187,14 +247,26 @@ void add_instance(Scene& scene, const RawRecord& r, const Material* mod,
         fail(std::string("cannot find ") + (mesh ? "mesh" : "octree") + " file \"" + r.sargs[0] +
              "\" (as named, on RAYPATH, or beside " + r.loc.file + ")");
     in->obj = get_object(path, mesh, opt, r);
-    // Patterns are evaluated with the top scene's pattern set, in world space: not inside yet.
-    for (const auto& m : in->obj->scene.materials)
-        if (m->pattern)
-            fail("material \"" + m->name + "\" inside has a pattern (not supported in instances yet)");
-    if (!mod)
-        for (const auto& s : in->obj->scene.surfaces)
-            if (!s.mat) fail("the mesh has faces without a material and the modifier is void");
     const InstanceObject& ob = *in->obj;
+    if (!mod)
+        for (const MeshTriangle& t : ob.mesh.tris)
+            if (!t.mat) fail("the mesh has faces without a material and the modifier is void");
+    // Its frames: its own, then those inside it composed with it (o_instance.c's rox).
+    in->frame.xf = {in->inv, in->fwd};
+    in->frame.scene = &ob.scene;
+    if (!scene.instances.empty()) {
+        const Instance& prev = *scene.instances.back();
+        in->frame.slot = prev.frame.slot + 1 + static_cast<int>(prev.nested.size());
+    }
+    in->nested.reserve(ob.frames.size());
+    for (size_t k = 0; k < ob.frames.size(); ++k) {
+        const InstanceFrame& f = *ob.frames[k];
+        InstanceFrame c;
+        c.xf = {in->inv.then(f.xf.to_object), f.xf.to_world.then(in->fwd)};
+        c.scene = f.scene;
+        c.slot = in->frame.slot + 1 + static_cast<int>(k);
+        in->nested.push_back(c);
+    }
     in->lo = Vec3(kHuge, kHuge, kHuge);
     in->hi = -in->lo;
     if (ob.lo.x <= ob.hi.x)
@@ -234,33 +306,24 @@ bool Instance::intersect(const Vec3& org, const Vec3& dir, double tmin, double t
     if (tmax > 0 && h.t >= tmax) return false;
     h.point = fwd.point(ih.point);
     h.normal = normalized(fwd.vector(ih.normal));
-    const Material* m = ih.mat ? ih.mat : ob.scene.surfaces[ih.surf].mat;
-    bool flat = ih.mat ? ih.flat : ob.scene.surfaces[ih.surf].is_flat();
-    if (ob.is_mesh && !ih.mat) {
-        const auto& tv = ob.tri_verts[ih.surf];
-        const Vec3 &n0 = ob.normals[tv[0]], &n1 = ob.normals[tv[1]], &n2 = ob.normals[tv[2]];
-        if (length2(n0) > 0 && length2(n1) > 0 && length2(n2) > 0) {
-            // Barycentric weights of the hit (object space), the normals blended with them.
-            const Vec3 &a = ob.verts[tv[0]], &b = ob.verts[tv[1]], &c = ob.verts[tv[2]];
-            Vec3 nab = cross(b - a, c - a);
-            double den = length2(nab);
-            double w1 = dot(cross(ih.point - a, c - a), nab) / den;
-            double w2 = dot(cross(b - a, ih.point - a), nab) / den;
-            Vec3 ns = n0 * (1 - w1 - w2) + n1 * w1 + n2 * w2;
-            ns = fwd.vector(ns);
-            if (normalize(ns) > 0) {
-                // raynormal(): a blended normal on the other side of the ray than the face's is
-                // reflected about the ray so the face keeps its orientation.
-                double nd = -dot(ns, dir), fd = -dot(h.normal, dir);
-                if ((nd > 0) != (fd > 0)) ns = normalized(ns + dir * (2 * nd));
-                h.normal = ns;
-                flat = false;
-            }
-        }
+    const Material* m = ih.mat;
+    bool flat = ih.flat;
+    h.frame = ih.frame ? &nested[static_cast<size_t>(ih.frame->slot)] : &frame;
+    h.u = ih.u;
+    h.v = ih.v;
+    if (ob.is_mesh) {
+        const MeshTriangle& tr = ob.mesh.tris[static_cast<size_t>(ih.surf)];
+        m = tr.mat;
+        flat = true;
+        mesh_hit(ob.mesh, tr, ih.point, dir, fwd, h, flat);
+    } else if (!m) {
+        m = ob.scene.surfaces[static_cast<size_t>(ih.surf)].mat;
+        flat = ob.scene.surfaces[static_cast<size_t>(ih.surf)].is_flat();
     }
-    if (mod) { // the instance's modifier replaces every material inside it
+    if (mod) { // the instance's modifier replaces every material inside it, in the world's frame
         m = mod;
         flat = false;
+        h.frame = nullptr;
     }
     h.mat = m;
     h.flat = flat;

@@ -2,6 +2,7 @@
 // (its own scene and hierarchy) and placed any number of times; rays are carried into it.
 #pragma once
 #include "rtrace_core/geometry.h"
+#include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/xform_math.h"
 
 #include <array>
@@ -11,17 +12,25 @@
 
 namespace rt {
 
+// The frame a hit inside instances is shaded in (stock's r->rox): the object's coordinates, for
+// the patterns of the materials inside, which the object's own scene holds.
+struct InstanceFrame {
+    ObjectFrame xf;             // world to object and back
+    const Scene* scene = nullptr; // the object's scene (its patterns)
+    int slot = 0;               // its index in InstanceObject::frames of the object holding it
+};
+
 // One loaded octree or mesh file, shared by every instance of it.
 struct InstanceObject {
     std::string path;
-    Scene scene; // its materials and surfaces (a mesh: one triangle polygon per face)
+    Scene scene; // its materials and surfaces (a mesh: its materials only)
     Bvh bvh;
     Vec3 lo, hi; // bounds of everything in it (lo > hi when empty)
-    // Meshes: per surface, its three vertices, and the vertex normals (zero = none) for smooth
-    // shading; (u,v) are read but nothing uses them yet (no patterns).
     bool is_mesh = false;
-    std::vector<std::array<int, 3>> tri_verts;
-    std::vector<Vec3> verts, normals;
+    TriangleMesh mesh; // a mesh's faces, vertex normals (smooth shading) and (u,v)
+    // The frames a hit inside it can carry: those of its instances (each one's own, then the
+    // frames inside it, composed), indexed by InstanceFrame::slot.
+    std::vector<const InstanceFrame*> frames;
 };
 
 struct Instance {
@@ -32,10 +41,13 @@ struct Instance {
     double scale = 1;              // world lengths per object length
     std::shared_ptr<const InstanceObject> obj;
     Vec3 lo, hi; // world bounds
+    InstanceFrame frame;               // its own (hits on the object's plain surfaces)
+    std::vector<InstanceFrame> nested; // obj->frames[k] composed with its own, for each k
 
     // Closest hit in world t (tmin, tmax), tmax 0 = unlimited. `from_self`: the ray leaves this
     // instance, so hits nearer than a small relative distance are its own surface again. Fills
-    // h.t, point, normal (smoothed for meshes with vertex normals), mat and flat.
+    // h.t, point, normal (smoothed for meshes with vertex normals), mat, flat, frame (null with
+    // a replacing modifier: its patterns are the world's) and a mesh's (u,v).
     bool intersect(const Vec3& org, const Vec3& dir, double tmin, double tmax, bool from_self,
                    Hit& h) const;
 };

@@ -45,10 +45,10 @@ void read_patch(BinReader& in, int pn, const double uvlim[2][2], bool uv_bounded
         for (int j = 0; j < 3; ++j)
             v[j] = m.cube_min[j] + (u32(in.integer(4)) + 0.5) * vres;
         m.verts.push_back(v);
-        m.normals.push_back(Vec3());
-        m.uv.push_back({0, 0});
-        m.has_uv.push_back(0);
     }
+    m.normals.resize(m.verts.size());
+    m.uv.resize(m.verts.size());
+    m.has_uv.resize(m.verts.size());
     if (flags & 2)
         for (int64_t i = 0; i < nv; ++i)
             m.normals[p.base + i] = decode_direction(static_cast<int32_t>(in.integer(4)));
@@ -160,9 +160,17 @@ MeshData read_mesh_data(std::string data, const std::string& name) {
     if (npatches < 0 || npatches > (int64_t(1) << 22)) in.fail("bad number of patches");
     std::vector<Patch> patches;
     std::vector<RawTri> raw;
+    // Reserve from the file's size: a vertex takes 12 bytes or more and a face 3 or more, and a
+    // mesh has about twice as many faces as vertices (reserved pages never written cost nothing).
+    const size_t left = in.size() - in.pos();
+    const size_t most_verts = std::min(left / 18, static_cast<size_t>(npatches) * 256);
+    patches.reserve(static_cast<size_t>(npatches));
+    m.verts.reserve(most_verts);
+    raw.reserve(std::min(left / 3, 2 * most_verts + 16));
     for (int64_t p = 0; p < npatches; ++p)
         read_patch(in, static_cast<int>(p), uvlim, uv_bounded, m, patches, raw);
     const int nmats = static_cast<int>(m.materials.size());
+    m.tris.reserve(raw.size());
     for (size_t i = 0; i < raw.size(); ++i) {
         MeshData::Tri t;
         for (int j = 0; j < 3; ++j) {

@@ -4,6 +4,7 @@
 
 #include "rtrace_core/cal/cal_program.h"
 #include "rtrace_core/error.h"
+#include "rtrace_core/instance.h"
 #include "rtrace_core/render.h"
 #include "rtrace_core/scene.h"
 
@@ -28,12 +29,15 @@ cal::Context& thread_context() {
     return ctx;
 }
 
-// A texture's displacement (entries first..first+2, pattern space) added to pert in world space,
-// divided by the transform's scale as stock does.
-void add_perturbation(const PatternModifier& m, cal::Context& ctx, std::size_t first, Vec3& pert) {
+// A texture's displacement (entries first..first+2, pattern space) added to pert in world space
+// (through the object's frame inside instances), divided by the transforms' scale as stock does.
+void add_perturbation(const PatternModifier& m, cal::Context& ctx, std::size_t first,
+                      const ObjectFrame* frame, Vec3& pert) {
     Vec3 d(m.pattern.eval(ctx, first), m.pattern.eval(ctx, first + 1),
            m.pattern.eval(ctx, first + 2));
-    pert += m.to_world.vector(d) / std::fabs(m.to_world.sca);
+    d = m.to_world.vector(d) / std::fabs(m.to_world.sca);
+    if (frame) d = frame->to_world.vector(d) / std::fabs(frame->to_world.sca);
+    pert += d;
 }
 
 } // namespace
@@ -135,12 +139,12 @@ const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier
     return mods_.back().get();
 }
 
-void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit, Color& c,
-                          Vec3& pert) const {
-    if (m.next) apply(*m.next, hit, c, pert);
+void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
+                          const ObjectFrame* frame, Color& c, Vec3& pert) const {
+    if (m.next) apply(*m.next, hit, frame, c, pert);
     cal::Context& ctx = thread_context();
     std::uint64_t before = ctx.warning_count;
-    m.pattern.set_ray(ctx, hit);
+    m.pattern.set_ray(ctx, hit, frame ? &frame->to_object : nullptr);
     switch (m.kind) {
     case PatternModifier::Kind::BrightFunc:
         c = c * m.pattern.eval(ctx, 0);
@@ -150,7 +154,7 @@ void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit, Color
                   c[2] * m.pattern.eval(ctx, 2));
         break;
     case PatternModifier::Kind::TexFunc:
-        add_perturbation(m, ctx, 0, pert);
+        add_perturbation(m, ctx, 0, frame, pert);
         break;
     default: {
         double pt[cal::DataFile::kMaxDimensions];
@@ -165,7 +169,7 @@ void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit, Color
         if (m.kind == PatternModifier::Kind::BrightData)
             c = c * m.pattern.eval(ctx, f0);
         else if (m.kind == PatternModifier::Kind::TexData)
-            add_perturbation(m, ctx, f0, pert);
+            add_perturbation(m, ctx, f0, frame, pert);
         else
             c = Color(c[0] * m.pattern.eval(ctx, f0), c[1] * m.pattern.eval(ctx, f0 + 1),
                       c[2] * m.pattern.eval(ctx, f0 + 2));
@@ -181,18 +185,19 @@ void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit, Color
     }
 }
 
-Color PatternSet::color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert) const {
+Color PatternSet::color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert,
+                        const ObjectFrame* frame) const {
     Color c(1, 1, 1);
     Vec3 p;
-    if (chain) apply(*chain, hit, c, p);
+    if (chain) apply(*chain, hit, frame, c, p);
     if (pert) *pert = p;
     return c;
 }
 
-void PatternSet::apply(const PatternModifier& m, const PatternHit& hit, Color& c,
-                       Vec3& pert) const {
+void PatternSet::apply(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame,
+                       Color& c, Vec3& pert) const {
     try {
-        evaluate(m, hit, c, pert);
+        evaluate(m, hit, frame, c, pert);
     } catch (const Error& e) { // errors met while rendering (a missing real argument...)
         std::string where = m.loc.str() + ": " + m.type + " \"" + m.name + "\": ";
         if (std::string(e.what()).compare(0, where.size(), where) == 0) throw;
@@ -202,7 +207,10 @@ void PatternSet::apply(const PatternModifier& m, const PatternHit& hit, Color& c
 
 Color pattern_color(const Scene& scene, const Material& m, const Ray& r, Vec3* pert) {
     if (pert) *pert = Vec3();
-    if (!m.pattern || !scene.patterns) return Color(1, 1, 1);
+    // A material inside instances: its patterns are the object's, in the object's frame.
+    const InstanceFrame* f = r.hit.frame;
+    const Scene& owner = f ? *f->scene : scene;
+    if (!m.pattern || !owner.patterns) return Color(1, 1, 1);
     PatternHit h;
     h.dir = r.dir;
     h.normal = r.hit.normal;
@@ -210,7 +218,9 @@ Color pattern_color(const Scene& scene, const Material& m, const Ray& r, Vec3* p
     h.rdot = -dot(r.dir, r.hit.normal);
     h.shadow_dist = r.t < kHuge ? r.t : 0;
     h.dist = r.primary_dist();
-    return scene.patterns->color(m.pattern, h, pert);
+    h.u = r.hit.u;
+    h.v = r.hit.v;
+    return owner.patterns->color(m.pattern, h, pert, f ? &f->xf : nullptr);
 }
 
 double perturbed_normal(const Vec3& ron, double rod, const Vec3& pert, const Vec3& dir,

@@ -36,6 +36,12 @@ struct PatternModifier {
 // What a pattern sees of a hit, world space.
 using PatternHit = cal::RayState;
 
+// The coordinates of an object inside instances (stock's r->rox), where the patterns of its own
+// materials are evaluated: world to object and back.
+struct ObjectFrame {
+    Transform to_object, to_world;
+};
+
 // The patterns of one scene, and their function and data files (each read once).
 class PatternSet {
   public:
@@ -46,7 +52,9 @@ class PatternSet {
     const PatternModifier* add(const RawRecord& r, const PatternModifier* next);
     // The colour factor of a modifier chain at a hit (1 1 1 for null), and with `pert` the sum of
     // its textures' normal perturbations (world space; Radiance's r->pert). Thread-safe.
-    Color color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert = nullptr) const;
+    // With `frame`, the hit is inside instances and the patterns work in the object's frame.
+    Color color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert = nullptr,
+                const ObjectFrame* frame = nullptr) const;
     // Domain errors met while evaluating (stock warns and uses 0): count and the first message.
     std::uint64_t warning_count() const { return warnings_.load(); }
     std::string first_warning() const;
@@ -58,8 +66,10 @@ class PatternSet {
     mutable std::atomic<std::uint64_t> warnings_{0};
     mutable std::mutex warn_mutex_;
     mutable std::string first_warning_;
-    void apply(const PatternModifier& m, const PatternHit& hit, Color& c, Vec3& pert) const;
-    void evaluate(const PatternModifier& m, const PatternHit& hit, Color& c, Vec3& pert) const;
+    void apply(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame, Color& c,
+               Vec3& pert) const;
+    void evaluate(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame,
+                  Color& c, Vec3& pert) const;
     int arity(const std::string& file, const std::string& fn); // parameters of a function
 };
 
