@@ -25,7 +25,7 @@ void check_options(Options& o) {
     if (o.scenes.empty() && !external)
         usage_error(std::string(kTool) + ": no scene file given (qsrpict reads .rad scene files, or - for stdin)");
     for (auto& f : o.scenes) {
-        if (f == "-" || external) continue;
+        if (f == "-" || external || (!f.empty() && f[0] == '!')) continue; // ! = a command, as oconv
         std::ifstream in(f, std::ios::binary);
         if (!in) throw rt::system_error(std::string(kTool) + ": cannot open scene file \"" + f + "\"");
     }

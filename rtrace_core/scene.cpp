@@ -545,10 +545,14 @@ Scene read_scene(const std::vector<std::string>& files, const SceneReadOptions& 
             ++records;
             b.add(std::move(r));
         };
-        if (f != "-" && is_octree_file(f))
+        if (!f.empty() && f[0] == '!') { // a command, as oconv takes one: its output is the scene
+            std::istringstream line(f + "\n");
+            lex_scene(line, f, lo, sink);
+        } else if (f != "-" && is_octree_file(f)) {
             read_octree(f, lo, sink); // an octree made by oconv: the records it holds or names
-        else
+        } else {
             lex_scene_file(f, lo, sink);
+        }
         if (records == 0) // as oconv warns: a wrong file name or a failed generator, likely
             scene.warnings.push_back(printable(f == "-" ? "<stdin>" : f) + ": empty file");
         scene.files.push_back(f);
