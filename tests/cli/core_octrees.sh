@@ -68,6 +68,10 @@ cmpstock "balls.oct -ab 0" "-m 0.01 -r 0.05" "$oct/balls_ab0_pj0.hdr" balls.hdr
 # Antimatter: a bite out of a box showing the box's material, an invisible cut through a ball.
 (cd "$oct" && "$q" -vf mesh.vf -x 256 -y 256 -ps 1 -pj 0 -ab 1 antimatter.rad) > anti.hdr
 cmpstock "antimatter -ab 1" "-m 0.01 -r 0.05" "$oct/antimatter_ab1_pj0.hdr" anti.hdr
+# Patterns inside: (u,v) stripes on meshes (Lu Lv), a checker and a texture in an octree's own
+# frame, instanced scaled and turned, nested in another octree, and under a replacing modifier.
+(cd "$oct" && "$q" -vf patinst.vf -x 128 -y 128 -ps 1 -pj 0 -ab 0 patinst.rad) > patinst.hdr
+cmpstock "patterns inside instances and meshes -ab 0" "-m 0.01 -r 0.05" "$oct/patinst_ab0_pj0.hdr" patinst.hdr
 # An unfrozen octree's scene files are also found beside it (instances.oct names instances.rad).
 "$q" -vf "$oct/instances.vf" -x 64 -y 64 -ps 1 -pj 0 "$oct/instances.oct" > beside.hdr 2> err.txt && [ -s beside.hdr ] &&
 	ok "scene file beside the octree" || bad "scene file beside the octree: $(cat err.txt)"
