@@ -37,8 +37,9 @@ measure() { # label command... (stdout to $tmp/out.hdr) -> a row "label wall cpu
 }
 instr() { # label command... -> instruction count on one thread
 	[ "${INSTR:-0}" = 1 ] || return 0
+	local label=$1; shift
 	valgrind --tool=callgrind --callgrind-out-file="$tmp/cg" "$@" > /dev/null 2> "$tmp/cgerr" || return 0
-	awk -v l="$1" '/Collected/ {printf "  %-34s %.3g instructions (callgrind, -n 1)\n", l, $4}' "$tmp/cgerr"
+	awk -v l="$label" '/Collected/ {printf "  %-34s %.3g instructions (callgrind, -n 1)\n", l, $4}' "$tmp/cgerr"
 }
 peak_mb() { awk '{print $4 / 1024}' "$tmp/time"; }
 wall_s() { awk '{print $1}' "$tmp/time"; }

@@ -13,7 +13,7 @@ namespace rt {
 
 namespace {
 
-constexpr int kBins = 16;
+constexpr int kBins = 16; // at most; a node of n primitives uses n / 2 + 2 (4 at least)
 constexpr int kParallelMin = 8192; // a node with fewer primitives is built on its own thread
 
 double half_area(const Vec3& l, const Vec3& h) {
@@ -21,9 +21,9 @@ double half_area(const Vec3& l, const Vec3& h) {
     return d.x * d.y + d.y * d.z + d.z * d.x;
 }
 
-// The bin of a centre coordinate; k = kBins / the centres' extent (0 on an axis without one).
-inline int bin_of(double c, double lo, double k) {
-    return std::min(kBins - 1, static_cast<int>((c - lo) * k));
+// The bin of a centre coordinate among nb; k = nb / the centres' extent (0 on an axis without).
+inline int bin_of(double c, double lo, double k, int nb) {
+    return std::min(nb - 1, static_cast<int>((c - lo) * k));
 }
 
 // How many levels of the tree fork a thread: enough that every core has a subtree, and some
@@ -111,16 +111,21 @@ struct Bvh::BuildData {
         // Binned along the axis of largest centroid extent only (Wald 2007): a third of the work
         // of binning all three, for trees nearly as good.
         struct Bin {
-            double lo[3] = {kHuge, kHuge, kHuge}, hi[3] = {-kHuge, -kHuge, -kHuge};
-            int n = 0;
+            double lo[3], hi[3];
+            int n;
         } bins[kBins];
         const Vec3 ext = chi - clo;
         int axis = 0;
         if (ext.y > ext[axis]) axis = 1;
         if (ext.z > ext[axis]) axis = 2;
-        const double cl = clo[axis];
-        const double k = ext[axis] > 0 ? kBins / ext[axis] : 0;
         const int n = end - begin;
+        // Small nodes have few bins: about as many candidate planes as primitives, for less work
+        // than sixteen.
+        const int nb = std::min(kBins, std::max(4, n / 2 + 2));
+        for (int b = 0; b < nb; ++b)
+            bins[b] = {{kHuge, kHuge, kHuge}, {-kHuge, -kHuge, -kHuge}, 0};
+        const double cl = clo[axis];
+        const double k = ext[axis] > 0 ? nb / ext[axis] : 0;
         int best_split = -1;
         double best_cost = n * half_area(blo, bhi);
         if (ext[axis] > 0) {
@@ -128,7 +133,7 @@ struct Bvh::BuildData {
                 const int id = ids[i];
                 const double* l = &lo[id].x;
                 const double* h = &hi[id].x;
-                Bin& b = bins[bin_of((&c[id].x)[axis], cl, k)];
+                Bin& b = bins[bin_of((&c[id].x)[axis], cl, k, nb)];
                 for (int j = 0; j < 3; ++j) {
                     b.lo[j] = std::min(b.lo[j], l[j]);
                     b.hi[j] = std::max(b.hi[j], h[j]);
@@ -142,7 +147,7 @@ struct Bvh::BuildData {
             int right_n[kBins];
             Vec3 rl(kHuge, kHuge, kHuge), rh = -rl;
             int rn = 0;
-            for (int b = kBins - 1; b > 0; --b) {
+            for (int b = nb - 1; b > 0; --b) {
                 rl = vmin(rl, box_lo(bs[b]));
                 rh = vmax(rh, box_hi(bs[b]));
                 rn += bs[b].n;
@@ -151,7 +156,7 @@ struct Bvh::BuildData {
             }
             Vec3 ll(kHuge, kHuge, kHuge), lh = -ll;
             int ln = 0;
-            for (int b = 0; b < kBins - 1; ++b) {
+            for (int b = 0; b < nb - 1; ++b) {
                 ll = vmin(ll, box_lo(bs[b]));
                 lh = vmax(lh, box_hi(bs[b]));
                 ln += bs[b].n;
@@ -173,7 +178,7 @@ struct Bvh::BuildData {
                              [&](int a, int b) { return c[a][axis] < c[b][axis]; });
         } else {
             auto it = std::partition(ids.begin() + begin, ids.begin() + end, [&](int id) {
-                return bin_of((&c[id].x)[axis], cl, k) <= best_split;
+                return bin_of((&c[id].x)[axis], cl, k, nb) <= best_split;
             });
             mid = static_cast<int>(it - ids.begin());
             if (mid == begin || mid == end) mid = (begin + end) / 2;
