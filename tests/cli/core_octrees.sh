@@ -117,6 +117,9 @@ sed 's/range.rtm/tri.rtm/' range.rad > tri.rad
 "$q" -vp 1 1 5 -vd 0 0 -1 -vu 0 1 0 -x 8 -y 8 tri.rad > tri.hdr 2> err.txt && [ -s tri.hdr ] && ok "the same mesh in range renders" || bad "tri.rtm: $(cat err.txt)"
 printf 'void mesh bare\n1 tri.rtm\n0\n0\n' > bare.rad
 expect 1 'qsrpict: fatal - bare.rad:1: mesh "bare": the mesh has faces without a material and the modifier is void' $q bare.rad
+# patface.rtm: uvgrid.obj with "usemtl uvc", the pattern in uvmat.rad (obj2mesh -a uvmat.rad)
+cp "$oct/patface.rtm" "$oct/uvpat.cal" . && printf 'void mesh pf\n1 patface.rtm\n0\n0\n' > patface.rad
+expect 1 'qsrpict: fatal - patface.rtm: face material "uvc" is not a material' $q patface.rad
 cp "$oct/antimatter.rad" .
 expect 1 'rad2pov: fatal - antimatter.rad:36: antimatter "bite" is not converted yet' "$bin/rad2pov" antimatter.rad
 exit $fail
