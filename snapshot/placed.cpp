@@ -68,6 +68,27 @@ void place(const Instance& in, const Transform& outer, const Material* mod, Scen
         p.name = in.name + "/" + s.name;
         scene.surfaces.push_back(std::move(p));
     }
+    if (in.obj->is_mesh)
+        for (const MeshTriangle& tri : in.obj->mesh.tris) {
+            if (!m && !tri.mat) continue; // the placement's modifier, void
+            if (scene.surfaces.size() >= limit) {
+                ++left_out;
+                continue;
+            }
+            Surface p;
+            p.type = SurfType::Polygon;
+            for (int k : tri.v)
+                p.verts.push_back(in.obj->mesh.verts[static_cast<size_t>(k)]);
+            p.normal = tri.normal;
+            p.offset = dot(tri.normal, p.verts[0]);
+            p.area = 0.5 * length(cross(p.verts[1] - p.verts[0], p.verts[2] - p.verts[0]));
+            p = moved(p, t);
+            p.mat = m ? m : tri.mat;
+            p.index = static_cast<int>(scene.surfaces.size());
+            p.name = in.name;
+            p.loc = in.loc;
+            scene.surfaces.push_back(std::move(p));
+        }
     for (const auto& inner : in.obj->scene.instances)
         place(*inner, t, m, scene, limit, left_out);
 }

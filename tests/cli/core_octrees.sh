@@ -68,6 +68,10 @@ cmpstock "balls.oct -ab 0" "-m 0.01 -r 0.05" "$oct/balls_ab0_pj0.hdr" balls.hdr
 # Antimatter: a bite out of a box showing the box's material, an invisible cut through a ball.
 (cd "$oct" && "$q" -vf mesh.vf -x 256 -y 256 -ps 1 -pj 0 -ab 1 antimatter.rad) > anti.hdr
 cmpstock "antimatter -ab 1" "-m 0.01 -r 0.05" "$oct/antimatter_ab1_pj0.hdr" anti.hdr
+# Patterns inside: (u,v) stripes on meshes (Lu Lv), a checker and a texture in an octree's own
+# frame, instanced scaled and turned, nested in another octree, and under a replacing modifier.
+(cd "$oct" && "$q" -vf patinst.vf -x 128 -y 128 -ps 1 -pj 0 -ab 0 patinst.rad) > patinst.hdr
+cmpstock "patterns inside instances and meshes -ab 0" "-m 0.01 -r 0.05" "$oct/patinst_ab0_pj0.hdr" patinst.hdr
 # An unfrozen octree's scene files are also found beside it (instances.oct names instances.rad).
 "$q" -vf "$oct/instances.vf" -x 64 -y 64 -ps 1 -pj 0 "$oct/instances.oct" > beside.hdr 2> err.txt && [ -s beside.hdr ] &&
 	ok "scene file beside the octree" || bad "scene file beside the octree: $(cat err.txt)"
@@ -113,6 +117,9 @@ sed 's/range.rtm/tri.rtm/' range.rad > tri.rad
 "$q" -vp 1 1 5 -vd 0 0 -1 -vu 0 1 0 -x 8 -y 8 tri.rad > tri.hdr 2> err.txt && [ -s tri.hdr ] && ok "the same mesh in range renders" || bad "tri.rtm: $(cat err.txt)"
 printf 'void mesh bare\n1 tri.rtm\n0\n0\n' > bare.rad
 expect 1 'qsrpict: fatal - bare.rad:1: mesh "bare": the mesh has faces without a material and the modifier is void' $q bare.rad
+# patface.rtm: uvgrid.obj with "usemtl uvc", the pattern in uvmat.rad (obj2mesh -a uvmat.rad)
+cp "$oct/patface.rtm" "$oct/uvpat.cal" . && printf 'void mesh pf\n1 patface.rtm\n0\n0\n' > patface.rad
+expect 1 'qsrpict: fatal - patface.rtm: face material "uvc" is not a material' $q patface.rad
 cp "$oct/antimatter.rad" .
 expect 1 'rad2pov: fatal - antimatter.rad:36: antimatter "bite" is not converted yet' "$bin/rad2pov" antimatter.rad
 exit $fail

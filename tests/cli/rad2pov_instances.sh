@@ -30,6 +30,6 @@ done
 	[ "$(grep -c '^object { [OS][0-9]*_objects_oct matrix' instances.pov)" = 5 ] &&
 	grep -q '^object { S[0-9]*_objects_oct matrix .* material { M[0-9]*_override_blue }' instances.pov &&
 	echo "ok   one declaration per file, five placements, the override's shapes" || bad "declarations: $(grep -c declare instances.pov)"
-[ "$(grep -c '^#declare S[0-9]*_cab_rtm = union' mesh.pov)" = 1 ] && [ "$(grep -c '^object { S[0-9]*_cab_rtm' mesh.pov)" = 2 ] &&
+[ "$(grep -c '^#declare S[0-9]*_cab_rtm = union' mesh.pov)" = 1 ] && grep -q "mesh2 { vertex_vectors" mesh.pov && [ "$(grep -c '^object { S[0-9]*_cab_rtm' mesh.pov)" = 2 ] &&
 	echo "ok   the mesh declared once, placed twice" || bad "mesh declarations"
 exit $fail

@@ -75,6 +75,8 @@ class Converter {
     std::string mat_prefix_ = "M";
     void instance(const rt::Instance& in, std::ostream& out, bool shapes_only);
     std::string declare_object(const rt::InstanceObject& obj, bool shapes_only);
+    // A mesh's faces as POV-Ray mesh2 objects, one per material; returns how many it wrote.
+    size_t mesh_objects(const rt::TriangleMesh& mesh, bool shapes_only, std::ostream& u);
 };
 
 // POV-Ray's matrix for a Radiance transform, in POV-Ray's coordinates.

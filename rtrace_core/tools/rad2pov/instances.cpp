@@ -43,6 +43,7 @@ std::string Converter::declare_object(const rt::InstanceObject& obj, bool shapes
         u << " }\n";
         ++n;
     }
+    if (obj.is_mesh) n += mesh_objects(obj.mesh, shapes_only, u);
     mat_prefix_ = saved;
     n += obj.scene.instances.size();
     // POV-Ray's union wants two objects; an empty one gets none at all.
@@ -51,6 +52,51 @@ std::string Converter::declare_object(const rt::InstanceObject& obj, bool shapes
     decl_ << text;
     objects_[key] = n == 0 ? "" : id;
     return objects_[key];
+}
+
+size_t Converter::mesh_objects(const rt::TriangleMesh& mesh, bool shapes_only, std::ostream& u) {
+    // One mesh2 per material (the faces in the file's order), with the vertices it uses and, where
+    // each of them has one, their normals (smooth shading as qsrpict's).
+    std::vector<const rt::Material*> mats;
+    std::map<const rt::Material*, std::vector<size_t>> faces;
+    for (size_t i = 0; i < mesh.tris.size(); ++i) {
+        const rt::Material* m = shapes_only ? nullptr : mesh.tris[i].mat;
+        if (!shapes_only && !m) continue; // takes the placement's modifier, which is void
+        if (!faces.count(m)) mats.push_back(m);
+        faces[m].push_back(i);
+    }
+    for (const rt::Material* m : mats) {
+        std::map<int, size_t> slot;
+        std::vector<int> used;
+        std::ostringstream idx;
+        for (size_t f : faces[m]) {
+            const auto& t = mesh.tris[f];
+            idx << (idx.tellp() > 0 ? ", " : "") << "<";
+            for (int k = 0; k < 3; ++k) {
+                auto it = slot.emplace(t.v[static_cast<size_t>(k)], used.size()).first;
+                if (it->second == used.size()) used.push_back(t.v[static_cast<size_t>(k)]);
+                idx << (k ? "," : "") << it->second;
+            }
+            idx << ">";
+        }
+        bool smooth = mesh.normals.size() == mesh.verts.size();
+        for (int v : used)
+            smooth = smooth && rt::length2(mesh.normals[static_cast<size_t>(v)]) > 0;
+        u << "  object { mesh2 { vertex_vectors { " << used.size();
+        for (int v : used)
+            u << ", " << pvec(mesh.verts[static_cast<size_t>(v)]);
+        u << " }";
+        if (smooth) {
+            u << " normal_vectors { " << used.size();
+            for (int v : used)
+                u << ", " << pvec(mesh.normals[static_cast<size_t>(v)]);
+            u << " }";
+        }
+        u << " face_indices { " << faces[m].size() << ", " << idx.str() << " } }";
+        if (m) u << " material { " << material(m) << " }";
+        u << " }\n";
+    }
+    return mats.size();
 }
 
 void Converter::instance(const rt::Instance& in, std::ostream& out, bool shapes_only) {
