@@ -6,6 +6,7 @@
 #include "rtrace_core/error.h"
 #include "rtrace_core/render.h"
 #include "rtrace_core/scene.h"
+#include "rtrace_core/text_pattern.h"
 
 #include <cmath>
 
@@ -53,36 +54,90 @@ int PatternSet::arity(const std::string& file, const std::string& fn) {
 }
 
 bool PatternSet::is_pattern_type(const std::string& t) {
-    return t == "brightfunc" || t == "colorfunc" || t == "brightdata" || t == "colordata" ||
-           t == "texfunc" || t == "texdata";
+    for (const char* p : {"brightfunc", "colorfunc", "brightdata", "colordata", "colorpict",
+                          "texfunc", "texdata", "brighttext", "colortext", "mixfunc", "mixdata",
+                          "mixpict", "mixtext"})
+        if (t == p) return true;
+    return false;
 }
 
-const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier* next) {
+const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier* next,
+                                       const Lookup& lookup) {
     auto m = std::make_unique<PatternModifier>();
     m->type = r.type;
     m->name = r.id;
     m->loc = r.loc;
     m->next = next;
     std::string where = r.loc.str() + ": " + r.type + " \"" + r.id + "\": ";
+    auto ends_with = [&](const char* tail) {
+        std::size_t n = std::char_traits<char>::length(tail);
+        return r.type.size() >= n && r.type.compare(r.type.size() - n, n, tail) == 0;
+    };
+    try {
+        if (!r.iargs.empty()) throw Error(ErrorKind::User, "takes no integer arguments");
+        std::size_t first = 0;
+        if (r.type.compare(0, 3, "mix") == 0) { // foremod backmod, then the type's own
+            if (r.sargs.size() < 2) throw Error(ErrorKind::User, "too few string arguments");
+            for (int i = 0; i < 2; ++i) {
+                const std::string& name = r.sargs[static_cast<std::size_t>(i)];
+                const PatternModifier* p = name == "void" || !lookup ? nullptr : lookup(name);
+                (i == 0 ? m->fore : m->back) = p;
+            }
+            first = 2;
+        }
+        if (ends_with("text"))
+            read_text(*m, r);
+        else
+            read_function(*m, r, first);
+    } catch (const Error& e) {
+        throw Error(e.kind(), where + e.what());
+    }
+    m->texture = m->kind == PatternModifier::Kind::TexFunc ||
+                 m->kind == PatternModifier::Kind::TexData;
+    for (const PatternModifier* p : {next, m->fore, m->back})
+        m->texture = m->texture || (p && p->texture);
+    mods_.push_back(std::move(m));
+    return mods_.back().get();
+}
+
+std::shared_ptr<const cal::DataFile> PatternSet::data_file(const std::string& name) {
+    auto it = data_files_.find(name);
+    if (it == data_files_.end())
+        it = data_files_
+                 .emplace(name, std::make_shared<const cal::DataFile>(
+                                    cal::DataFile::load(files_.path(), name)))
+                 .first;
+    return it->second;
+}
+
+// The function and data families (stock's getfunc()): after `first` (the mixtures' two
+// modifiers), the function(s), the data file(s) or picture, the function file, the data
+// coordinates, then the transform.
+void PatternSet::read_function(PatternModifier& m, const RawRecord& r, std::size_t first) {
+    using Kind = PatternModifier::Kind;
+    const std::string& t = r.type;
     const auto& s = r.sargs;
-    if (!r.iargs.empty()) throw Error(ErrorKind::User, where + "takes no integer arguments");
     // brightfunc: expr file; colorfunc: r g b file; brightdata: func data file x1..xn;
     // colordata: rfunc gfunc bfunc rdata gdata bdata file x1..xn; texfunc: xpert ypert zpert
-    // file; texdata: xfunc yfunc zfunc xdata ydata zdata file x1..xn. Then the transform.
+    // file; texdata: xfunc yfunc zfunc xdata ydata zdata file x1..xn; colorpict: rfunc gfunc
+    // bfunc picture file u v; mixfunc, mixdata, mixpict: as brightfunc, brightdata and a
+    // colorpict of one function.
+    const bool pict = t == "colorpict" || t == "mixpict";
     std::size_t nfuncs = 1, ndata = 0;
-    if (r.type == "colorfunc" || r.type == "texfunc") nfuncs = 3;
-    if (r.type == "brightdata") ndata = 1;
-    if (r.type == "colordata" || r.type == "texdata") nfuncs = ndata = 3;
-    m->kind = r.type == "brightfunc"   ? PatternModifier::Kind::BrightFunc
-              : r.type == "colorfunc"  ? PatternModifier::Kind::ColorFunc
-              : r.type == "brightdata" ? PatternModifier::Kind::BrightData
-              : r.type == "colordata"  ? PatternModifier::Kind::ColorData
-              : r.type == "texfunc"    ? PatternModifier::Kind::TexFunc
-                                       : PatternModifier::Kind::TexData;
-    const bool texdata = m->kind == PatternModifier::Kind::TexData;
-    m->texture = texdata || m->kind == PatternModifier::Kind::TexFunc || (next && next->texture);
-    std::size_t file_at = nfuncs + ndata;
-    if (s.size() <= file_at) throw Error(ErrorKind::User, where + "too few string arguments");
+    if (t == "colorfunc" || t == "texfunc" || t == "colorpict") nfuncs = 3;
+    if (t == "brightdata" || t == "mixdata" || pict) ndata = 1;
+    if (t == "colordata" || t == "texdata") nfuncs = ndata = 3;
+    m.kind = t == "brightfunc"   ? Kind::BrightFunc
+             : t == "colorfunc"  ? Kind::ColorFunc
+             : t == "brightdata" ? Kind::BrightData
+             : t == "texfunc"    ? Kind::TexFunc
+             : t == "texdata"    ? Kind::TexData
+             : t == "mixfunc"    ? Kind::MixFunc
+             : t == "mixdata" || t == "mixpict" ? Kind::MixData
+                                                 : Kind::ColorData; // colordata, colorpict
+    const bool texdata = m.kind == Kind::TexData;
+    std::size_t file_at = first + nfuncs + ndata;
+    if (s.size() <= file_at) throw Error(ErrorKind::User, "too few string arguments");
     std::size_t xf_at = file_at + 1;
     while (xf_at < s.size() && !is_xform_option(s[xf_at]))
         ++xf_at;
@@ -92,64 +147,106 @@ const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier
     spec.real_args = r.rargs;
     spec.source = "expression";
     if (ndata == 0) {
-        spec.exprs.assign(s.begin(), s.begin() + static_cast<long>(nfuncs));
+        spec.exprs.assign(s.begin() + static_cast<long>(first),
+                          s.begin() + static_cast<long>(first + nfuncs));
     } else {
         // The data coordinates, then the functions of the data values ($28 $29 $30). As in
         // stock, red's function gets all three values, green's and blue's their own unless
-        // they take three arguments; texdata's functions all get the three.
-        m->ncoords = static_cast<int>(xf_at - file_at - 1);
+        // they take three arguments; texdata's and mixpict's functions all get the three.
+        m.ncoords = static_cast<int>(xf_at - file_at - 1);
         spec.exprs.assign(s.begin() + static_cast<long>(file_at) + 1,
                           s.begin() + static_cast<long>(xf_at));
+        if (pict) { // u then v, a picture's data being y major
+            if (m.ncoords != 2)
+                throw Error(ErrorKind::User, "wrong number of picture coordinates (" +
+                                                 std::to_string(m.ncoords) + ", expected 2)");
+            std::swap(spec.exprs[0], spec.exprs[1]);
+        }
         const int c0 = cal::kStandardChannels + 1;
         auto chan = [&](int k) { return "$" + std::to_string(c0 + k); };
+        const bool three = texdata || pict;
         for (std::size_t i = 0; i < nfuncs; ++i) {
-            bool all = texdata || (nfuncs == 3 && (i == 0 || arity(spec.file, s[i]) >= 3));
+            const std::string& f = s[first + i];
+            bool all = (three && (nfuncs == 1 || texdata)) ||
+                       (nfuncs == 3 && (i == 0 || arity(spec.file, f) >= 3));
             spec.exprs.push_back(
-                s[i] + "(" +
+                f + "(" +
                 (all ? chan(0) + "," + chan(1) + "," + chan(2) : chan(static_cast<int>(i))) + ")");
         }
         spec.extra_channels = {"`data 1", "`data 2", "`data 3"};
     }
-    try {
-        m->pattern = cal::Pattern::compile(files_, spec);
-        m->to_world = cal::inverse_transform(m->pattern.to_pattern());
-        for (std::size_t i = 0; i < ndata; ++i) {
-            const std::string& name = s[nfuncs + i];
-            auto it = data_files_.find(name);
-            if (it == data_files_.end())
-                it = data_files_
-                         .emplace(name, std::make_shared<const cal::DataFile>(
-                                            cal::DataFile::load(files_.path(), name)))
-                         .first;
-            if (it->second->dimensions() != m->ncoords)
-                throw Error(ErrorKind::User, "data file \"" + name + "\" has " +
-                                                 std::to_string(it->second->dimensions()) +
-                                                 " dimensions, the pattern gives " +
-                                                 std::to_string(m->ncoords) + " coordinates");
-            m->data.push_back(it->second);
-        }
-    } catch (const Error& e) {
-        throw Error(e.kind(), where + e.what());
+    m.pattern = cal::Pattern::compile(files_, spec);
+    m.to_world = cal::inverse_transform(m.pattern.to_pattern());
+    if (pict) {
+        m.data = picture(s[first + nfuncs]);
+        return;
     }
-    mods_.push_back(std::move(m));
-    return mods_.back().get();
+    for (std::size_t i = 0; i < ndata; ++i) {
+        const std::string& name = s[first + nfuncs + i];
+        auto d = data_file(name);
+        if (d->dimensions() != m.ncoords)
+            throw Error(ErrorKind::User, "data file \"" + name + "\" has " +
+                                             std::to_string(d->dimensions()) +
+                                             " dimensions, the pattern gives " +
+                                             std::to_string(m.ncoords) + " coordinates");
+        m.data.push_back(d);
+    }
+}
+
+void PatternSet::note_warnings(const PatternModifier& m, cal::Context& ctx,
+                               std::uint64_t before) const {
+    if (ctx.warning_count == before) return;
+    if (warnings_.fetch_add(ctx.warning_count - before) == 0) {
+        std::lock_guard<std::mutex> lock(warn_mutex_);
+        first_warning_ = m.loc.str() + ": " + m.type + " \"" + m.name +
+                         "\": " + (ctx.warnings.empty() ? "warning" : ctx.warnings.back());
+    }
+    ctx.warnings.clear();
+}
+
+// Stock's raymixture() for two patterns: the chains' colours and perturbations weighed by the
+// coefficient (bounded to 0..1); a side of (almost) no weight is not evaluated.
+void PatternSet::mix(const PatternModifier& m, double coef, const PatternHit& hit, Color& c,
+                     Vec3& pert) const {
+    constexpr double kFtiny = 1e-6;
+    coef = coef > 1 ? 1 : coef > 0 ? coef : 0;
+    Color cf(1, 1, 1), cb(1, 1, 1);
+    Vec3 pf, pb;
+    if (coef > kFtiny && m.fore) apply(*m.fore, hit, cf, pf);
+    if (coef < 1 - kFtiny && m.back) apply(*m.back, hit, cb, pb);
+    for (int k = 0; k < 3; ++k)
+        c[k] *= coef * cf[k] + (1 - coef) * cb[k];
+    pert += pf * coef + pb * (1 - coef);
 }
 
 void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit, Color& c,
                           Vec3& pert) const {
+    using Kind = PatternModifier::Kind;
     if (m.next) apply(*m.next, hit, c, pert);
+    if (m.kind == Kind::Text || m.kind == Kind::MixText) {
+        bool on = m.text->foreground(hit.point);
+        if (m.kind == Kind::Text)
+            c = c * (on ? m.fore_color : m.back_color);
+        else if (const PatternModifier* side = on ? m.fore : m.back)
+            apply(*side, hit, c, pert);
+        return;
+    }
     cal::Context& ctx = thread_context();
     std::uint64_t before = ctx.warning_count;
     m.pattern.set_ray(ctx, hit);
+    double coef = -1; // a mixture's coefficient
     switch (m.kind) {
-    case PatternModifier::Kind::BrightFunc:
+    case Kind::BrightFunc:
         c = c * m.pattern.eval(ctx, 0);
         break;
-    case PatternModifier::Kind::ColorFunc:
+    case Kind::MixFunc:
+        coef = m.pattern.eval(ctx, 0);
+        break;
+    case Kind::ColorFunc:
         c = Color(c[0] * m.pattern.eval(ctx, 0), c[1] * m.pattern.eval(ctx, 1),
                   c[2] * m.pattern.eval(ctx, 2));
         break;
-    case PatternModifier::Kind::TexFunc:
+    case Kind::TexFunc:
         add_perturbation(m, ctx, 0, pert);
         break;
     default: {
@@ -162,23 +259,19 @@ void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit, Color
                                                            : m.data[k]->value(pt);
         ctx.new_evaluation();
         std::size_t f0 = static_cast<std::size_t>(m.ncoords);
-        if (m.kind == PatternModifier::Kind::BrightData)
+        if (m.kind == Kind::BrightData)
             c = c * m.pattern.eval(ctx, f0);
-        else if (m.kind == PatternModifier::Kind::TexData)
+        else if (m.kind == Kind::MixData)
+            coef = m.pattern.eval(ctx, f0);
+        else if (m.kind == Kind::TexData)
             add_perturbation(m, ctx, f0, pert);
         else
             c = Color(c[0] * m.pattern.eval(ctx, f0), c[1] * m.pattern.eval(ctx, f0 + 1),
                       c[2] * m.pattern.eval(ctx, f0 + 2));
     }
     }
-    if (ctx.warning_count != before) {
-        if (warnings_.fetch_add(ctx.warning_count - before) == 0) {
-            std::lock_guard<std::mutex> lock(warn_mutex_);
-            first_warning_ = m.loc.str() + ": " + m.type + " \"" + m.name +
-                             "\": " + (ctx.warnings.empty() ? "warning" : ctx.warnings.back());
-        }
-        ctx.warnings.clear();
-    }
+    note_warnings(m, ctx, before);
+    if (m.kind == Kind::MixFunc || m.kind == Kind::MixData) mix(m, coef, hit, c, pert);
 }
 
 Color PatternSet::color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert) const {

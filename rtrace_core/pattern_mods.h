@@ -1,6 +1,8 @@
 // pattern_mods.h: patterns and textures in front of materials (brightfunc, colorfunc,
-// brightdata, colordata; texfunc, texdata): compiled once when the scene is read, evaluated per
-// hit to scale the material's colour and perturb its normal (Radiance's raytexture()).
+// brightdata, colordata, colorpict, brighttext, colortext; texfunc, texdata; the mixtures
+// mixfunc, mixdata, mixpict, mixtext of two patterns): compiled once when the scene is read,
+// evaluated per hit to scale the material's colour and perturb its normal (Radiance's
+// raytexture() and raymixture()).
 #pragma once
 #include "rtrace_core/cal/cal_pattern.h"
 #include "rtrace_core/cal/data_file.h"
@@ -8,6 +10,7 @@
 #include "rtrace_core/vec.h"
 
 #include <atomic>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -16,12 +19,27 @@
 
 namespace rt {
 
+class Font;
+class TextPattern;
 struct Material;
 struct Ray;
 struct Scene;
 
 struct PatternModifier {
-    enum class Kind { BrightFunc, ColorFunc, BrightData, ColorData, TexFunc, TexData };
+    // ColorData also serves colorpict (a picture's three channels as its data); the Mix kinds
+    // mix their fore and back chains by a coefficient (MixText: by the text's foreground).
+    enum class Kind {
+        BrightFunc,
+        ColorFunc,
+        BrightData,
+        ColorData,
+        TexFunc,
+        TexData,
+        Text,
+        MixFunc,
+        MixData,
+        MixText
+    };
     Kind kind = Kind::BrightFunc;
     std::string type, name;
     SourceLoc loc;
@@ -31,6 +49,10 @@ struct PatternModifier {
     const PatternModifier* next = nullptr; // this pattern's own modifier (applied first)
     bool texture = false;                  // a texture here or further down the chain
     Transform to_world;                    // textures: pattern space to world, for the vector
+    std::shared_ptr<const TextPattern> text; // brighttext, colortext, mixtext
+    Color fore_color, back_color;            // brighttext, colortext: on and off the glyphs
+    const PatternModifier* fore = nullptr;   // mixtures: the two chains (null for void)
+    const PatternModifier* back = nullptr;
 };
 
 // What a pattern sees of a hit, world space.
@@ -41,9 +63,13 @@ class PatternSet {
   public:
     explicit PatternSet(cal::SearchPath path = cal::SearchPath::standard());
     static bool is_pattern_type(const std::string& type);
+    // The pattern a mixture names (null for "void"); throws rt::Error for a name that is not a
+    // pattern defined before it.
+    using Lookup = std::function<const PatternModifier*(const std::string& name)>;
     // Compiles a pattern record modified by `next` (null for void). Throws rt::Error (user or
     // system) "file:line: type \"id\": what".
-    const PatternModifier* add(const RawRecord& r, const PatternModifier* next);
+    const PatternModifier* add(const RawRecord& r, const PatternModifier* next,
+                               const Lookup& lookup = {});
     // The colour factor of a modifier chain at a hit (1 1 1 for null), and with `pert` the sum of
     // its textures' normal perturbations (world space; Radiance's r->pert). Thread-safe.
     Color color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert = nullptr) const;
@@ -55,12 +81,23 @@ class PatternSet {
     cal::CalFiles files_;
     std::vector<std::unique_ptr<PatternModifier>> mods_;
     std::map<std::string, std::shared_ptr<const cal::DataFile>> data_files_;
+    std::map<std::string, std::shared_ptr<const Font>> fonts_;
+    std::map<std::string, std::vector<std::shared_ptr<const cal::DataFile>>> pictures_;
     mutable std::atomic<std::uint64_t> warnings_{0};
     mutable std::mutex warn_mutex_;
     mutable std::string first_warning_;
     void apply(const PatternModifier& m, const PatternHit& hit, Color& c, Vec3& pert) const;
     void evaluate(const PatternModifier& m, const PatternHit& hit, Color& c, Vec3& pert) const;
+    void mix(const PatternModifier& m, double coef, const PatternHit& hit, Color& c,
+             Vec3& pert) const;
+    void note_warnings(const PatternModifier& m, cal::Context& ctx, std::uint64_t before) const;
     int arity(const std::string& file, const std::string& fn); // parameters of a function
+    // The readers of each family (pattern_mods.cpp, pattern_text.cpp, pattern_pict.cpp).
+    void read_function(PatternModifier& m, const RawRecord& r, std::size_t first);
+    void read_text(PatternModifier& m, const RawRecord& r);
+    // A picture's red, green and blue as 2-D data (pattern_pict.cpp), each picture read once.
+    const std::vector<std::shared_ptr<const cal::DataFile>>& picture(const std::string& name);
+    std::shared_ptr<const cal::DataFile> data_file(const std::string& name);
 };
 
 // The colour factor of a material's patterns for the ray's hit (Radiance's r->pcol after

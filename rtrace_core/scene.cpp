@@ -213,8 +213,18 @@ void Builder::add_pattern(const RawRecord& r) {
         }
         next = p->second;
     }
+    // A mixture's two modifiers: patterns defined before it (mixtures of materials are not read).
+    auto lookup = [this](const std::string& name) -> const PatternModifier* {
+        auto p = patterns_.find(name);
+        if (p != patterns_.end()) return p->second;
+        if (mods_.count(name))
+            throw Error(ErrorKind::User, "modifier \"" + name +
+                                             "\" is a material (mixtures of materials are not "
+                                             "supported yet)");
+        throw Error(ErrorKind::User, "undefined modifier \"" + name + "\"");
+    };
     if (!scene_.patterns) scene_.patterns = std::make_shared<PatternSet>();
-    patterns_[r.id] = scene_.patterns->add(r, next);
+    patterns_[r.id] = scene_.patterns->add(r, next, lookup);
     mods_.erase(r.id); // the latest definition of a name wins
 }
 

@@ -1,5 +1,5 @@
 // scene_lexer.cpp: tokenizer for Radiance scene files, after readobj.c's rules (comments and
-// commands are recognised only where a record may start; words may be double-quoted).
+// commands are recognised only where a record may start; words may be quoted, as stock's fgetword()).
 #include "rtrace_core/scene_lexer.h"
 
 #include "rtrace_core/scene_tools.h"
@@ -45,21 +45,27 @@ class Reader {
             get();
         return c;
     }
-    // Reads a word (double quotes group blanks); empty at end of input.
+    // Reads a word; empty at end of input. As stock's fgetword(), single or double quotes
+    // anywhere in it group blanks (the quotes themselves are dropped): 'a + b' and x"1 2" are
+    // one word each.
     bool word(std::string& w, int& at_line) {
         w.clear();
         int c = skip_space();
         at_line = line_;
         if (c == EOF) return false;
-        if (c == '"') {
+        int quote = 0, quote_line = line_;
+        while ((c = peek()) != EOF && (quote || !std::isspace(c))) {
             get();
-            while ((c = get()) != EOF && c != '"')
+            if (c == quote) {
+                quote = 0;
+            } else if (!quote && (c == '"' || c == '\'')) {
+                quote = c;
+                quote_line = line_;
+            } else {
                 w.push_back(static_cast<char>(c));
-            if (c == EOF) throw user_error(name_, at_line, "unterminated quoted string");
-            return true;
+            }
         }
-        while ((c = peek()) != EOF && !std::isspace(c))
-            w.push_back(static_cast<char>(get()));
+        if (quote) throw user_error(name_, quote_line, "unterminated quoted string");
         last_word_line_ = at_line;
         return true;
     }

@@ -109,6 +109,26 @@ DataFile DataFile::load(const SearchPath& path, const std::string& name) {
     return parse(read_text_file(p), p);
 }
 
+DataFile DataFile::grid(const std::string& name, const std::vector<Axis>& axes,
+                        std::vector<float> values) {
+    DataFile f;
+    f.name_ = name;
+    std::size_t total = 1;
+    for (const Axis& a : axes) {
+        if (a.n < 2) throw Error(ErrorKind::Internal, name + ": a data axis needs two points");
+        Dim d;
+        d.org = static_cast<float>(a.org);
+        d.siz = static_cast<float>(a.siz);
+        d.n = a.n;
+        f.dim_.push_back(d);
+        total *= static_cast<std::size_t>(a.n);
+    }
+    if (axes.empty() || axes.size() > kMaxDimensions || values.size() != total)
+        throw Error(ErrorKind::Internal, name + ": data grid of the wrong size");
+    f.data_ = std::move(values);
+    return f;
+}
+
 double DataFile::value(const double* pt) const {
     return interp(0, 0, pt, 1.0);
 }

@@ -19,6 +19,15 @@ class DataFile {
     static DataFile parse(const std::string& text, const std::string& name);
     // Finds the file on the search path; throws rt::Error (system) when it is not there.
     static DataFile load(const SearchPath& path, const std::string& name);
+    // Evenly spaced points (a picture's pixels, as stock's getpict() makes them): per dimension
+    // its first point, its extent (last minus first) and its count (at least 2); the values
+    // with the last dimension fastest.
+    struct Axis {
+        double org, siz;
+        int n;
+    };
+    static DataFile grid(const std::string& name, const std::vector<Axis>& axes,
+                         std::vector<float> values);
 
     int dimensions() const { return static_cast<int>(dim_.size()); }
     // The value at pt (dimensions() coordinates): multilinear between the points, extrapolated

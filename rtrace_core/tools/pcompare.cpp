@@ -1,6 +1,8 @@
 // pcompare.cpp: prints the fair comparison of a test picture against a reference picture
 // (channel means, their relative difference, rRMS at full resolution and of 4x4 block means) and,
-// given limits, exits 1 when the test picture is outside them (for tests and Makefiles).
+// given limits, exits 1 when the test picture is outside them (for tests and Makefiles). Both are
+// compared in radiance (each divided by its header's EXPOSURE); -s first reduces the test
+// picture with pfilt's Gaussian (a render at n times the reference's resolution).
 #include "rtrace_core/args.h"
 #include "rtrace_core/error.h"
 #include "rtrace_core/picture_stats.h"
@@ -16,16 +18,56 @@ namespace {
 
 void usage() {
     std::fprintf(stderr,
-                 "usage: pcompare [-m maxmeandiff] [-r maxrrms4] [-c maxrrms4clamped] "
-                 "reference.hdr test.hdr\n"
+                 "usage: pcompare [-m maxmeandiff] [-f maxrrms] [-r maxrrms4] "
+                 "[-c maxrrms4clamped] [-s n [-g rad]] reference.hdr test.hdr\n"
                  "  -m f  largest allowed relative difference of a channel mean (0.02 = 2%%)\n"
                  "  -r f  largest allowed rRMS of 4x4 block means\n"
                  "  -c f  largest allowed rRMS of 4x4 block means after clamping at 4x the "
-                 "reference mean\n");
+                 "reference mean\n"
+                 "  -f f  largest allowed rRMS at the reference's resolution\n"
+                 "  -s n  first reduce the test picture n times, as pfilt -1 -x /n -y /n -r rad\n"
+                 "  -g r  the Gaussian's radius for -s, in output pixels (0.6)\n");
+}
+
+// The picture in radiance: its values divided by its exposure (EXPOSURE lines then removed).
+void to_radiance(rt::Picture& p) {
+    const double e = p.header.exposure();
+    if (e == 1 || !(e > 0)) return;
+    for (float& v : p.rgb)
+        v = static_cast<float>(v / e);
+}
+
+// One pass of pfilt's Gaussian reduction (pfilt -1 -x /n -y /n -r rad): each output pixel the
+// normalised sum of the input pixels within 2 rad output pixels, weighted exp(-d^2 / rad^2) with
+// d their distance from its centre in output pixels (a partial block at an edge is dropped).
+rt::Picture shrink(const rt::Picture& p, int n, double rad) {
+    rt::Picture s;
+    s.width = p.width / n, s.height = p.height / n;
+    s.rgb.assign(3 * static_cast<std::size_t>(s.width) * s.height, 0.0f);
+    const int reach = static_cast<int>(2 * rad * n) + 1;
+    for (int r = 0; r < s.height; ++r)
+        for (int c = 0; c < s.width; ++c) {
+            const int xc = c * n + n / 2, yc = r * n + n / 2;
+            double sum[3] = {0, 0, 0}, wsum = 1e-6;
+            for (int y = std::max(0, yc - reach); y <= std::min(p.height - 1, yc + reach); ++y)
+                for (int x = std::max(0, xc - reach); x <= std::min(p.width - 1, xc + reach);
+                     ++x) {
+                    double dx = ((x + .5) / n - (c + .5)) / rad, dy = ((y + .5) / n - (r + .5)) / rad;
+                    double w = std::exp(-(dx * dx + dy * dy));
+                    wsum += w;
+                    for (int k = 0; k < 3; ++k)
+                        sum[k] += w * p.px(x, y)[k];
+                }
+            for (int k = 0; k < 3; ++k)
+                s.px(c, r)[k] = static_cast<float>(sum[k] / wsum);
+        }
+    return s;
 }
 
 int run(int argc, char** argv) {
-    double max_mean = -1, max_r4 = -1, max_r4c = -1;
+    double max_mean = -1, max_r4 = -1, max_r4c = -1, max_rrms = -1;
+    int shrink_by = 1;
+    double radius = 0.6;
     int i = 1;
     for (; i < argc && argv[i][0] == '-' && argv[i][1]; ++i) {
         if (i + 1 >= argc) {
@@ -41,6 +83,12 @@ int run(int argc, char** argv) {
             max_r4 = v;
         else if (!std::strcmp(argv[i], "-c"))
             max_r4c = v;
+        else if (!std::strcmp(argv[i], "-f"))
+            max_rrms = v;
+        else if (!std::strcmp(argv[i], "-s") && v >= 1 && v <= 64 && v == std::floor(v))
+            shrink_by = static_cast<int>(v);
+        else if (!std::strcmp(argv[i], "-g") && v > 0 && v <= 8)
+            radius = v;
         else {
             usage();
             return 1;
@@ -53,6 +101,9 @@ int run(int argc, char** argv) {
     }
     rt::Picture a = rt::read_picture_file(argv[i]);
     rt::Picture b = rt::read_picture_file(argv[i + 1]);
+    to_radiance(a);
+    to_radiance(b);
+    if (shrink_by > 1) b = shrink(b, shrink_by, radius);
     rt::RefComparison c = rt::compare_to_reference(a, b);
     std::printf("ref mean   %.4g %.4g %.4g\n", c.ref_mean[0], c.ref_mean[1], c.ref_mean[2]);
     std::printf("test mean  %.4g %.4g %.4g\n", c.test_mean[0], c.test_mean[1], c.test_mean[2]);
@@ -72,6 +123,10 @@ int run(int argc, char** argv) {
             fail = true;
             why = "reference is black, test is not";
         }
+    if (max_rrms >= 0 && c.rrms > max_rrms) {
+        fail = true;
+        why = "rrms above the limit";
+    }
     if (max_r4 >= 0 && c.rrms4 > max_r4) {
         fail = true;
         why = "rrms4 above the limit";
