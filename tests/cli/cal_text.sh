@@ -1,0 +1,69 @@
+#!/bin/bash
+# cal_text.sh: the text patterns (brighttext, colortext, mixtext: inline text and a text file,
+# uniform, squeezed and proportional spacing), the pattern mixtures (mixfunc, mixdata, mixpict)
+# and colorpict against stock rpict's picture, pixel for pixel; a picture through OpenImageIO;
+# one-line errors for missing files and wrong argument counts.
+set -u
+. "$(dirname "$0")/lib/qsrpict_test.sh"
+ref="$data/reference/text"
+cp "$ref"/* .
+# The font (helvet.fnt) is stock's, read from ../shared/radiance-lib as a user's RAYPATH has it.
+lib="${QSR_SRC:?}/../shared/radiance-lib"
+[ -f "$lib/helvet.fnt" ] || { bad "no $lib/helvet.fnt (the shared Radiance library)"; exit 1; }
+export RAYPATH=".:$lib"
+
+if "$q" -vf text.vf -x 320 -y 160 -ab 0 -pj 0 -ps 1 text.rad > text.hdr 2> err.txt; then
+	if out=$("$bin/pcompare" -m 0.001 -f 0.001 text_ab0_pj0.hdr text.hdr); then
+		ok "text, mixtures and pictures as stock rpict: $(echo "$out" | tail -1)"
+	else bad "text.rad differs from stock: $(echo "$out" | tr '\n' ' ')"; fi
+else bad "qsrpict text.rad: $(cat err.txt)"; fi
+# The text matters: the glyphs moved by half a cell give another picture.
+sed 's/^\t0.1 3.95 0$/\t0.265 3.95 0/' text.rad > moved.rad
+"$q" -vf text.vf -x 320 -y 160 -ab 0 -pj 0 -ps 1 moved.rad > moved.hdr 2> err.txt
+if ! "$bin/pcompare" -m 0.001 -f 0.02 text_ab0_pj0.hdr moved.hdr > /dev/null; then
+	ok "moving the text changes the picture"; else bad "the moved text matches stock's picture"; fi
+
+# colorpict of a binary PGM (through OpenImageIO): an integer format, decoded from sRGB to linear
+# (128/255 -> 0.21586); one grey channel gives all three.
+pgm 4 4 128 > grey.pgm
+printf 'void colorpict p\n7 red green blue grey.pgm . Px Py\n0\n0\np glow g\n0\n0\n4 1 1 1 0\n' > pgm.rad
+printf 'g polygon s\n0\n0\n12 0 0 0 1 0 0 1 1 0 0 1 0\n' >> pgm.rad
+v=$(echo '.5 .5 1 0 0 -1' | "$bin/qsrtrace" -h -ov -ab 0 pgm.rad 2> err.txt | awk '{ printf "%.5f %.5f %.5f", $1, $2, $3 }')
+if [ "$v" = "0.21586 0.21586 0.21586" ]; then ok "colorpict of a PGM through OpenImageIO"
+else bad "colorpict of a PGM: '$v' $(cat err.txt)"; fi
+
+# Errors: one line naming the record, then the file or the count.
+case_err() { printf "$3" > "$2"; expect "$1" "qsrpict: fatal - $2:$4" $q -vf text.vf "$2"; }
+case_err 2 nofont.rad 'void brighttext t\n3 nofont.fnt . Hi\n0\n11 0 0 0 1 0 0 0 -1 0 1 0\n' \
+	'1: brighttext "t": cannot find font file "nofont.fnt"'
+case_err 2 notext.rad 'void colortext t\n2 helvet.fnt none.txt\n0\n15 0 0 0 1 0 0 0 -1 0 1 1 1 0 0 0\n' \
+	'1: colortext "t": cannot find text file "none.txt"'
+printf '65 2\n1 x\n' > bad.fnt
+case_err 1 badfont.rad 'void brighttext t\n3 bad.fnt . Hi\n0\n11 0 0 0 1 0 0 0 -1 0 1 0\n' \
+	"1: brighttext \"t\": bad.fnt:2: non-integer \"x\""
+case_err 1 fewreal.rad 'void brighttext t\n3 helvet.fnt . Hi\n0\n10 0 0 0 1 0 0 0 -1 0 1\n' \
+	'1: brighttext "t": wrong number of real arguments (10, expected at least 11)'
+case_err 1 fewcol.rad 'void colortext t\n3 helvet.fnt . Hi\n0\n14 0 0 0 1 0 0 0 -1 0 1 1 1 0 0\n' \
+	'1: colortext "t": wrong number of real arguments (14, expected at least 15)'
+case_err 1 fewstr.rad 'void mixtext t\n3 void void helvet.fnt\n0\n9 0 0 0 1 0 0 0 -1 0\n' \
+	'1: mixtext "t": wrong number of string arguments (3, expected at least 4)'
+case_err 1 vectors.rad 'void brighttext t\n3 helvet.fnt . Hi\n0\n11 0 0 0 1 0 0 2 0 0 1 0\n' \
+	'1: brighttext "t": illegal motion vector'
+case_err 1 nomod.rad 'void mixfunc t\n4 void nothere .5 .\n0\n0\n' \
+	'1: mixfunc "t": undefined modifier "nothere"'
+case_err 1 matmix.rad 'void plastic w\n0\n0\n5 1 1 1 0 0\nvoid mixtext t\n5 w void helvet.fnt . Hi\n0\n9 0 0 0 1 0 0 0 -1 0\n' \
+	'5: mixtext "t": modifier "w" is a material (mixtures of materials are not supported yet)'
+case_err 1 fewmix.rad 'void mixfunc t\n3 void void .5\n0\n0\n' '1: mixfunc "t": too few string arguments'
+case_err 1 fewdata.rad 'void mixdata t\n5 void void noop ramp.dat .\n0\n0\n' \
+	'1: mixdata "t": data file "ramp.dat" has 1 dimensions, the pattern gives 0 coordinates'
+case_err 2 nopict.rad 'void colorpict t\n7 red green blue none.hdr . Px Py\n0\n0\n' \
+	'1: colorpict "t": cannot find picture file "none.hdr"'
+case_err 1 coords.rad 'void mixpict t\n6 void void grey grad.hdr . Px\n0\n0\n' \
+	'1: mixpict "t": wrong number of picture coordinates (1, expected 2)'
+printf 'not a picture\n' > junk.png
+case_err 1 junk.rad 'void colorpict t\n7 red green blue junk.png . Px Py\n0\n0\n' \
+	"1: colorpict \"t\": cannot read picture file \"junk.png\" (Not a PNG file)"
+pgm 1 4 10 > thin.pgm
+case_err 1 thin.rad 'void colorpict t\n7 red green blue thin.pgm . Px Py\n0\n0\n' \
+	"1: colorpict \"t\": thin.pgm: a picture pattern needs at least 2x2 pixels (1x4)"
+exit $fail
