@@ -42,6 +42,23 @@ TEST_CASE("records, comments and quoted identifiers") {
     CHECK(s.surfaces[1].area == Approx(0.5));
 }
 
+TEST_CASE("words quoted as stock's fgetword: either quote, anywhere in a word") {
+    auto s = read_scene_text("void brightfunc pat\n2 '1 - .35*(1 + Px)' .\n0\n0\n"
+                             "pat plastic it\"s gr\"ey 0 0 5 .5 .5 .5 0 0\n"
+                             "'its grey' sphere 'b\"all'\" 1\" 0 0 4 0 0 0 1\n",
+                             "t.rad");
+    REQUIRE(s.surfaces.size() == 1);
+    CHECK(s.surfaces[0].name == "b\"all 1"); // a quote inside the other kind is kept
+    CHECK(s.surfaces[0].mat->name == "its grey");
+    CHECK(s.surfaces[0].mat->pattern != nullptr);
+    try {
+        read_scene_text("void plastic 'open 0 0 5 .5 .5 .5 0 0\n", "q.rad");
+        FAIL("no error for an unterminated quote");
+    } catch (const rt::Error& e) {
+        CHECK(std::string(e.what()) == "q.rad:1: unterminated quoted string");
+    }
+}
+
 TEST_CASE("redefinition applies to what follows; alias keeps its definition; inherit") {
     auto s = read_scene_text("void plastic paint 0 0 5 0 0 1 0 0\n"
                              "void alias old paint\n"
