@@ -32,6 +32,17 @@ v=$(echo '.5 .5 1 0 0 -1' | "$bin/qsrtrace" -h -ov -ab 0 pgm.rad 2> err.txt | aw
 if [ "$v" = "0.21586 0.21586 0.21586" ]; then ok "colorpict of a PGM through OpenImageIO"
 else bad "colorpict of a PGM: '$v' $(cat err.txt)"; fi
 
+# A picture's PIXASPECT stretches its extent as stock's getpict(): 2x2 pixels of aspect 2 span
+# 0..2 in v. Stock rtrace's values (oconv asp.rad; rtrace -h -ov), RGBE's half steps included.
+printf '#?RADIANCE\nPIXASPECT=2\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 2\n' > asp.hdr
+printf '\200\000\000\201\000\200\000\201\000\000\200\201\200\200\200\201' >> asp.hdr
+printf 'void colorpict c 7 red green blue asp.hdr . Px Py 0 0\nc glow g 0 0 4 1 1 1 0\n' > asp.rad
+printf 'g polygon p 0 0 12 0 0 0 3 0 0 3 3 0 0 3 0\n' >> asp.rad
+v=$(printf '0 2 1 0 0 -1\n1 2 1 0 0 -1\n0 1 1 0 0 -1\n' | "$bin/qsrtrace" -h -ov asp.rad 2> err.txt |
+	awk '{ printf "%.6e %.6e %.6e|", $1, $2, $3 }')
+want='1.003906e+00 3.906250e-03 3.906250e-03|3.906250e-03 1.003906e+00 3.906250e-03|5.039062e-01 3.906250e-03 5.039062e-01|'
+if [ "$v" = "$want" ]; then ok "colorpict: PIXASPECT as stock"; else bad "PIXASPECT: '$v' $(cat err.txt)"; fi
+
 # Errors: one line naming the record, then the file or the count.
 case_err() { printf "$3" > "$2"; expect "$1" "qsrpict: fatal - $2:$4" $q -vf text.vf "$2"; }
 case_err 2 nofont.rad 'void brighttext t\n3 nofont.fnt . Hi\n0\n11 0 0 0 1 0 0 0 -1 0 1 0\n' \
@@ -63,6 +74,9 @@ case_err 1 coords.rad 'void mixpict t\n6 void void grey grad.hdr . Px\n0\n0\n' \
 printf 'not a picture\n' > junk.png
 case_err 1 junk.rad 'void colorpict t\n7 red green blue junk.png . Px Py\n0\n0\n' \
 	"1: colorpict \"t\": cannot read picture file \"junk.png\" (Not a PNG file)"
+head -c 60 grad.hdr > trunc.hdr
+case_err 1 trunc.rad 'void colorpict t\n7 red green blue trunc.hdr . Px Py\n0\n0\n' \
+	'1: colorpict "t": trunc.hdr: truncated header'
 pgm 1 4 10 > thin.pgm
 case_err 1 thin.rad 'void colorpict t\n7 red green blue thin.pgm . Px Py\n0\n0\n' \
 	"1: colorpict \"t\": thin.pgm: a picture pattern needs at least 2x2 pixels (1x4)"
