@@ -39,8 +39,8 @@ double pixel_aspect(const PictureHeader& h) {
 
 } // namespace
 
-const std::vector<std::shared_ptr<const cal::DataFile>>& PatternSet::picture(
-    const std::string& name) {
+const std::vector<std::shared_ptr<const cal::DataFile>>&
+PatternSet::picture(const std::string& name) {
     auto it = pictures_.find(name);
     if (it != pictures_.end()) return it->second;
     std::string path = files_.path().find(name);

@@ -18,9 +18,8 @@ void PatternSet::read_text(PatternModifier& m, const RawRecord& r) {
                                          std::to_string(s.size()) + ", expected at least " +
                                          std::to_string(text_at + 1) + ")");
     if (a.size() < nreal)
-        throw Error(ErrorKind::User, "wrong number of real arguments (" +
-                                         std::to_string(a.size()) + ", expected at least " +
-                                         std::to_string(nreal) + ")");
+        throw Error(ErrorKind::User, "wrong number of real arguments (" + std::to_string(a.size()) +
+                                         ", expected at least " + std::to_string(nreal) + ")");
     Vec3 anchor(a[0], a[1], a[2]), right(a[3], a[4], a[5]), down(a[6], a[7], a[8]);
     TextPattern::check_vectors(right, down);
     std::vector<std::string> lines;

@@ -179,7 +179,9 @@ TextLine proportional_line(const std::string& s, const Font& f, int cis, int min
     std::vector<int>& a = l.advance;
     int width = a[0];
     std::size_t k = 1, t = 0;
-    auto glyph_at = [&](std::size_t i) { return i < s.size() ? f.glyph(static_cast<unsigned char>(s[i])) : nullptr; };
+    auto glyph_at = [&](std::size_t i) {
+        return i < s.size() ? f.glyph(static_cast<unsigned char>(s[i])) : nullptr;
+    };
     while (t < s.size()) {
         int len = 0, alen = 0;
         std::size_t nk = k, end = t, tab = t;
@@ -215,8 +217,8 @@ void TextPattern::check_vectors(const Vec3& right, const Vec3& down) {
 }
 
 TextPattern::TextPattern(std::shared_ptr<const Font> font, std::vector<std::string> lines,
-                         const Vec3& anchor, const Vec3& right, const Vec3& down,
-                         bool has_spacing, double spacing)
+                         const Vec3& anchor, const Vec3& right, const Vec3& down, bool has_spacing,
+                         double spacing)
     : font_(std::move(font)), anchor_(anchor) {
     check_vectors(right, down);
     // The dual vectors: dot(p - anchor, right_) counts character cells along `right`, and

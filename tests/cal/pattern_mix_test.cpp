@@ -94,11 +94,15 @@ TEST_CASE("mixdata and mixtext choose by a data value and by the glyphs", "[cal]
     std::ofstream(d.path + "/r.dat") << "1\n0 1 2\n0 1\n";
     std::ofstream(d.path + "/a.fnt") << "65 4 0 0 255 0 255 255 0 255\n"; // 'A' fills its cell
     Scene s = read_scene_text("void brightfunc two 2 2 . 0 0\n"
-                              "void mixdata md 6 two void noop " + d.path + "/r.dat . Px 0 0\n"
-                              "void mixtext mt 5 void two " + d.path + "/a.fnt . A\n"
-                              "0\n9 0 1 0 1 0 0 0 -1 0\n"
-                              "md plastic p1 0 0 5 1 1 1 0 0\n"
-                              "mt plastic p2 0 0 5 1 1 1 0 0\n",
+                              "void mixdata md 6 two void noop " +
+                                  d.path +
+                                  "/r.dat . Px 0 0\n"
+                                  "void mixtext mt 5 void two " +
+                                  d.path +
+                                  "/a.fnt . A\n"
+                                  "0\n9 0 1 0 1 0 0 0 -1 0\n"
+                                  "md plastic p1 0 0 5 1 1 1 0 0\n"
+                                  "mt plastic p2 0 0 5 1 1 1 0 0\n",
                               "t.rad");
     CHECK(s.patterns->color(material(s, "p1").pattern, at(0.75, 0)).r == Approx(0.75 * 2 + 0.25));
     const PatternModifier* t = material(s, "p2").pattern;
@@ -122,9 +126,11 @@ TEST_CASE("colorpict: the shorter side spans 0..1, pixels at the grid's points",
     write_picture_file(d.path + "/wide.hdr", w);
     Scene s = read_scene_text("void colorpict c 7 red green blue " + d.path +
                                   "/p.hdr . Px Py 0 0\n"
-                                  "void colorpict cw 7 red green blue " + d.path +
+                                  "void colorpict cw 7 red green blue " +
+                                  d.path +
                                   "/wide.hdr . Px Py 0 0\n"
-                                  "void mixpict mp 7 void c grey " + d.path +
+                                  "void mixpict mp 7 void c grey " +
+                                  d.path +
                                   "/p.hdr . Px Py 0 0\n"
                                   "c plastic p 0 0 5 1 1 1 0 0\n"
                                   "cw plastic pw 0 0 5 1 1 1 0 0\n"
@@ -143,7 +149,9 @@ TEST_CASE("colorpict: the shorter side spans 0..1, pixels at the grid's points",
     CHECK(s.patterns->color(material(s, "pw").pattern, at(1, 0)).r == Approx(half.r));
     // mixpict: the coefficient is grey of the pixel; the fore side is void (a factor of 1), the
     // back side c (the same pixel).
-    auto grey = [](const Color& p) { return .265074126 * p.r + .670114631 * p.g + .064811243 * p.b; };
+    auto grey = [](const Color& p) {
+        return .265074126 * p.r + .670114631 * p.g + .064811243 * p.b;
+    };
     for (auto [x, y, px] : {std::tuple<double, double, Color>{1, 0, white}, {0, 1, red}}) {
         Color m = s.patterns->color(material(s, "pm").pattern, at(x, y));
         double k = std::min(1.0, grey(px)); // bounded to 0..1

@@ -73,13 +73,13 @@ TEST_CASE("text spacing: uniform, squeezed and proportional as stock's font.c", 
 TEST_CASE("text on a plane: cells along right, lines along down", "[text]") {
     // Cells 2 units wide along x, lines 1 unit along -y; the anchor at the upper left.
     TextPattern t(font(), {"A", "hA"}, Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, -1, 0), false, 0);
-    CHECK(t.foreground(Vec3(1, -0.5, 3))); // the plane's normal does not matter
-    CHECK_FALSE(t.foreground(Vec3(0.2, -0.5, 0)));  // left of the glyph, in its cell
-    CHECK_FALSE(t.foreground(Vec3(1, 0.5, 0)));     // above the text
-    CHECK_FALSE(t.foreground(Vec3(-1, -0.5, 0)));   // left of the anchor
-    CHECK_FALSE(t.foreground(Vec3(3, -0.5, 0)));    // past the end of line 0
-    CHECK(t.foreground(Vec3(3, -1.5, 0)));          // line 1, second character
-    CHECK_FALSE(t.foreground(Vec3(1, -2.5, 0)));    // below the last line
+    CHECK(t.foreground(Vec3(1, -0.5, 3)));         // the plane's normal does not matter
+    CHECK_FALSE(t.foreground(Vec3(0.2, -0.5, 0))); // left of the glyph, in its cell
+    CHECK_FALSE(t.foreground(Vec3(1, 0.5, 0)));    // above the text
+    CHECK_FALSE(t.foreground(Vec3(-1, -0.5, 0)));  // left of the anchor
+    CHECK_FALSE(t.foreground(Vec3(3, -0.5, 0)));   // past the end of line 0
+    CHECK(t.foreground(Vec3(3, -1.5, 0)));         // line 1, second character
+    CHECK_FALSE(t.foreground(Vec3(1, -2.5, 0)));   // below the last line
     CHECK_THROWS_WITH(TextPattern(font(), {"A"}, Vec3(), Vec3(1, 0, 0), Vec3(2, 0, 0), false, 0),
                       "illegal motion vector");
 }
