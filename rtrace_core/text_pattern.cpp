@@ -212,7 +212,7 @@ TextLine proportional_line(const std::string& s, const Font& f, int cis, int min
 void TextPattern::check_vectors(const Vec3& right, const Vec3& down) {
     Vec3 dxr = cross(down, right);
     double d = length2(cross(dxr, down));
-    if (d <= 1e-24 || length2(cross(right, dxr)) == 0)
+    if (!(d > 1e-24) || !(length2(cross(right, dxr)) > 0)) // parallel, zero or NaN
         throw Error(ErrorKind::User, "illegal motion vector");
 }
 
@@ -228,6 +228,8 @@ TextPattern::TextPattern(std::shared_ptr<const Font> font, std::vector<std::stri
     right_ = right_ * (dot(down, down) / length2(right_));
     down_ = cross(right, dxr);
     down_ = down_ * (dot(right, right) / length2(down_));
+    if (!(std::fabs(spacing) <= 1000)) // stock's arithmetic is in integers
+        throw Error(ErrorKind::User, "bad text spacing");
     const int cis = static_cast<int>(spacing * 255.0);
     if (has_spacing) xscale_ = font_->mean_width() + 255.0 * std::fabs(spacing);
     for (const std::string& s : lines) {
@@ -243,7 +245,7 @@ bool TextPattern::foreground(const Vec3& p) const {
     Vec3 v = p - anchor_;
     double x = dot(v, right_) * xscale_;
     double y = dot(v, down_);
-    if (x < 0 || y < 0) return false;
+    if (!(x >= 0) || !(y >= 0)) return false; // NaN too
     // Both are below 2^31 where they matter: a point that far out is past every line.
     if (x >= 2147483647.0 || y >= static_cast<double>(lines_.size())) return false;
     int h = static_cast<int>(x);

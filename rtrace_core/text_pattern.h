@@ -62,7 +62,8 @@ class TextPattern {
     TextPattern(std::shared_ptr<const Font> font, std::vector<std::string> lines,
                 const Vec3& anchor, const Vec3& right, const Vec3& down, bool has_spacing,
                 double spacing);
-    // Throws rt::Error (user) "illegal motion vector" for parallel or zero vectors.
+    // Throws rt::Error (user) "illegal motion vector" for parallel or zero vectors (the
+    // constructor too, and "bad text spacing" beyond +-1000).
     static void check_vectors(const Vec3& right, const Vec3& down);
     // True where p (world space) falls inside a glyph.
     bool foreground(const Vec3& p) const;
