@@ -86,7 +86,6 @@ TEST_CASE("text on a plane: cells along right, lines along down", "[text]") {
     CHECK_THROWS_WITH(TextPattern(font(), {"A"}, Vec3(), Vec3(1, 0, 0), Vec3(0, -1, 0), true, 1e9),
                       "bad text spacing");
     const double nan = std::nan("");
-    CHECK_THROWS_WITH(
-        TextPattern(font(), {"A"}, Vec3(), Vec3(nan, 0, 0), Vec3(0, -1, 0), false, 0),
-        "illegal motion vector");
+    CHECK_THROWS_WITH(TextPattern(font(), {"A"}, Vec3(), Vec3(nan, 0, 0), Vec3(0, -1, 0), false, 0),
+                      "illegal motion vector");
 }
