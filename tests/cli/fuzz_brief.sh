@@ -8,9 +8,9 @@ src=${QSR_SRC:?}
 command -v clang++ >/dev/null || { echo "clang++ not installed: fuzz targets not run"; exit 0; }
 build=${QSR_FUZZ_BUILD:-$src/build-fuzz}
 cmake -S "$src" -B "$build" -DQSR_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ -DQSR_SNAPSHOT=OFF -DQSR_RECON=OFF >/dev/null || exit 1
-cmake --build "$build" -j2 --target scene_fuzz picture_fuzz cal_fuzz dat_fuzz octree_fuzz >/dev/null || exit 1
+cmake --build "$build" -j2 --target scene_fuzz picture_fuzz cal_fuzz dat_fuzz octree_fuzz font_fuzz >/dev/null || exit 1
 fail=0
-for f in scene_fuzz picture_fuzz cal_fuzz dat_fuzz octree_fuzz; do
+for f in scene_fuzz picture_fuzz cal_fuzz dat_fuzz octree_fuzz font_fuzz; do
 	work=$(mktemp -d)
 	mkdir "$work/corpus" "$work/found"
 	if "$build/bin/$f" -seed=${QSR_FUZZ_SEED:-1} -max_total_time=${QSR_FUZZ_SECONDS:-15} -rss_limit_mb=2048 \
