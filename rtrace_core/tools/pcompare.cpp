@@ -16,12 +16,13 @@ namespace {
 
 void usage() {
     std::fprintf(stderr,
-                 "usage: pcompare [-m maxmeandiff] [-r maxrrms4] [-c maxrrms4clamped] "
+                 "usage: pcompare [-m maxmeandiff] [-f maxrrms] [-r maxrrms4] [-c maxrrms4clamped] "
                  "[-a | -g r] [-u] reference.hdr test.hdr\n"
                  "  -m f  largest allowed relative difference of a channel mean (0.02 = 2%%)\n"
                  "  -r f  largest allowed rRMS of 4x4 block means\n"
                  "  -c f  largest allowed rRMS of 4x4 block means after clamping at 4x the "
                  "reference mean\n"
+                 "  -f f  largest allowed rRMS at the reference's resolution\n"
                  "  -a    average the test picture down to the reference's size (a whole factor)\n"
                  "  -g r  the same with pfilt's Gaussian of radius r (reference pixels), as -r r\n"
                  "  -u    compare radiances: each picture's values over its header's EXPOSURE\n");
@@ -74,7 +75,7 @@ void to_radiance(rt::Picture& p) {
 }
 
 int run(int argc, char** argv) {
-    double max_mean = -1, max_r4 = -1, max_r4c = -1;
+    double max_mean = -1, max_r4 = -1, max_r4c = -1, max_rrms = -1;
     bool average = false, radiance = false;
     double radius = 0;
     int i = 1;
@@ -96,6 +97,8 @@ int run(int argc, char** argv) {
             max_r4 = v;
         else if (!std::strcmp(argv[i], "-c"))
             max_r4c = v;
+        else if (!std::strcmp(argv[i], "-f"))
+            max_rrms = v;
         else if (!std::strcmp(argv[i], "-g") && v > 0)
             average = true, radius = v;
         else {
@@ -134,6 +137,10 @@ int run(int argc, char** argv) {
             fail = true;
             why = "reference is black, test is not";
         }
+    if (max_rrms >= 0 && c.rrms > max_rrms) {
+        fail = true;
+        why = "rrms above the limit";
+    }
     if (max_r4 >= 0 && c.rrms4 > max_r4) {
         fail = true;
         why = "rrms4 above the limit";

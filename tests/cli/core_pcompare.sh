@@ -29,6 +29,8 @@ mean() { "$bin/pcompare" "$@" | sed -n 's/^test mean  //p'; }
 [ "$(mean -a -u ref.hdr exposed.hdr)" = "0.502 0.502 0.502" ] && ok "-u: the test's EXPOSURE=2 undone" || bad "-u: $(mean -a -u ref.hdr exposed.hdr)"
 "$bin/pcompare" -a -m 0.01 ref.hdr flat.hdr > /dev/null && ok "-a: within the limits" || bad "-a: limits"
 "$bin/pcompare" -a -u -m 0.01 ref.hdr exposed.hdr > /dev/null; [ $? = 1 ] && ok "-u: half the radiance fails -m 0.01" || bad "-u: limits"
+"$bin/pcompare" -f 0.1 flat.hdr mixed.hdr > /dev/null; [ $? = 1 ] && ok "-f: a full-resolution rRMS of 0.33 fails -f 0.1" || bad "-f: limits"
+"$bin/pcompare" -f 0.5 flat.hdr mixed.hdr > /dev/null && ok "-f: and passes -f 0.5" || bad "-f 0.5"
 err=$("$bin/pcompare" -a flat.hdr odd.hdr 2>&1 > /dev/null)
 [ "$err" = "pcompare: fatal - -a: the test picture (3x3) is not a whole multiple of the reference (2x2)" ] && ok "$err" || bad "odd size: '$err'"
 exit $fail
