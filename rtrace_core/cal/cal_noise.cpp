@@ -95,64 +95,91 @@ double perlin_noise(double x, double y, double z) {
     return mix(w, near_z, far_z);
 }
 
+namespace {
+
+// The last point's noise and slopes, per thread: a texture asks noise3x, noise3y and noise3z at
+// one point, and each slope needs the noise there (stock keeps the same).
+struct NoiseMemo {
+    double x = std::nan(""), y = 0, z = 0;
+    double value = 0, slope[3] = {0, 0, 0};
+    bool has_value = false, has_slope[3] = {false, false, false};
+    void at(double px, double py, double pz) {
+        if (px == x && py == y && pz == z) return;
+        x = px, y = py, z = pz;
+        has_value = has_slope[0] = has_slope[1] = has_slope[2] = false;
+    }
+};
+thread_local NoiseMemo t_memo;
+
+} // namespace
+
 double perlin_noise_slope(double x, double y, double z, int axis) {
-    double f = perlin_noise(x, y, z);
-    double back = axis == 0   ? perlin_noise(x - kStep, y, z)
-                  : axis == 1 ? perlin_noise(x, y - kStep, z)
-                              : perlin_noise(x, y, z - kStep);
-    return (f - back) / kStep;
+    NoiseMemo& m = t_memo;
+    m.at(x, y, z);
+    if (m.has_slope[axis]) return m.slope[axis];
+    if (!m.has_value) {
+        m.value = perlin_noise(x, y, z);
+        m.has_value = true;
+    }
+    const double back = axis == 0   ? perlin_noise(x - kStep, y, z)
+                        : axis == 1 ? perlin_noise(x, y - kStep, z)
+                                    : perlin_noise(x, y, z - kStep);
+    m.has_slope[axis] = true;
+    return m.slope[axis] = (m.value - back) / kStep;
 }
+
+// The corners of the cube's faces: kFace[i][b], the four corners (ascending, the order stock sums
+// them in) whose bit i is b.
+constexpr int kFace[3][2][4] = {{{0, 2, 4, 6}, {1, 3, 5, 7}},
+                                {{0, 1, 4, 5}, {2, 3, 6, 7}},
+                                {{0, 1, 2, 3}, {4, 5, 6, 7}}};
 
 double fractal_noise(double x, double y, double z) {
     // Integer lattice in units of kStep; the starting cube is the unit cube holding the point.
     if (!(std::fabs(x) < kHuge && std::fabs(y) < kHuge && std::fabs(z) < kHuge)) return 0;
     std::int64_t side = static_cast<std::int64_t>(1.0 / kStep);
     const double p[3] = {x, y, z};
-    std::int64_t target[3], lo[3], v[3];
+    std::int64_t target[3], lo[3];
     for (int i = 0; i < 3; ++i) {
         target[i] = static_cast<std::int64_t>(side * p[i]);
         lo[i] = static_cast<std::int64_t>(side * std::floor(p[i]));
     }
     // Corner values, corner j having bit i set when it lies on the high side of axis i.
     double corner[8];
-    for (int j = 0; j < 8; ++j) {
-        for (int i = 0; i < 3; ++i)
-            v[i] = lo[i] + ((j >> i & 1) ? side : 0);
-        corner[j] = lattice_random(v[0], v[1], v[2]);
-    }
+    for (int j = 0; j < 8; ++j)
+        corner[j] = lattice_random(lo[0] + ((j & 1) ? side : 0), lo[1] + ((j & 2) ? side : 0),
+                                   lo[2] + ((j & 4) ? side : 0));
     for (;;) {
-        double mean = 0;
-        for (double c : corner)
-            mean += c;
+        // The mean in stock's order (ascending), so that the values agree to the last bit.
+        double mean = corner[0];
+        for (int j = 1; j < 8; ++j)
+            mean += corner[j];
         mean *= 0.125;
         if ((side >>= 1) == 0) return mean;
+        const double scale = side * kStep;
         // The centre of the cube, perturbed in proportion to the cube's size.
-        int octant = 0;
-        for (int i = 0; i < 3; ++i) {
-            v[i] = lo[i] + side;
-            if (target[i] > v[i]) octant |= 1 << i;
-        }
-        double val = mean + side * kStep * lattice_random(v[0], v[1], v[2]);
-        corner[~octant & 7] = val;
+        const std::int64_t c[3] = {lo[0] + side, lo[1] + side, lo[2] + side};
+        const int octant = (target[0] > c[0]) | (target[1] > c[1]) << 1 | (target[2] > c[2]) << 2;
+        // The neighbouring lattice coordinate, toward the point's octant, on each axis.
+        const std::int64_t n[3] = {c[0] + ((octant & 1) ? side : -side),
+                                   c[1] + ((octant & 2) ? side : -side),
+                                   c[2] + ((octant & 4) ? side : -side)};
+        // The seven lattice values this step adds do not depend on one another: all first.
+        const double r[7] = {lattice_random(c[0], c[1], c[2]),   lattice_random(n[0], c[1], c[2]),
+                             lattice_random(c[0], n[1], c[2]),   lattice_random(c[0], c[1], n[2]),
+                             lattice_random(c[0], n[1], n[2]),   lattice_random(n[0], c[1], n[2]),
+                             lattice_random(n[0], n[1], c[2])};
+        corner[~octant & 7] = mean + scale * r[0];
         // Face centres of the sub-cube holding the point: means of the four face corners.
         for (int i = 0; i < 3; ++i) {
-            v[i] += (octant >> i & 1) ? side : -side;
-            double sum = 0;
-            for (int j = 0; j < 8; ++j)
-                if (~(j ^ octant) >> i & 1) sum += corner[j];
-            corner[~(octant ^ 1 << i) & 7] =
-                0.25 * sum + side * kStep * lattice_random(v[0], v[1], v[2]);
-            v[i] = lo[i] + side;
+            const int* f = kFace[i][(octant >> i) & 1];
+            const double sum = corner[f[0]] + corner[f[1]] + corner[f[2]] + corner[f[3]];
+            corner[~(octant ^ 1 << i) & 7] = 0.25 * sum + scale * r[1 + i];
         }
         // Edge midpoints: means of the two edge ends.
         for (int i = 0; i < 3; ++i) {
-            int j1 = (i + 1) % 3, j2 = (i + 2) % 3;
-            v[j1] += (octant >> j1 & 1) ? side : -side;
-            v[j2] += (octant >> j2 & 1) ? side : -side;
-            double ends = corner[octant & ~(1 << i)] + corner[octant | 1 << i];
-            corner[octant ^ 1 << i] = 0.5 * ends + side * kStep * lattice_random(v[0], v[1], v[2]);
-            v[j1] = lo[j1] + side;
-            v[j2] = lo[j2] + side;
+            const double ends = corner[octant & ~(1 << i)] + corner[octant | 1 << i];
+            corner[octant ^ 1 << i] = 0.5 * ends + scale * r[4 + i];
         }
         for (int i = 0; i < 3; ++i)
             if (octant >> i & 1) lo[i] += side;
