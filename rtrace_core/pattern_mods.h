@@ -50,6 +50,8 @@ class PatternSet {
     // Domain errors met while evaluating (stock warns and uses 0): count and the first message.
     std::uint64_t warning_count() const { return warnings_.load(); }
     std::string first_warning() const;
+    // The scene's function files, for the function materials (mat_func.h).
+    cal::CalFiles& files() { return files_; }
 
   private:
     cal::CalFiles files_;

@@ -30,7 +30,9 @@ Renderer::Renderer(const Scene& scene, const RenderOptions& opt)
     for (auto& m : scene.materials)
         if (m->type == MatType::Glass || m->type == MatType::Dielectric ||
             m->type == MatType::Interface || (m->type == MatType::Trans && m->trans > 0) ||
-            (m->type == MatType::Illum))
+            (m->type == MatType::Illum) || m->type == MatType::TransFunc ||
+            m->type == MatType::TransData || m->type == MatType::BrtdFunc ||
+            m->type == MatType::Trans2 || m->type == MatType::WgmdFunc)
             has_transparency_ = true;
     make_sources();
     if (opt_.dr > 0) make_virtual_sources();
@@ -203,6 +205,28 @@ void Renderer::shade_with(Ray& r, const Material& m) const {
         break;
     case MatType::Antimatter:
         shade_antimatter(r, m);
+        break;
+    case MatType::PlasFunc:
+    case MatType::MetFunc:
+    case MatType::TransFunc:
+    case MatType::PlasData:
+    case MatType::MetData:
+    case MatType::TransData:
+        shade_brdf(r, m);
+        break;
+    case MatType::BrtdFunc:
+        shade_brtdf(r, m);
+        break;
+    case MatType::Plastic2:
+    case MatType::Metal2:
+    case MatType::Trans2:
+        shade_aniso(r, m);
+        break;
+    case MatType::Ashik2:
+        shade_ashik(r, m);
+        break;
+    case MatType::WgmdFunc:
+        shade_wgmdf(r, m);
         break;
     }
 }

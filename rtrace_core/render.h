@@ -187,6 +187,13 @@ class Renderer {
     void shade_glass(Ray& r, const Material& m) const;
     void shade_dielectric(Ray& r, const Material& m) const;
     void shade_with(Ray& r, const Material& m) const;
+    // The function materials (mat_func.h): mat_brdf.cpp, mat_aniso.cpp, mat_ashik.cpp,
+    // mat_wgmdf.cpp.
+    void shade_brdf(Ray& r, const Material& m) const;  // plasfunc ... transdata
+    void shade_brtdf(Ray& r, const Material& m) const; // BRTDfunc
+    void shade_aniso(Ray& r, const Material& m) const; // plastic2, metal2, trans2
+    void shade_ashik(Ray& r, const Material& m) const; // ashik2
+    void shade_wgmdf(Ray& r, const Material& m) const; // WGMDfunc
     void pass_through(Ray& r) const; // Radiance's raytrans()
     void shade_antimatter(Ray& r, const Material& m) const; // Radiance's m_clip()
     // An illum's or mirror's alternate material, or pass_through() for void.

@@ -4,6 +4,7 @@
 
 #include "rtrace_core/error.h"
 #include "rtrace_core/instance.h"
+#include "rtrace_core/mat_func.h"
 #include "rtrace_core/octree_file.h"
 #include "rtrace_core/pattern_mods.h"
 
@@ -18,9 +19,7 @@ namespace {
 const char* const kUnsupported[] = {
     "colorpict", "colortext", "brighttext", "spectrum",
     "specfile", "specfunc", "specdata",   "specpict",  "mixfunc",   "mixdata",    "mixpict",
-    "mixtext",  "prism1",   "prism2",     "mist",      "plastic2",  "metal2",     "trans2",
-    "ashik2",   "WGMDfunc", "plasfunc",   "metfunc",   "transfunc", "BRTDfunc",   "plasdata",
-    "metdata",  "transdata", "BSDF",      "aBSDF"};
+    "mixtext",  "prism1",   "prism2",     "mist",      "BSDF",      "aBSDF"};
 
 struct SurfName {
     const char* name;
@@ -44,7 +43,14 @@ const MatName kMatNames[] = {
     {"glass", MatType::Glass, 0, {3, 4}},         {"dielectric", MatType::Dielectric, 0, {5, 0}},
     {"interface", MatType::Interface, 0, {8, 0}}, {"light", MatType::Light, 0, {3, 0}},
     {"illum", MatType::Illum, 1, {3, 0}},         {"glow", MatType::Glow, 0, {4, 0}},
-    {"spotlight", MatType::Spotlight, 0, {7, 0}}, {"antimatter", MatType::Antimatter, 511, {0, 0}}};
+    {"spotlight", MatType::Spotlight, 0, {7, 0}}, {"antimatter", MatType::Antimatter, 511, {0, 0}},
+    // The function materials: their arguments are checked by read_function_material().
+    {"plasfunc", MatType::PlasFunc, 0, {0, 0}},   {"metfunc", MatType::MetFunc, 0, {0, 0}},
+    {"transfunc", MatType::TransFunc, 0, {0, 0}}, {"plasdata", MatType::PlasData, 0, {0, 0}},
+    {"metdata", MatType::MetData, 0, {0, 0}},     {"transdata", MatType::TransData, 0, {0, 0}},
+    {"BRTDfunc", MatType::BrtdFunc, 0, {0, 0}},   {"plastic2", MatType::Plastic2, 0, {0, 0}},
+    {"metal2", MatType::Metal2, 0, {0, 0}},       {"trans2", MatType::Trans2, 0, {0, 0}},
+    {"ashik2", MatType::Ashik2, 0, {0, 0}},       {"WGMDfunc", MatType::WgmdFunc, 0, {0, 0}}};
 
 int edit_distance(const std::string& a, const std::string& b) {
     std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
@@ -152,6 +158,7 @@ class Builder {
     void add_material(const RawRecord& r, const MatName& mn);
     void add_alias(const RawRecord& r);
     void add_antimatter(const RawRecord& r, Material& m);
+    void function_material(const RawRecord& r, Material& m);
     void add_placed(const RawRecord& r);
     bool polygon_args(const RawRecord& r, Surface& s);
     void surface_args(const RawRecord& r, Surface& s);
@@ -282,7 +289,9 @@ void Builder::check_texture(const RawRecord& r, MatType t, const PatternModifier
 void Builder::add_material(const RawRecord& r, const MatName& mn) {
     const PatternModifier* pattern = check_material_modifier(r, r.modifier);
     check_texture(r, mn.type, pattern);
-    if (mn.reals[1])
+    if (is_function_material(r.type)) {
+        if (!scene_.patterns) scene_.patterns = std::make_shared<PatternSet>();
+    } else if (mn.reals[1])
         check_args(r, 0, mn.max_strings, {mn.reals[0], mn.reals[1]});
     else
         check_args(r, 0, mn.max_strings, {mn.reals[0]});
@@ -296,6 +305,8 @@ void Builder::add_material(const RawRecord& r, const MatName& mn) {
     m->pattern = pattern;
     if (t == MatType::Antimatter)
         add_antimatter(r, *m);
+    else if (is_function_material(r.type))
+        function_material(r, *m);
     else
         material_args(r, *m);
     for (int c = 0; c < 3; ++c)
@@ -325,6 +336,23 @@ void Builder::add_antimatter(const RawRecord& r, Material& m) {
         if (i == 0) m.clip_face = it->second;
         if (std::find(m.clips.begin(), m.clips.end(), it->second) == m.clips.end())
             m.clips.push_back(it->second);
+    }
+}
+
+// A function material (mat_func.h); WGMDfunc's own modifiers are patterns (or void, inherit).
+void Builder::function_material(const RawRecord& r, Material& m) {
+    auto modifier = [&](const std::string& name) -> const PatternModifier* {
+        auto p = patterns_.find(name);
+        if (p != patterns_.end()) return p->second;
+        if (mods_.count(name)) fail(r, "modifier \"" + name + "\" is a material, not a pattern");
+        fail(r, "undefined modifier \"" + name + "\"");
+    };
+    try {
+        read_function_material(r, m, *scene_.patterns, modifier);
+    } catch (const Error& e) {
+        const std::string where = r.loc.str() + ": ";
+        if (std::string(e.what()).compare(0, where.size(), where) == 0) throw;
+        throw Error(e.kind(), where + r.type + " \"" + r.id + "\": " + e.what());
     }
 }
 

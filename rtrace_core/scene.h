@@ -12,6 +12,7 @@ namespace rt {
 
 struct PatternModifier;
 class PatternSet;
+struct MatFunc;
 
 enum class SurfType { Polygon, Sphere, Bubble, Cone, Cup, Cylinder, Tube, Ring, Source };
 enum class MatType {
@@ -26,7 +27,20 @@ enum class MatType {
     Illum,
     Glow,
     Spotlight,
-    Antimatter // not a material: what it names is cut away inside its surfaces
+    Antimatter, // not a material: what it names is cut away inside its surfaces
+    // The function materials (mat_func.h): their functions are in Material::func.
+    PlasFunc,
+    MetFunc,
+    TransFunc,
+    PlasData,
+    MetData,
+    TransData,
+    BrtdFunc,
+    Plastic2,
+    Metal2,
+    Trans2,
+    Ashik2,
+    WgmdFunc
 };
 
 const char* surf_type_name(SurfType t);
@@ -63,6 +77,8 @@ struct Material {
     // it cuts into one of them (its first modifier; nullptr = void, the cut is invisible).
     std::vector<const Material*> clips;
     const Material* clip_face = nullptr;
+    // Function materials: their compiled functions and data (mat_func.h); null for the others.
+    std::shared_ptr<const MatFunc> func;
 
     bool is_emitter() const {
         return type == MatType::Light || type == MatType::Illum || type == MatType::Glow ||

@@ -300,6 +300,11 @@ std::string Converter::material(const rt::Material* m) {
         break;
     case rt::MatType::Antimatter: // refused when the scene is read
         break;
+    default: // the function materials: their colour, diffuse
+        amb = 1;
+        tex = "pigment { " + rgb(c) + " } finish { diffuse 1";
+        note("function materials (plasfunc ... WGMDfunc): their colour only, diffuse");
+        break;
     }
     if (m->type != rt::MatType::Light && m->type != rt::MatType::Illum &&
         m->type != rt::MatType::Glow && m->type != rt::MatType::Spotlight) {
