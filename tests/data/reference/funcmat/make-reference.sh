@@ -1,0 +1,11 @@
+#!/bin/bash
+# make-reference.sh: stock rpict's pictures of funcmat.rad for tests/cli/mat_func.sh (stock
+# Radiance on PATH, its library on RAYPATH after ".", e.g. RAYPATH=.:/path/to/radiance/lib).
+# Run from this folder. Made with stock rpict 6.1 (Radiance bcffc2b5).
+set -eu
+oconv funcmat.rad > funcmat.oct
+v="-vf funcmat.vf -x 120 -y 96"
+rpict $v -ab 0 -pj 0 -ps 1 -ss 0 -st 1 funcmat.oct > funcmat_ab0_st1.hdr
+rpict $v -ab 0 -pj 0 -ps 1 -ss 0 funcmat.oct > funcmat_ab0_ss0.hdr
+rpict $v -ab 1 -ad 256 -as 64 -aa .1 -ps 1 funcmat.oct > funcmat_ab1.hdr
+rm funcmat.oct
