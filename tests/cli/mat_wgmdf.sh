@@ -11,8 +11,10 @@
 # the same command. Against the reference, stock: means -0.76% -0.31% -0.40%, rrms4 0.042, rrms
 # 0.131; qsrpict: -0.71% -0.01% -0.10%, rrms4 0.043, rrms 0.132. The test asks what stock meets:
 # means within 2% per channel, rrms4 (4x4 block means) within 10%, rrms within 20%.
+# First, per pixel at -ab 0 -ss 0 (nothing random left) against stock rpict's picture
+# (tests/data/reference/funcmat/wgmdf_ab0.hdr, made by make-reference.sh there).
 set -u
-bin=${QSR_BIN:?}; src=${QSR_SRC:?}
+bin=${QSR_BIN:?}; src=${QSR_SRC:?}; data=${QSR_DATA:?}
 suite="$src/../shared/radiance-tests"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail=0
@@ -23,11 +25,17 @@ if [ ! -f "$suite/ref/wgmdf_def.hdr" ]; then
 fi
 cd "$suite" || exit 1
 unset RAYPATH
-opts="-vp -2.60899 4.62728 2.52391 -vd -1.11057 -1.64932 -1.10768 -vh 46.6777 -vv 46.6777
-	-x 256 -y 256 -dp 1024 -ar 98 -ds .3 -dt .1 -dc .5 -dr 1 -ss 1 -st .1 -ab 1 -aa .1 -ad 1536
+scene="basic.mat diorama_walls.rad closed_end.rad front_cap.rad ringlight.rad gymbal2.rad"
+view="-vp -2.60899 4.62728 2.52391 -vd -1.11057 -1.64932 -1.10768 -vh 46.6777 -vv 46.6777"
+if "$bin/qsrpict" $view -x 96 -y 96 -ab 0 -av 0.011 0.011 0.011 -pj 0 -ps 1 -ss 0 $scene \
+	> "$tmp/ab0.hdr" 2> "$tmp/err.txt"; then
+	if out=$("$bin/pcompare" -m 0.001 -r 0.002 -f 0.005 "$data/reference/funcmat/wgmdf_ab0.hdr" "$tmp/ab0.hdr"); then
+		ok "wgmdf at -ab 0 as stock rpict: $(echo "$out" | tail -1)"
+	else bad "wgmdf at -ab 0 differs from stock: $(echo "$out" | tr '\n' ' ')"; fi
+else bad "qsrpict wgmdf -ab 0: $(cat "$tmp/err.txt")"; fi
+opts="$view -x 256 -y 256 -dp 1024 -ar 98 -ds .3 -dt .1 -dc .5 -dr 1 -ss 1 -st .1 -ab 1 -aa .1 -ad 1536
 	-as 392 -av 0.011 0.011 0.011 -lr 8 -lw 1e-4 -u+ -st .02 -ss 32 -lw 1e-6 -lr -8
 	-ad 512 -as 128 -aa .1 -ps 4 -pt .08 -n 2"
-scene="basic.mat diorama_walls.rad closed_end.rad front_cap.rad ringlight.rad gymbal2.rad"
 if "$bin/qsrpict" $opts $scene > "$tmp/wgmdf.hdr" 2> "$tmp/err.txt"; then
 	if out=$("$bin/pcompare" -s 2 -m 0.02 -r 0.1 -f 0.2 ref/wgmdf_def.hdr "$tmp/wgmdf.hdr"); then
 		ok "wgmdf as the suite's reference: $(echo "$out" | sed -n 3,4p | tr '\n' ' ')"
