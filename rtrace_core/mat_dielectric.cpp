@@ -9,8 +9,14 @@
 namespace rt {
 
 void Renderer::shade_dielectric(Ray& r, const Material& m) const {
-    Vec3 dnorm = r.hit.normal;
-    double cos1 = -dot(r.dir, dnorm);
+    const Vec3 ron = r.hit.normal;
+    const double rod = -dot(r.dir, ron);
+    Vec3 dnorm = ron, pert;
+    // Patterns scale the media's transmission; a texture perturbs the normal, and so which side
+    // the ray meets (stock's dielectric.c), except where a ray would go to the wrong side.
+    const Color pcol = pattern_color(scene_, m, r, &pert);
+    double tex = dot(pert, pert) > kFtiny * kFtiny ? 1 : 0;
+    double cos1 = tex ? perturbed_normal(ron, rod, pert, r.dir, dnorm) : rod;
     const bool iface = m.type == MatType::Interface;
     double nratio =
         iface ? m.rindex / m.rindex2 : m.rindex + m.hartmann / 550.0; // MLAMBDA = 550 nm
@@ -20,9 +26,8 @@ void Renderer::shade_dielectric(Ray& r, const Material& m) const {
         return Color(mylog(c.r), mylog(c.g), mylog(c.b));
     };
     Color ctrans, rext = r.ext;
-    // Patterns scale the media's transmission.
-    const Color pcol = pattern_color(scene_, m, r);
     if (cos1 < 0) { // inside, leaving
+        tex = -tex;
         cos1 = -cos1;
         dnorm = -dnorm;
         // The reflected ray stays inside: its medium is this one.
@@ -36,7 +41,9 @@ void Renderer::shade_dielectric(Ray& r, const Material& m) const {
     } else {                  // outside, entering
         nratio = 1.0 / nratio;
         ctrans = extinction(m.color * pcol);
-        if (iface) rext = extinction(m.color2 * pcol);
+        // An interface names the medium outside it: the ray that arrived crossed that one (stock
+        // sets the arriving ray's extinction), and the reflected ray stays in it.
+        if (iface) r.ext = rext = extinction(m.color2 * pcol);
     }
     r.col = Color();
     double d1 = cos1 * cos1;
@@ -54,6 +61,8 @@ void Renderer::shade_dielectric(Ray& r, const Material& m) const {
         if (spawn(p, r, kRefracted, Color(tr))) {
             double k = nratio * cos1 - cos2;
             p.dir = normalized(r.dir * nratio + dnorm * k);
+            if (tex != 0 && dot(p.dir, ron) * tex >= -kFtiny) // would not cross: no texture
+                p.dir = normalized(r.dir * nratio + ron * (k * tex));
             p.ext = ctrans;
             trace(p);
             r.col += p.col * tr;
@@ -63,6 +72,8 @@ void Renderer::shade_dielectric(Ray& r, const Material& m) const {
     Ray q;
     if (spawn(q, r, kReflected, Color(refl))) {
         q.dir = normalized(reflect_about(r.dir, dnorm, cos1));
+        if (tex != 0 && dot(q.dir, ron) * tex <= kFtiny) // would go in: no texture
+            q.dir = normalized(reflect_about(r.dir, ron, rod));
         q.ext = rext;
         trace(q);
         r.col += q.col * refl;

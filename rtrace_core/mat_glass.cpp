@@ -10,12 +10,18 @@
 namespace rt {
 
 void Renderer::shade_glass(Ray& r, const Material& m) const {
-    Vec3 n = r.hit.normal;
+    Vec3 n = r.hit.normal, pert;
+    const Color pcol = pattern_color(scene_, m, r, &pert);
     double pdot = -dot(r.dir, n);
     if (pdot < 0) {
         n = -n;
         pdot = -pdot;
+        pert = -pert;
     }
+    // A texture perturbs the normal that reflection and the Fresnel terms use, and bends the
+    // transmitted ray by (1 - n) times the perturbation, as stock's m_glass.c.
+    const bool tex = dot(pert, pert) > kFtiny * kFtiny;
+    if (tex) pdot = perturbed_normal(Vec3(n), pdot, pert, r.dir, n);
     const double rindex = m.rindex;
     double cos2 = std::sqrt((1 - 1 / (rindex * rindex)) + pdot * pdot / (rindex * rindex));
     Color mcolor;
@@ -31,11 +37,15 @@ void Renderer::shade_glass(Ray& r, const Material& m) const {
         trans[i] = 0.5 * (1 - r1e) * (1 - r1e) * d / (1 - r1e * r1e * d * d) +
                    0.5 * (1 - r1m) * (1 - r1m) * d / (1 - r1m * r1m * d * d);
     }
-    trans = trans * pattern_color(scene_, m, r); // patterns modify the transmission only
+    trans = trans * pcol; // patterns modify the transmission only
     r.col = Color();
     Ray p;
     if (spawn(p, r, kTransmitted, trans)) {
         p.dir = r.dir;
+        if (tex && !(r.crtype & (kShadow | kAmbientRay))) {
+            Vec3 d = r.dir + pert * (2 * (1 - rindex));
+            if (normalize(d) > 0) p.dir = d;
+        }
         trace(p);
         r.col = p.col * trans;
     }
@@ -48,7 +58,7 @@ void Renderer::shade_glass(Ray& r, const Material& m) const {
     }
     Ray q;
     if (spawn(q, r, kReflected, refl)) {
-        q.dir = normalized(reflect_about(r.dir, n, pdot));
+        q.dir = normalized(reflect_about(r.dir, n, pdot)); // n: perturbed where textured
         trace(q);
         r.col += q.col * refl;
     }

@@ -151,7 +151,6 @@ class Builder {
     void check_args(const RawRecord& r, size_t smin, size_t smax,
                     std::initializer_list<size_t> nreal);
     const PatternModifier* check_material_modifier(const RawRecord& r, const std::string& mod);
-    void check_texture(const RawRecord& r, MatType t, const PatternModifier* pattern);
     void add_pattern(const RawRecord& r);
     const Material* lookup_alt(const RawRecord& r, const std::string& name);
     void material_args(const RawRecord& r, Material& m);
@@ -278,17 +277,8 @@ void Builder::material_args(const RawRecord& r, Material& m) {
     }
 }
 
-// Textures perturb the normal of plastic, metal, trans and mirror (and do nothing to emitters,
-// as in stock); on the refracting materials they are refused.
-void Builder::check_texture(const RawRecord& r, MatType t, const PatternModifier* pattern) {
-    if (pattern && pattern->texture &&
-        (t == MatType::Glass || t == MatType::Dielectric || t == MatType::Interface))
-        fail(r, "a texture on " + r.type + " is not supported yet");
-}
-
 void Builder::add_material(const RawRecord& r, const MatName& mn) {
     const PatternModifier* pattern = check_material_modifier(r, r.modifier);
-    check_texture(r, mn.type, pattern);
     if (is_function_material(r.type)) {
         if (!scene_.patterns) scene_.patterns = std::make_shared<PatternSet>();
     } else if (mn.reals[1])
@@ -387,7 +377,6 @@ void Builder::add_alias(const RawRecord& r) {
     }
     auto m = std::make_unique<Material>(*it->second);
     if (r.modifier != "inherit") m->pattern = check_material_modifier(r, r.modifier);
-    check_texture(r, m->type, m->pattern);
     m->name = r.id;
     m->loc = r.loc;
     m->index = static_cast<int>(scene_.materials.size());

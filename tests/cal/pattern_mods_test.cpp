@@ -106,8 +106,9 @@ TEST_CASE("pattern errors name the record and the place in the expression or fil
           "t.rad:1: brightdata \"p\": cannot find data file \"/nonexistent.dat\"");
     CHECK(read_error("void specfunc p 2 a . 0 0\nm plastic x 0 0 5 1 1 1 0 0\n") ==
           "t.rad:1: type \"specfunc\" (p) is not supported yet");
+    // Textures on the refracting materials are read (tests/cli/cal_textures.sh renders them).
     CHECK(read_error("void texfunc p 4 0 0 Px . 0 0\np dielectric x 0 0 5 1 1 1 1.5 0\n") ==
-          "t.rad:2: dielectric \"x\": a texture on dielectric is not supported yet");
+          "(no error)");
 }
 
 TEST_CASE("texfunc perturbations: transformed to world space, summed along the chain", "[cal][scene]") {

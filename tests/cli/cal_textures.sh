@@ -1,7 +1,8 @@
 #!/bin/bash
 # cal_textures.sh: texfunc and texdata (normal perturbations written in the function language) on
-# plastic, metal, mirror and trans, with a transform and under a colorfunc, against stock rpict's
-# pictures; one-line errors naming the record and the file.
+# plastic, metal, mirror and trans, with a transform and under a colorfunc, and on glass,
+# dielectric and interface (tex_refract), against stock rpict's pictures; one-line errors naming
+# the record and the file.
 set -u
 . "$(dirname "$0")/lib/qsrpict_test.sh"
 ref="$data/reference/textures"
@@ -9,8 +10,9 @@ cp "$ref"/* .
 unset RAYPATH
 
 # Against stock (per pixel: -pj 0 -ps 1). tex_smooth has no sampled rays, so it agrees pixel for
-# pixel; tex's rough metal and diffuse-transmitting pane take random samples.
-for c in "tex_smooth|0.01|0.01" "tex|0.02|0.10"; do
+# pixel, as does tex_refract (nothing sampled); tex's rough metal and diffuse-transmitting pane
+# take random samples.
+for c in "tex_smooth|0.01|0.01" "tex|0.02|0.10" "tex_refract|0.001|0.002"; do
 	IFS='|' read -r s m r <<< "$c"
 	if "$q" -vf tex.vf -x 120 -y 100 -ab 0 -pj 0 -ps 1 "$s.rad" > "$s.hdr" 2> err.txt; then
 		if out=$("$bin/pcompare" -m "$m" -r "$r" "${s}_ab0_pj0.hdr" "$s.hdr"); then
@@ -36,6 +38,4 @@ printf '2\n0 1 2\n0 1 2\n1 2\n3\n' > short.dat
 case_err 1 short.rad 'void texdata t\n9 tx ty tz short.dat ty.dat tz.dat waves.cal Px Py\n0\n1 1\n' \
 	'1: texdata "t": short.dat:6: unexpected end of file (expected data value)'
 case_err 1 few.rad 'void texfunc t\n3 xpert ypert waves.cal\n0\n0\n' '1: texfunc "t": too few string arguments'
-case_err 1 glass.rad 'void texfunc t\n4 xpert ypert zpert waves.cal\n0\n0\nt glass g\n0\n0\n3 .9 .9 .9\n' \
-	'5: glass "g": a texture on glass is not supported yet'
 exit $fail

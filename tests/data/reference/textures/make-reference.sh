@@ -7,3 +7,6 @@ for s in tex tex_smooth; do
 	rpict -vf tex.vf -x 120 -y 100 -ab 0 -pj 0 -ps 1 $s.oct > ${s}_ab0_pj0.hdr
 	rm $s.oct
 done
+oconv tex_refract.rad > tex_refract.oct
+rpict -vf tex.vf -x 120 -y 100 -ab 0 -pj 0 -ps 1 tex_refract.oct > tex_refract_ab0_pj0.hdr
+rm tex_refract.oct
