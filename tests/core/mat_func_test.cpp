@@ -200,6 +200,30 @@ TEST_CASE("function materials: one-line errors for bad records", "[mat_func]") {
     };
     for (const Case& k : cases)
         CHECK(read_error(k.text) == k.msg);
+    // A function or variable the file does not define, for every type.
+    const std::string dat = d.dir + "/ramp.dat ";
+    const std::pair<std::string, std::string> undefined[] = {
+        {"void plasfunc m 2 nof " + c + " 0 4 1 1 1 .1", "function \"nof\""},
+        {"void metfunc m 2 nof " + c + " 0 4 1 1 1 .1", "function \"nof\""},
+        {"void transfunc m 2 nof " + c + " 0 6 1 1 1 .1 .5 .5", "function \"nof\""},
+        {"void plasdata m 4 half " + dat + c + " nof 0 4 1 1 1 .1", "function \"nof\""},
+        {"void metdata m 4 nof " + dat + c + " cosl 0 4 1 1 1 .1", "function \"nof\""},
+        {"void transdata m 4 half " + dat + c + " nof 0 6 1 1 1 .1 .5 .5", "function \"nof\""},
+        {"void BRTDfunc m 10 0 0 0 0 0 0 nof 0 0 " + c + " 0 9 0 0 0 0 0 0 0 0 0",
+         "function \"nof\""},
+        {"void BRTDfunc m 10 nof 0 0 0 0 0 0 0 0 " + c + " 0 9 0 0 0 0 0 0 0 0 0",
+         "variable \"nof\""},
+        {"void plastic2 m 4 nof uy uz " + c + " 0 6 1 1 1 .1 .1 .1", "variable \"nof\""},
+        {"void metal2 m 4 ux nof uz " + c + " 0 6 1 1 1 .1 .1 .1", "variable \"nof\""},
+        {"void trans2 m 4 ux uy nof " + c + " 0 8 1 1 1 .1 .1 .1 .5 .5", "variable \"nof\""},
+        {"void ashik2 m 4 nof uy uz " + c + " 0 8 1 1 1 .1 .1 .1 10 10", "variable \"nof\""},
+        {"void WGMDfunc m 13 void nof 0 0 void 0 0 0 void 1 0 0 . 0 9 0 0 0 0 0 0 0 0 0",
+         "variable \"nof\""},
+    };
+    for (const auto& [text, what] : undefined) {
+        const std::string type = text.substr(5, text.find(' ', 5) - 5);
+        CHECK(read_error(text) == "t.rad:1: " + type + " \"m\": expression:1:1: undefined " + what);
+    }
     CHECK(read_error("void plasfunc m 2 three nofile.cal 0 4 1 1 1 .1") ==
           "t.rad:1: plasfunc \"m\": cannot find function file \"nofile.cal\"");
 }
