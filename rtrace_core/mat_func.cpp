@@ -248,6 +248,9 @@ void read_function_material(
     spec.exprs = e.exprs_;
     f->pattern = cal::Pattern::compile(patterns.files(), spec);
     f->to_world = cal::inverse_transform(f->pattern.to_pattern());
+    if (r.type == "WGMDfunc")
+        for (int k = 0; k < 2; ++k)
+            f->wg_zero[k] = f->constant_zero(f->wg[3 * k]);
     if (data) {
         f->data = std::make_shared<const cal::DataFile>(
             cal::DataFile::load(patterns.files().path(), s[1]));

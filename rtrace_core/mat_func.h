@@ -48,6 +48,7 @@ struct MatFunc {
     bool inherit[3] = {false, false, false};
     std::string mod_names[3];
     bool ts_literal_zero = false; // stock's first shadow test: sarg[5] is "0"
+    bool wg_zero[2] = {false, false}; // rs, ts: a constant coefficient at most FTINY
 
     // Sets the ray's variables in ctx from a hit seen with surface normal `normal` (its cosine
     // with the ray `rdot`), and the perturbed normal, its cosine and the colour of m_brdf.c's list.

@@ -101,7 +101,7 @@ void specular(const MatFunc& f, const Ray& r, const ModVal& mo, const Vec3& uloc
               Spec& s) {
     s = Spec();
     const int* e = f.wg + 3 * k;
-    if (f.constant_zero(e[0]) || intens(mo.pcol) <= kFtiny) return;
+    if (f.wg_zero[k] || intens(mo.pcol) <= kFtiny) return;
     s.mo = mo;
     cal::Context& ctx = material_context();
     const std::uint64_t before = ctx.warning_count;
