@@ -13,7 +13,7 @@ namespace rt {
 
 namespace {
 
-constexpr int kBins = 16; // at most; a node of n primitives uses n / 2 + 2 (4 at least)
+constexpr int kBins = 16;
 constexpr int kParallelMin = 8192; // a node with fewer primitives is built on its own thread
 
 double half_area(const Vec3& l, const Vec3& h) {
@@ -21,9 +21,9 @@ double half_area(const Vec3& l, const Vec3& h) {
     return d.x * d.y + d.y * d.z + d.z * d.x;
 }
 
-// The bin of a centre coordinate among nb; k = nb / the centres' extent (0 on an axis without).
-inline int bin_of(double c, double lo, double k, int nb) {
-    return std::min(nb - 1, static_cast<int>((c - lo) * k));
+// The bin of a centre coordinate; k = kBins / the centres' extent.
+inline int bin_of(double c, double lo, double k) {
+    return std::min(kBins - 1, static_cast<int>((c - lo) * k));
 }
 
 // How many levels of the tree fork a thread: enough that every core has a subtree, and some
@@ -105,81 +105,87 @@ struct Bvh::BuildData {
         return me;
     }
 
-    // Where [begin, end) splits (ids reordered), -1 for a leaf.
-    int split(int begin, int end, const Vec3& blo, const Vec3& bhi, const Vec3& clo,
-              const Vec3& chi) {
-        // Binned along the axis of largest centroid extent only (Wald 2007): a third of the work
-        // of binning all three, for trees nearly as good.
+    // Bins [begin, end) along `axis` and lowers best_cost (setting best_split) where a plane
+    // between two bins costs less by the SAH.
+    void try_axis(int begin, int end, int axis, const Vec3& blo, const Vec3& bhi, double cl,
+                  double k, double& best_cost, int& best_split) const {
         struct Bin {
             double lo[3], hi[3];
             int n;
         } bins[kBins];
-        const Vec3 ext = chi - clo;
-        int axis = 0;
-        if (ext.y > ext[axis]) axis = 1;
-        if (ext.z > ext[axis]) axis = 2;
-        const int n = end - begin;
-        // Small nodes have few bins: about as many candidate planes as primitives, for less work
-        // than sixteen.
-        const int nb = std::min(kBins, std::max(4, n / 2 + 2));
-        for (int b = 0; b < nb; ++b)
-            bins[b] = {{kHuge, kHuge, kHuge}, {-kHuge, -kHuge, -kHuge}, 0};
-        const double cl = clo[axis];
-        const double k = ext[axis] > 0 ? nb / ext[axis] : 0;
-        int best_split = -1;
-        double best_cost = n * half_area(blo, bhi);
-        if (ext[axis] > 0) {
-            for (int i = begin; i < end; ++i) {
-                const int id = ids[i];
-                const double* l = &lo[id].x;
-                const double* h = &hi[id].x;
-                Bin& b = bins[bin_of((&c[id].x)[axis], cl, k, nb)];
-                for (int j = 0; j < 3; ++j) {
-                    b.lo[j] = std::min(b.lo[j], l[j]);
-                    b.hi[j] = std::max(b.hi[j], h[j]);
-                }
-                b.n++;
+        for (Bin& b : bins)
+            b = {{kHuge, kHuge, kHuge}, {-kHuge, -kHuge, -kHuge}, 0};
+        for (int i = begin; i < end; ++i) {
+            const int id = ids[i];
+            const double* l = &lo[id].x;
+            const double* h = &hi[id].x;
+            Bin& b = bins[bin_of((&c[id].x)[axis], cl, k)];
+            for (int j = 0; j < 3; ++j) {
+                b.lo[j] = std::min(b.lo[j], l[j]);
+                b.hi[j] = std::max(b.hi[j], h[j]);
             }
-            const Bin* bs = bins;
-            auto box_lo = [](const Bin& b) { return Vec3(b.lo[0], b.lo[1], b.lo[2]); };
-            auto box_hi = [](const Bin& b) { return Vec3(b.hi[0], b.hi[1], b.hi[2]); };
-            double right_area[kBins];
-            int right_n[kBins];
-            Vec3 rl(kHuge, kHuge, kHuge), rh = -rl;
-            int rn = 0;
-            for (int b = nb - 1; b > 0; --b) {
-                rl = vmin(rl, box_lo(bs[b]));
-                rh = vmax(rh, box_hi(bs[b]));
-                rn += bs[b].n;
-                right_area[b] = rn ? half_area(rl, rh) : 0;
-                right_n[b] = rn;
-            }
-            Vec3 ll(kHuge, kHuge, kHuge), lh = -ll;
-            int ln = 0;
-            for (int b = 0; b < nb - 1; ++b) {
-                ll = vmin(ll, box_lo(bs[b]));
-                lh = vmax(lh, box_hi(bs[b]));
-                ln += bs[b].n;
-                if (ln == 0 || right_n[b + 1] == 0) continue;
-                double cost = 0.125 * half_area(blo, bhi) + ln * half_area(ll, lh) +
-                              right_n[b + 1] * right_area[b + 1];
-                if (cost < best_cost) {
-                    best_cost = cost;
-                    best_split = b;
-                }
+            b.n++;
+        }
+        auto box_lo = [](const Bin& b) { return Vec3(b.lo[0], b.lo[1], b.lo[2]); };
+        auto box_hi = [](const Bin& b) { return Vec3(b.hi[0], b.hi[1], b.hi[2]); };
+        double right_area[kBins];
+        int right_n[kBins];
+        Vec3 rl(kHuge, kHuge, kHuge), rh = -rl;
+        int rn = 0;
+        for (int b = kBins - 1; b > 0; --b) {
+            rl = vmin(rl, box_lo(bins[b]));
+            rh = vmax(rh, box_hi(bins[b]));
+            rn += bins[b].n;
+            right_area[b] = rn ? half_area(rl, rh) : 0;
+            right_n[b] = rn;
+        }
+        Vec3 ll(kHuge, kHuge, kHuge), lh = -ll;
+        int ln = 0;
+        for (int b = 0; b < kBins - 1; ++b) {
+            ll = vmin(ll, box_lo(bins[b]));
+            lh = vmax(lh, box_hi(bins[b]));
+            ln += bins[b].n;
+            if (ln == 0 || right_n[b + 1] == 0) continue;
+            double cost = 0.125 * half_area(blo, bhi) + ln * half_area(ll, lh) +
+                          right_n[b + 1] * right_area[b + 1];
+            if (cost < best_cost) {
+                best_cost = cost;
+                best_split = b;
             }
         }
+    }
+
+    // Where [begin, end) splits (ids reordered), -1 for a leaf. Binned along the axis of largest
+    // centroid extent only (Wald 2007): a third of the work of all three, for trees nearly as
+    // good. (All three for nodes of up to 12 primitives made the traced instances.rad 1% cheaper
+    // and a 1M-face mesh's build 26% dearer; fewer bins for small nodes, the build 10% cheaper
+    // and the tracing 13% dearer.)
+    int split(int begin, int end, const Vec3& blo, const Vec3& bhi, const Vec3& clo,
+              const Vec3& chi) {
+        const Vec3 ext = chi - clo;
+        int longest = 0;
+        if (ext.y > ext[longest]) longest = 1;
+        if (ext.z > ext[longest]) longest = 2;
+        const int n = end - begin;
+        double best_cost = n * half_area(blo, bhi);
+        int best_axis = -1, best_split = -1;
+        if (ext[longest] > 0) {
+            try_axis(begin, end, longest, blo, bhi, clo[longest], kBins / ext[longest], best_cost,
+                     best_split);
+            if (best_split >= 0) best_axis = longest;
+        }
         int mid;
-        if (best_split < 0) {
+        if (best_axis < 0) {
             if (n <= 4) return -1;
             // No useful split: halve by centroid order along the longest axis.
             mid = (begin + end) / 2;
             std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end,
-                             [&](int a, int b) { return c[a][axis] < c[b][axis]; });
+                             [&](int a, int b) { return c[a][longest] < c[b][longest]; });
         } else {
-            auto it = std::partition(ids.begin() + begin, ids.begin() + end, [&](int id) {
-                return bin_of((&c[id].x)[axis], cl, k, nb) <= best_split;
-            });
+            const int a = best_axis;
+            const double cl = clo[a], k = kBins / ext[a];
+            auto it = std::partition(ids.begin() + begin, ids.begin() + end,
+                                     [&](int id) { return bin_of((&c[id].x)[a], cl, k) <= best_split; });
             mid = static_cast<int>(it - ids.begin());
             if (mid == begin || mid == end) mid = (begin + end) / 2;
         }
