@@ -184,8 +184,9 @@ struct Bvh::BuildData {
         } else {
             const int a = best_axis;
             const double cl = clo[a], k = kBins / ext[a];
-            auto it = std::partition(ids.begin() + begin, ids.begin() + end,
-                                     [&](int id) { return bin_of((&c[id].x)[a], cl, k) <= best_split; });
+            auto it = std::partition(ids.begin() + begin, ids.begin() + end, [&](int id) {
+                return bin_of((&c[id].x)[a], cl, k) <= best_split;
+            });
             mid = static_cast<int>(it - ids.begin());
             if (mid == begin || mid == end) mid = (begin + end) / 2;
         }

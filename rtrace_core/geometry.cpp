@@ -85,8 +85,8 @@ bool Bvh::hit_triangle(int id, const Vec3& org, const Vec3& dir, double tmin, do
     double dn = dot(tr.normal, dir);
     if (dn == 0) return false;
     double t = dot(tr.normal, tr.base - org) / dn;
-    if (!(t > std::max(tmin, 1e-12 * (std::fabs(org.x) + std::fabs(org.y) + std::fabs(org.z) +
-                                      1e-3)) &&
+    if (!(t > std::max(tmin,
+                       1e-12 * (std::fabs(org.x) + std::fabs(org.y) + std::fabs(org.z) + 1e-3)) &&
           t < tmax))
         return false;
     Vec3 p = org + dir * t;

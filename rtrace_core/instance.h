@@ -16,9 +16,9 @@ namespace rt {
 // The frame a hit inside instances is shaded in (stock's r->rox): the object's coordinates, for
 // the patterns of the materials inside, which the object's own scene holds.
 struct InstanceFrame {
-    ObjectFrame xf;             // world to object and back
+    ObjectFrame xf;               // world to object and back
     const Scene* scene = nullptr; // the object's scene (its patterns)
-    int slot = 0;               // its index in InstanceObject::frames of the object holding it
+    int slot = 0;                 // its index in InstanceObject::frames of the object holding it
 };
 
 // One loaded octree or mesh file, shared by every instance of it.
@@ -41,7 +41,7 @@ struct Instance {
     Transform fwd, inv;            // object to world and back
     double scale = 1;              // world lengths per object length
     std::shared_ptr<const InstanceObject> obj;
-    Vec3 lo, hi; // world bounds
+    Vec3 lo, hi;                       // world bounds
     InstanceFrame frame;               // its own (hits on the object's plain surfaces)
     std::vector<InstanceFrame> nested; // obj->frames[k] composed with its own, for each k
 

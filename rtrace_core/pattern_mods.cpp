@@ -139,8 +139,8 @@ const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier
     return mods_.back().get();
 }
 
-void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
-                          const ObjectFrame* frame, Color& c, Vec3& pert) const {
+void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame,
+                          Color& c, Vec3& pert) const {
     if (m.next) apply(*m.next, hit, frame, c, pert);
     cal::Context& ctx = thread_context();
     std::uint64_t before = ctx.warning_count;

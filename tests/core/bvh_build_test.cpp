@@ -79,7 +79,8 @@ TEST_CASE("bvh: a mesh's hierarchy (built on threads) finds the nearest triangle
             rt::Hit h;
             bool hit = bvh.intersect(o, d, 0.0, -1, h);
             if (best > 0) ++hits;
-            if (hit == (best > 0) && (!hit || (h.surf == best_id && std::fabs(h.t - best) < 1e-9 * best)))
+            if (hit == (best > 0) &&
+                (!hit || (h.surf == best_id && std::fabs(h.t - best) < 1e-9 * best)))
                 ++agree;
         }
         INFO(n << " triangles: " << hits << " rays hit");

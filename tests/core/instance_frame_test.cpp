@@ -57,8 +57,9 @@ TEST_CASE("mesh: (u,v) at a hit are the vertices' blended by its barycentric wei
 
 TEST_CASE("instance: the frame of a hit inside nested instances, and none under a modifier") {
     // nest.oct holds objpat.oct -s 0.7 -rz 30; objpat's ball: centre (0 0 .5), radius .5
-    rt::Scene s = scene_of("void instance n 9 " + kDir + "nest.oct -rz -50 -s 1.3 -t -1.5 2 0\n0\n0\n" +
-                           "grey instance g 5 " + kDir + "objpat.oct -t 4 0 0\n0\n0\n");
+    rt::Scene s =
+        scene_of("void instance n 9 " + kDir + "nest.oct -rz -50 -s 1.3 -t -1.5 2 0\n0\n0\n" +
+                 "grey instance g 5 " + kDir + "objpat.oct -t 4 0 0\n0\n0\n");
     rt::Bvh bvh;
     bvh.build(s);
     rt::Hit h;
@@ -84,7 +85,8 @@ TEST_CASE("instance: the frame of a hit inside nested instances, and none under 
     CHECK(h.frame == nullptr);
 }
 
-TEST_CASE("for_each_surface: a mesh's faces as triangle polygons, an octree's surfaces as they are") {
+TEST_CASE(
+    "for_each_surface: a mesh's faces as triangle polygons, an octree's surfaces as they are") {
     rt::Scene s = scene_of("void mesh g 1 " + kDir + "uvgrid.rtm\n0\n0\n" + "void instance o 1 " +
                            kDir + "objpat.oct\n0\n0\n");
     REQUIRE(s.instances.size() == 2);
