@@ -205,31 +205,6 @@ void mesh_hit(const TriangleMesh& tm, const MeshTriangle& tr, const Vec3& p_obj,
 
 } // namespace
 
-void for_each_surface(const InstanceObject& ob, const std::function<void(const Surface&)>& visit) {
-    if (!ob.is_mesh) {
-        for (const Surface& s : ob.scene.surfaces)
-            visit(s);
-        return;
-    }
-    Surface s;
-    s.type = SurfType::Polygon;
-    s.name = "M-Tri";
-    s.loc.file = ob.path;
-    s.verts.resize(3);
-    for (size_t i = 0; i < ob.mesh.tris.size(); ++i) {
-        const MeshTriangle& t = ob.mesh.tris[i];
-        for (int k = 0; k < 3; ++k)
-            s.verts[static_cast<size_t>(k)] = ob.mesh.verts[static_cast<size_t>(t.v[static_cast<size_t>(k)])];
-        s.loc.line = static_cast<int>(i + 1);
-        s.index = static_cast<int>(i);
-        s.mat = t.mat;
-        s.normal = t.normal;
-        s.offset = dot(t.normal, (s.verts[0] + s.verts[1] + s.verts[2]) / 3.0);
-        s.area = 0.5 * length(cross(s.verts[0] - s.verts[2], s.verts[1] - s.verts[0]));
-        visit(s);
-    }
-}
-
 void scene_bounds(const Scene& scene, Vec3& lo, Vec3& hi) {
     lo = Vec3(kHuge, kHuge, kHuge);
     hi = -lo;

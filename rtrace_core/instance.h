@@ -6,7 +6,6 @@
 #include "rtrace_core/xform_math.h"
 
 #include <array>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,11 +57,6 @@ struct Instance {
 // RAYPATH as stock does, or beside the file the record came from. Throws rt::Error.
 void add_instance(Scene& scene, const RawRecord& r, const Material* mod,
                   const SceneReadOptions& opt);
-
-// Each surface of a loaded object in its own coordinates, for tools that draw or convert them:
-// an octree's surfaces as they are, a mesh's faces made into triangle polygons (flat; one at a
-// time, never all held) with their material (null: the mesh's modifier) and the face number.
-void for_each_surface(const InstanceObject& ob, const std::function<void(const Surface&)>& visit);
 
 // Bounds of a scene's finite surfaces and instances (lo > hi when it has none).
 void scene_bounds(const Scene& scene, Vec3& lo, Vec3& hi);

@@ -84,26 +84,3 @@ TEST_CASE("instance: the frame of a hit inside nested instances, and none under 
     CHECK(rt::hit_material(s, h)->name == "grey");
     CHECK(h.frame == nullptr);
 }
-
-TEST_CASE(
-    "for_each_surface: a mesh's faces as triangle polygons, an octree's surfaces as they are") {
-    rt::Scene s = scene_of("void mesh g 1 " + kDir + "uvgrid.rtm\n0\n0\n" + "void instance o 1 " +
-                           kDir + "objpat.oct\n0\n0\n");
-    REQUIRE(s.instances.size() == 2);
-    const rt::InstanceObject& mesh = *s.instances[0]->obj;
-    size_t n = 0;
-    double area = 0;
-    rt::for_each_surface(mesh, [&](const rt::Surface& f) {
-        ++n;
-        REQUIRE(f.verts.size() == 3);
-        CHECK(f.mat->name == "uvmat");
-        CHECK(std::fabs(rt::dot(f.normal, f.verts[1]) - f.offset) < 1e-9);
-        area += f.area * std::fabs(f.normal.z); // projected onto the unit square
-    });
-    CHECK(n == 72); // 6 x 6 quads, two faces each
-    CHECK(area == Approx(1).epsilon(1e-3));
-    const rt::InstanceObject& oct = *s.instances[1]->obj;
-    std::vector<std::string> names;
-    rt::for_each_surface(oct, [&](const rt::Surface& f) { names.push_back(f.name); });
-    CHECK(names == std::vector<std::string>{"ball", "slab"});
-}
