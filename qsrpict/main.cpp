@@ -9,6 +9,7 @@
 #include "qsrpict/stats_line.h"
 #include "rtrace_core/error.h"
 #include "rtrace_core/frame.h"
+#include "rtrace_core/mat_func.h"
 #include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/picture.h"
 #include "rtrace_core/render.h"
@@ -83,6 +84,7 @@ rt::FrameOptions frame_options(const Options& o, int xres, int yres) {
 void warn_after_render(const Options& o, const rt::Scene& scene, const rt::Renderer& ren,
                        uint64_t written_nonfinite) {
     if (std::string w = rt::pattern_warning(scene); !w.empty()) warn(o, {w});
+    if (std::string w = rt::function_material_warning(scene); !w.empty()) warn(o, {w});
     if (!g_stop.load()) warn(o, ren.render_warnings());
     if (const uint64_t bad = ren.stats().nonfinite.load() + written_nonfinite)
         std::fprintf(stderr, "%s: warning - %s\n", kTool, rt::nonfinite_warning(bad).c_str());

@@ -177,7 +177,9 @@ void Renderer::shade_aniso(Ray& r, const Material& m) const {
     cal::Context& ctx = material_context();
     f.bind(ctx, r, h.ron, h.rod, h.pnorm, h.pdot, nd.mcolor);
     nd.lobe.n = h.pnorm;
-    ward_frame(h.pnorm, f.orientation(ctx), nd.lobe);
+    const double au = nd.lobe.au, av = nd.lobe.av;
+    if (!ward_frame(h.pnorm, f.orientation(ctx), nd.lobe) && std::fabs(au - av) > 0.001)
+        f.bad_orientations.fetch_add(1, std::memory_order_relaxed);
     nd.lobe.side = h.ron;
     nd.lobe.rod = h.rod;
     r.col = Color();

@@ -112,6 +112,7 @@ void Renderer::shade_ashik(Ray& r, const Material& m) const {
     const Vec3 u = f.orientation(ctx);
     Vec3 v = cross(nd.n, u);
     if (normalize(v) == 0) { // u along the normal: some perpendicular, the powers' harmonic mean
+        if (std::fabs(nd.nu - nd.nv) > 0.1) f.bad_orientations.fetch_add(1, std::memory_order_relaxed);
         nd.u = perpendicular(nd.n);
         nd.v = cross(nd.n, nd.u);
         nd.nu = nd.nv = 2 / (1 / (nd.nu + 1e-5) + 1 / (nd.nv + 1e-5));

@@ -50,6 +50,7 @@ struct BrdfData : Renderer::DirectFn {
         }
         if (ctx.warning_count != before) {
             ctx.warnings.clear();
+            f->compute_errors.fetch_add(1, std::memory_order_relaxed);
             return false;
         }
         return true;
@@ -90,6 +91,7 @@ bool colour_exprs(const MatFunc& f, const Ray& r, const FuncHit& h, const Color&
         c[i] = f.eval(ctx, e[i]);
     if (ctx.warning_count == before) return true;
     ctx.warnings.clear();
+    f.compute_errors.fetch_add(1, std::memory_order_relaxed);
     return false;
 }
 

@@ -106,6 +106,29 @@ FuncHit function_hit(const Scene& scene, const Material& m, const Ray& r, bool f
     return h;
 }
 
+std::string function_material_warning(const Scene& scene) {
+    std::uint64_t compute = 0, orient = 0;
+    const Material* first = nullptr;
+    for (const auto& m : scene.materials) {
+        if (!m->func) continue;
+        const std::uint64_t c = m->func->compute_errors.load(), o = m->func->bad_orientations.load();
+        if ((c || o) && !first) first = m.get();
+        compute += c;
+        orient += o;
+    }
+    if (!first) return "";
+    std::string w;
+    if (compute)
+        w = std::to_string(compute) + " function material evaluation" + (compute == 1 ? "" : "s") +
+            " met a domain error (that part left out, as stock)";
+    if (orient)
+        w += (w.empty() ? "" : "; ") + std::to_string(orient) +
+             " orientation vector" + (orient == 1 ? "" : "s") +
+             " along the normal with unequal roughnesses (both made their mean, as stock)";
+    return w + "; the first: " + first->loc.str() + ": " + mat_type_name(first->type) + " \"" +
+           first->name + "\"";
+}
+
 bool is_function_material(const std::string& type) {
     return layout_of(type) != nullptr;
 }
@@ -149,6 +172,7 @@ Vec3 MatFunc::orientation(cal::Context& ctx) const {
     Vec3 v(eval(ctx, u[0]), eval(ctx, u[1]), eval(ctx, u[2]));
     if (ctx.warning_count != before) {
         ctx.warnings.clear();
+        compute_errors.fetch_add(1, std::memory_order_relaxed);
         return Vec3();
     }
     return to_world.vector(v);

@@ -7,6 +7,7 @@
 #include "rtrace_core/cal/data_file.h"
 #include "rtrace_core/vec.h"
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -49,6 +50,10 @@ struct MatFunc {
     std::string mod_names[3];
     bool ts_literal_zero = false; // stock's first shadow test: sarg[5] is "0"
     bool wg_zero[2] = {false, false}; // rs, ts: a constant coefficient at most FTINY
+    // What stock warns of while rendering (objerror WARNING), counted: a domain error in a
+    // function ("compute error": that part was left out), and an orientation vector along the
+    // normal with unequal roughnesses or powers ("illegal orientation vector").
+    mutable std::atomic<std::uint64_t> compute_errors{0}, bad_orientations{0};
 
     // Sets the ray's variables in ctx from a hit seen with surface normal `normal` (its cosine
     // with the ray `rdot`), and the perturbed normal, its cosine and the colour of m_brdf.c's list.
@@ -77,6 +82,10 @@ struct FuncHit {
     bool tex = false, flipped = false;
 };
 FuncHit function_hit(const Scene& scene, const Material& m, const Ray& r, bool flip);
+
+// A one-line summary of the warnings the function materials met while rendering ("" when none),
+// for the tools' warnings beside pattern_warning().
+std::string function_material_warning(const Scene& scene);
 
 // A context for material functions, one per thread (no lock is taken while rendering).
 cal::Context& material_context();

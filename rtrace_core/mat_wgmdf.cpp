@@ -107,10 +107,16 @@ void specular(const MatFunc& f, const Ray& r, const ModVal& mo, const Vec3& uloc
     const std::uint64_t before = ctx.warning_count;
     bind_component(f, ctx, r, mo);
     const double coef = f.eval(ctx, e[0]);
-    if (ctx.warning_count != before || coef <= kFtiny) return ctx.warnings.clear();
+    auto failed = [&] {
+        if (ctx.warning_count == before) return false;
+        ctx.warnings.clear();
+        f.compute_errors.fetch_add(1, std::memory_order_relaxed);
+        return true;
+    };
+    if (failed() || coef <= kFtiny) return;
     double ua = f.eval(ctx, e[1]);
     double va = ua > kFtiny ? f.eval(ctx, e[2]) : 0.0;
-    if (ctx.warning_count != before) return ctx.warnings.clear();
+    if (failed()) return;
     s.scol = mo.pcol * coef;
     s.on = true;
     s.lobe.n = mo.pnorm;
@@ -121,7 +127,8 @@ void specular(const MatFunc& f, const Ray& r, const ModVal& mo, const Vec3& uloc
     }
     s.lobe.au = ua;
     s.lobe.av = va;
-    ward_frame(mo.pnorm, ulocal, s.lobe);
+    if (!ward_frame(mo.pnorm, ulocal, s.lobe) && std::fabs(ua - va) > 0.001)
+        f.bad_orientations.fetch_add(1, std::memory_order_relaxed);
 }
 
 } // namespace

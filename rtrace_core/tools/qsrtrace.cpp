@@ -2,6 +2,7 @@
 // stdin, their values on stdout, in input order whatever the thread count, with rtrace's options
 // and defaults for what the core supports (-h, -ov, -f[afd][afd], -ld, -n and the rendering
 // options).
+#include "rtrace_core/mat_func.h"
 #include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/threads.h"
 #include "rtrace_core/tool_main.h"
@@ -541,8 +542,8 @@ int run(int argc, char** argv) {
     out.flush();
     ren.ambient().finish(); // -af: the last records
     if (o.warnings)
-        if (std::string w = rt::pattern_warning(scene); !w.empty())
-            std::fprintf(stderr, "%s: warning - %s\n", kTool, w.c_str());
+        for (const std::string& w : {rt::pattern_warning(scene), rt::function_material_warning(scene)})
+            if (!w.empty()) std::fprintf(stderr, "%s: warning - %s\n", kTool, w.c_str());
     return 0;
 }
 

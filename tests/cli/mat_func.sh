@@ -31,6 +31,17 @@ sed -E 's/^void (plasfunc|metfunc|transfunc|plasdata|metdata|transdata|plastic2|
 if ! "$bin/pcompare" -m 0.02 -r 0.1 funcmat_ab0_st1.hdr plain.hdr > /dev/null; then
 	ok "the function materials change the picture"; else bad "plastic in their place matches stock's picture"; fi
 
+# Warnings after the render, once each (stock warns at every occurrence): a domain error in a
+# function, an orientation vector along the normal with unequal roughnesses.
+printf 'void light l 0 0 3 9 9 9\nl sphere s 0 0 4 0 0 3 .5\nvoid plasfunc m\n2 bad funcmat.cal\n0\n4 .5 .5 .5 .5\nvoid plastic2 p\n4 0 0 1 .\n0\n6 .5 .5 .5 .1 .1 .2\nm polygon f 0 0 12 -2 -2 0 2 -2 0 2 2 0 -2 2 0\np polygon g 0 0 12 -2 -2 .1 -2 -2 1 2 -2 1 2 -2 .1\n' > warn.rad
+"$q" -vp 0 -5 3 -vd 0 1 -.6 -x 8 -y 8 -ab 0 warn.rad > warn.hdr 2> err.txt
+if grep -q '^qsrpict: warning - [0-9]* function material evaluations* met a domain error (that part left out, as stock); the first: warn.rad:3: plasfunc "m"$' err.txt; then
+	ok "a domain error in a material's function is warned of"; else bad "no domain error warning: $(cat err.txt)"; fi
+printf 'void light l 0 0 3 9 9 9\nl sphere s 0 0 4 0 0 3 .5\nvoid plastic2 p\n4 0 0 1 .\n0\n6 .5 .5 .5 .1 .1 .2\np polygon f 0 0 12 -2 -2 0 2 -2 0 2 2 0 -2 2 0\n' > orient.rad
+"$q" -vp 0 -5 3 -vd 0 1 -.6 -x 8 -y 8 -ab 0 orient.rad > orient.hdr 2> err.txt
+if grep -q '^qsrpict: warning - [0-9]* orientation vectors* along the normal with unequal roughnesses (both made their mean, as stock); the first: orient.rad:3: plastic2 "p"$' err.txt; then
+	ok "an orientation vector along the normal is warned of"; else bad "no orientation warning: $(cat err.txt)"; fi
+
 # Errors: one line naming the record and the file. case STATUS FILE SCENE-TEXT MESSAGE-AFTER-FILE
 case_err() { printf "$3" > "$2"; expect "$1" "qsrpict: fatal - $2:$4" $q -vf funcmat.vf "$2"; }
 case_err 2 nocal.rad 'void plasfunc m\n2 phong none.cal\n0\n5 1 1 1 .1 10\n' \
