@@ -223,8 +223,8 @@ void PatternSet::mix(const PatternModifier& m, double coef, const PatternHit& hi
     pert += pf * coef + pb * (1 - coef);
 }
 
-void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
-                          const ObjectFrame* frame, Color& c, Vec3& pert) const {
+double PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
+                            const ObjectFrame* frame, Color& c, Vec3& pert) const {
     using Kind = PatternModifier::Kind;
     if (m.next) apply(*m.next, hit, frame, c, pert);
     if (m.kind == Kind::Text || m.kind == Kind::MixText) {
@@ -234,7 +234,7 @@ void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
             c = c * (on ? m.fore_color : m.back_color);
         else if (const PatternModifier* side = on ? m.fore : m.back)
             apply(*side, hit, frame, c, pert);
-        return;
+        return m.kind == Kind::MixText ? (on ? 1.0 : 0.0) : -1.0;
     }
     cal::Context& ctx = thread_context();
     std::uint64_t before = ctx.warning_count;
@@ -277,6 +277,15 @@ void PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
     }
     note_warnings(m, ctx, before);
     if (m.kind == Kind::MixFunc || m.kind == Kind::MixData) mix(m, coef, hit, frame, c, pert);
+    return coef;
+}
+
+double PatternSet::coefficient(const PatternModifier& mix, const PatternHit& hit,
+                               const ObjectFrame* frame) const {
+    Color c(1, 1, 1);
+    Vec3 pert;
+    const double coef = apply(mix, hit, frame, c, pert);
+    return coef > 1 ? 1 : coef > 0 ? coef : 0;
 }
 
 Color PatternSet::color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert,
@@ -288,10 +297,10 @@ Color PatternSet::color(const PatternModifier* chain, const PatternHit& hit, Vec
     return c;
 }
 
-void PatternSet::apply(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame,
-                       Color& c, Vec3& pert) const {
+double PatternSet::apply(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame,
+                         Color& c, Vec3& pert) const {
     try {
-        evaluate(m, hit, frame, c, pert);
+        return evaluate(m, hit, frame, c, pert);
     } catch (const Error& e) { // errors met while rendering (a missing real argument...)
         std::string where = m.loc.str() + ": " + m.type + " \"" + m.name + "\": ";
         if (std::string(e.what()).compare(0, where.size(), where) == 0) throw;
@@ -299,12 +308,10 @@ void PatternSet::apply(const PatternModifier& m, const PatternHit& hit, const Ob
     }
 }
 
-Color pattern_color(const Scene& scene, const Material& m, const Ray& r, Vec3* pert) {
-    if (pert) *pert = Vec3();
-    // A material inside instances: its patterns are the object's, in the object's frame.
-    const InstanceFrame* f = r.hit.frame;
-    const Scene& owner = f ? *f->scene : scene;
-    if (!m.pattern || !owner.patterns) return Color(1, 1, 1);
+namespace {
+
+// What a pattern sees of a ray's hit.
+PatternHit pattern_hit(const Ray& r) {
     PatternHit h;
     h.dir = r.dir;
     h.normal = r.hit.normal;
@@ -314,7 +321,25 @@ Color pattern_color(const Scene& scene, const Material& m, const Ray& r, Vec3* p
     h.dist = r.primary_dist();
     h.u = r.hit.u;
     h.v = r.hit.v;
-    return owner.patterns->color(m.pattern, h, pert, f ? &f->xf : nullptr);
+    return h;
+}
+
+} // namespace
+
+Color pattern_color(const Scene& scene, const Material& m, const Ray& r, Vec3* pert) {
+    if (pert) *pert = Vec3();
+    // A material inside instances: its patterns are the object's, in the object's frame.
+    const InstanceFrame* f = r.hit.frame;
+    const Scene& owner = f ? *f->scene : scene;
+    if (!m.pattern || !owner.patterns) return Color(1, 1, 1);
+    return owner.patterns->color(m.pattern, pattern_hit(r), pert, f ? &f->xf : nullptr);
+}
+
+double mixture_coefficient(const Scene& scene, const Material& m, const Ray& r) {
+    const InstanceFrame* f = r.hit.frame;
+    const Scene& owner = f ? *f->scene : scene;
+    if (!m.mix || !owner.patterns) return 1;
+    return owner.patterns->coefficient(*m.mix, pattern_hit(r), f ? &f->xf : nullptr);
 }
 
 double perturbed_normal(const Vec3& ron, double rod, const Vec3& pert, const Vec3& dir,

@@ -81,6 +81,10 @@ class PatternSet {
     // With `frame`, the hit is inside instances and the patterns work in the object's frame.
     Color color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert = nullptr,
                 const ObjectFrame* frame = nullptr) const;
+    // A mixture's coefficient at a hit (bounded to 0..1), its own sides left out: what weighs
+    // the two materials of a mixture of materials.
+    double coefficient(const PatternModifier& mix, const PatternHit& hit,
+                       const ObjectFrame* frame = nullptr) const;
     // Domain errors met while evaluating (stock warns and uses 0): count and the first message.
     std::uint64_t warning_count() const { return warnings_.load(); }
     std::string first_warning() const;
@@ -96,10 +100,11 @@ class PatternSet {
     mutable std::atomic<std::uint64_t> warnings_{0};
     mutable std::mutex warn_mutex_;
     mutable std::string first_warning_;
-    void apply(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame, Color& c,
-               Vec3& pert) const;
-    void evaluate(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame,
-                  Color& c, Vec3& pert) const;
+    // Both return a mixture's coefficient (-1 for the other kinds).
+    double apply(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame,
+                 Color& c, Vec3& pert) const;
+    double evaluate(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame,
+                    Color& c, Vec3& pert) const;
     void mix(const PatternModifier& m, double coef, const PatternHit& hit,
              const ObjectFrame* frame, Color& c, Vec3& pert) const;
     void note_warnings(const PatternModifier& m, cal::Context& ctx, std::uint64_t before) const;
@@ -116,6 +121,9 @@ class PatternSet {
 // raytexture()): 1 1 1 for a material without patterns.
 // With `pert`, also the textures' normal perturbation (0 0 0 without textures).
 Color pattern_color(const Scene& scene, const Material& m, const Ray& r, Vec3* pert = nullptr);
+// A mixture of materials' coefficient at the ray's hit (MatType::Mixture), in the object's frame
+// inside instances.
+double mixture_coefficient(const Scene& scene, const Material& m, const Ray& r);
 // Radiance's raynormal(): the normal `ron` (facing the ray: rod = -dir . ron > 0) perturbed by
 // `pert`, into `pnorm`; returns its cosine with the ray, turned to the ray's side where the
 // perturbation would flip the surface. An illegal (zero) normal falls back to ron.

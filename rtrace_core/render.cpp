@@ -32,7 +32,8 @@ Renderer::Renderer(const Scene& scene, const RenderOptions& opt)
             m->type == MatType::Interface || (m->type == MatType::Trans && m->trans > 0) ||
             (m->type == MatType::Illum) || m->type == MatType::TransFunc ||
             m->type == MatType::TransData || m->type == MatType::BrtdFunc ||
-            m->type == MatType::Trans2 || m->type == MatType::WgmdFunc)
+            m->type == MatType::Trans2 || m->type == MatType::WgmdFunc ||
+            m->type == MatType::Mixture)
             has_transparency_ = true;
     make_sources();
     if (opt_.dr > 0) make_virtual_sources();
@@ -227,6 +228,9 @@ void Renderer::shade_with(Ray& r, const Material& m) const {
         break;
     case MatType::WgmdFunc:
         shade_wgmdf(r, m);
+        break;
+    case MatType::Mixture:
+        shade_mixture(r, m);
         break;
     }
 }

@@ -194,6 +194,7 @@ class Renderer {
     void shade_aniso(Ray& r, const Material& m) const; // plastic2, metal2, trans2
     void shade_ashik(Ray& r, const Material& m) const; // ashik2
     void shade_wgmdf(Ray& r, const Material& m) const; // WGMDfunc
+    void shade_mixture(Ray& r, const Material& m) const; // a mixture of two materials
     void pass_through(Ray& r) const; // Radiance's raytrans()
     void shade_antimatter(Ray& r, const Material& m) const; // Radiance's m_clip()
     // An illum's or mirror's alternate material, or pass_through() for void.

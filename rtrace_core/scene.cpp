@@ -152,6 +152,7 @@ class Builder {
                     std::initializer_list<size_t> nreal);
     const PatternModifier* check_material_modifier(const RawRecord& r, const std::string& mod);
     void add_pattern(const RawRecord& r);
+    bool material_mixture(const RawRecord& r, const PatternModifier* next);
     const Material* lookup_alt(const RawRecord& r, const std::string& name);
     void material_args(const RawRecord& r, Material& m);
     void add_material(const RawRecord& r, const MatName& mn);
@@ -210,28 +211,102 @@ const PatternModifier* Builder::check_material_modifier(const RawRecord& r,
 // A pattern (pattern_mods.h), compiled now; its own modifier is void or another pattern.
 void Builder::add_pattern(const RawRecord& r) {
     const PatternModifier* next = nullptr;
+    const Material* base = nullptr; // a material the pattern modifies (stock's chain order)
     if (r.modifier != "void") {
         auto p = patterns_.find(r.modifier);
         if (p == patterns_.end()) {
-            if (mods_.count(r.modifier))
-                fail(r, "modifier \"" + r.modifier + "\" of a pattern is a material");
-            fail(r, "undefined modifier \"" + r.modifier + "\"");
+            auto m = mods_.find(r.modifier);
+            if (m == mods_.end()) fail(r, "undefined modifier \"" + r.modifier + "\"");
+            base = m->second;
+            if (base->type == MatType::Antimatter)
+                fail(r, "modifier \"" + r.modifier + "\" of a pattern is an antimatter");
+            next = base->pattern; // the material's own patterns, then this one
+        } else {
+            next = p->second;
         }
-        next = p->second;
     }
-    // A mixture's two modifiers: patterns defined before it (mixtures of materials are not read).
+    if (!scene_.patterns) scene_.patterns = std::make_shared<PatternSet>();
+    if (!base && material_mixture(r, next)) return;
+    if (base) {
+        // "mat brightfunc p" used by a surface: stock applies p, then shades with mat (and mat's
+        // own modifiers): the surface's material is mat with p added to its chain. In front of a
+        // mixture of materials, p reaches both of its materials.
+        auto with_pattern = [&](const Material& m) {
+            auto d = std::make_unique<Material>(m);
+            if (m.type != MatType::Mixture) d->pattern = scene_.patterns->add(r, m.pattern);
+            d->name = r.id;
+            d->loc = r.loc;
+            d->index = static_cast<int>(scene_.materials.size());
+            scene_.materials.push_back(std::move(d));
+            return scene_.materials.back().get();
+        };
+        Material* m = with_pattern(*base);
+        if (base->type == MatType::Mixture) {
+            if (base->mix_fore) m->mix_fore = with_pattern(*base->mix_fore);
+            if (base->mix_back) m->mix_back = with_pattern(*base->mix_back);
+        }
+        mods_[r.id] = m;
+        patterns_.erase(r.id);
+        return;
+    }
+    // A mixture's two modifiers: patterns defined before it.
     auto lookup = [this](const std::string& name) -> const PatternModifier* {
         auto p = patterns_.find(name);
         if (p != patterns_.end()) return p->second;
         if (mods_.count(name))
             throw Error(ErrorKind::User, "modifier \"" + name +
-                                             "\" is a material (mixtures of materials are not "
-                                             "supported yet)");
+                                             "\" is a material, the other side a pattern (a "
+                                             "mixture mixes two materials or two patterns)");
         throw Error(ErrorKind::User, "undefined modifier \"" + name + "\"");
     };
-    if (!scene_.patterns) scene_.patterns = std::make_shared<PatternSet>();
     patterns_[r.id] = scene_.patterns->add(r, next, lookup);
     mods_.erase(r.id); // the latest definition of a name wins
+}
+
+// A mixture whose sides are materials (or void) is a material itself (mat_mixture.cpp): the
+// pattern gives its coefficient. Returns false for any other record.
+bool Builder::material_mixture(const RawRecord& r, const PatternModifier* next) {
+    const bool mixture = r.type == "mixfunc" || r.type == "mixdata" || r.type == "mixpict" ||
+                         r.type == "mixtext";
+    if (!mixture || r.sargs.size() < 2) return false;
+    const std::string names[2] = {r.sargs[0], r.sargs[1]};
+    const Material* side[2] = {nullptr, nullptr};
+    bool any = false;
+    for (int k = 0; k < 2; ++k) {
+        if (names[k] == "void") continue;
+        auto it = mods_.find(names[k]);
+        if (it == mods_.end()) {
+            if (!patterns_.count(names[k])) fail(r, "undefined modifier \"" + names[k] + "\"");
+            return false; // a pattern: the pattern reader takes it (or says what is wrong)
+        }
+        side[k] = it->second;
+        any = true;
+    }
+    if (!any) return false; // void and void: a mixture of patterns
+    for (int k = 0; k < 2; ++k) {
+        if (side[k] && side[k]->is_emitter())
+            fail(r, "material \"" + names[k] + "\" emits light: a mixture of light sources is "
+                    "not supported yet");
+        if (side[k] && side[k]->type == MatType::Antimatter)
+            fail(r, "antimatter \"" + names[k] + "\" cannot be mixed");
+    }
+    if (next)
+        fail(r, "a pattern in front of a mixture of materials (\"" + r.modifier +
+                    "\") is not supported yet");
+    auto lookup = [](const std::string&) -> const PatternModifier* { return nullptr; };
+    auto m = std::make_unique<Material>();
+    m->type = MatType::Mixture;
+    m->name = r.id;
+    m->loc = r.loc;
+    m->color = Color(1, 1, 1);
+    m->mix_fore = side[0];
+    m->mix_back = side[1];
+    m->mix = scene_.patterns->add(r, nullptr, lookup);
+    m->index = static_cast<int>(scene_.materials.size());
+    mods_[r.id] = m.get();
+    patterns_.erase(r.id);
+    scene_.materials.push_back(std::move(m));
+    return true;
 }
 
 const Material* Builder::lookup_alt(const RawRecord& r, const std::string& name) {
@@ -557,6 +632,7 @@ const char* surf_type_name(SurfType t) {
     return "?";
 }
 const char* mat_type_name(MatType t) {
+    if (t == MatType::Mixture) return "mixture";
     for (auto& m : kMatNames)
         if (m.type == t) return m.name;
     return "?";

@@ -40,7 +40,9 @@ enum class MatType {
     Metal2,
     Trans2,
     Ashik2,
-    WgmdFunc
+    WgmdFunc,
+    // mixfunc, mixdata, mixpict or mixtext of two materials (mat_mixture.cpp).
+    Mixture
 };
 
 const char* surf_type_name(SurfType t);
@@ -79,6 +81,11 @@ struct Material {
     const Material* clip_face = nullptr;
     // Function materials: their compiled functions and data (mat_func.h); null for the others.
     std::shared_ptr<const MatFunc> func;
+    // Mixture: the two materials (null: void, the ray passes through) and the pattern whose
+    // coefficient weighs the first (PatternSet::coefficient).
+    const Material* mix_fore = nullptr;
+    const Material* mix_back = nullptr;
+    const PatternModifier* mix = nullptr;
 
     bool is_emitter() const {
         return type == MatType::Light || type == MatType::Illum || type == MatType::Glow ||

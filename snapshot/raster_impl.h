@@ -142,6 +142,9 @@ inline const Material& shading_material(const Surface& s) {
     const Material* m = s.mat;
     if ((m->type == MatType::Illum || m->type == MatType::Mirror) && m->has_alt && m->alt)
         m = m->alt;
+    // A mixture of materials: the preview shows its first (or only) material.
+    while (m->type == MatType::Mixture && (m->mix_fore || m->mix_back))
+        m = m->mix_fore ? m->mix_fore : m->mix_back;
     return *m;
 }
 

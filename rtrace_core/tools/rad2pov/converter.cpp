@@ -141,6 +141,10 @@ std::vector<std::array<size_t, 3>> triangulate(const std::vector<rt::Vec3>& p,
 std::string Converter::material(const rt::Material* m) {
     auto it = declared_.find(m);
     if (it != declared_.end()) return it->second;
+    if (m->type == rt::MatType::Mixture && (m->mix_fore || m->mix_back)) {
+        note("mixtures of materials: their first material");
+        return declared_[m] = material(m->mix_fore ? m->mix_fore : m->mix_back);
+    }
     if (m->pattern)
         note("patterns (brightfunc, colorfunc...) are not converted: their materials keep their "
              "own colour");
