@@ -6,6 +6,9 @@
 #   make -C scenes RES=256 AB=1     another resolution and ambient setting (each gets its own folder)
 #   make -C scenes twins            regenerate the committed POV-Ray twins (scene/scene.pov)
 #   make -C scenes check-tools      say which tools each method needs and which are missing
+#   make -C scenes farm ENGINE=slurm|parallel TILES=4x4
+#                                   every scene rendered as tiles by qsrfarm (a Slurm job array or
+#                                   GNU parallel), merged, and compared with one process (docs/farm.md)
 #
 # Incremental: every output depends on its scene, view, tool and inputs; make -j2 is safe (every
 # step that computes, timed or not, takes one lock, so nothing runs beside a timed step and the
@@ -103,7 +106,16 @@ floor_method = $(if $(filter 0,$(AB)),,floor)
 # Everything measured against the reference, per scene.
 methods = $(floor_method) ps4 srpict corners $(addprefix qsr_,$(NCONV_VARIANTS)) pov $(qsr_points) $(srp_points) $(ps_points) $(cq_points)
 
-.PHONY: all main report twins check-tools clean-cfg
+# The farm: tiles on ENGINE (slurm or parallel; SSHLOGIN for parallel's hosts, SBATCH_OPTS for
+# sbatch), with an ambient file shared by the tiles where AB > 0 (qsrfarm's first pass fills it).
+ENGINE   ?= parallel
+TILES    ?= 4x4
+SSHLOGIN ?= :
+SBATCH_OPTS ?=
+FARM_DIR := $(OUTROOT)/farm_$(CFG)_$(ENGINE)_$(TILES)
+farm_amb = $(if $(filter 0,$(AB)),,-af $(FARM_DIR)/$(1).amb)
+
+.PHONY: all main report twins check-tools clean-cfg farm
 all: report
 
 report: $(O)/report.md
@@ -125,6 +137,23 @@ $(O)/report.md: $(foreach s,$(SCENES),$(foreach m,$(methods),$(O)/$(s)/$(m).json
 # A tool that is not built stops the batch with a message, never a made-up result.
 $(BIN)/%:
 	@echo "scenes: $@ does not exist: build it first (cmake --build <build dir>; see README)" >&2; exit 1
+
+# Every scene as tiles, then one process with the same options; the two are compared (at -ab 0
+# their pixels are the same bytes; with the cache, see docs/farm.md). Always made afresh.
+farm: $(BIN)/qsrfarm $(BIN)/qsrpict $(BIN)/qsrmerge $(BIN)/pcompare
+	@mkdir -p $(FARM_DIR)
+	@set -e; for s in $(SCENES); do \
+	    rm -f $(FARM_DIR)/$$s.hdr $(FARM_DIR)/$$s.one.hdr $(FARM_DIR)/$$s.amb $(FARM_DIR)/$$s.one.amb; \
+	    $(BIN)/qsrfarm -engine $(ENGINE) -tiles $(TILES) -sshlogin "$(SSHLOGIN)" $(if $(SBATCH_OPTS),-sbatch "$(SBATCH_OPTS)") \
+	        -o $(FARM_DIR)/$$s.hdr -- $(call common,$$s) $(call farm_amb,$$s) -w- $$s/$$s.rad; \
+	    $(QSRPICT) $(call common,$$s) $(if $(filter 0,$(AB)),,-af $(FARM_DIR)/$$s.one.amb) -w- -o $(FARM_DIR)/$$s.one.hdr $$s/$$s.rad; \
+	    if cmp -s <(sed '1,/^$$/d' $(FARM_DIR)/$$s.hdr) <(sed '1,/^$$/d' $(FARM_DIR)/$$s.one.hdr); then \
+	        echo "scenes: farm $$s: $(TILES) tiles on $(ENGINE), byte for byte the one-process picture"; \
+	    else \
+	        echo "scenes: farm $$s: $(TILES) tiles on $(ENGINE) against one process:"; \
+	        $(BIN)/pcompare $(FARM_DIR)/$$s.one.hdr $(FARM_DIR)/$$s.hdr | sed 's/^/    /'; \
+	    fi; \
+	done; echo "scenes: farm pictures in $(abspath $(FARM_DIR))"
 
 check-tools:
 	@for t in $(QSRPICT) $(SNAPSHOT) $(NCONV) $(IMGCMP) $(RAD2POV); do \
