@@ -99,4 +99,14 @@ expect 1 "qsrpict: fatal - -pr and -pT both give the tile: give one of them" "$q
 pgm 64 64 0 >guide.pgm
 expect 1 "qsrpict: fatal - a tile (-pr, -pT) of a selective render (-E) is not supported yet" \
 	"$q" -vf cornell.vf -x 64 -y 64 -pr 0 0 8 8 -E guide.pgm cornell.rad
+
+# qsrfarm's own checks, before any task is submitted.
+f="$bin/qsrfarm"
+expect 1 'qsrfarm: fatal - bad grid "4" for -tiles (CxR, such as 4x4)' "$f" -tiles 4 -o farm.hdr -- -vf cornell.vf cornell.rad
+expect 1 'qsrfarm: fatal - output file "t0.hdr" exists (qsrfarm never overwrites)' "$f" -o t0.hdr -- -vf cornell.vf cornell.rad
+expect 1 'qsrfarm: fatal - qsrpict option -pr: qsrfarm gives each task its own tile and output' \
+	"$f" -engine parallel -o farm.hdr -- -vf cornell.vf -pr 0 0 8 8 cornell.rad
+expect 1 'qsrfarm: fatal - bad engine "pbs" (slurm or parallel)' "$f" -engine pbs -o farm.hdr -- -vf cornell.vf cornell.rad
+expect 1 'qsrfarm: fatal - no output picture (-o picture.hdr)' "$f" -engine parallel -- -vf cornell.vf cornell.rad
+[ ! -e farm.hdr ] && ! ls farm.hdr.farm-* >/dev/null 2>&1 && ok "qsrfarm: nothing made on bad usage" || bad "qsrfarm left files on bad usage"
 exit $fail
