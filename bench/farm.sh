@@ -124,15 +124,24 @@ for res in 256 512; do
 		"$(($(stat -c %s a.amb) / 69)) records in the ambient file"
 done
 
+# The merge's cost per pixel, from a picture large enough to time: 2048x2048 in 16 cheap tiles.
+for i in $(seq 0 15); do "$bin/qsrpict" -vf $paper_scene.vf -x 2048 -y 2048 -ps 16 -w- -pT 4 4 "$i" -o "m$i.hdr" $paper_scene.rad; done
+: >cpu.log
+./wrap_qsrmerge -o m.hdr $(printf 'm%d.hdr ' $(seq 0 15))
+merge2k=$(cpu_of '^qsrmerge$')
+echo "   merge of 2048x2048 in 16 tiles: $merge2k s CPU ($(($(stat -c %s m.hdr) / 1024)) KB)"
+
 echo
 echo "== On paper ($paper_scene): 4096x4096 -ab 2 in 256 tiles (16x16) on nodes of $node_cores cores, one tile at a time per node on all"
 echo "   its cores (qsrpict -n $node_cores, assumed to scale with the cores); each cost fitted as a x pixels + b"
 echo "   through the two sizes above (b: what does not grow with the pixels, the ambient records over the surfaces);"
-echo "   the first pass at 1/8 is a 512x512 render: the one process measured above"
-python3 - "${one[256]}" "${one[512]}" "${first[256]}" "${first[512]}" "${tiles[256]}" "${tiles[512]}" "${merge[512]}" \
+echo "   the first pass at 1/8 is a 512x512 render: the one process measured above. One process at 4096x4096"
+echo "   is taken as the first pass's records and the tiles' pixels: at that size its pixels find records as"
+echo "   the tiles' do (its own fit through 256 and 512, where the records are much of the cost, is printed too)"
+python3 - "${one[256]}" "${one[512]}" "${first[256]}" "${first[512]}" "${tiles[256]}" "${tiles[512]}" "$merge2k" \
 	"$node_cores" tiles_512.txt <<'PY'
 import sys
-one256, one512, f256, f512, t256, t512, merge512, cores = map(float, sys.argv[1:9])
+one256, one512, f256, f512, t256, t512, merge2k, cores = map(float, sys.argv[1:9])
 shares = [float(l) for l in open(sys.argv[9]) if l.strip()]
 
 
@@ -143,10 +152,11 @@ def fit(c1, p1, c2, p2, p):
 
 
 P = lambda r: float(r) ** 2
-one, a1, b1 = fit(one256, P(256), one512, P(512), P(4096))
+naive, a1, b1 = fit(one256, P(256), one512, P(512), P(4096))
 firstc = one512  # the first pass at 1/8 of 4096: a 512x512 render
 tilesc, at, bt = fit(t256, P(256), t512, P(512), P(4096))
-merge = merge512 * P(4096) / P(512)
+one = firstc + tilesc
+merge = merge2k * P(4096) / P(2048)
 total = sum(shares)
 # Each 8x8 tile's measured share of the CPU, split in four for the 16x16 grid.
 tiles = sorted([x / total * tilesc / 4 for x in shares for _ in range(4)], reverse=True)
@@ -160,8 +170,8 @@ def makespan(nodes):
     return max(load)
 
 
-print(f"   one process: {a1 * 1e6:.2f} us/pixel + {b1:.1f} s -> {one:.0f} s CPU; first pass at 512x512: "
-      f"{firstc:.1f} s; tiles: {at * 1e6:.2f} us/pixel + {bt:.1f} s -> {tilesc:.0f} s; merge (one core) {merge:.1f} s")
+print(f"   first pass at 512x512: {firstc:.1f} s CPU; tiles: {at * 1e6:.2f} us/pixel + {bt:.1f} s -> {tilesc:.0f} s; "
+      f"one process {one:.0f} s (its own fit: {a1 * 1e6:.2f} us/pixel + {b1:.1f} s -> {naive:.0f} s); merge (one core) {merge:.1f} s")
 print(f"   {'nodes':>5} {'first pass':>10} {'tiles':>8} {'merge':>7} {'wall':>8} {'speed-up':>9}")
 print(f"   {1:>5} {'-':>10} {one / cores:>7.1f}s {'-':>7} {one / cores:>7.1f}s {1.0:>8.1f}x   one process, no tiles")
 for n in (1, 8, 64):

@@ -11,9 +11,11 @@ namespace rt {
 
 std::string check_tile(const TileRect& t, int width, int height) {
     if (t.x0 < 0 || t.y0 < 0 || t.x1 > width || t.y1 > height || t.empty())
-        return "tile " + std::to_string(t.x0) + " " + std::to_string(t.y0) + " " + std::to_string(t.x1) + " " +
-               std::to_string(t.y1) + " is not a rectangle inside the " + std::to_string(width) + "x" +
-               std::to_string(height) + " picture (x0 y0 x1 y1: columns x0..x1-1, rows y0..y1-1 from the top)";
+        return "tile " + std::to_string(t.x0) + " " + std::to_string(t.y0) + " " +
+               std::to_string(t.x1) + " " + std::to_string(t.y1) +
+               " is not a rectangle inside the " + std::to_string(width) + "x" +
+               std::to_string(height) +
+               " picture (x0 y0 x1 y1: columns x0..x1-1, rows y0..y1-1 from the top)";
     return "";
 }
 
@@ -37,20 +39,23 @@ bool snaps(int size, int n, int align) {
 
 TileRect grid_tile(int width, int height, int cols, int rows, int index, int align_x, int align_y) {
     const int c = index % cols, r = index / cols;
-    const int ax = snaps(width, cols, align_x) ? align_x : 1, ay = snaps(height, rows, align_y) ? align_y : 1;
-    return TileRect{edge(width, cols, c, ax), edge(height, rows, r, ay), edge(width, cols, c + 1, ax),
-                    edge(height, rows, r + 1, ay)};
+    const int ax = snaps(width, cols, align_x) ? align_x : 1,
+              ay = snaps(height, rows, align_y) ? align_y : 1;
+    return TileRect{edge(width, cols, c, ax), edge(height, rows, r, ay),
+                    edge(width, cols, c + 1, ax), edge(height, rows, r + 1, ay)};
 }
 
 std::string tile_header_line(const TileRect& t, int width, int height) {
-    return "QSR_TILE= " + std::to_string(t.x0) + " " + std::to_string(t.y0) + " " + std::to_string(t.x1) + " " +
-           std::to_string(t.y1) + " " + std::to_string(width) + " " + std::to_string(height);
+    return "QSR_TILE= " + std::to_string(t.x0) + " " + std::to_string(t.y0) + " " +
+           std::to_string(t.x1) + " " + std::to_string(t.y1) + " " + std::to_string(width) + " " +
+           std::to_string(height);
 }
 
 std::optional<TilePlace> parse_tile_header(const std::string& value) {
     std::istringstream in(value);
     std::vector<std::string> words;
-    for (std::string w; in >> w;) words.push_back(w);
+    for (std::string w; in >> w;)
+        words.push_back(w);
     if (words.size() != 6) return std::nullopt;
     int v[6];
     for (int i = 0; i < 6; ++i) {

@@ -13,7 +13,9 @@ struct TileRect {
     bool empty() const { return x1 <= x0 || y1 <= y0; }
     int width() const { return x1 - x0; }
     int height() const { return y1 - y0; }
-    bool operator==(const TileRect& o) const { return x0 == o.x0 && y0 == o.y0 && x1 == o.x1 && y1 == o.y1; }
+    bool operator==(const TileRect& o) const {
+        return x0 == o.x0 && y0 == o.y0 && x1 == o.x1 && y1 == o.y1;
+    }
 };
 
 // An error in words ("" if none) when the tile does not lie inside a width x height picture.

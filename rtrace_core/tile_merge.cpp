@@ -16,7 +16,8 @@ namespace {
 // "NAME= value" lines (Radiance's header variables); the others are command lines.
 std::string var_of(const std::string& line) {
     size_t i = 0;
-    while (i < line.size() && (std::isalnum(static_cast<unsigned char>(line[i])) || line[i] == '_')) ++i;
+    while (i < line.size() && (std::isalnum(static_cast<unsigned char>(line[i])) || line[i] == '_'))
+        ++i;
     return i > 0 && i < line.size() && line[i] == '=' ? line.substr(0, i) : "";
 }
 
@@ -29,10 +30,13 @@ std::vector<std::string> invariant_lines(const PictureHeader& h) {
 }
 
 std::string rect_text(const TileRect& r) {
-    return std::to_string(r.x0) + " " + std::to_string(r.y0) + " " + std::to_string(r.x1) + " " + std::to_string(r.y1);
+    return std::to_string(r.x0) + " " + std::to_string(r.y0) + " " + std::to_string(r.x1) + " " +
+           std::to_string(r.y1);
 }
 
-std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+std::string size_text(int w, int h) {
+    return std::to_string(w) + "x" + std::to_string(h);
+}
 
 // Reads one tile's header and every scanline (truncated or corrupt data is an error).
 TileFile read_tile(const std::string& path) {
@@ -43,12 +47,15 @@ TileFile read_tile(const std::string& path) {
     const std::optional<std::string> v = t.header.get("QSR_TILE");
     if (!v) throw user_error(path + ": no QSR_TILE= line: not a tile of qsrpict -pr");
     const std::optional<TilePlace> p = parse_tile_header(*v);
-    if (!p) throw user_error(path + ": bad QSR_TILE= line \"" + *v + "\" (x0 y0 x1 y1 width height)");
+    if (!p)
+        throw user_error(path + ": bad QSR_TILE= line \"" + *v + "\" (x0 y0 x1 y1 width height)");
     t.place = *p;
-    if (t.header.is_sparse()) throw user_error(path + ": a sparse sample picture: merge finished tiles");
+    if (t.header.is_sparse())
+        throw user_error(path + ": a sparse sample picture: merge finished tiles");
     if (rd.width() != p->rect.width() || rd.height() != p->rect.height())
-        throw user_error(path + ": " + size_text(rd.width(), rd.height()) + " pixels, but its QSR_TILE= is " +
-                         rect_text(p->rect) + " (" + size_text(p->rect.width(), p->rect.height()) + ")");
+        throw user_error(path + ": " + size_text(rd.width(), rd.height()) +
+                         " pixels, but its QSR_TILE= is " + rect_text(p->rect) + " (" +
+                         size_text(p->rect.width(), p->rect.height()) + ")");
     std::vector<uint8_t> row(4 * static_cast<size_t>(rd.width()));
     while (rd.read_row_rgbe(row.data())) {
     }
@@ -66,13 +73,15 @@ bool overlap(const TileRect& a, const TileRect& b) {
 // fewer pixels than the picture has, so there is one).
 std::pair<int, int> first_hole(const std::vector<TileFile>& tiles, int width, int height) {
     std::vector<int> rows{0};
-    for (const TileFile& t : tiles) rows.push_back(t.place.rect.y1);
+    for (const TileFile& t : tiles)
+        rows.push_back(t.place.rect.y1);
     std::sort(rows.begin(), rows.end());
     for (int y : rows) {
         if (y >= height) break;
         std::vector<std::pair<int, int>> spans;
         for (const TileFile& t : tiles)
-            if (t.place.rect.y0 <= y && y < t.place.rect.y1) spans.push_back({t.place.rect.x0, t.place.rect.x1});
+            if (t.place.rect.y0 <= y && y < t.place.rect.y1)
+                spans.push_back({t.place.rect.x0, t.place.rect.x1});
         std::sort(spans.begin(), spans.end());
         int x = 0;
         for (auto& s : spans) {
@@ -91,10 +100,12 @@ std::string tile_invariant_line(const std::string& line) {
     if (var == "QSR_TILE" || var == "CAPDATE" || var == "GMT") return "";
     if (!var.empty()) return line;
     // A command line: its words, less the options that differ between tiles.
-    static const std::map<std::string, int> drop = {{"-pr", 4}, {"-pT", 3}, {"-o", 1}, {"-n", 1}, {"-t", 1}, {"-e", 1}};
+    static const std::map<std::string, int> drop = {{"-pr", 4}, {"-pT", 3}, {"-o", 1},
+                                                    {"-n", 1},  {"-t", 1},  {"-e", 1}};
     std::istringstream in(line);
     std::vector<std::string> words;
-    for (std::string w; in >> w;) words.push_back(w);
+    for (std::string w; in >> w;)
+        words.push_back(w);
     std::string out;
     for (size_t i = 0; i < words.size(); ++i) {
         if (i > 0) {
@@ -112,7 +123,8 @@ std::string tile_invariant_line(const std::string& line) {
 TileSet check_tiles(const std::vector<std::string>& paths) {
     if (paths.empty()) throw user_error("no tiles given");
     TileSet set;
-    for (const std::string& p : paths) set.tiles.push_back(read_tile(p));
+    for (const std::string& p : paths)
+        set.tiles.push_back(read_tile(p));
     const TileFile& first = set.tiles.front();
     set.width = first.place.width;
     set.height = first.place.height;
@@ -121,36 +133,41 @@ TileSet check_tiles(const std::vector<std::string>& paths) {
     for (size_t i = 0; i < set.tiles.size(); ++i) {
         const TileFile& t = set.tiles[i];
         if (t.place.width != set.width || t.place.height != set.height)
-            throw user_error(t.path + ": a tile of a " + size_text(t.place.width, t.place.height) + " picture, " +
-                             first.path + " of a " + size_text(set.width, set.height) + " one");
+            throw user_error(t.path + ": a tile of a " + size_text(t.place.width, t.place.height) +
+                             " picture, " + first.path + " of a " +
+                             size_text(set.width, set.height) + " one");
         const std::vector<std::string> have = invariant_lines(t.header);
         for (size_t k = 0; k < std::max(have.size(), want.size()); ++k) {
-            const std::string h = k < have.size() ? have[k] : "(nothing)", w = k < want.size() ? want[k] : "(nothing)";
+            const std::string h = k < have.size() ? have[k] : "(nothing)",
+                              w = k < want.size() ? want[k] : "(nothing)";
             if (h != w)
-                throw user_error(t.path + ": not a tile of the same render as " + first.path + ": header line \"" +
-                                 h + "\" where " + first.path + " has \"" + w + "\"");
+                throw user_error(t.path + ": not a tile of the same render as " + first.path +
+                                 ": header line \"" + h + "\" where " + first.path + " has \"" + w +
+                                 "\"");
         }
         for (size_t j = 0; j < i; ++j) {
             const TileFile& u = set.tiles[j];
             if (t.place.rect == u.place.rect)
-                throw user_error(t.path + (t.path == u.path ? ": given twice" : ": the same tile as " + u.path) + " (" +
-                                 rect_text(t.place.rect) + " twice)");
+                throw user_error(
+                    t.path + (t.path == u.path ? ": given twice" : ": the same tile as " + u.path) +
+                    " (" + rect_text(t.place.rect) + " twice)");
             if (overlap(t.place.rect, u.place.rect))
-                throw user_error(t.path + ": tile " + rect_text(t.place.rect) + " overlaps " + u.path + "'s " +
-                                 rect_text(u.place.rect));
+                throw user_error(t.path + ": tile " + rect_text(t.place.rect) + " overlaps " +
+                                 u.path + "'s " + rect_text(u.place.rect));
         }
         area += static_cast<uint64_t>(t.place.rect.width()) * t.place.rect.height();
     }
     const uint64_t all = static_cast<uint64_t>(set.width) * set.height;
     if (area < all) {
         const auto [x, y] = first_hole(set.tiles, set.width, set.height);
-        throw user_error("a tile is missing: pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") of the " +
-                         size_text(set.width, set.height) + " picture is in none of the " +
-                         std::to_string(set.tiles.size()) + " tiles (" + std::to_string(all - area) +
-                         " pixels in none)");
+        throw user_error("a tile is missing: pixel (" + std::to_string(x) + ", " +
+                         std::to_string(y) + ") of the " + size_text(set.width, set.height) +
+                         " picture is in none of the " + std::to_string(set.tiles.size()) +
+                         " tiles (" + std::to_string(all - area) + " pixels in none)");
     }
     std::stable_sort(set.tiles.begin(), set.tiles.end(), [](const TileFile& a, const TileFile& b) {
-        return a.place.rect.y0 != b.place.rect.y0 ? a.place.rect.y0 < b.place.rect.y0 : a.place.rect.x0 < b.place.rect.x0;
+        return a.place.rect.y0 != b.place.rect.y0 ? a.place.rect.y0 < b.place.rect.y0
+                                                  : a.place.rect.x0 < b.place.rect.x0;
     });
     const TileFile& top = set.tiles.front();
     for (const std::string& line : top.header.lines) {
@@ -175,7 +192,8 @@ void write_merged(const TileSet& set, const std::string& command, std::ostream& 
     std::vector<uint8_t> row(4 * static_cast<size_t>(set.width)), part;
     size_t next = 0;
     for (int y = 0; y < set.height; ++y) {
-        open.erase(std::remove_if(open.begin(), open.end(), [&](auto& o) { return o->tile->place.rect.y1 <= y; }),
+        open.erase(std::remove_if(open.begin(), open.end(),
+                                  [&](auto& o) { return o->tile->place.rect.y1 <= y; }),
                    open.end());
         for (; next < set.tiles.size() && set.tiles[next].place.rect.y0 == y; ++next) {
             auto o = std::make_unique<Open>();

@@ -20,12 +20,14 @@ int run(const std::vector<std::string>& args) {
             output = rt::arg_value(args, i);
             ++i;
         } else if (args[i].size() > 1 && args[i][0] == '-') {
-            throw rt::user_error("unknown option \"" + args[i] + "\" (usage: qsrmerge [-o picture.hdr] tile.hdr ...)");
+            throw rt::user_error("unknown option \"" + args[i] +
+                                 "\" (usage: qsrmerge [-o picture.hdr] tile.hdr ...)");
         } else {
             tiles.push_back(args[i]);
         }
     }
-    if (tiles.empty()) throw rt::user_error("no tiles given (usage: qsrmerge [-o picture.hdr] tile.hdr ...)");
+    if (tiles.empty())
+        throw rt::user_error("no tiles given (usage: qsrmerge [-o picture.hdr] tile.hdr ...)");
     if (!output.empty() && rt::file_exists(output))
         throw rt::user_error("output file \"" + output + "\" exists (qsrmerge never overwrites)");
     const rt::TileSet set = rt::check_tiles(tiles); // every tile, before anything is written
@@ -50,4 +52,6 @@ int run(const std::vector<std::string>& args) {
 
 } // namespace
 
-int main(int argc, char** argv) { return rt::tool_main("qsrmerge", run, argc, argv); }
+int main(int argc, char** argv) {
+    return rt::tool_main("qsrmerge", run, argc, argv);
+}

@@ -24,7 +24,8 @@ std::vector<int> coverage(int w, int h, int cols, int rows, int ax, int ay) {
         const TileRect t = grid_tile(w, h, cols, rows, i, ax, ay);
         REQUIRE(check_tile(t, w, h).empty());
         for (int y = t.y0; y < t.y1; ++y)
-            for (int x = t.x0; x < t.x1; ++x) ++n[static_cast<size_t>(y) * w + x];
+            for (int x = t.x0; x < t.x1; ++x)
+                ++n[static_cast<size_t>(y) * w + x];
     }
     return n;
 }
@@ -32,8 +33,11 @@ std::vector<int> coverage(int w, int h, int cols, int rows, int ax, int ay) {
 } // namespace
 
 TEST_CASE("grid tiles cover the picture once, edges on the chunks where they can") {
-    for (auto [w, h, cols, rows] : std::vector<std::array<int, 4>>{
-             {128, 128, 4, 4}, {512, 384, 8, 3}, {100, 37, 3, 5}, {7, 5, 7, 5}, {4096, 4096, 8, 8}}) {
+    for (auto [w, h, cols, rows] : std::vector<std::array<int, 4>>{{128, 128, 4, 4},
+                                                                   {512, 384, 8, 3},
+                                                                   {100, 37, 3, 5},
+                                                                   {7, 5, 7, 5},
+                                                                   {4096, 4096, 8, 8}}) {
         const std::vector<int> n = coverage(w, h, cols, rows, 32, 4);
         CHECK(std::count(n.begin(), n.end(), 1) == static_cast<long>(n.size()));
     }
@@ -58,11 +62,13 @@ TEST_CASE("QSR_TILE= lines round-trip; bad ones are refused") {
     CHECK(p->rect == t);
     CHECK(p->width == 128);
     CHECK(p->height == 96);
-    for (const char* bad : {"", "32 0 64 32 128", "32 0 64 32 128 96 1", "32 0 64 x 128 96", "64 0 32 32 128 96",
-                            "32 0 129 32 128 96", "-1 0 4 4 8 8", "0 0 0 4 8 8"})
+    for (const char* bad :
+         {"", "32 0 64 32 128", "32 0 64 32 128 96 1", "32 0 64 x 128 96", "64 0 32 32 128 96",
+          "32 0 129 32 128 96", "-1 0 4 4 8 8", "0 0 0 4 8 8"})
         CHECK_FALSE(parse_tile_header(bad));
     CHECK(check_tile(TileRect{0, 0, 9, 4}, 8, 8) ==
-          "tile 0 0 9 4 is not a rectangle inside the 8x8 picture (x0 y0 x1 y1: columns x0..x1-1, rows y0..y1-1 "
+          "tile 0 0 9 4 is not a rectangle inside the 8x8 picture (x0 y0 x1 y1: columns x0..x1-1, "
+          "rows y0..y1-1 "
           "from the top)");
 }
 
@@ -71,7 +77,8 @@ TEST_CASE("the lines tiles of one render may differ in") {
     CHECK(tile_invariant_line("CAPDATE= 2026:12:22 04:00:00").empty());
     CHECK(tile_invariant_line("GMT= 2026:12:22 04:00:00").empty());
     CHECK(tile_invariant_line("VIEW= -vtv -vp 0 0 0") == "VIEW= -vtv -vp 0 0 0");
-    CHECK(tile_invariant_line("qsrpict -vf v.vf -pr 0 0 8 8 -ab 1 -n 2 -o t.hdr -t 5 -e log -pT 2 2 1 -x 16") ==
+    CHECK(tile_invariant_line(
+              "qsrpict -vf v.vf -pr 0 0 8 8 -ab 1 -n 2 -o t.hdr -t 5 -e log -pT 2 2 1 -x 16") ==
           "qsrpict -vf v.vf -ab 1 -x 16");
     // The tool's own name is never taken for an option.
     CHECK(tile_invariant_line("-o x") == "-o x");
@@ -100,9 +107,10 @@ TEST_CASE("a tile's pixels are the whole render's, every -ps, every thread count
         fo.threads = 2;
         std::vector<float> whole(3 * 70 * 50);
         FrameRenderer all(ren, view, fo);
-        all.render(0, [&](int r, const float* rgb) { std::copy(rgb, rgb + 3 * 70, &whole[3 * 70 * r]); });
-        for (const TileRect t : {TileRect{0, 0, 70, 50}, TileRect{13, 12, 45, 36}, TileRect{32, 24, 70, 50},
-                                 TileRect{0, 0, 1, 1}}) {
+        all.render(
+            0, [&](int r, const float* rgb) { std::copy(rgb, rgb + 3 * 70, &whole[3 * 70 * r]); });
+        for (const TileRect t : {TileRect{0, 0, 70, 50}, TileRect{13, 12, 45, 36},
+                                 TileRect{32, 24, 70, 50}, TileRect{0, 0, 1, 1}}) {
             for (int threads : {1, 3}) {
                 fo.region = t;
                 fo.threads = threads;
@@ -111,11 +119,12 @@ TEST_CASE("a tile's pixels are the whole render's, every -ps, every thread count
                 bool same = true;
                 part.render(0, [&](int r, const float* rgb) {
                     same = same && r == t.y0 + rows;
-                    for (int i = 0; i < 3 * t.width(); ++i) same = same && rgb[i] == whole[3 * (70 * r + t.x0) + i];
+                    for (int i = 0; i < 3 * t.width(); ++i)
+                        same = same && rgb[i] == whole[3 * (70 * r + t.x0) + i];
                     ++rows;
                 });
-                INFO("ps " << ps << " tile " << t.x0 << " " << t.y0 << " " << t.x1 << " " << t.y1 << " threads "
-                           << threads);
+                INFO("ps " << ps << " tile " << t.x0 << " " << t.y0 << " " << t.x1 << " " << t.y1
+                           << " threads " << threads);
                 CHECK(rows == t.height());
                 CHECK(same);
             }
