@@ -7,6 +7,7 @@ command -v parallel >/dev/null || farm_skip "GNU parallel is not installed (Debi
 farm_same parallel 2x2
 farm_same parallel 4x4
 farm_kill parallel
+farm_interrupt parallel
 # With the ambient cache the tiles share one -af file (a first pass fills it, each tile appends
 # under its lock): not the same bytes (docs/farm.md), but the same picture within the cache's
 # own noise; the file holds the first pass's records and the tiles'.

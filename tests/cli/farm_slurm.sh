@@ -17,6 +17,7 @@ ok "a single-node Slurm cluster on 127.0.0.1 is up"
 farm_same slurm 2x2
 farm_same slurm 4x4
 farm_kill slurm
+farm_interrupt slurm
 grep -q "^qsrfarm: retrying tiles 1 " kill_slurm.err && ok "slurm: tile 1 resubmitted" || bad "slurm: no retry of tile 1: $(cat kill_slurm.err)"
 slurm_stop
 exit $fail

@@ -5,6 +5,8 @@
 #                         its pixels must be the one render's bytes
 #   farm_kill ENGINE      tile 1 of 4 (-ab 1 -aa 0, exact per pixel) is killed (SIGKILL) while
 #                         it renders; the farm retries it and the picture is still the one render's
+#   farm_interrupt ENGINE qsrfarm itself is stopped (SIGTERM) while tiles render: its tasks end
+#                         too, no picture is written and the work folder stays
 . "$(dirname "${BASH_SOURCE[0]}")/qsrpict_test.sh"
 farm="$bin/qsrfarm"
 farm_skip() { echo "SKIPPED: $*"; exit 77; }
@@ -52,4 +54,26 @@ farm_kill() {
 	rc=$?
 	[ $rc -eq 1 ] && [ "$(cat err.txt)" = "qsrmerge: fatal - a tile is missing: pixel (0, 32) of the 64x64 picture is in none of the 3 tiles (1024 pixels in none)" ] &&
 		[ ! -e missing.hdr ] && ok "$engine: a missing tile: the merge's error, nothing written" || bad "$engine: missing tile: rc $rc $(cat err.txt)"
+}
+
+farm_interrupt() {
+	local engine=$1 work="$PWD/int_$1" i
+	local o=(-vf cornell.vf -x 64 -y 64 -ab 1 -aa 0 -ad 4096 -n 1 -w-)
+	"$farm" -engine "$engine" -tiles 2x2 -work "$work" -o "int_$engine.hdr" -- "${o[@]}" cornell.rad 2>"int_$engine.err" &
+	local fp=$!
+	for i in $(seq 1 1000); do [ -s "$work/tile_0.pid" ] && break; sleep 0.02; done
+	kill -TERM "$fp"
+	wait "$fp"
+	local rc=$? left=
+	for i in $(seq 1 50); do # the tasks' processes: none left with the work folder in their command line
+		left=$(pgrep -f -- "$work/" || true)
+		[ -z "$left" ] && break
+		sleep 0.1
+	done
+	if [ $rc -eq 3 ] && [ -z "$left" ] && [ ! -e "int_$engine.hdr" ] && [ -d "$work" ] &&
+		grep -q "^qsrfarm: fatal - interrupted; tasks cancelled, work folder kept: $work" "int_$engine.err"; then
+		ok "$engine: qsrfarm stopped: its tasks ended, no picture, the work folder kept"
+	else
+		bad "$engine: interrupt: rc $rc, left: $left, $(tail -n 1 "int_$engine.err")"
+	fi
 }
