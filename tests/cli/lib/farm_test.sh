@@ -5,6 +5,8 @@
 #                         its pixels must be the one render's bytes
 #   farm_kill ENGINE      tile 1 of 4 (-ab 1 -aa 0, exact per pixel) is killed (SIGKILL) while
 #                         it renders; the farm retries it and the picture is still the one render's
+#   farm_ambient ENGINE   -ab 1 with a shared ambient file (first pass, then the tiles) is within the
+#                         cache's noise of one process
 #   farm_interrupt ENGINE qsrfarm itself is stopped (SIGTERM) while tiles render: its tasks end
 #                         too, no picture is written and the work folder stays
 . "$(dirname "${BASH_SOURCE[0]}")/qsrpict_test.sh"
@@ -76,4 +78,21 @@ farm_interrupt() {
 	else
 		bad "$engine: interrupt: rc $rc, left: $left, $(tail -n 1 "int_$engine.err")"
 	fi
+}
+
+farm_ambient() {
+	local engine=$1
+	# With the ambient cache the tiles share one -af file (a first pass fills it, each tile appends
+	# under its lock): not the same bytes (docs/farm.md), but the same picture within the cache's
+	# own noise; the file holds the first pass's records and the tiles'.
+	local o=(-vf cornell.vf -x 64 -y 64 -ab 1 -w-)
+	"$q" "${o[@]}" cornell.rad >one_ab1.hdr
+	if "$farm" -engine "$engine" -tiles 2x2 -o ab1_$engine.hdr -- "${o[@]}" -af ab1_$engine.amb cornell.rad 2>ab1_$engine.err &&
+		"$bin/pcompare" -m 0.01 -r 0.03 one_ab1.hdr ab1_$engine.hdr >cmp.txt; then
+		ok "$engine: -ab 1, shared ambient file: within 1% in the means and 3% rrms4 of one process ($(grep rrms cmp.txt))"
+	else
+		bad "-ab 1 with a shared ambient file: $(tail -n 2 ab1_$engine.err) $(cat cmp.txt 2>/dev/null)"
+	fi
+	grep -q "ambient first pass at 8x8 into ab1_$engine.amb" ab1_$engine.err && [ "$(stat -c %s ab1_$engine.amb)" -gt 1000 ] &&
+		ok "$engine: the first pass filled the ambient file" || bad "first pass: $(head -n 2 ab1_$engine.err)"
 }
