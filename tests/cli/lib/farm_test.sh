@@ -58,6 +58,15 @@ farm_kill() {
 		[ ! -e missing.hdr ] && ok "$engine: a missing tile: the merge's error, nothing written" || bad "$engine: missing tile: rc $rc $(cat err.txt)"
 }
 
+# The processes whose command line holds TEXT (procps' pgrep may not be installed).
+procs_with() {
+	local p args
+	for p in /proc/[0-9]*; do
+		{ mapfile -d '' -t args <"$p/cmdline"; } 2>/dev/null || continue
+		[[ "${args[*]}" == *"$1"* ]] && echo "${p#/proc/}"
+	done
+}
+
 farm_interrupt() {
 	local engine=$1 work="$PWD/int_$1" i
 	local o=(-vf cornell.vf -x 64 -y 64 -ab 1 -aa 0 -ad 4096 -n 1 -w-)
@@ -68,7 +77,7 @@ farm_interrupt() {
 	wait "$fp"
 	local rc=$? left=
 	for i in $(seq 1 50); do # the tasks' processes: none left with the work folder in their command line
-		left=$(pgrep -f -- "$work/" || true)
+		left=$(procs_with "$work/")
 		[ -z "$left" ] && break
 		sleep 0.1
 	done
