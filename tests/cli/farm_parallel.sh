@@ -7,4 +7,6 @@ command -v parallel >/dev/null || farm_skip "GNU parallel is not installed (Debi
 farm_same parallel 2x2
 farm_same parallel 4x4
 farm_kill parallel
+farm_interrupt parallel
+farm_ambient parallel
 exit $fail

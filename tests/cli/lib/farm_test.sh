@@ -5,6 +5,10 @@
 #                         its pixels must be the one render's bytes
 #   farm_kill ENGINE      tile 1 of 4 (-ab 1 -aa 0, exact per pixel) is killed (SIGKILL) while
 #                         it renders; the farm retries it and the picture is still the one render's
+#   farm_ambient ENGINE   -ab 1 with a shared ambient file (first pass, then the tiles) is within the
+#                         cache's noise of one process
+#   farm_interrupt ENGINE qsrfarm itself is stopped (SIGTERM) while tiles render: its tasks end
+#                         too, no picture is written and the work folder stays
 . "$(dirname "${BASH_SOURCE[0]}")/qsrpict_test.sh"
 farm="$bin/qsrfarm"
 farm_skip() { echo "SKIPPED: $*"; exit 77; }
@@ -52,4 +56,52 @@ farm_kill() {
 	rc=$?
 	[ $rc -eq 1 ] && [ "$(cat err.txt)" = "qsrmerge: fatal - a tile is missing: pixel (0, 32) of the 64x64 picture is in none of the 3 tiles (1024 pixels in none)" ] &&
 		[ ! -e missing.hdr ] && ok "$engine: a missing tile: the merge's error, nothing written" || bad "$engine: missing tile: rc $rc $(cat err.txt)"
+}
+
+# The processes whose command line holds TEXT (procps' pgrep may not be installed).
+procs_with() {
+	local p args
+	for p in /proc/[0-9]*; do
+		{ mapfile -d '' -t args <"$p/cmdline"; } 2>/dev/null || continue
+		[[ "${args[*]}" == *"$1"* ]] && echo "${p#/proc/}"
+	done
+}
+
+farm_interrupt() {
+	local engine=$1 work="$PWD/int_$1" i
+	local o=(-vf cornell.vf -x 64 -y 64 -ab 1 -aa 0 -ad 4096 -n 1 -w-)
+	"$farm" -engine "$engine" -tiles 2x2 -work "$work" -o "int_$engine.hdr" -- "${o[@]}" cornell.rad 2>"int_$engine.err" &
+	local fp=$!
+	for i in $(seq 1 1000); do [ -s "$work/tile_0.pid" ] && break; sleep 0.02; done
+	kill -TERM "$fp"
+	wait "$fp"
+	local rc=$? left=
+	for i in $(seq 1 50); do # the tasks' processes: none left with the work folder in their command line
+		left=$(procs_with "$work/")
+		[ -z "$left" ] && break
+		sleep 0.1
+	done
+	if [ $rc -eq 3 ] && [ -z "$left" ] && [ ! -e "int_$engine.hdr" ] && [ -d "$work" ] &&
+		grep -q "^qsrfarm: fatal - interrupted; tasks cancelled, work folder kept: $work" "int_$engine.err"; then
+		ok "$engine: qsrfarm stopped: its tasks ended, no picture, the work folder kept"
+	else
+		bad "$engine: interrupt: rc $rc, left: $left, $(tail -n 1 "int_$engine.err")"
+	fi
+}
+
+farm_ambient() {
+	local engine=$1
+	# With the ambient cache the tiles share one -af file (a first pass fills it, each tile appends
+	# under its lock): not the same bytes (docs/farm.md), but the same picture within the cache's
+	# own noise; the file holds the first pass's records and the tiles'.
+	local o=(-vf cornell.vf -x 64 -y 64 -ab 1 -w-)
+	"$q" "${o[@]}" cornell.rad >one_ab1.hdr
+	if "$farm" -engine "$engine" -tiles 2x2 -o ab1_$engine.hdr -- "${o[@]}" -af ab1_$engine.amb cornell.rad 2>ab1_$engine.err &&
+		"$bin/pcompare" -m 0.01 -r 0.03 one_ab1.hdr ab1_$engine.hdr >cmp.txt; then
+		ok "$engine: -ab 1, shared ambient file: within 1% in the means and 3% rrms4 of one process ($(grep rrms cmp.txt))"
+	else
+		bad "-ab 1 with a shared ambient file: $(tail -n 2 ab1_$engine.err) $(cat cmp.txt 2>/dev/null)"
+	fi
+	grep -q "ambient first pass at 8x8 into ab1_$engine.amb" ab1_$engine.err && [ "$(stat -c %s ab1_$engine.amb)" -gt 1000 ] &&
+		ok "$engine: the first pass filled the ambient file" || bad "first pass: $(head -n 2 ab1_$engine.err)"
 }
