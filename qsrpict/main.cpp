@@ -95,6 +95,14 @@ std::string guide_nonfinite_warning(const Options& o, const qsr::Stage& stage) {
            " non-finite guide pixels (NaN or infinite) read as 0, no edge there";
 }
 
+// An interrupted render: the rows written stay, to be recovered (a whole picture's, with -r/-ro).
+int interrupted(PictureOutput& out, int rows_written, int rows, bool whole) {
+    std::fprintf(stderr, "%s: interrupted after %d of %d scanlines%s\n", kTool, rows_written, rows,
+                 whole ? "; recover with -ro or -r" : "");
+    out.abandon();
+    return 3;
+}
+
 int run(int argc, char** argv) {
     Times times;
     bool done = false;
@@ -148,8 +156,8 @@ int run(int argc, char** argv) {
     if (stage && o.recover.empty()) stats.reserve(o, header);
     PictureOutput out(o);
     std::ios::sync_with_stdio(false);
-    rt::PictureWriter writer(out.stream(), header, tile.empty() ? xres : tile.width(),
-                             tile.empty() ? yres : tile.height());
+    const int out_rows = tile.empty() ? yres : tile.height(); // what this run writes
+    rt::PictureWriter writer(out.stream(), header, tile.empty() ? xres : tile.width(), out_rows);
     const int first_row = recovery.copy_rows(writer); // the rows done, as they were
     out.stream().flush();
     if (plan && !corners) qsr::write_plan_pictures(o.sel, *plan, o.command_line);
@@ -158,8 +166,8 @@ int run(int argc, char** argv) {
     times.render_begun();
     if (o.report_interval > 0) report_start(o, ren, fo, plan, corners, planned_samples, times);
     Reporter reporter(o.report_interval, [&] {
-        const double rows = stage ? stage->rows_done(frame) : frame.progress() * (tile.empty() ? yres : tile.height());
-        progress_line(ren, 100.0 * (first_row + rows) / (tile.empty() ? yres : tile.height()), times.render.seconds());
+        const double rows = stage ? stage->rows_done(frame) : frame.progress() * out_rows;
+        progress_line(ren, 100.0 * (first_row + rows) / out_rows, times.render.seconds());
     });
     auto emit = [&](int, const float* rgb, const uint8_t* sampled) {
         writer.write_row(rgb, sampled);
@@ -176,12 +184,7 @@ int run(int argc, char** argv) {
     warn_after_render(o, scene, ren, writer.nonfinite());
     out.stream().flush();
     if (!out.stream()) throw rt::system_error(std::string(kTool) + ": write error");
-    if (g_stop.load()) {
-        std::fprintf(stderr, "%s: interrupted after %d of %d scanlines%s\n", kTool, writer.rows_written(),
-                     tile.empty() ? yres : tile.height(), tile.empty() ? "; recover with -ro or -r" : "");
-        out.abandon();
-        return 3;
-    }
+    if (g_stop.load()) return interrupted(out, writer.rows_written(), out_rows, tile.empty());
     out.commit();
     if (corners) { // what was traced is known now
         stage->finish(frame);

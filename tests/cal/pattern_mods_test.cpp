@@ -98,8 +98,12 @@ TEST_CASE("pattern errors name the record and the place in the expression or fil
           "t.rad:1: brightfunc \"p\": too few string arguments");
     CHECK(read_error("void brightfunc p 2 x nofile.cal 0 0\n") ==
           "t.rad:1: brightfunc \"p\": cannot find function file \"nofile.cal\"");
-    CHECK(read_error("void plastic m 0 0 5 1 1 1 0 0\nm brightfunc p 2 Px . 0 0\n") ==
-          "t.rad:2: brightfunc \"p\": modifier \"m\" of a pattern is a material");
+    // A material modified by a pattern is stock's chain order (the surface's modifier first):
+    // read; an antimatter cannot be.
+    CHECK(read_error("void plastic m 0 0 5 1 1 1 0 0\nm brightfunc p 2 Px . 0 0\n") == "(no error)");
+    CHECK(read_error("void plastic m 0 0 5 1 1 1 0 0\nvoid antimatter a 1 m 0 0\n"
+                     "a brightfunc p 2 Px . 0 0\n") ==
+          "t.rad:3: brightfunc \"p\": modifier \"a\" of a pattern is an antimatter");
     CHECK(read_error("void brightfunc p 3 Px . -rz 0 0\n") ==
           "t.rad:1: brightfunc \"p\": bad transform: -rz needs 1 number (degrees), found none");
     CHECK(read_error("void brightdata p 4 noop /nonexistent.dat . Px 0 0\n") ==

@@ -62,8 +62,8 @@ case_err 1 vectors.rad 'void brighttext t\n3 helvet.fnt . Hi\n0\n11 0 0 0 1 0 0 
 	'1: brighttext "t": illegal motion vector'
 case_err 1 nomod.rad 'void mixfunc t\n4 void nothere .5 .\n0\n0\n' \
 	'1: mixfunc "t": undefined modifier "nothere"'
-case_err 1 matmix.rad 'void plastic w\n0\n0\n5 1 1 1 0 0\nvoid mixtext t\n5 w void helvet.fnt . Hi\n0\n9 0 0 0 1 0 0 0 -1 0\n' \
-	'5: mixtext "t": modifier "w" is a material (mixtures of materials are not supported yet)'
+case_err 1 matmix.rad 'void plastic w\n0\n0\n5 1 1 1 0 0\nvoid brightfunc p\n2 1 .\n0\n0\nvoid mixtext t\n5 w p helvet.fnt . Hi\n0\n9 0 0 0 1 0 0 0 -1 0\n' \
+	'9: mixtext "t": modifier "w" is a material, the other side a pattern (a mixture mixes two materials or two patterns)'
 case_err 1 fewmix.rad 'void mixfunc t\n3 void void .5\n0\n0\n' '1: mixfunc "t": too few string arguments'
 case_err 1 fewdata.rad 'void mixdata t\n5 void void noop ramp.dat .\n0\n0\n' \
 	'1: mixdata "t": data file "ramp.dat" has 1 dimensions, the pattern gives 0 coordinates'
