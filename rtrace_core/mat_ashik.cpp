@@ -47,16 +47,7 @@ void ashik_sample(const Renderer& ren, Ray& r, const AshikData& nd, const Vec3& 
     const unsigned type = kReflected | kSpecular;
     Ray sr;
     if (!ren.spawn(sr, r, type, nd.scolor)) return;
-    int nstarget = 1;
-    if (opt.ss > 1.5) {
-        nstarget = static_cast<int>(opt.ss * r.weight + 0.5);
-        if (sr.weight <= opt.lw * nstarget) nstarget = static_cast<int>(sr.weight / opt.lw);
-        if (nstarget > 1) {
-            sr.coef *= 1.0 / nstarget;
-            sr.weight /= nstarget;
-        } else
-            nstarget = 1;
-    }
+    const int nstarget = specular_samples(opt, r, sr);
     const Color coef = sr.coef;
     const double w = sr.weight;
     int taken = 0;

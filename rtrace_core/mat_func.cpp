@@ -7,18 +7,12 @@
 #include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/render.h"
 #include "rtrace_core/scene.h"
+#include "rtrace_core/xform_math.h"
 
 #include <cmath>
 
 namespace rt {
 namespace {
-
-bool is_xform_option(const std::string& s) {
-    static const char* const kOpts[] = {"-t", "-s", "-rx", "-ry", "-rz", "-mx", "-my", "-mz", "-i"};
-    for (const char* o : kOpts)
-        if (s == o) return true;
-    return false;
-}
 
 std::string chan(int extra) {
     return "$" + std::to_string(cal::kStandardChannels + 1 + extra);
@@ -221,7 +215,7 @@ void read_function_material(
     cal::Pattern::Spec spec;
     spec.file = s[l.file_at];
     std::size_t xf_at = l.file_at + 1;
-    while (xf_at < s.size() && !is_xform_option(s[xf_at]))
+    while (xf_at < s.size() && !is_transform_option(s[xf_at]))
         ++xf_at;
     spec.xform.assign(s.begin() + static_cast<long>(xf_at), s.end());
     spec.real_args = a;

@@ -66,16 +66,7 @@ void gauss_lobe(const Renderer& ren, Ray& r, const NormData& nd, const Vec3& u, 
     const Color lobe_coef = transmit ? nd.mcolor * nd.tspec : nd.scolor;
     Ray sr;
     if (!ren.spawn(sr, r, type, lobe_coef)) return;
-    int nstarget = 1;
-    if (opt.ss > 1.5) {
-        nstarget = static_cast<int>(opt.ss * r.weight + 0.5);
-        if (sr.weight <= opt.lw * nstarget) nstarget = static_cast<int>(sr.weight / opt.lw);
-        if (nstarget > 1) {
-            sr.coef *= 1.0 / nstarget;
-            sr.weight /= nstarget;
-        } else
-            nstarget = 1;
-    }
+    const int nstarget = specular_samples(opt, r, sr);
     Color scol;
     const Color coef = sr.coef;
     const double w = sr.weight;

@@ -8,20 +8,13 @@
 #include "rtrace_core/render.h"
 #include "rtrace_core/scene.h"
 #include "rtrace_core/text_pattern.h"
+#include "rtrace_core/xform_math.h"
 
 #include <cmath>
 
 namespace rt {
 
 namespace {
-
-// A string argument starting a transform option ends the expressions and files.
-bool is_xform_option(const std::string& s) {
-    static const char* const kOpts[] = {"-t", "-s", "-rx", "-ry", "-rz", "-mx", "-my", "-mz", "-i"};
-    for (const char* o : kOpts)
-        if (s == o) return true;
-    return false;
-}
 
 // Per-thread evaluation state: a Context belongs to one thread and is rebound as patterns
 // change, so no lock is taken while rendering.
@@ -143,7 +136,7 @@ void PatternSet::read_function(PatternModifier& m, const RawRecord& r, std::size
     std::size_t file_at = first + nfuncs + ndata;
     if (s.size() <= file_at) throw Error(ErrorKind::User, "too few string arguments");
     std::size_t xf_at = file_at + 1;
-    while (xf_at < s.size() && !is_xform_option(s[xf_at]))
+    while (xf_at < s.size() && !is_transform_option(s[xf_at]))
         ++xf_at;
     cal::Pattern::Spec spec;
     spec.file = s[file_at];

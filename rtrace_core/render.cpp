@@ -81,6 +81,16 @@ std::vector<std::string> Renderer::render_warnings() const {
             "scene, or the scene scaled to nothing?)"};
 }
 
+int specular_samples(const RenderOptions& opt, const Ray& parent, Ray& child) {
+    if (!(opt.ss > 1.5)) return 1;
+    int n = static_cast<int>(opt.ss * parent.weight + 0.5);
+    if (child.weight <= opt.lw * n) n = static_cast<int>(child.weight / opt.lw);
+    if (n <= 1) return 1;
+    child.coef *= 1.0 / n;
+    child.weight /= n;
+    return n;
+}
+
 bool Renderer::spawn(Ray& c, const Ray& p, unsigned type, const Color& coef) const {
     c.org = p.org + p.dir * p.t;
     c.org = p.hit.point;

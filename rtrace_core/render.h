@@ -125,6 +125,10 @@ struct RenderStats {
     std::atomic<uint64_t> nonfinite{0};
 };
 
+// How many rays sample a rough specular lobe (rpict's -ss times the parent's weight, kept above
+// -lw), with the child's coefficient and weight divided among them (Radiance's nstarget).
+int specular_samples(const RenderOptions& opt, const Ray& parent, Ray& child);
+
 class Renderer {
   public:
     Renderer(const Scene& scene, const RenderOptions& opt);

@@ -432,4 +432,11 @@ void transform_record(RawRecord& rec, const RecordXform& x) {
     }
 }
 
+bool is_transform_option(const std::string& s) {
+    static const char* const kOpts[] = {"-t", "-s", "-rx", "-ry", "-rz", "-mx", "-my", "-mz", "-i"};
+    for (const char* o : kOpts)
+        if (s == o) return true;
+    return false;
+}
+
 } // namespace rt

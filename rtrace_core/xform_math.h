@@ -34,6 +34,9 @@ std::size_t parse_transform(const std::vector<std::string>& args, std::size_t st
 // Says why args[i] does not start a transform option, for an error message
 // (e.g. "-t needs 3 numbers" or "unknown option \"-q\"").
 std::string transform_option_problem(const std::vector<std::string>& args, std::size_t i);
+// Whether a word starts a transform option (-t -s -rx -ry -rz -mx -my -mz -i): in a pattern's or a
+// function material's string arguments, it ends the expressions and files.
+bool is_transform_option(const std::string& s);
 // All of args as one transform; throws rt::Error (user) naming the first bad option.
 Transform transform_from_args(const std::vector<std::string>& args);
 
