@@ -10,6 +10,7 @@ function(qsr_test_binary part)
   if(srcs)
     add_executable(${part}_tests ${srcs} $<TARGET_OBJECTS:qsr_catch_main>)
     target_link_libraries(${part}_tests PRIVATE Catch2::Catch2 ${ARGN})
+    target_include_directories(${part}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}) # scene_helpers.h
     target_compile_definitions(${part}_tests PRIVATE
       QSR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
       QSR_BUILD_DIR="${CMAKE_BINARY_DIR}"

@@ -5,6 +5,8 @@
 #include "rtrace_core/picture.h"
 #include "rtrace_core/scene.h"
 
+#include "scene_helpers.h"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -14,14 +16,9 @@
 #include <unistd.h>
 
 using namespace rt;
+using qsr_test::material;
 
 namespace {
-const Material& material(const Scene& s, const std::string& name) {
-    for (const auto& m : s.materials)
-        if (m->name == name) return *m;
-    FAIL("no material " << name);
-    throw 0;
-}
 PatternHit at(double x, double y) {
     PatternHit h;
     h.dir = Vec3(0, 0, -1);

@@ -4,6 +4,8 @@
 #include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/scene.h"
 
+#include "scene_helpers.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -11,28 +13,16 @@
 #include <unistd.h>
 
 using namespace rt;
+using qsr_test::material;
+using qsr_test::read_error;
 
 namespace {
-const Material& material(const Scene& s, const std::string& name) {
-    for (const auto& m : s.materials)
-        if (m->name == name) return *m;
-    FAIL("no material " << name);
-    throw 0;
-}
 PatternHit sky_ray(Vec3 d) {
     PatternHit h;
     h.dir = normalized(d);
     h.normal = -h.dir;
     h.rdot = 1;
     return h;
-}
-std::string read_error(const std::string& text) {
-    try {
-        read_scene_text(text, "t.rad");
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
 }
 } // namespace
 

@@ -3,6 +3,8 @@
 #include "render_helpers.h"
 #include "rtrace_core/mat_func.h"
 
+#include "scene_helpers.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -11,6 +13,7 @@
 #include <unistd.h>
 
 using namespace rt;
+using qsr_test::read_error;
 using qsr_test::center_radiance;
 
 namespace {
@@ -44,15 +47,6 @@ const double kOmega = 2 * kPi * (1 - std::cos(5 * kPi / 180));
 
 std::string floor_with(const std::string& material) {
     return std::string(kSun) + material + "\nm polygon f 0 0 12 -5 -5 0 5 -5 0 5 5 0 -5 5 0\n";
-}
-
-std::string read_error(const std::string& text) {
-    try {
-        read_scene_text(text, "t.rad");
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
 }
 
 } // namespace
