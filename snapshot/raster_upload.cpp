@@ -1,6 +1,7 @@
 // raster_upload.cpp: the scene on the GPU: tessellated for the view and uploaded, its surfaces
 // and light sources as shader storage, and the shader programs compiled with the features it uses.
 #include "snapshot/raster_impl.h"
+#include "snapshot/pattern_mean.h"
 
 #include "snapshot/shaders.h"
 #include <algorithm>
@@ -270,14 +271,16 @@ void Rasterizer::Impl::build_surfaces() {
             set4(g.geo2, ax.x, ax.y, ax.z, (s.r1 - s.r0) / h);
             g.albedo[3] = static_cast<float>(h);
         }
-        set4(g.color, m.color.r, m.color.g, m.color.b, m.spec);
+        // Patterns at their mean over the surface (emitters too: a patterned sky or luminaire).
+        const Color col = m.color * pattern_mean(scene, s);
+        set4(g.color, col.r, col.g, col.b, m.spec);
         set4(g.mat, m.rough * m.rough, m.trans, m.tspec, m.rindex);
         set4(g.spot, 0, 0, 0, -2);
         if (m.type == MatType::Spotlight) {
             Vec3 a = normalized(m.spot_dir);
             set4(g.spot, a.x, a.y, a.z, std::cos(m.spot_angle * kPi / 360));
         }
-        if (kind != shaders::kEmitter) set4(g.albedo, m.color.r, m.color.g, m.color.b, g.albedo[3]);
+        if (kind != shaders::kEmitter) set4(g.albedo, col.r, col.g, col.b, g.albedo[3]);
         g.flags[0] = shape;
         g.flags[1] = kind;
         g.flags[2] = env_layer;
