@@ -255,6 +255,7 @@ void test_shadows(const Renderer& ren, Ray& r, std::vector<Contr>& cs, double w)
         if (!ren.spawn(sr, r, kShadow, k.coef)) break;
         sr.dir = k.dir;
         sr.src = k.src;
+        sr.block_lim = k.lim;
         int* block = cache.slot(ren.sources()[static_cast<size_t>(k.src)], k.src, sr.org, k.dir);
         double tb = 0;
         if (block && *block >= 0 && ren.bvh().hits(*block, sr.org, sr.dir, k.lim, sr.skip, tb) &&

@@ -5,6 +5,7 @@
 #include "rtrace_core/instance.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 namespace rt {
@@ -108,8 +109,13 @@ int Bvh::build_node(std::vector<int>& ids, std::vector<Vec3>& lo, std::vector<Ve
         clo = vmin(clo, c[ids[i]]);
         chi = vmax(chi, c[ids[i]]);
     }
-    nodes_[me].lo = blo;
-    nodes_[me].hi = bhi;
+    for (int a = 0; a < 3; ++a) { // outward, so a float box holds its double one
+        float l = static_cast<float>(blo[a]), h = static_cast<float>(bhi[a]);
+        if (static_cast<double>(l) > blo[a]) l = std::nextafter(l, -HUGE_VALF);
+        if (static_cast<double>(h) < bhi[a]) h = std::nextafter(h, HUGE_VALF);
+        nodes_[me].b[0][a] = l;
+        nodes_[me].b[1][a] = h;
+    }
     int n = end - begin;
     auto area = [](const Vec3& l, const Vec3& h) {
         Vec3 d = h - l;
@@ -352,56 +358,115 @@ bool Bvh::intersect(const Vec3& org, const Vec3& dir, double tmax, int skip, Hit
 
 bool Bvh::intersect(const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
                     Hit& hit) const {
+    return traverse(org, dir, tmin, tmax, skip, 0.0, nullptr, hit);
+}
+
+bool Bvh::occluded_or_hit(const Vec3& org, const Vec3& dir, double tmax, int skip,
+                          double block_lim, const uint8_t* blocks, Hit& hit) const {
+    return traverse(org, dir, 0.0, tmax, skip, block_lim, blocks, hit);
+}
+
+namespace {
+
+// The ray for slab tests: per axis its origin, inverse direction and where in a node's six
+// bounds (lo xyz, hi xyz) the one it meets first and the one it leaves by are.
+struct Slabs {
+    double o[3], inv[3];
+    int first[3], last[3];
+};
+
+// Entry distance of the ray into a node's box within (t0, t1), or false when it misses. A 0 x inf
+// (the ray runs in a slab's plane) is a NaN, which the comparisons' order leaves out, as if that
+// slab did not limit the ray.
+inline bool enter_box(const float* b, const Slabs& s, double t0, double t1, double& tnear) {
+    const double ax = (static_cast<double>(b[s.first[0]]) - s.o[0]) * s.inv[0];
+    const double bx = (static_cast<double>(b[s.last[0]]) - s.o[0]) * s.inv[0];
+    const double ay = (static_cast<double>(b[s.first[1]]) - s.o[1]) * s.inv[1];
+    const double by = (static_cast<double>(b[s.last[1]]) - s.o[1]) * s.inv[1];
+    const double az = (static_cast<double>(b[s.first[2]]) - s.o[2]) * s.inv[2];
+    const double bz = (static_cast<double>(b[s.last[2]]) - s.o[2]) * s.inv[2];
+    t0 = ax > t0 ? ax : t0;
+    t1 = bx < t1 ? bx : t1;
+    t0 = ay > t0 ? ay : t0;
+    t1 = by < t1 ? by : t1;
+    t0 = az > t0 ? az : t0;
+    t1 = bz < t1 ? bz : t1;
+    tnear = t0;
+    return t0 <= t1;
+}
+
+} // namespace
+
+bool Bvh::traverse(const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
+                   double block_lim, const uint8_t* blocks, Hit& hit) const {
     if (nodes_.empty()) return false;
     hit.surf = -1;
     double best = tmax > 0 ? tmax : kHuge;
-    Vec3 inv(1.0 / dir.x, 1.0 / dir.y, 1.0 / dir.z);
-    int stack[128];
+    Slabs sl{};
+    for (int a = 0; a < 3; ++a) {
+        sl.o[a] = org[a];
+        sl.inv[a] = 1.0 / dir[a];
+        const int nearer = std::signbit(sl.inv[a]) ? 1 : 0;
+        sl.first[a] = 3 * nearer + a;
+        sl.last[a] = 3 * (1 - nearer) + a;
+    }
+    const int nsurf = static_cast<int>(scene_->surfaces.size());
+    // Children are tested where their parent is visited and pushed with their entry distance; a
+    // node popped once the best hit is nearer than its entry is skipped (what testing its box
+    // again would find). The nearer child by centre is visited first.
+    struct Item {
+        int node;
+        double tnear;
+    };
+    Item stack[128];
     int sp = 0;
-    stack[sp++] = 0;
-    while (sp) {
-        const Node& nd = nodes_[stack[--sp]];
-        double t0 = tmin, t1 = best;
-        bool miss = false;
-        for (int a = 0; a < 3 && !miss; ++a) {
-            double ta = (nd.lo[a] - org[a]) * inv[a];
-            double tb = (nd.hi[a] - org[a]) * inv[a];
-            if (ta > tb) std::swap(ta, tb);
-            if (std::isnan(ta)) ta = -kHuge;
-            if (std::isnan(tb)) tb = kHuge;
-            t0 = std::max(t0, ta);
-            t1 = std::min(t1, tb);
-            miss = t0 > t1;
-        }
-        if (miss) continue;
-        int idx = static_cast<int>(&nd - nodes_.data());
+    double t;
+    if (!enter_box(&nodes_[0].b[0][0], sl, tmin, best, t)) return false;
+    int cur = 0;
+    for (;;) {
+        const Node& nd = nodes_[static_cast<size_t>(cur)];
         if (nd.count > 0) {
             for (int i = nd.first; i < nd.first + nd.count; ++i) {
+                const int id = prims_[static_cast<size_t>(i)];
                 Hit h;
-                if (hit_surface(prims_[i], org, dir, tmin, tie_limit(hit.surf, prims_[i], best),
-                                skip, h)) {
+                if (hit_surface(id, org, dir, tmin, tie_limit(hit.surf, id, best), skip, h)) {
                     best = h.t;
                     hit = h;
+                    if (blocks && h.t < block_lim && id < nsurf && blocks[id]) return true;
                 }
             }
         } else {
-            // Visit the nearer child first.
-            int left = idx + 1, right = nd.first;
-            const Node& l = nodes_[left];
-            const Node& r = nodes_[right];
-            Vec3 lc = (l.lo + l.hi) * 0.5, rc = (r.lo + r.hi) * 0.5;
-            bool left_first = dot(lc - rc, dir) < 0;
-            if (sp + 2 > 128) continue;
-            if (left_first) {
-                stack[sp++] = right;
-                stack[sp++] = left;
-            } else {
-                stack[sp++] = left;
-                stack[sp++] = right;
+            const int left = cur + 1, right = nd.first;
+            const Node& l = nodes_[static_cast<size_t>(left)];
+            const Node& r = nodes_[static_cast<size_t>(right)];
+            double tl, tr;
+            const bool hl = enter_box(&l.b[0][0], sl, tmin, best, tl);
+            const bool hr = enter_box(&r.b[0][0], sl, tmin, best, tr);
+            if (hl && hr) {
+                double d = 0;
+                for (int a = 0; a < 3; ++a)
+                    d += (static_cast<double>(l.b[0][a]) + l.b[1][a] - r.b[0][a] - r.b[1][a]) *
+                         dir[a];
+                const bool left_first = d < 0;
+                if (sp < 128) stack[sp++] = left_first ? Item{right, tr} : Item{left, tl};
+                cur = left_first ? left : right;
+                continue;
+            }
+            if (hl || hr) {
+                cur = hl ? left : right;
+                continue;
+            }
+        }
+        // next: the deepest pushed node the ray still enters before the best hit
+        for (;;) {
+            if (sp == 0) return hit.surf >= 0;
+            const Item it = stack[--sp];
+            if (it.tnear <= best) {
+                cur = it.node;
+                break;
             }
         }
     }
-    return hit.surf >= 0;
 }
 
 } // namespace rt

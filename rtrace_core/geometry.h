@@ -46,6 +46,12 @@ class Bvh {
     // Same, with hits nearer than tmin left out (rays inside an instance).
     bool intersect(const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
                    Hit& hit) const;
+    // Same, for a shadow ray: it stops at the first hit nearer than block_lim on a surface that
+    // `blocks` marks (by surface index), which then is the hit returned, whatever lies nearer.
+    // The caller knows that nothing before such a surface can let the ray through (opaque
+    // materials; no refraction or antimatter in the scene), so the ray's value is the same.
+    bool occluded_or_hit(const Vec3& org, const Vec3& dir, double tmax, int skip,
+                         double block_lim, const uint8_t* blocks, Hit& hit) const;
     size_t node_count() const { return nodes_.size(); }
     // Whether the ray hits surface `surf` with t in (0, tmax), as intersect() would test it;
     // t gets the distance.
@@ -57,11 +63,15 @@ class Bvh {
     }
 
   private:
+    // 32 bytes: bounds in single precision, rounded outward from the double ones (the slab test
+    // itself is in double precision), so two nodes share a cache line.
     struct Node {
-        Vec3 lo, hi;
+        float b[2][3] = {{0, 0, 0}, {0, 0, 0}}; // lo, hi
         int32_t first = 0, count = 0; // leaf: primitives [first, first+count); inner: count = 0,
                                       // first = right child
     };
+    bool traverse(const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
+                  double block_lim, const uint8_t* blocks, Hit& hit) const;
     const Scene* scene_ = nullptr;
     std::vector<Node> nodes_;
     std::vector<int> prims_;

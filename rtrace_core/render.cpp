@@ -2,6 +2,8 @@
 // of a hit to its material's shading (one material family per mat_*.cpp, sources in source.cpp).
 #include "rtrace_core/render.h"
 
+#include "rtrace_core/instance.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -22,11 +24,81 @@ double Ray::primary_dist() const {
 
 namespace {
 std::atomic<uint64_t> g_renderers{0};
+
+bool turns(const Material& m) {
+    return m.type == MatType::Dielectric || m.type == MatType::Interface;
+}
+
+// Whether anything in a scene (its instances included) turns a ray (dielectric, interface) or
+// cuts surfaces away (antimatter).
+bool has_turn_or_cut(const Scene& s, bool& cut) {
+    bool turn = false;
+    for (const auto& m : s.materials) {
+        turn = turn || turns(*m);
+        cut = cut || m->type == MatType::Antimatter;
+    }
+    for (const auto& in : s.instances)
+        if (in->obj) turn = has_turn_or_cut(in->obj->scene, cut) || turn;
+    return turn;
+}
+
 } // namespace
+
+// Shadow rays stop early (Ray::block_lim) at plastic and metal: a shadow ray that hits one (either
+// side, with -bv+) is black, and whatever lies nearer only passes it straight on (glass, trans, an
+// illum's alternate), is black itself (another source, a mirror that does not relay its source)
+// or is its source, beyond the limit. What could turn it (dielectric, interface) is boxed: the
+// early stop holds only before the ray enters such a box. Not with antimatter in the scene.
+void Renderer::make_shadow_blockers() {
+    blocks_.clear();
+    turn_lo_.clear();
+    turn_hi_.clear();
+    bool cut = false;
+    has_turn_or_cut(scene_, cut);
+    if (!opt_.backvis || cut) return;
+    auto add_box = [&](Vec3 lo, Vec3 hi) {
+        const double pad = 1e-6 * (length(hi - lo) + 1);
+        turn_lo_.push_back(lo - Vec3(pad, pad, pad));
+        turn_hi_.push_back(hi + Vec3(pad, pad, pad));
+    };
+    for (const Surface& f : scene_.surfaces) {
+        if (!turns(*f.mat)) continue;
+        Vec3 lo, hi;
+        surface_bounds(f, lo, hi);
+        add_box(lo, hi);
+    }
+    for (const auto& in : scene_.instances) {
+        bool c = false;
+        if ((in->mod && turns(*in->mod)) || (in->obj && has_turn_or_cut(in->obj->scene, c)))
+            add_box(in->lo, in->hi);
+    }
+    if (turn_lo_.size() > 32) return; // testing them all would cost about what it saves
+    blocks_.assign(scene_.surfaces.size(), 0);
+    for (size_t i = 0; i < scene_.surfaces.size(); ++i) {
+        const MatType t = scene_.surfaces[i].mat->type;
+        blocks_[i] = t == MatType::Plastic || t == MatType::Metal;
+    }
+}
+
+double Renderer::before_turn(const Vec3& org, const Vec3& dir, double lim) const {
+    for (size_t i = 0; i < turn_lo_.size() && lim > 0; ++i) {
+        double t0 = 0, t1 = lim;
+        for (int a = 0; a < 3; ++a) {
+            const double inv = 1.0 / dir[a];
+            double ta = (turn_lo_[i][a] - org[a]) * inv, tb = (turn_hi_[i][a] - org[a]) * inv;
+            if (ta > tb) std::swap(ta, tb);
+            t0 = ta > t0 ? ta : t0; // a NaN (0 x inf in the slab's plane) leaves them alone
+            t1 = tb < t1 ? tb : t1;
+        }
+        if (t0 <= t1) lim = t0;
+    }
+    return lim;
+}
 
 Renderer::Renderer(const Scene& scene, const RenderOptions& opt)
     : scene_(scene), serial_(++g_renderers), opt_(opt) {
     bvh_.build(scene);
+    make_shadow_blockers();
     for (auto& m : scene.materials)
         if (m->type == MatType::Glass || m->type == MatType::Dielectric ||
             m->type == MatType::Interface || (m->type == MatType::Trans && m->trans > 0) ||
@@ -136,7 +208,12 @@ void Renderer::trace(Ray& r) const {
     stats_.rays.fetch_add(1, std::memory_order_relaxed);
     r.col = Color();
     Hit h;
-    if (bvh_.intersect(r.org, r.dir, r.tmax, r.skip, h)) {
+    const double lim =
+        r.block_lim > 0 && !blocks_.empty() ? before_turn(r.org, r.dir, r.block_lim) : 0.0;
+    const bool found =
+        lim > 0 ? bvh_.occluded_or_hit(r.org, r.dir, r.tmax, r.skip, lim, blocks_.data(), h)
+                : bvh_.intersect(r.org, r.dir, r.tmax, r.skip, h);
+    if (found) {
         r.t = h.t;
         r.hit = h;
         if (r.clip && r.clip->has(hit_material(scene_, h)))

@@ -47,6 +47,9 @@ struct Ray {
     int depth = 0;     // rays above this one in its tree (a hard guard against endless chains)
     double weight = 1;
     int src = -1; // light source aimed at (shadow rays)
+    // A shadow ray: a surface hit before this distance lies between the point and the source
+    // (0: not known). Tracing may then stop at the first opaque surface found before it.
+    double block_lim = 0;
     Color coef{1, 1, 1};
     Color ext; // extinction coefficient of the medium the ray travels (dielectrics)
     const Ray* parent = nullptr;
@@ -176,6 +179,13 @@ class Renderer {
     mutable RenderStats stats_;
     bool has_transparency_ = false;
     bool has_area_sources_ = false;
+    // By surface: an opaque surface that blocks every shadow ray meeting it before the ray may
+    // meet anything that turns it (the boxes turn_lo_/turn_hi_); empty: no early stop.
+    std::vector<uint8_t> blocks_;
+    std::vector<Vec3> turn_lo_, turn_hi_;
+    void make_shadow_blockers();
+    // lim, or the distance at which the ray enters a box of something that turns it if nearer.
+    double before_turn(const Vec3& org, const Vec3& dir, double lim) const;
 
     void make_sources();
     void make_virtual_sources();
