@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 
 namespace rt {
 namespace {
@@ -238,12 +239,31 @@ void test_shadows(const Renderer& ren, Ray& r, std::vector<Contr>& cs, double w)
     if (ncnts == 0) {
         return;
     }
-    // Tail sums: tail[k] = sum of brt over k..ncnts-1.
-    std::vector<double> tail(ncnts + 1, 0.0);
+    // Tail sums: tail[k] = sum of brt over k..ncnts-1, in a buffer per thread and nesting depth
+    // (no allocation per call).
+    thread_local std::deque<std::vector<double>> tails; // growing keeps the outer ones in place
+    thread_local int tail_depth = 0;
+    if (tails.size() <= static_cast<size_t>(tail_depth)) tails.resize(tail_depth + 1);
+    std::vector<double>& tail = tails[static_cast<size_t>(tail_depth)];
+    tail.assign(ncnts + 1, 0.0);
     for (size_t k = ncnts; k-- > 0;)
         tail[k] = tail[k + 1] + cs[k].brt;
-    const size_t nshadcheck =
-        static_cast<size_t>(std::pow(static_cast<double>(ncnts), opt.dc) + 0.5);
+    // ncnts^dc, remembered per count for this -dc
+    thread_local double check_dc = -1;
+    thread_local std::vector<size_t> checks;
+    if (check_dc != opt.dc) {
+        check_dc = opt.dc;
+        checks.clear();
+    }
+    while (checks.size() <= ncnts)
+        checks.push_back(
+            static_cast<size_t>(std::pow(static_cast<double>(checks.size()), opt.dc) + 0.5));
+    const size_t nshadcheck = checks[ncnts];
+    struct Nest {
+        int& d;
+        explicit Nest(int& x) : d(x) { ++d; }
+        ~Nest() { --d; }
+    } nest(tail_depth);
     const double ourthresh = opt.dt / w;
     ShadowCache& cache = ShadowCache::get(ren);
     size_t sn = 0, nhits = 0;
