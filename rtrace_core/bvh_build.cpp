@@ -64,8 +64,13 @@ struct Bvh::BuildData {
             clo = vmin(clo, c[id]);
             chi = vmax(chi, c[id]);
         }
-        out[me].lo = blo;
-        out[me].hi = bhi;
+        for (int a = 0; a < 3; ++a) { // outward, so a float box holds its double one
+            float l = static_cast<float>(blo[a]), h = static_cast<float>(bhi[a]);
+            if (static_cast<double>(l) > blo[a]) l = std::nextafter(l, -HUGE_VALF);
+            if (static_cast<double>(h) < bhi[a]) h = std::nextafter(h, HUGE_VALF);
+            out[me].b[0][a] = l;
+            out[me].b[1][a] = h;
+        }
         const int n = end - begin;
         int mid = n <= 2 ? -1 : split(begin, end, blo, bhi, clo, chi);
         if (mid < 0) {
