@@ -197,8 +197,12 @@ double Evaluator::builtin(int b, const std::uint32_t* k, int nargs, std::uint32_
         return arg(0) > 0.0 ? arg(1) : arg(2);
     case Builtin::Select: {
         double a0 = arg(0);
+        if (!(a0 >= -.5 && a0 < nargs)) {
+            warn("select(): domain error");
+            return 0;
+        }
         int n = static_cast<int>(a0 + .5);
-        if (a0 < -.5 || !(a0 < nargs)) {
+        if (n >= nargs) {
             warn("select(): domain error");
             return 0;
         }

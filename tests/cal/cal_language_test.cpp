@@ -164,6 +164,7 @@ TEST_CASE("domain errors warn as stock does and give 0 and never NaN", "[cal]") 
         {"acos(Dx+1)", "acos(): domain error"}, {"log(Dx-1)", "log(): range error"},
         {"exp(Dx*1000)", "exp(): range error"}, {"1/(Dx-1)", "Division by zero"},
         {"(Dx-2)^.5", "Illegal power"},         {"select(Dx+5, 1, 2)", "select(): domain error"},
+        {"select(Dx+1.6, 1, 2)", "select(): domain error"}, // rounds to 3: one past the last
     };
     for (const Case& k : cases) {
         INFO(k.expr);
