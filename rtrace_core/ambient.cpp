@@ -286,11 +286,11 @@ Color IrradianceCache::multambient(Ray& r, const Vec3& normal, const Color& coef
         HemisphereResult h = sample_hemisphere(r, normal, coef, r.weight, false);
         return h.ok ? h.value : dumb(coef);
     }
-    n_lookup_.fetch_add(1, std::memory_order_relaxed);
+    n_lookup_.add();
     Color v;
     double w = lookup(r, normal, v);
     if (w > kFtiny) {
-        n_hit_.fetch_add(1, std::memory_order_relaxed);
+        n_hit_.add();
         return coef * (v * (1.0 / w));
     }
     if (make_record(r, normal, v)) return coef * v;

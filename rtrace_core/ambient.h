@@ -115,8 +115,8 @@ class IrradianceCache : public Ambient {
     bool finished_ = false;
     std::atomic<uint32_t> seq0_{0}; // order of the records seen by every chunk
     // counts for -t reports
-    mutable std::atomic<uint64_t> n_lookup_{0}, n_hit_{0}, n_made_{0}, n_unstored_{0}, n_hemi_{0},
-        n_rays_{0};
+    mutable Counter n_lookup_, n_hit_; // per lookup: a slot per thread (counter.h)
+    mutable std::atomic<uint64_t> n_made_{0}, n_unstored_{0}, n_hemi_{0}, n_rays_{0};
     std::atomic<uint64_t> n_loaded_{0}, n_shared_{0};
 
     Color dumb(const Color& coef) const;

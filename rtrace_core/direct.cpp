@@ -281,7 +281,7 @@ void test_shadows(const Renderer& ren, Ray& r, std::vector<Contr>& cs, double w)
         if (block && *block >= 0 && ren.bvh().hits(*block, sr.org, sr.dir, k.lim, sr.skip, tb) &&
             !cache.may_refract(sr.org, sr.dir, tb))
             continue; // tested: blocked
-        ren.stats().shadow_rays.fetch_add(1, std::memory_order_relaxed);
+        ren.stats().shadow_rays.add();
         ren.trace(sr);
         if (block && intens(sr.col) <= 0 && sr.hit.surf != sr.skip && cache.opaque(sr.hit.surf) &&
             sr.t < k.lim)

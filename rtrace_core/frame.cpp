@@ -28,7 +28,7 @@ Color FrameRenderer::trace_point(double px, double py, uint64_t seed) const {
     double tmax = view_.ray(px / fo_.xres, py / fo_.yres, org, dir);
     if (tmax < -kFtiny) return Color();
     Ray r = ren_.primary(org, dir, tmax, &rng);
-    ren_.stats().primary_rays.fetch_add(1, std::memory_order_relaxed);
+    ren_.stats().primary_rays.add();
     ren_.trace(r);
     if (!ren_.stats().primary_hit.load(std::memory_order_relaxed) && (r.t < kHuge || !r.col.is_black()))
         ren_.stats().primary_hit.store(true, std::memory_order_relaxed);
@@ -38,7 +38,7 @@ Color FrameRenderer::trace_point(double px, double py, uint64_t seed) const {
         finite = finite && std::isfinite(c[i]);
         if (!(c[i] >= 0) || !std::isfinite(c[i])) c[i] = 0; // never a NaN or a negative in a picture
     }
-    if (!finite) ren_.stats().nonfinite.fetch_add(1, std::memory_order_relaxed); // warned of
+    if (!finite) ren_.stats().nonfinite.add(); // warned of
     return c;
 }
 

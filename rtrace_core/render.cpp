@@ -218,7 +218,7 @@ Ray Renderer::primary(const Vec3& org, const Vec3& dir, double tmax, Rng* rng) c
 }
 
 void Renderer::trace(Ray& r) const {
-    stats_.rays.fetch_add(1, std::memory_order_relaxed);
+    stats_.rays.add();
     r.col = Color();
     Hit h;
     const double lim =

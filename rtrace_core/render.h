@@ -3,6 +3,7 @@
 // Its parts: render.cpp (tracing), source.cpp (light sources), direct.cpp, and one file per
 // material family (mat_normal, mat_mirror, mat_glass, mat_dielectric, mat_light).
 #pragma once
+#include "rtrace_core/counter.h"
 #include "rtrace_core/geometry.h"
 #include "rtrace_core/options.h"
 #include "rtrace_core/rng.h"
@@ -120,12 +121,12 @@ std::unique_ptr<Ambient> make_ambient(const Renderer& r);
 
 // What the renderer engaged, for -t reports ("leave out what a scene does not need").
 struct RenderStats {
-    std::atomic<uint64_t> rays{0}, shadow_rays{0}, primary_rays{0};
+    Counter rays, shadow_rays, primary_rays;
     // Whether any primary ray met a surface or a distant source (set once, so threads do not
     // contend): a scene scaled or placed so that every ray misses it renders black.
     std::atomic<bool> primary_hit{false};
     // Primary rays whose value came out NaN or infinite (set to 0; the tool warns, whatever -w).
-    std::atomic<uint64_t> nonfinite{0};
+    Counter nonfinite;
 };
 
 // How many rays sample a rough specular lobe (rpict's -ss times the parent's weight, kept above

@@ -432,7 +432,7 @@ rt::Color trace_ray(const rt::Renderer& ren, const RayIn& in, uint64_t seed, boo
     if (std::fabs(len - 1.0) > 1e-15) dir *= 1.0 / len;
     rt::Rng rng(seed);
     rt::Ray r = ren.primary(in.org, dir, limit_dist ? len : 0.0, &rng);
-    ren.stats().primary_rays.fetch_add(1, std::memory_order_relaxed);
+    ren.stats().primary_rays.add();
     ren.trace(r);
     rt::Color c = r.col;
     for (int i = 0; i < 3; ++i)
