@@ -9,7 +9,7 @@
 # qsrpict with a tight cache and cached in $QSR_BENCH_CACHE), and both peak memories. Stock reads
 # an octree made here by its own oconv (untimed); qsrpict reads the scene files, as users run it.
 # Environment: REPEAT (runs per program, default 3), SCENES (names to keep), SETTINGS (ab0 ab1 ab2),
-# QSR_THREADS (default: all cores), CONVERGED_OPTS (the converged pictures' options), SHARED (default: ../shared beside the repository), STOCK_RAYPATH
+# QSR_THREADS (default: all cores), NO_ERRORS (set: no converged pictures, times and memory only), CONVERGED_OPTS (the converged pictures' options), SHARED (default: ../shared beside the repository), STOCK_RAYPATH
 # (stock's library folder with rayinit.cal; default: lib beside STOCK_RADIANCE, else SHARED/radiance-lib).
 set -eu
 if [ -z "${STOCK_RADIANCE:-}" ]; then
@@ -83,7 +83,9 @@ for line in $scenes; do
 		# the shared converged one-bounce Cornell box (-aa 0 -ad 2048), where it is the same setting
 		[ "$name.$set" = cornell.ab1 ] && [ -s "$shared/reference/cornell/cornell_512_ab1_pj0_converged_qsr.hdr" ] &&
 			conv=$shared/reference/cornell/cornell_512_ab1_pj0_converged_qsr.hdr
-		if [ ! -s "$conv" ]; then
+		if [ -n "${NO_ERRORS:-}" ]; then
+			conv=
+		elif [ ! -s "$conv" ]; then
 			( cd "$dir" && "$bin/qsrpict" $common $converged_opts -n "$threads" -w- "$scene" > "$conv.tmp" ) &&
 				mv "$conv.tmp" "$conv"
 		fi
@@ -97,13 +99,17 @@ for line in $scenes; do
 			echo "$w" >> "$tmp/qw"; echo "$c" >> "$tmp/qc"
 		done
 		sw=$(median < "$tmp/sw"); sc=$(median < "$tmp/sc"); qw=$(median < "$tmp/qw"); qc=$(median < "$tmp/qc")
-		read -r sm sr <<< "$(errors "$conv" "$tmp/s.hdr")"
-		read -r qm qr <<< "$(errors "$conv" "$tmp/q.hdr")"
+		sm=0 sr=0 qm=0 qr=0
+		if [ -n "$conv" ]; then
+			read -r sm sr <<< "$(errors "$conv" "$tmp/s.hdr")"
+			read -r qm qr <<< "$(errors "$conv" "$tmp/q.hdr")"
+		fi
 		awk -v n="$name" -v s="$set" -v sw="$sw" -v sc="$sc" -v qw="$qw" -v qc="$qc" -v sm="$sm" -v sr="$sr" \
-			-v qm="$qm" -v qr="$qr" -v ms="$ms" -v mq="$mq" 'BEGIN {
+			-v qm="$qm" -v qr="$qr" -v ms="$ms" -v mq="$mq" -v noerr="${NO_ERRORS:-}" 'BEGIN {
 			wr = qw / sw; cr = qc / (sc > 0 ? sc : 1e-3)
 			am = qm < 0 ? -qm : qm; bm = sm < 0 ? -sm : sm
 			ok = (wr <= 0.4 && cr <= 0.8 && am <= bm + 1 && qr <= 1.1 * sr) ? "met" : "no"
+			if (noerr) ok = (wr <= 0.4 && cr <= 0.8) ? "time met, error not measured" : "no"
 			printf "%-12s %-5s %8.3f %8.3f %6.2f %6.2f %7.2f/%-7.2f %7.2f/%-7.2f %7.1f %7.1f  %s\n",
 				n, s, sw, qw, wr, cr, sm, sr, qm, qr, ms / 1024, mq / 1024, ok }'
 	done
