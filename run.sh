@@ -2,7 +2,7 @@
 # run.sh: the README's two commands. On a fresh Debian 12 machine:
 #   ./run.sh main   installs what is missing, builds, and runs the main job (the Cornell box pipeline)
 #   ./run.sh test   installs what is missing, builds, and runs the test suite
-# Other commands: ./run.sh deps | build | bench | fuzz [seconds]
+# Other commands: ./run.sh deps | build | bench [name...] | fuzz [seconds]
 set -euo pipefail
 cd "$(dirname "$0")"
 top=$PWD
@@ -51,7 +51,15 @@ main)
 	;;
 bench)
 	deps; build
-	for b in "$top"/bench/*.sh; do echo "== $b"; bash "$b" "$top/build/bin"; done
+	# ./run.sh bench [name...]: the named scripts (bench/NAME.sh), else every one (suite.sh at the
+	# suite's 2048 pixels and selective_frontier.sh at 1024 take hours on 2 cores).
+	shift
+	names=("$@")
+	[ ${#names[@]} -eq 0 ] && for b in "$top"/bench/*.sh; do names+=("$(basename "$b" .sh)"); done
+	for n in "${names[@]}"; do
+		[ -f "$top/bench/$n.sh" ] || { echo "run.sh: no bench/$n.sh" >&2; exit 1; }
+		echo "== bench/$n.sh"; bash "$top/bench/$n.sh" "$top/build/bin"
+	done
 	;;
 fuzz)
 	secs=${2:-60}
