@@ -37,8 +37,15 @@ void check_options(Options& o) {
     if (o.recover_in_place && !o.output.empty() && o.output != o.recover)
         usage_error(std::string(kTool) + ": -ro recovers into its own file; do not also give -o");
     const bool selective = o.selective();
-    if (!selective && (o.sel.any_given || !o.sel.quadtree_image.empty() || !o.sel.samples_image.empty()))
-        usage_error(std::string(kTool) + ": the -E* options need a guide (-E file)");
+    if (!selective && (o.sel.any_given || !o.sel.quadtree_image.empty() || !o.sel.samples_image.empty() ||
+                       !o.sel.guide_image.empty()))
+        usage_error(std::string(kTool) + ": the -E* options need a guide (-E file or -Eg step)");
+    if (!o.sel.guide.empty() && o.sel.trace_step > 0)
+        usage_error(std::string(kTool) + ": -E reads the guide and -Eg traces it: give one of them");
+    if (!o.sel.guide_image.empty() && o.sel.trace_step == 0)
+        usage_error(std::string(kTool) + ": -Eo writes the traced guide: it needs -Eg");
+    if (external && o.sel.trace_step > 0)
+        usage_error(std::string(kTool) + ": -Eg traces the guide in the scene: not with -Er or -Ec");
     if (std::string err = rt::check(o.sel.qt); selective && !err.empty())
         usage_error(std::string(kTool) + ": " + err);
     if (!o.rays_out.empty() && !o.colours_in.empty())
@@ -62,7 +69,7 @@ void check_options(Options& o) {
     if (o.tiled() && !o.recover.empty())
         usage_error(std::string(kTool) + ": recovering a tile (-r, -ro with -pr or -pT) is not supported yet; "
                                          "render the tile again");
-    for (const std::string& f : {o.sel.quadtree_image, o.sel.samples_image}) {
+    for (const std::string& f : {o.sel.quadtree_image, o.sel.samples_image, o.sel.guide_image}) {
         if (f.empty()) continue;
         if (file_exists(f))
             usage_error(std::string(kTool) + ": output file \"" + f + "\" exists (qsrpict never overwrites)");

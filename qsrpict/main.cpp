@@ -9,6 +9,7 @@
 #include "qsrpict/stats_line.h"
 #include "rtrace_core/error.h"
 #include "rtrace_core/frame.h"
+#include "rtrace_core/image_file.h"
 #include "rtrace_core/mat_func.h"
 #include "rtrace_core/pattern_mods.h"
 #include "rtrace_core/picture.h"
@@ -19,6 +20,7 @@
 #include "selective/plan_pictures.h"
 #include "selective/sparse_ambient.h"
 #include "selective/stage.h"
+#include "selective/trace_guide.h"
 
 #include <algorithm>
 #include <atomic>
@@ -95,6 +97,26 @@ std::string guide_nonfinite_warning(const Options& o, const qsr::Stage& stage) {
            " non-finite guide pixels (NaN or infinite) read as 0, no edge there";
 }
 
+// -Eg: the guide traced in the scene (selective/trace_guide.h), its rays and time kept for the
+// report; -Eo writes it as the plan reads it.
+std::unique_ptr<qsr::Stage> traced_stage(const Options& o, rt::Renderer& ren, const rt::FrameOptions& fo,
+                                         Times& times) {
+    const Stopwatch sw;
+    qsr::TraceGuideOptions to;
+    to.step = o.sel.trace_step;
+    to.threads = fo.threads;
+    to.seed = fo.seed;
+    qsr::GuideGrid grid;
+    rt::Guide g = qsr::trace_guide(ren, o.pic.view, fo.xres, fo.yres, to, &grid);
+    times.guide_s = sw.seconds();
+    times.guide_cpu = sw.cpu();
+    times.guide_rays = grid.rays;
+    times.guide_primary = grid.primary;
+    if (!o.sel.guide_image.empty())
+        rt::write_image_file(o.sel.guide_image, g.width, g.height, 1, g.v, o.command_line);
+    return std::make_unique<qsr::Stage>(o.sel, std::move(g), fo.xres, fo.yres);
+}
+
 // An interrupted render: the rows written stay, to be recovered (a whole picture's, with -r/-ro).
 int interrupted(PictureOutput& out, int rows_written, int rows, bool whole) {
     std::fprintf(stderr, "%s: interrupted after %d of %d scanlines%s\n", kTool, rows_written, rows,
@@ -117,7 +139,7 @@ int run(int argc, char** argv) {
     const rt::TileRect tile = tile_rect(o, size); // -pr, -pT: the picture written is this tile
     const bool external = o.external(); // another renderer traces (-Er, -Ec): no scene is read
     std::unique_ptr<qsr::Stage> stage;  // the selective stage: reads the guide
-    if (o.selective()) stage = std::make_unique<qsr::Stage>(o.sel, xres, yres);
+    if (o.selective() && o.sel.trace_step == 0) stage = std::make_unique<qsr::Stage>(o.sel, xres, yres);
     if (stage && stage->guide_nonfinite()) warn(o, {guide_nonfinite_warning(o, *stage)});
 
     const rt::Scene scene = read_scenes(o);
@@ -127,6 +149,7 @@ int run(int argc, char** argv) {
 
     rt::FrameOptions fo = frame_options(o, xres, yres);
     fo.region = tile;
+    if (o.sel.trace_step > 0) stage = traced_stage(o, ren, fo, times);
     if (stage) stage->configure(fo);
     rt::FrameRenderer frame(ren, o.pic.view, fo);
     const Stopwatch plan_time;
@@ -191,7 +214,7 @@ int run(int argc, char** argv) {
         qsr::write_plan_pictures(o.sel, *plan, o.command_line);
     }
     times.render_ended();
-    const std::string text = plan ? render_stats(o, ren, *plan, times.wall) : "";
+    const std::string text = plan ? render_stats(o, ren, *plan, times.wall, times.guide_primary) : "";
     if (stats.reserved()) {
         out.close_file();
         stats.fill(o, header, text);

@@ -28,6 +28,9 @@ rt::OptionTable selective_table(qsr::SelectiveOptions& s) {
     {"-Ea", &s.anchors,
      "-Ea %-22d# ambient anchors this many pixels apart for sparse samples (0 = none)\n", "", "",
      nullptr, 0, 4096, "anchor spacing"},
+    {"-Eg", &s.trace_step,
+     "-Eg %-22d# trace the guide in the scene every this many pixels, instead of -E file (0 = off)\n", "",
+     "", nullptr, 1, 1024, "guide step"},
     {"-Ed", &s.refine,
      "-Ed %-22g# split leaves whose samples differ by this, as rpict's -pt does (0 = off)\n", "", "",
      nullptr, 0, HUGE_VAL, "contrast"},
@@ -37,7 +40,7 @@ rt::OptionTable selective_table(qsr::SelectiveOptions& s) {
 std::string selective_defaults(qsr::SelectiveOptions s) {
     char b[128];
     std::snprintf(b, sizeof b,
-                  "-Em %-22s# selective mode with a guide (-E file): quadtree, corners, adaptive or full\n",
+                  "-Em %-22s# selective mode with a guide (-E file or -Eg): quadtree, corners, adaptive or full\n",
                   qsr::mode_name(s.mode));
     return b + rt::table_defaults(selective_table(s));
 }
@@ -112,8 +115,11 @@ Options parse(const std::vector<std::string>& args, bool& done) {
                 if (!v) usage_error("bad thread count \"" + need(1) + "\"");
                 o.threads = static_cast<int>(*v);
                 n = 1;
-            } else if (a == "-E" || a == "-Eq" || a == "-Ep") {
-                (a == "-E" ? o.sel.guide : a == "-Eq" ? o.sel.quadtree_image : o.sel.samples_image) = need(1);
+            } else if (a == "-E" || a == "-Eq" || a == "-Ep" || a == "-Eo") {
+                (a == "-E"    ? o.sel.guide
+                 : a == "-Eq" ? o.sel.quadtree_image
+                 : a == "-Ep" ? o.sel.samples_image
+                              : o.sel.guide_image) = need(1);
                 o.sel.any_given |= a != "-E";
                 n = 1;
             } else if (a == "-Er" || a == "-Ec") {

@@ -31,7 +31,7 @@ struct Options {
     std::vector<std::string> scenes;
     std::string command_line;
 
-    bool selective() const { return !sel.guide.empty(); }
+    bool selective() const { return sel.selective(); }
     // With -Er and -Ec another renderer traces the plan.
     bool external() const { return !rays_out.empty() || !colours_in.empty(); }
     bool tiled() const { return !tile.empty() || grid_index >= 0; }

@@ -117,7 +117,7 @@ void write_rays(const Options& o, const qsr::Plan& plan) {
     qsr::write_plan_pictures(o.sel, plan, o.command_line);
     if (o.report_interval > 0)
         std::fprintf(stderr, "%s: %s plan from %s: %llu rays written%s\n", kTool, qsr::mode_name(plan.mode),
-                     o.sel.guide.c_str(), static_cast<unsigned long long>(plan.samples),
+                     o.sel.guide_name().c_str(), static_cast<unsigned long long>(plan.samples),
                      qsr::rays_need_limit(o.pic.view) ? " (aft clipping: trace them with rtrace -ld)" : "");
 }
 

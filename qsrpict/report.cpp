@@ -63,7 +63,7 @@ void report_start(const Options& o, const rt::Renderer& ren, const rt::FrameOpti
     std::fprintf(stderr, "%s: %s; %dx%d, %d threads\n", kTool, ren.engaged().c_str(), fo.xres, fo.yres, fo.threads);
     if (plan && !corners)
         std::fprintf(stderr, "%s: %s plan from %s: %llu samples, %.2f%% of %llu pixels, %.3f s\n", kTool,
-                     qsr::mode_name(plan->mode), o.sel.guide.c_str(), static_cast<unsigned long long>(planned),
+                     qsr::mode_name(plan->mode), o.sel.guide_name().c_str(), static_cast<unsigned long long>(planned),
                      100.0 * planned / static_cast<double>(npix), static_cast<unsigned long long>(npix), t.plan_s);
     if (plan && o.sel.refine > 0 && !corners)
         std::fprintf(stderr, "%s: -Ed %g: %d passes added %llu samples where neighbours differ: %llu samples, "
@@ -80,6 +80,11 @@ void report_end(const Options& o, const rt::Renderer& ren, const rt::FrameRender
         std::fprintf(stderr, "%s: -ps %d: %llu pixels traced (%.2f%% of pixels), the rest interpolated\n", kTool,
                      fo.ps, static_cast<unsigned long long>(frame.pixels_traced()),
                      100.0 * frame.pixels_traced() / (static_cast<double>(fo.xres) * fo.yres));
+    if (o.sel.trace_step > 0)
+        std::fprintf(stderr, "%s: guide traced every %d pixels: %llu primary rays, %llu rays in all, %.3f s, "
+                     "%.3f s CPU (counted in the start-up and the rays below)\n", kTool, o.sel.trace_step,
+                     static_cast<unsigned long long>(t.guide_primary), static_cast<unsigned long long>(t.guide_rays),
+                     t.guide_s, t.guide_cpu);
     if (ren.ambient().records())
         std::fprintf(stderr, "%s: %s\n", kTool, ren.ambient().report().c_str());
     // Where the time went. Thread time is the render's wall time on every thread; the ambient

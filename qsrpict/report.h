@@ -34,6 +34,8 @@ struct Times {
     Stopwatch run;                 // from the start of the run
     double plan_s = 0;             // the plan and the ambient calculation's set-up
     double refine_s = 0, refine_cpu = 0;
+    double guide_s = 0, guide_cpu = 0; // -Eg: the guide traced (part of the start-up)
+    uint64_t guide_rays = 0, guide_primary = 0;
     Stopwatch render;              // restarted by render_begun()
     double wall = 0, render_s = 0, render_cpu = 0; // set by render_ended()
     void render_begun() { render = Stopwatch(); }

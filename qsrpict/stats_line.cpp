@@ -64,11 +64,17 @@ void StatsLine::fill(const Options& o, const rt::PictureHeader& header, const st
     }
 }
 
-std::string render_stats(const Options& o, const rt::Renderer& ren, const qsr::Plan& plan, double wall) {
+std::string render_stats(const Options& o, const rt::Renderer& ren, const qsr::Plan& plan, double wall,
+                         uint64_t guide_primary) {
     char stats[256] = "";
     if (!o.colours_in.empty())
         std::snprintf(stats, sizeof stats, "%llu samples (%.2f%% of pixels) traced by another renderer (-Ec), %.3f s",
                       static_cast<unsigned long long>(plan.samples), 100.0 * plan.fraction(), wall);
+    else if (o.sel.trace_step > 0)
+        std::snprintf(stats, sizeof stats, "%llu rays, %llu samples (%.2f%% of pixels), %.3f s, guide %llu primary rays",
+                      static_cast<unsigned long long>(ren.stats().rays.load()),
+                      static_cast<unsigned long long>(plan.samples), 100.0 * plan.fraction(), wall,
+                      static_cast<unsigned long long>(guide_primary));
     else
         std::snprintf(stats, sizeof stats, "%llu rays, %llu samples (%.2f%% of pixels), %.3f s",
                       static_cast<unsigned long long>(ren.stats().rays.load()),

@@ -27,7 +27,9 @@ class StatsLine {
     off_t base_ = 0; // where the picture starts in standard output's file
 };
 
-// The line's text: the rays, the samples (traced by another renderer with -Ec) and the time.
-std::string render_stats(const Options& o, const rt::Renderer& ren, const qsr::Plan& plan, double wall);
+// The line's text: the rays (the traced guide's included, its primary rays named apart), the
+// samples (traced by another renderer with -Ec) and the time.
+std::string render_stats(const Options& o, const rt::Renderer& ren, const qsr::Plan& plan, double wall,
+                         uint64_t guide_primary = 0);
 
 } // namespace qsrpict

@@ -14,6 +14,7 @@ add_library(qsr_selective STATIC
   sampling_plan.cpp
   sparse_ambient.cpp
   stage.cpp
-  timed_ambient.cpp)
+  timed_ambient.cpp
+  trace_guide.cpp)
 target_include_directories(qsr_selective PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(qsr_selective PUBLIC rtrace_core ${CMAKE_DL_LIBS})

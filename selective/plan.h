@@ -16,7 +16,9 @@ enum class Mode { Quadtree, Adaptive, Corners, Full };
 const char* mode_name(Mode m);
 
 struct SelectiveOptions {
-    std::string guide;          // -E: empty = not selective (rpict's own plan)
+    std::string guide;          // -E: empty = not selective (rpict's own plan) unless -Eg
+    int trace_step = 0;         // -Eg: the guide traced by the core on this grid (trace_guide.h)
+    std::string guide_image;    // -Eo: the guide traced, as a picture
     Mode mode = Mode::Quadtree; // -Em
     rt::QuadtreeOptions qt;     // -Et -En -Ex (the threshold also drives the adaptive mode)
     int anchors = 16;           // -Ea: ambient anchor spacing in pixels (0 = the cache at every sample)
@@ -24,6 +26,11 @@ struct SelectiveOptions {
     std::string quadtree_image; // -Eq: leaf outlines (Figure 3 of the paper)
     std::string samples_image;  // -Ep: 1 where a ray was traced
     bool any_given = false;     // an -E* option other than -E was given
+    bool selective() const { return !guide.empty() || trace_step > 0; }
+    // What the guide is, for reports and the GUIDE= line: -E's file or "traced -Eg S".
+    std::string guide_name() const {
+        return trace_step > 0 ? "traced -Eg " + std::to_string(trace_step) : guide;
+    }
 };
 
 // What gets traced, in work units of whole rows (rows from the top).

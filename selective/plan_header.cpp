@@ -9,7 +9,7 @@ namespace qsr {
 std::vector<std::string> plan_header_lines(const SelectiveOptions& o, const Plan& plan, bool anchored) {
     std::vector<std::string> lines;
     char b[256];
-    std::string name = o.guide; // one header line, whatever the file is called
+    std::string name = o.guide_name(); // one header line, whatever the file is called
     std::replace(name.begin(), name.end(), '\n', ' ');
     lines.push_back("GUIDE= " + name);
     if (o.mode == Mode::Quadtree) {

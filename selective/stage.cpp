@@ -6,15 +6,25 @@
 #include "selective/sparse_ambient.h"
 
 #include <string>
+#include <utility>
 
 namespace qsr {
 
 Stage::Stage(const SelectiveOptions& o, int xres, int yres) : o_(o), guide_(rt::read_guide(o.guide)) {
+    check_size(xres, yres);
+    if (corners()) corners_ = std::make_unique<CornersFill>(guide_, o_);
+}
+
+Stage::Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres) : o_(o), guide_(std::move(guide)) {
+    check_size(xres, yres);
+    if (corners()) corners_ = std::make_unique<CornersFill>(guide_, o_);
+}
+
+void Stage::check_size(int xres, int yres) const {
     if (guide_.width != xres || guide_.height != yres)
-        throw rt::user_error(o.guide + ": guide is " + std::to_string(guide_.width) + "x" +
+        throw rt::user_error(o_.guide_name() + ": guide is " + std::to_string(guide_.width) + "x" +
                              std::to_string(guide_.height) + ", picture is " + std::to_string(xres) + "x" +
                              std::to_string(yres));
-    if (corners()) corners_ = std::make_unique<CornersFill>(guide_, o_);
 }
 
 void Stage::configure(rt::FrameOptions& fo) const {

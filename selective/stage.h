@@ -20,6 +20,8 @@ class Stage {
     // Reads the guide, which must have the picture's size, pixel for pixel (no resampling behind
     // the user's back): a user error naming it otherwise.
     Stage(const SelectiveOptions& o, int xres, int yres);
+    // A guide made by the caller (the traced guide, -Eg: trace_guide.h), checked the same way.
+    Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres);
 
     const SelectiveOptions& options() const { return o_; }
     // Guide values that were NaN or infinite, read as 0 (no edge): the tool warns of them.
@@ -54,6 +56,7 @@ class Stage {
     rt::Guide guide_;
     Plan plan_;
     std::unique_ptr<CornersFill> corners_;
+    void check_size(int xres, int yres) const;
     double pj_ = 0;
     uint64_t seed_ = 0;
     PlanProgress progress_;

@@ -92,7 +92,7 @@ expect 1 'qsrpict: fatal - guide.png: guide is 100x100, picture is 512x512' $q -
 [ "$(cat existing.hdr)" = keep ] && [ ! -e new.hdr ] && [ ! -e newtree.png ] && ok "guide size error: nothing overwritten or made" || bad "guide size error touched files"
 expect 1 'qsrpict: fatal - output file "existing.hdr" exists (qsrpict never overwrites)' $q $V -E zero.pgm -o existing.hdr cornell.rad
 expect 1 'qsrpict: fatal - output file "tree.png" exists (qsrpict never overwrites)' $q $V -E zero.pgm -Eq tree.png cornell.rad
-expect 1 'qsrpict: fatal - the -E* options need a guide (-E file)' $q $V -Et 0.3 cornell.rad
+expect 1 'qsrpict: fatal - the -E* options need a guide (-E file or -Eg step)' $q $V -Et 0.3 cornell.rad
 expect 1 'qsrpict: fatal - maximum leaf size 12 is not a power of two' $q $V -E zero.pgm -Ex 12 cornell.rad
 expect 1 'qsrpict: fatal - maximum leaf size 4 is smaller than the minimum 8' $q $V -E zero.pgm -En 8 -Ex 4 cornell.rad
 expect 1 'qsrpict: fatal - bad mode "tree" for option -Em (quadtree, corners, adaptive or full)' $q $V -E zero.pgm -Em tree cornell.rad

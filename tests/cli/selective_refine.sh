@@ -53,6 +53,6 @@ err 'qsrpict: fatal - bad contrast "-1" for option -Ed' "$q" $V -E zero.pgm -Ed 
 err 'qsrpict: fatal - bad contrast "x" for option -Ed' "$q" $V -E zero.pgm -Ed x cornell.rad
 err 'qsrpict: fatal - -Ed refines quadtree leaves: it needs -Em quadtree or -Em corners' "$q" $V -E zero.pgm -Em adaptive -Ed 0.1 cornell.rad
 err 'qsrpict: fatal - -Ed refines the plan by the traced values: not with -Er or -Ec' "$q" $V -E zero.pgm -Ed 0.1 -Er rays.txt cornell.rad
-err 'qsrpict: fatal - the -E* options need a guide (-E file)' "$q" $V -Ed 0.1 cornell.rad
+err 'qsrpict: fatal - the -E* options need a guide (-E file or -Eg step)' "$q" $V -Ed 0.1 cornell.rad
 [ ! -e rays.txt ] && ok "no rays file made" || bad "rays file made by a failed run"
 exit $fail

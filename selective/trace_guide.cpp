@@ -1,0 +1,209 @@
+// trace_guide.cpp: the traced guide (see trace_guide.h): a grid of primary rays and the cells
+// whose corners disagree.
+#include "selective/trace_guide.h"
+
+#include "rtrace_core/geometry.h"
+#include "rtrace_core/rng.h"
+#include "rtrace_core/threads.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+namespace qsr {
+namespace {
+
+// The sample of one grid point: the ray through the pixel's centre (no -pj jitter: the guide is
+// a map of the scene, not a picture) with the pixel's own random stream.
+GuideSample trace_point(const rt::Renderer& ren, const rt::View& view, int xres, int yres, int x, int row,
+                        const TraceGuideOptions& o) {
+    GuideSample s;
+    s.t = rt::kHuge;
+    const int y = yres - 1 - row; // the view counts rows from the bottom
+    const uint64_t seed = rt::pixel_seed(x, y, o.seed);
+    rt::Rng rng(seed);
+    const double tmax = view.ray((x + 0.5) / xres, (y + 0.5) / yres, s.org, s.dir);
+    if (tmax < -rt::kFtiny) return s; // outside a fisheye's circle: black, as the picture has it
+    rt::Ray r = ren.primary(s.org, s.dir, tmax, &rng);
+    ren.stats().primary_rays.fetch_add(1, std::memory_order_relaxed);
+    ren.trace(r);
+    for (int c = 0; c < 3; ++c) {
+        const double v = r.col[c];
+        s.rgb[c] = std::isfinite(v) && v > 0 ? static_cast<float>(v) : 0.0f;
+    }
+    if (r.t < rt::kHuge && r.hit.surf >= 0) {
+        const rt::Material* m = rt::hit_material(ren.scene(), r.hit);
+        s.surf = r.hit.surf;
+        s.mat = m ? m->index : -1;
+        s.traced = m && needs_tracing(*m, o.glossy_spec);
+        s.t = r.t;
+        s.point = s.org + s.dir * r.t;
+        s.normal = r.hit.normal;
+    }
+    return s;
+}
+
+// Whether a's and b's hits lie on one continuous surface: each off the other's tangent plane by
+// at most depth_tol of the nearer distance, plus the bend their normals allow (a curved surface
+// leaves its tangent plane by about chord x sin(turn)). Measured across the planes, a plane seen
+// at a grazing angle is no step however far apart its corners' distances are.
+bool continuous(const GuideSample& a, const GuideSample& b, double depth_tol) {
+    const rt::Vec3 chord = b.point - a.point;
+    const double bend = std::sqrt(rt::dot(chord, chord)) * rt::length(rt::cross(a.normal, b.normal));
+    const double allowed = depth_tol * std::min(a.t, b.t) + bend;
+    return std::min(std::fabs(rt::dot(chord, a.normal)), std::fabs(rt::dot(chord, b.normal))) <= allowed;
+}
+
+// Radiance's bright(): the luminance weights of its RGB primaries.
+double luminance(const float* c) { return 0.265 * c[0] + 0.670 * c[1] + 0.065 * c[2]; }
+
+} // namespace
+
+std::vector<int> grid_lines(int length, int step) {
+    std::vector<int> v;
+    if (length <= 0) return v;
+    step = std::max(step, 1);
+    for (int x = 0; x < length - 1; x += step) v.push_back(x);
+    v.push_back(length - 1);
+    return v;
+}
+
+bool needs_tracing(const rt::Material& m, double glossy_spec) {
+    switch (m.type) {
+    case rt::MatType::Mirror:
+    case rt::MatType::Glass:
+    case rt::MatType::Dielectric:
+    case rt::MatType::Interface:
+        return true;
+    case rt::MatType::Plastic:
+    case rt::MatType::Metal:
+    case rt::MatType::Trans: {
+        // A smooth specular surface mirrors the scene (its reflection is a picture of its own);
+        // a rough one whose specular part is large shows highlights and -ss noise.
+        const bool smooth = m.rough <= 0.02;
+        const bool mirrors = smooth && (m.spec > 0.01 || (m.type == rt::MatType::Trans && m.tspec > 0.01));
+        return mirrors || m.spec >= glossy_spec;
+    }
+    default:
+        return false;
+    }
+}
+
+GuideGrid trace_guide_grid(const rt::Renderer& ren, const rt::View& view, int xres, int yres,
+                           const TraceGuideOptions& o) {
+    GuideGrid g;
+    g.width = xres, g.height = yres;
+    g.xs = grid_lines(xres, o.step);
+    g.ys = grid_lines(yres, o.step);
+    const size_t nx = g.xs.size(), ny = g.ys.size();
+    g.s.resize(nx * ny);
+    const uint64_t rays0 = ren.stats().rays.load(), primary0 = ren.stats().primary_rays.load();
+    std::atomic<size_t> next{0};
+    rt::run_threads(std::max(1, o.threads), [&] {
+        for (size_t j; (j = next.fetch_add(1)) < ny;)
+            for (size_t i = 0; i < nx; ++i)
+                g.s[j * nx + i] = trace_point(ren, view, xres, yres, g.xs[i], g.ys[j], o);
+    });
+    g.rays = ren.stats().rays.load() - rays0;
+    g.primary = ren.stats().primary_rays.load() - primary0;
+    return g;
+}
+
+bool one_surface(const GuideSample& a, const GuideSample& b, const TraceGuideOptions& o) {
+    if (a.traced || b.traced) return false;
+    if (a.surf != b.surf || a.mat != b.mat) return false; // another surface, or hit against miss
+    if (a.surf < 0) return true;                           // both left the scene
+    return rt::dot(a.normal, b.normal) >= std::cos(o.crease_deg * M_PI / 180) && continuous(a, b, o.depth_tol);
+}
+
+namespace {
+
+// How badly the straight line between grid points p and q (next to each other along a row or a
+// column) stands for the light between them, relative to its level: the step p -> q against the
+// steps just before p and just after q on the same surface. A ramp (a soft shadow's, the fall of
+// light) steps evenly and is interpolated well; a sharp shadow edge, a highlight or a change of
+// slope inside the cell steps unlike both its neighbours. Without a neighbour on the same surface
+// the step itself counts, as rpict's -pt compares its corners.
+double side_break(const GuideGrid& g, long i0, long j0, long i1, long j1, double c, const TraceGuideOptions& o) {
+    const long nx = static_cast<long>(g.xs.size()), ny = static_cast<long>(g.ys.size());
+    const GuideSample &p = g.at(i0, j0), &q = g.at(i1, j1);
+    auto inside = [&](long i, long j) { return i >= 0 && i < nx && j >= 0 && j < ny; };
+    const long pi = 2 * i0 - i1, pj = 2 * j0 - j1, qi = 2 * i1 - i0, qj = 2 * j1 - j0;
+    const GuideSample* before = inside(pi, pj) && one_surface(g.at(pi, pj), p, o) ? &g.at(pi, pj) : nullptr;
+    const GuideSample* after = inside(qi, qj) && one_surface(q, g.at(qi, qj), o) ? &g.at(qi, qj) : nullptr;
+    double worst = 0;
+    for (int k = 0; k < 3; ++k) {
+        const double d = q.rgb[k] - p.rgb[k];
+        double dev = std::fabs(d);
+        if (before && after)
+            dev = std::min(std::fabs(d - (p.rgb[k] - before->rgb[k])), std::fabs(d - (after->rgb[k] - q.rgb[k])));
+        else if (before)
+            dev = std::fabs(d - (p.rgb[k] - before->rgb[k]));
+        else if (after)
+            dev = std::fabs(d - (after->rgb[k] - q.rgb[k]));
+        worst = std::max(worst, dev / (0.5 * (p.rgb[k] + q.rgb[k]) + c));
+    }
+    return worst;
+}
+
+// A cell's edge strength: 1 where its corners are not on one surface, else its sides' breaks.
+float cell_strength(const GuideGrid& g, size_t i, size_t j, size_t i1, size_t j1, double c,
+                    const TraceGuideOptions& o) {
+    const GuideSample* k[4] = {&g.at(i, j), &g.at(i1, j), &g.at(i, j1), &g.at(i1, j1)};
+    for (int p = 0; p < 4; ++p)
+        for (int q = p + 1; q < 4; ++q)
+            if (!one_surface(*k[p], *k[q], o)) return 1.0f;
+    const long a = static_cast<long>(i), b = static_cast<long>(j), a1 = static_cast<long>(i1),
+               b1 = static_cast<long>(j1);
+    double e = 0;
+    if (a1 > a) e = std::max({e, side_break(g, a, b, a1, b, c, o), side_break(g, a, b1, a1, b1, c, o)});
+    if (b1 > b) e = std::max({e, side_break(g, a, b, a, b1, c, o), side_break(g, a1, b, a1, b1, c, o)});
+    return e < o.min_step ? 0.0f : static_cast<float>(std::min(e, 1.0));
+}
+
+} // namespace
+
+rt::Guide guide_from_grid(const GuideGrid& g, const TraceGuideOptions& o) {
+    rt::Guide out;
+    out.width = g.width, out.height = g.height;
+    out.v.assign(static_cast<size_t>(g.width) * g.height, 0.0f);
+    if (g.s.empty()) return out;
+    // c: a tenth of the mean luminance, as snapshot's ln(L + c): steps count relative to the
+    // light where the picture is bright, and the fall of light toward black is no edge.
+    double sum = 0;
+    for (const GuideSample& s : g.s) sum += luminance(s.rgb);
+    const double c = std::max(0.1 * sum / static_cast<double>(g.s.size()), 1e-30);
+    const size_t nx = g.xs.size(), ny = g.ys.size();
+    // A single grid line (a picture one pixel wide or high) makes cells of that line alone.
+    for (size_t j = 0; j + 1 < std::max<size_t>(ny, 2); ++j) {
+        const size_t j1 = std::min(j + 1, ny - 1);
+        for (size_t i = 0; i + 1 < std::max<size_t>(nx, 2); ++i) {
+            const size_t i1 = std::min(i + 1, nx - 1);
+            const float e = cell_strength(g, i, j, i1, j1, c, o);
+            if (e <= 0) continue;
+            for (int r = g.ys[j]; r <= g.ys[j1]; ++r) {
+                float* row = &out.v[static_cast<size_t>(r) * g.width];
+                for (int x = g.xs[i]; x <= g.xs[i1]; ++x) row[x] = std::max(row[x], e);
+            }
+        }
+    }
+    return out;
+}
+
+rt::Guide trace_guide(rt::Renderer& ren, const rt::View& view, int xres, int yres, const TraceGuideOptions& o,
+                      GuideGrid* grid_out) {
+    // The ambient calculation set aside (-av alone, as at -ab 0) and made anew afterwards: the
+    // guide's rays make no records and read none, so the render's cache is the one it would be.
+    const bool swap = ren.options().ab > 0;
+    if (swap) ren.set_ambient(std::make_unique<rt::Ambient>(ren));
+    GuideGrid g = trace_guide_grid(ren, view, xres, yres, o);
+    if (swap) {
+        ren.set_ambient(nullptr); // the cache's file closed before it is opened again
+        ren.set_ambient(rt::make_ambient(ren));
+    }
+    rt::Guide guide = guide_from_grid(g, o);
+    if (grid_out) *grid_out = std::move(g);
+    return guide;
+}
+
+} // namespace qsr
