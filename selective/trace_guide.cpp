@@ -13,6 +13,32 @@
 namespace qsr {
 namespace {
 
+// Mirrors and glass panes show what lies in (mirror) or behind (glass, passed straight through,
+// as a thin pane does) them, up to this many deep.
+constexpr int kThrough = 4;
+
+// What a mirror or glass pane shows at the hit: the surface its ray meets next (seen_surf,
+// seen_mat, seen_normal; -1 where it leaves the scene). Cast without shading, counted as rays.
+void look_through(const rt::Renderer& ren, const rt::Hit& first, const rt::Material& first_mat, GuideSample& s) {
+    rt::Vec3 org = s.point, dir = s.dir, n = first.normal;
+    int skip = first.surf;
+    const rt::Material* m = &first_mat;
+    for (int k = 0; k < kThrough && m && (m->type == rt::MatType::Mirror || m->type == rt::MatType::Glass); ++k) {
+        if (m->type == rt::MatType::Mirror) dir = dir - n * (2 * rt::dot(dir, n));
+        rt::Hit h;
+        ren.stats().rays.fetch_add(1, std::memory_order_relaxed);
+        if (!ren.bvh().intersect(org, dir, 0.0, skip, h)) {
+            s.seen_surf = s.seen_mat = -1;
+            return;
+        }
+        m = rt::hit_material(ren.scene(), h);
+        s.seen_surf = h.surf;
+        s.seen_mat = m ? m->index : -1;
+        s.seen_normal = h.normal;
+        org = org + dir * h.t, n = h.normal, skip = h.surf;
+    }
+}
+
 // The sample of one grid point: the ray through the pixel's centre (no -pj jitter: the guide is
 // a map of the scene, not a picture) with the pixel's own random stream.
 GuideSample trace_point(const rt::Renderer& ren, const rt::View& view, int xres, int yres, int x, int row,
@@ -33,12 +59,13 @@ GuideSample trace_point(const rt::Renderer& ren, const rt::View& view, int xres,
     }
     if (r.t < rt::kHuge && r.hit.surf >= 0) {
         const rt::Material* m = rt::hit_material(ren.scene(), r.hit);
-        s.surf = r.hit.surf;
-        s.mat = m ? m->index : -1;
+        s.surf = s.seen_surf = r.hit.surf;
+        s.mat = s.seen_mat = m ? m->index : -1;
         s.traced = m && needs_tracing(*m, o.glossy_spec);
         s.t = r.t;
         s.point = s.org + s.dir * r.t;
-        s.normal = r.hit.normal;
+        s.normal = s.seen_normal = r.hit.normal;
+        if (m) look_through(ren, r.hit, *m, s);
     }
     return s;
 }
@@ -70,8 +97,6 @@ std::vector<int> grid_lines(int length, int step) {
 
 bool needs_tracing(const rt::Material& m, double glossy_spec) {
     switch (m.type) {
-    case rt::MatType::Mirror:
-    case rt::MatType::Glass:
     case rt::MatType::Dielectric:
     case rt::MatType::Interface:
         return true;
@@ -112,8 +137,11 @@ GuideGrid trace_guide_grid(const rt::Renderer& ren, const rt::View& view, int xr
 bool one_surface(const GuideSample& a, const GuideSample& b, const TraceGuideOptions& o) {
     if (a.traced || b.traced) return false;
     if (a.surf != b.surf || a.mat != b.mat) return false; // another surface, or hit against miss
-    if (a.surf < 0) return true;                           // both left the scene
-    return rt::dot(a.normal, b.normal) >= std::cos(o.crease_deg * M_PI / 180) && continuous(a, b, o.depth_tol);
+    if (a.seen_surf != b.seen_surf || a.seen_mat != b.seen_mat) return false; // in a mirror, through glass
+    if (a.surf < 0) return true;                                                // both left the scene
+    const double crease = std::cos(o.crease_deg * M_PI / 180);
+    return rt::dot(a.normal, b.normal) >= crease && rt::dot(a.seen_normal, b.seen_normal) >= crease &&
+           continuous(a, b, o.depth_tol);
 }
 
 namespace {
@@ -181,9 +209,13 @@ rt::Guide guide_from_grid(const GuideGrid& g, const TraceGuideOptions& o) {
             const size_t i1 = std::min(i + 1, nx - 1);
             const float e = cell_strength(g, i, j, i1, j1, c, o);
             if (e <= 0) continue;
-            for (int r = g.ys[j]; r <= g.ys[j1]; ++r) {
+            // The cell's pixels up to its right and lower corners, which are the next cells'
+            // (but for the last column and row): a mark reaches no cell beside it, which a
+            // plan that splits every cell holding an edge, its corners included, would split.
+            const int x1 = i1 + 1 == nx ? g.xs[i1] : g.xs[i1] - 1, r1 = j1 + 1 == ny ? g.ys[j1] : g.ys[j1] - 1;
+            for (int r = g.ys[j]; r <= r1; ++r) {
                 float* row = &out.v[static_cast<size_t>(r) * g.width];
-                for (int x = g.xs[i]; x <= g.xs[i1]; ++x) row[x] = std::max(row[x], e);
+                for (int x = g.xs[i]; x <= x1; ++x) row[x] = std::max(row[x], e);
             }
         }
     }

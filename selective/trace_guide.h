@@ -26,6 +26,10 @@ struct TraceGuideOptions {
 struct GuideSample {
     int surf = -1;      // Hit::surf (-1: left the scene)
     int mat = -1;       // Material::index of the material shading the hit (-1: none)
+    // What the hit shows: itself, or in a mirror or through glass the surface met next
+    // (trace_guide_grid), whose normal the crease test compares too.
+    int seen_surf = -1, seen_mat = -1;
+    rt::Vec3 seen_normal;
     bool traced = false; // a material that needs tracing (needs_tracing)
     rt::Vec3 org, dir;   // the ray
     rt::Vec3 point, normal;
@@ -47,29 +51,30 @@ struct GuideGrid {
 std::vector<int> grid_lines(int length, int step);
 
 // Whether a surface of this material is traced wherever it shows: its look comes from specular
-// rays (mirror, glass, dielectric, interface; plastic, metal and trans that are smooth and
+// rays that bend or scatter (dielectric, interface; plastic, metal and trans that are smooth and
 // specular, or specular by at least glossy_spec), which no interpolation between corners keeps.
+// Mirrors and glass panes are not: the guide looks into them (GuideSample::seen_surf), and their
+// cells are edges where what they show changes.
 bool needs_tracing(const rt::Material& m, double glossy_spec);
 
 // Traces the grid's rays with the renderer as it is (its ambient calculation included: call
-// it through trace_guide for the -ab 0 guide). Rows of the grid run on o.threads threads; the
+// it through trace_guide for the -ab 0 guide), and looks into mirrors and through glass. Rows of the grid run on o.threads threads; the
 // result does not depend on their number.
 GuideGrid trace_guide_grid(const rt::Renderer& ren, const rt::View& view, int xres, int yres,
                            const TraceGuideOptions& o);
 
 // Whether two corners lie on one continuous surface that needs no tracing: not where they differ
-// in what they hit (surface, material, hit or miss), in normal by more than crease_deg, or in
+// in what they hit or show (surface, material, hit or miss), in normal by more than crease_deg, or in
 // depth (each off the other's tangent plane by more than depth_tol of the distance plus the bend
 // their normals allow), nor where either needs tracing.
 bool one_surface(const GuideSample& a, const GuideSample& b, const TraceGuideOptions& o);
 
-// The full-resolution guide, cell by cell (a cell: four neighbouring grid points, and the closed
-// ranges of columns and rows between them): 1 where its corners are not on one surface; else how
+// The full-resolution guide, cell by cell (a cell: four neighbouring grid points; its pixels: the
+// columns and rows from its top left corner up to the next cell's, the last ones included): 1 where its corners are not on one surface; else how
 // much the light along its sides breaks from the straight line, relative to its level (a step
 // against the steps of the cells beside it, per channel; c, a tenth of the grid's mean
 // luminance, lifts the dark end): 0.1 is a step of about 10%, as snapshot's -Et 0 values and
-// rpict's -pt read; at most 1, and 0 below min_step. A pixel on the side of several cells takes
-// the largest; pixels of cells whose corners agree get 0.
+// rpict's -pt read; at most 1, and 0 below min_step; pixels of cells whose corners agree get 0.
 rt::Guide guide_from_grid(const GuideGrid& g, const TraceGuideOptions& o);
 
 // The -ab 0 guide: the renderer's ambient calculation is set aside for -av alone while the grid

@@ -1,5 +1,5 @@
 // trace_guide_test.cpp: the traced guide (qsrpict -Eg) on analytic scenes: edges exactly where
-// two materials meet, where a sphere's outline crosses the grid and over a mirror; flat regions
+// two materials meet, where a sphere's outline crosses the grid, in a mirror and through glass; flat regions
 // 0; the corner test's depth (slope allowed) and the light's breaks; threads; the ambient set aside.
 #include "render_setup.h"
 #include "rtrace_core/error.h"
@@ -38,7 +38,8 @@ rt::RenderOptions ambient_lit() {
     return ro;
 }
 
-// The guide of grid cells marked where `edge(xa, ra, xb, rb)` says, with value 1.
+// The guide of grid cells marked where `edge(xa, ra, xb, rb)` says, with value 1: a cell's
+// pixels run up to the next cell's first column and row (the last cell's to the picture's end).
 template <class F> rt::Guide expected(int w, int h, int step, F edge) {
     rt::Guide g;
     g.width = w, g.height = h;
@@ -46,9 +47,11 @@ template <class F> rt::Guide expected(int w, int h, int step, F edge) {
     const std::vector<int> xs = qsr::grid_lines(w, step), ys = qsr::grid_lines(h, step);
     for (size_t j = 0; j + 1 < ys.size(); ++j)
         for (size_t i = 0; i + 1 < xs.size(); ++i)
-            if (edge(xs[i], ys[j], xs[i + 1], ys[j + 1]))
-                for (int r = ys[j]; r <= ys[j + 1]; ++r)
-                    for (int x = xs[i]; x <= xs[i + 1]; ++x) g.v[static_cast<size_t>(r) * w + x] = 1.0f;
+            if (edge(xs[i], ys[j], xs[i + 1], ys[j + 1])) {
+                const int x1 = i + 2 == xs.size() ? w - 1 : xs[i + 1] - 1, r1 = j + 2 == ys.size() ? h - 1 : ys[j + 1] - 1;
+                for (int r = ys[j]; r <= r1; ++r)
+                    for (int x = xs[i]; x <= x1; ++x) g.v[static_cast<size_t>(r) * w + x] = 1.0f;
+            }
     return g;
 }
 
@@ -67,10 +70,26 @@ const char* const kBall = "void plastic grey 0 0 5 .5 .5 .5 0 0\n"
                           "grey sphere ball 0 0 4 0 40 0 24.3\n"
                           "grey polygon wall 0 0 12 -80 70 -80 80 70 -80 80 70 80 -80 70 80\n";
 
+// A mirror in a wall, reflecting a quad behind the view that covers x < 0 (the view's rays start
+// in the plane y = 0 and never meet it themselves).
 const char* const kMirror = "void plastic grey 0 0 5 .5 .5 .5 0 0\n"
                             "void mirror glass_mirror 0 0 3 .9 .9 .9\n"
                             "grey polygon wall 0 0 12 -40 20 -40 40 20 -40 40 20 40 -40 20 40\n"
-                            "glass_mirror polygon m 0 0 12 -6.1 19 -6.1 6.1 19 -6.1 6.1 19 6.1 -6.1 19 6.1\n";
+                            "glass_mirror polygon m 0 0 12 -6.1 19 -6.1 6.1 19 -6.1 6.1 19 6.1 -6.1 19 6.1\n"
+                            "grey polygon behind 0 0 12 -40 -5 -40 0 -5 -40 0 -5 40 -40 -5 40\n";
+
+// The two quads seen through a glass pane over the middle of the picture.
+const std::string kPane = std::string(kQuads) + "void glass clear 0 0 3 .96 .96 .96\n"
+                                                "clear polygon pane 0 0 12 -6.1 5 -6.1 6.1 5 -6.1 6.1 5 6.1 -6.1 5 6.1\n";
+
+// Columns and rows 10..21 see world -6.1..6.1 (the mirror, the pane).
+bool in_middle(int x, int r) { return x >= 10 && x <= 21 && r >= 10 && r <= 21; }
+bool some_in_middle(int xa, int ra, int xb, int rb) {
+    return in_middle(xa, ra) || in_middle(xb, ra) || in_middle(xa, rb) || in_middle(xb, rb);
+}
+bool all_in_middle(int xa, int ra, int xb, int rb) {
+    return in_middle(xa, ra) && in_middle(xb, ra) && in_middle(xa, rb) && in_middle(xb, rb);
+}
 
 } // namespace
 
@@ -88,7 +107,7 @@ TEST_CASE("two materials meeting at a column: the cells across it, and nothing e
         o.step = step;
         qsr::GuideGrid grid;
         const rt::Guide g = qsr::trace_guide(*f.ren, f.view, 32, 32, o, &grid);
-        // The seam at x = 0 lies between columns 15 and 16: the cells from 16 - step to 16.
+        // The seam at x = 0 lies between columns 15 and 16: the cells from 16 - step to 15.
         const rt::Guide want = expected(32, 32, step, [&](int xa, int, int xb, int) { return xa < 16 && xb >= 16; });
         REQUIRE(differing(g, want) == 0);
         REQUIRE(grid.primary == grid.xs.size() * grid.ys.size());
@@ -130,19 +149,34 @@ TEST_CASE("a sphere in front of a wall: the cells its outline crosses", "[trace_
     }
 }
 
-TEST_CASE("a mirror is marked wherever it shows, a flat diffuse wall nowhere", "[trace_guide]") {
-    Flat f(kMirror, 32, 32, ambient_lit());
+TEST_CASE("a mirror and a glass pane: their outlines and where what they show changes", "[trace_guide]") {
     qsr::TraceGuideOptions o;
     o.step = 4;
-    const rt::Guide g = qsr::trace_guide(*f.ren, f.view, 32, 32, o);
-    // The mirror covers world -6.1..6.1: columns and rows 10..21. Every cell with a corner on it.
-    auto on_mirror = [](int x, int r) { return x >= 10 && x <= 21 && r >= 10 && r <= 21; };
-    const rt::Guide want = expected(32, 32, 4, [&](int xa, int ra, int xb, int rb) {
-        return on_mirror(xa, ra) || on_mirror(xb, ra) || on_mirror(xa, rb) || on_mirror(xb, rb);
-    });
-    REQUIRE(differing(g, want) == 0);
-    REQUIRE(g.at(16, 16) == 1.0f); // a cell all on the mirror: one surface, one radiance
-    REQUIRE(g.at(2, 2) == 0.0f);
+    SECTION("a mirror") {
+        Flat f(kMirror, 32, 32, ambient_lit());
+        qsr::GuideGrid grid;
+        const rt::Guide g = qsr::trace_guide(*f.ren, f.view, 32, 32, o, &grid);
+        // Its outline, and inside it the cells across x = 0, where the quad it reflects ends.
+        const rt::Guide want = expected(32, 32, 4, [&](int xa, int ra, int xb, int rb) {
+            const bool all = all_in_middle(xa, ra, xb, rb);
+            return (some_in_middle(xa, ra, xb, rb) && !all) || (all && xa < 16 && xb >= 16);
+        });
+        REQUIRE(differing(g, want) == 0);
+        REQUIRE(g.at(17, 17) == 0.0f); // a cell inside it, right of the seam: nothing seen in it
+        REQUIRE(g.at(13, 17) == 1.0f); // the seam
+        // A look into the mirror is a ray of its own: one for each of its 9 grid points.
+        REQUIRE(grid.rays >= grid.primary + 9);
+    }
+    SECTION("a glass pane") {
+        Flat f(kPane, 32, 32, ambient_lit());
+        const rt::Guide g = qsr::trace_guide(*f.ren, f.view, 32, 32, o);
+        // The seam of the quads behind, through the pane and beside it, and the pane's outline.
+        const rt::Guide want = expected(32, 32, 4, [&](int xa, int ra, int xb, int rb) {
+            return (xa < 16 && xb >= 16) || (some_in_middle(xa, ra, xb, rb) && !all_in_middle(xa, ra, xb, rb));
+        });
+        REQUIRE(differing(g, want) == 0);
+        REQUIRE(g.at(17, 17) == 0.0f);
+    }
 }
 
 TEST_CASE("materials that need tracing", "[trace_guide]") {
@@ -167,8 +201,8 @@ TEST_CASE("materials that need tracing", "[trace_guide]") {
     REQUIRE(traced("gloss"));       // smooth: a mirror image in it
     REQUIRE(traced("chrome"));
     REQUIRE(traced("brushed"));
-    REQUIRE(traced("m"));
-    REQUIRE(traced("g"));
+    REQUIRE_FALSE(traced("m")); // looked into instead
+    REQUIRE_FALSE(traced("g"));
     REQUIRE(traced("d"));
     REQUIRE_FALSE(traced("l"));
 }
@@ -183,6 +217,7 @@ TEST_CASE("one surface: depth off the tangent plane with slope allowed, creases"
         s.t = (1 - z_plane) * std::sqrt(x * x + 1);
         s.point = s.org + s.dir * s.t;
         s.normal = rt::Vec3(0, 0, 1);
+        s.seen_surf = s.surf, s.seen_mat = s.mat, s.seen_normal = s.normal;
         return s;
     };
     // z = 0 seen at a grazing angle: 20% apart in distance, on one plane.
@@ -209,6 +244,8 @@ TEST_CASE("one surface: depth off the tangent plane with slope allowed, creases"
     REQUIRE(qsr::one_surface(e, e, o));
     e = a, e.traced = true;
     REQUIRE_FALSE(qsr::one_surface(a, e, o));
+    e = a, e.seen_surf = 5; // one mirror, showing another surface
+    REQUIRE_FALSE(qsr::one_surface(a, e, o));
 }
 
 TEST_CASE("the light's breaks: a ramp is no edge, a step and a peak are, in their cells only", "[trace_guide]") {
@@ -227,6 +264,7 @@ TEST_CASE("the light's breaks: a ramp is no edge, a step and a peak are, in thei
                 s.t = 10;
                 s.point = rt::Vec3(g.xs[i], g.ys[j], 0);
                 s.normal = rt::Vec3(0, 0, 1);
+                s.seen_surf = s.surf, s.seen_mat = s.mat, s.seen_normal = s.normal;
                 s.rgb[0] = s.rgb[1] = s.rgb[2] = light[i];
                 g.s.push_back(s);
             }
@@ -250,13 +288,13 @@ TEST_CASE("the light's breaks: a ramp is no edge, a step and a peak are, in thei
         const std::vector<float> light{1, 1, 1, 1, 1, 1.5f, 1.5f, 1.5f, 1.5f};
         const rt::Guide g = qsr::guide_from_grid(grid(light), o);
         for (int x = 0; x < 33; ++x)
-            REQUIRE(value_at(g, x) == (x >= 16 && x <= 20 ? Approx(0.5 / (1.25 + mean_c(light))) : Approx(0)));
+            REQUIRE(value_at(g, x) == (x >= 16 && x < 20 ? Approx(0.5 / (1.25 + mean_c(light))) : Approx(0)));
     }
     SECTION("a peak at column 16: the cells on each side") {
         const std::vector<float> light{1, 1, 1, 1, 2, 1, 1, 1, 1};
         const rt::Guide g = qsr::guide_from_grid(grid(light), o);
         for (int x = 0; x < 33; ++x)
-            REQUIRE(value_at(g, x) == (x >= 12 && x <= 20 ? Approx(1 / (1.5 + mean_c(light))) : Approx(0)));
+            REQUIRE(value_at(g, x) == (x >= 12 && x < 20 ? Approx(1 / (1.5 + mean_c(light))) : Approx(0)));
     }
 }
 
