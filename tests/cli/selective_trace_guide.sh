@@ -3,7 +3,7 @@
 # with -Em corners on the Cornell box 128x128: an error against the full render close to the
 # snapshot-guided one at the same settings, with fewer samples than -ps 1; the guide's rays
 # reported apart and counted in the totals; -Eo writes the guide, the same at -ab 1 as at -ab 0
-# and for every thread count; bad uses refused in one line, nothing replaced.
+# and for every thread count; recovery; bad uses refused in one line, nothing replaced.
 set -u
 . "$(dirname "$0")/lib/qsrpict_test.sh"
 V="-vf cornell.vf -x 128 -y 128 -pj 0 -w-"
@@ -13,8 +13,8 @@ npix=16384
 "$q" $V -ps 1 cornell.rad > ref.hdr
 "$q" $V -Eg 4 $S -Eo g.pgm -Ep s.pgm -Eq t.pgm -t 100 -o g.hdr cornell.rad 2> g.log || bad "qsrpict -Eg 4"
 n=$(hval g.hdr RENDER_STATS | awk '{print $3}')
-# At 128 pixels the box is mostly edges (rpict's own -ps 4 -pt 0.05 traces 70%): measured 14706
-# samples, 16146 primary rays with the guide's.
+# At 128 pixels the box is mostly edges (rpict's own -ps 4 -pt 0.05 traces 70%): measured 14071
+# samples, 15502 primary rays with the guide's.
 [ -n "$n" ] && [ "$n" -lt $((npix * 92 / 100)) ] && ok "-Eg 4 corners: $n samples of $npix" || bad "samples: $n"
 hval g.hdr GUIDE | grep -qx "traced -Eg 4" && ok "GUIDE= traced -Eg 4" || bad "GUIDE= $(hval g.hdr GUIDE)"
 # The grid: columns and rows 0, 4, ..., 124 and 127: 33 x 33 primary rays, in the totals too.
@@ -41,8 +41,13 @@ cmp -s <(px g.pgm) <(px g1.pgm) && cmp -s <(px g1.pgm) <(px g3.pgm) && cmp -s <(
 "$q" $V -ab 1 -ad 32 -as 8 -Eg 4 $S -Eo ga.pgm cornell.rad > ga.hdr
 cmp -s <(px g.pgm) <(px ga.pgm) && ok "-ab 1: the -ab 0 guide" || bad "-ab 1 changes the guide"
 
+# Interrupted and recovered: the guide traced again, the same picture.
+head -c 20000 g1.hdr > part.hdr
+"$q" $V -Eg 4 $S -ro part.hdr cornell.rad && cmp -s <(body part.hdr) <(body g1.hdr) &&
+	ok "-ro recovers a picture of the traced guide" || bad "recovery differs"
+
 # Against the full render, close to snapshot's guide at the same settings (measured: traced
-# FLIP 0.0004 with 16146 primary rays, snapshot 0.0016 with 13473).
+# FLIP 0.0005 with 15502 primary rays, snapshot 0.0016 with 13473).
 files="g.hdr"
 if [ -x "$bin/snapshot" ] && "$bin/snapshot" -vf cornell.vf -x 128 -y 128 -E edges.pgm cornell.rad 2> /dev/null; then
 	"$q" $V -E edges.pgm $S -o e.hdr cornell.rad
