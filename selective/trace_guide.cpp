@@ -19,11 +19,14 @@ constexpr int kThrough = 4;
 
 // What a mirror or glass pane shows at the hit: the surface its ray meets next (seen_surf,
 // seen_mat, seen_normal; -1 where it leaves the scene). Cast without shading, counted as rays.
-void look_through(const rt::Renderer& ren, const rt::Hit& first, const rt::Material& first_mat, GuideSample& s) {
+void look_through(const rt::Renderer& ren, const rt::Hit& first, const rt::Material& first_mat,
+                  GuideSample& s) {
     rt::Vec3 org = s.point, dir = s.dir, n = first.normal;
     int skip = first.surf;
     const rt::Material* m = &first_mat;
-    for (int k = 0; k < kThrough && m && (m->type == rt::MatType::Mirror || m->type == rt::MatType::Glass); ++k) {
+    for (int k = 0;
+         k < kThrough && m && (m->type == rt::MatType::Mirror || m->type == rt::MatType::Glass);
+         ++k) {
         if (m->type == rt::MatType::Mirror) dir = dir - n * (2 * rt::dot(dir, n));
         rt::Hit h;
         ren.stats().rays.fetch_add(1, std::memory_order_relaxed);
@@ -41,8 +44,8 @@ void look_through(const rt::Renderer& ren, const rt::Hit& first, const rt::Mater
 
 // The sample of one grid point: the ray through the pixel's centre (no -pj jitter: the guide is
 // a map of the scene, not a picture) with the pixel's own random stream.
-GuideSample trace_point(const rt::Renderer& ren, const rt::View& view, int xres, int yres, int x, int row,
-                        const TraceGuideOptions& o) {
+GuideSample trace_point(const rt::Renderer& ren, const rt::View& view, int xres, int yres, int x,
+                        int row, const TraceGuideOptions& o) {
     GuideSample s;
     s.t = rt::kHuge;
     const int y = yres - 1 - row; // the view counts rows from the bottom
@@ -76,13 +79,17 @@ GuideSample trace_point(const rt::Renderer& ren, const rt::View& view, int xres,
 // at a grazing angle is no step however far apart its corners' distances are.
 bool continuous(const GuideSample& a, const GuideSample& b, double depth_tol) {
     const rt::Vec3 chord = b.point - a.point;
-    const double bend = std::sqrt(rt::dot(chord, chord)) * rt::length(rt::cross(a.normal, b.normal));
+    const double bend =
+        std::sqrt(rt::dot(chord, chord)) * rt::length(rt::cross(a.normal, b.normal));
     const double allowed = depth_tol * std::min(a.t, b.t) + bend;
-    return std::min(std::fabs(rt::dot(chord, a.normal)), std::fabs(rt::dot(chord, b.normal))) <= allowed;
+    return std::min(std::fabs(rt::dot(chord, a.normal)), std::fabs(rt::dot(chord, b.normal))) <=
+           allowed;
 }
 
 // Radiance's bright(): the luminance weights of its RGB primaries.
-double luminance(const float* c) { return 0.265 * c[0] + 0.670 * c[1] + 0.065 * c[2]; }
+double luminance(const float* c) {
+    return 0.265 * c[0] + 0.670 * c[1] + 0.065 * c[2];
+}
 
 } // namespace
 
@@ -90,7 +97,8 @@ std::vector<int> grid_lines(int length, int step) {
     std::vector<int> v;
     if (length <= 0) return v;
     step = std::max(step, 1);
-    for (int x = 0; x < length - 1; x += step) v.push_back(x);
+    for (int x = 0; x < length - 1; x += step)
+        v.push_back(x);
     v.push_back(length - 1);
     return v;
 }
@@ -106,7 +114,8 @@ bool needs_tracing(const rt::Material& m, double glossy_spec) {
         // A smooth specular surface mirrors the scene (its reflection is a picture of its own);
         // a rough one whose specular part is large shows highlights and -ss noise.
         const bool smooth = m.rough <= 0.02;
-        const bool mirrors = smooth && (m.spec > 0.01 || (m.type == rt::MatType::Trans && m.tspec > 0.01));
+        const bool mirrors =
+            smooth && (m.spec > 0.01 || (m.type == rt::MatType::Trans && m.tspec > 0.01));
         return mirrors || m.spec >= glossy_spec;
     }
     default:
@@ -137,11 +146,12 @@ GuideGrid trace_guide_grid(const rt::Renderer& ren, const rt::View& view, int xr
 bool one_surface(const GuideSample& a, const GuideSample& b, const TraceGuideOptions& o) {
     if (a.traced || b.traced) return false;
     if (a.surf != b.surf || a.mat != b.mat) return false; // another surface, or hit against miss
-    if (a.seen_surf != b.seen_surf || a.seen_mat != b.seen_mat) return false; // in a mirror, through glass
-    if (a.surf < 0) return true;                                                // both left the scene
+    if (a.seen_surf != b.seen_surf || a.seen_mat != b.seen_mat)
+        return false;            // in a mirror, through glass
+    if (a.surf < 0) return true; // both left the scene
     const double crease = std::cos(o.crease_deg * M_PI / 180);
-    return rt::dot(a.normal, b.normal) >= crease && rt::dot(a.seen_normal, b.seen_normal) >= crease &&
-           continuous(a, b, o.depth_tol);
+    return rt::dot(a.normal, b.normal) >= crease &&
+           rt::dot(a.seen_normal, b.seen_normal) >= crease && continuous(a, b, o.depth_tol);
 }
 
 namespace {
@@ -152,19 +162,23 @@ namespace {
 // light) steps evenly and is interpolated well; a sharp shadow edge, a highlight or a change of
 // slope inside the cell steps unlike both its neighbours. Without a neighbour on the same surface
 // the step itself counts, as rpict's -pt compares its corners.
-double side_break(const GuideGrid& g, long i0, long j0, long i1, long j1, double c, const TraceGuideOptions& o) {
+double side_break(const GuideGrid& g, long i0, long j0, long i1, long j1, double c,
+                  const TraceGuideOptions& o) {
     const long nx = static_cast<long>(g.xs.size()), ny = static_cast<long>(g.ys.size());
     const GuideSample &p = g.at(i0, j0), &q = g.at(i1, j1);
     auto inside = [&](long i, long j) { return i >= 0 && i < nx && j >= 0 && j < ny; };
     const long pi = 2 * i0 - i1, pj = 2 * j0 - j1, qi = 2 * i1 - i0, qj = 2 * j1 - j0;
-    const GuideSample* before = inside(pi, pj) && one_surface(g.at(pi, pj), p, o) ? &g.at(pi, pj) : nullptr;
-    const GuideSample* after = inside(qi, qj) && one_surface(q, g.at(qi, qj), o) ? &g.at(qi, qj) : nullptr;
+    const GuideSample* before =
+        inside(pi, pj) && one_surface(g.at(pi, pj), p, o) ? &g.at(pi, pj) : nullptr;
+    const GuideSample* after =
+        inside(qi, qj) && one_surface(q, g.at(qi, qj), o) ? &g.at(qi, qj) : nullptr;
     double worst = 0;
     for (int k = 0; k < 3; ++k) {
         const double d = q.rgb[k] - p.rgb[k];
         double dev = std::fabs(d);
         if (before && after)
-            dev = std::min(std::fabs(d - (p.rgb[k] - before->rgb[k])), std::fabs(d - (after->rgb[k] - q.rgb[k])));
+            dev = std::min(std::fabs(d - (p.rgb[k] - before->rgb[k])),
+                           std::fabs(d - (after->rgb[k] - q.rgb[k])));
         else if (before)
             dev = std::fabs(d - (p.rgb[k] - before->rgb[k]));
         else if (after)
@@ -184,8 +198,10 @@ float cell_strength(const GuideGrid& g, size_t i, size_t j, size_t i1, size_t j1
     const long a = static_cast<long>(i), b = static_cast<long>(j), a1 = static_cast<long>(i1),
                b1 = static_cast<long>(j1);
     double e = 0;
-    if (a1 > a) e = std::max({e, side_break(g, a, b, a1, b, c, o), side_break(g, a, b1, a1, b1, c, o)});
-    if (b1 > b) e = std::max({e, side_break(g, a, b, a, b1, c, o), side_break(g, a1, b, a1, b1, c, o)});
+    if (a1 > a)
+        e = std::max({e, side_break(g, a, b, a1, b, c, o), side_break(g, a, b1, a1, b1, c, o)});
+    if (b1 > b)
+        e = std::max({e, side_break(g, a, b, a, b1, c, o), side_break(g, a1, b, a1, b1, c, o)});
     return e < o.min_step ? 0.0f : static_cast<float>(std::min(e, 1.0));
 }
 
@@ -199,7 +215,8 @@ rt::Guide guide_from_grid(const GuideGrid& g, const TraceGuideOptions& o) {
     // c: a tenth of the mean luminance, as snapshot's ln(L + c): steps count relative to the
     // light where the picture is bright, and the fall of light toward black is no edge.
     double sum = 0;
-    for (const GuideSample& s : g.s) sum += luminance(s.rgb);
+    for (const GuideSample& s : g.s)
+        sum += luminance(s.rgb);
     const double c = std::max(0.1 * sum / static_cast<double>(g.s.size()), 1e-30);
     const size_t nx = g.xs.size(), ny = g.ys.size();
     // A single grid line (a picture one pixel wide or high) makes cells of that line alone.
@@ -212,18 +229,20 @@ rt::Guide guide_from_grid(const GuideGrid& g, const TraceGuideOptions& o) {
             // The cell's pixels up to its right and lower corners, which are the next cells'
             // (but for the last column and row): a mark reaches no cell beside it, which a
             // plan that splits every cell holding an edge, its corners included, would split.
-            const int x1 = i1 + 1 == nx ? g.xs[i1] : g.xs[i1] - 1, r1 = j1 + 1 == ny ? g.ys[j1] : g.ys[j1] - 1;
+            const int x1 = i1 + 1 == nx ? g.xs[i1] : g.xs[i1] - 1,
+                      r1 = j1 + 1 == ny ? g.ys[j1] : g.ys[j1] - 1;
             for (int r = g.ys[j]; r <= r1; ++r) {
                 float* row = &out.v[static_cast<size_t>(r) * g.width];
-                for (int x = g.xs[i]; x <= x1; ++x) row[x] = std::max(row[x], e);
+                for (int x = g.xs[i]; x <= x1; ++x)
+                    row[x] = std::max(row[x], e);
             }
         }
     }
     return out;
 }
 
-rt::Guide trace_guide(rt::Renderer& ren, const rt::View& view, int xres, int yres, const TraceGuideOptions& o,
-                      GuideGrid* grid_out) {
+rt::Guide trace_guide(rt::Renderer& ren, const rt::View& view, int xres, int yres,
+                      const TraceGuideOptions& o, GuideGrid* grid_out) {
     // The ambient calculation set aside (-av alone, as at -ab 0) and made anew afterwards: the
     // guide's rays make no records and read none, so the render's cache is the one it would be.
     const bool swap = ren.options().ab > 0;

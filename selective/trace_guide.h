@@ -13,19 +13,19 @@
 namespace qsr {
 
 struct TraceGuideOptions {
-    int step = 4;             // -Eg: pixels between grid points (1 = every pixel)
-    double crease_deg = 30;   // one surface turned by more than this between corners: an edge
-    double depth_tol = 0.05;  // a corner off the other's tangent plane by this share of its distance
+    int step = 4;            // -Eg: pixels between grid points (1 = every pixel)
+    double crease_deg = 30;  // one surface turned by more than this between corners: an edge
+    double depth_tol = 0.05; // a corner off the other's tangent plane by this share of its distance
     double glossy_spec = 0.25; // plastic, metal, trans with this much specularity: traced (an edge)
-    double min_step = 0.02;   // breaks in the light below this (rounding) read as 0
+    double min_step = 0.02;    // breaks in the light below this (rounding) read as 0
     int threads = 1;
     uint64_t seed = 0; // the frame's (0: rpict's -u-); each grid point has its pixel's stream
 };
 
 // What the ray of one grid point met.
 struct GuideSample {
-    int surf = -1;      // Hit::surf (-1: left the scene)
-    int mat = -1;       // Material::index of the material shading the hit (-1: none)
+    int surf = -1; // Hit::surf (-1: left the scene)
+    int mat = -1;  // Material::index of the material shading the hit (-1: none)
     // What the hit shows: itself, or in a mirror or through glass the surface met next
     // (trace_guide_grid), whose normal the crease test compares too.
     int seen_surf = -1, seen_mat = -1;
@@ -33,7 +33,7 @@ struct GuideSample {
     bool traced = false; // a material that needs tracing (needs_tracing)
     rt::Vec3 org, dir;   // the ray
     rt::Vec3 point, normal;
-    double t = 0;        // distance to the hit (kHuge: none)
+    double t = 0;             // distance to the hit (kHuge: none)
     float rgb[3] = {0, 0, 0}; // -ab 0 radiance (direct light, specular rays, -av)
 };
 
@@ -58,29 +58,30 @@ std::vector<int> grid_lines(int length, int step);
 bool needs_tracing(const rt::Material& m, double glossy_spec);
 
 // Traces the grid's rays with the renderer as it is (its ambient calculation included: call
-// it through trace_guide for the -ab 0 guide), and looks into mirrors and through glass. Rows of the grid run on o.threads threads; the
-// result does not depend on their number.
+// it through trace_guide for the -ab 0 guide), and looks into mirrors and through glass. Rows of
+// the grid run on o.threads threads; the result does not depend on their number.
 GuideGrid trace_guide_grid(const rt::Renderer& ren, const rt::View& view, int xres, int yres,
                            const TraceGuideOptions& o);
 
 // Whether two corners lie on one continuous surface that needs no tracing: not where they differ
-// in what they hit or show (surface, material, hit or miss), in normal by more than crease_deg, or in
-// depth (each off the other's tangent plane by more than depth_tol of the distance plus the bend
+// in what they hit or show (surface, material, hit or miss), in normal by more than crease_deg, or
+// in depth (each off the other's tangent plane by more than depth_tol of the distance plus the bend
 // their normals allow), nor where either needs tracing.
 bool one_surface(const GuideSample& a, const GuideSample& b, const TraceGuideOptions& o);
 
 // The full-resolution guide, cell by cell (a cell: four neighbouring grid points; its pixels: the
-// columns and rows from its top left corner up to the next cell's, the last ones included): 1 where its corners are not on one surface; else how
-// much the light along its sides breaks from the straight line, relative to its level (a step
-// against the steps of the cells beside it, per channel; c, a tenth of the grid's mean
-// luminance, lifts the dark end): 0.1 is a step of about 10%, as snapshot's -Et 0 values and
-// rpict's -pt read; at most 1, and 0 below min_step; pixels of cells whose corners agree get 0.
+// columns and rows from its top left corner up to the next cell's, the last ones included): 1 where
+// its corners are not on one surface; else how much the light along its sides breaks from the
+// straight line, relative to its level (a step against the steps of the cells beside it, per
+// channel; c, a tenth of the grid's mean luminance, lifts the dark end): 0.1 is a step of about
+// 10%, as snapshot's -Et 0 values and rpict's -pt read; at most 1, and 0 below min_step; pixels of
+// cells whose corners agree get 0.
 rt::Guide guide_from_grid(const GuideGrid& g, const TraceGuideOptions& o);
 
 // The -ab 0 guide: the renderer's ambient calculation is set aside for -av alone while the grid
 // is traced, then made anew (rt::make_ambient). grid_out (may be null) gets the grid, with the
 // rays it took (the renderer's own counters count them too).
-rt::Guide trace_guide(rt::Renderer& ren, const rt::View& view, int xres, int yres, const TraceGuideOptions& o,
-                      GuideGrid* grid_out = nullptr);
+rt::Guide trace_guide(rt::Renderer& ren, const rt::View& view, int xres, int yres,
+                      const TraceGuideOptions& o, GuideGrid* grid_out = nullptr);
 
 } // namespace qsr

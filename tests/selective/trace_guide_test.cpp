@@ -1,6 +1,7 @@
 // trace_guide_test.cpp: the traced guide (qsrpict -Eg) on analytic scenes: edges exactly where
-// two materials meet, where a sphere's outline crosses the grid, in a mirror and through glass; flat regions
-// 0; the corner test's depth (slope allowed) and the light's breaks; threads; the ambient set aside.
+// two materials meet, where a sphere's outline crosses the grid, in a mirror and through glass;
+// flat regions 0; the corner test's depth (slope allowed) and the light's breaks; threads; the
+// ambient set aside.
 #include "render_setup.h"
 #include "rtrace_core/error.h"
 #include "selective/trace_guide.h"
@@ -22,8 +23,8 @@ struct Flat {
     Flat(const std::string& text, int w, int h, const rt::RenderOptions& ro) {
         scene = rt::read_scene_text(text, "t.rad");
         rt::parse_view_string(view,
-                              "-vtl -vp 0 0 0 -vd 0 1 0 -vu 0 0 1 -vh " + std::to_string(w) + " -vv " +
-                                  std::to_string(h),
+                              "-vtl -vp 0 0 0 -vd 0 1 0 -vu 0 0 1 -vh " + std::to_string(w) +
+                                  " -vv " + std::to_string(h),
                               "test view");
         if (std::string err = view.setup(); !err.empty()) throw rt::user_error(err);
         ren = std::make_unique<rt::Renderer>(scene, ro);
@@ -48,16 +49,19 @@ template <class F> rt::Guide expected(int w, int h, int step, F edge) {
     for (size_t j = 0; j + 1 < ys.size(); ++j)
         for (size_t i = 0; i + 1 < xs.size(); ++i)
             if (edge(xs[i], ys[j], xs[i + 1], ys[j + 1])) {
-                const int x1 = i + 2 == xs.size() ? w - 1 : xs[i + 1] - 1, r1 = j + 2 == ys.size() ? h - 1 : ys[j + 1] - 1;
+                const int x1 = i + 2 == xs.size() ? w - 1 : xs[i + 1] - 1,
+                          r1 = j + 2 == ys.size() ? h - 1 : ys[j + 1] - 1;
                 for (int r = ys[j]; r <= r1; ++r)
-                    for (int x = xs[i]; x <= x1; ++x) g.v[static_cast<size_t>(r) * w + x] = 1.0f;
+                    for (int x = xs[i]; x <= x1; ++x)
+                        g.v[static_cast<size_t>(r) * w + x] = 1.0f;
             }
     return g;
 }
 
 size_t differing(const rt::Guide& a, const rt::Guide& b) {
     size_t n = 0;
-    for (size_t i = 0; i < a.v.size(); ++i) n += a.v[i] != b.v[i];
+    for (size_t i = 0; i < a.v.size(); ++i)
+        n += a.v[i] != b.v[i];
     return n;
 }
 
@@ -72,18 +76,22 @@ const char* const kBall = "void plastic grey 0 0 5 .5 .5 .5 0 0\n"
 
 // A mirror in a wall, reflecting a quad behind the view that covers x < 0 (the view's rays start
 // in the plane y = 0 and never meet it themselves).
-const char* const kMirror = "void plastic grey 0 0 5 .5 .5 .5 0 0\n"
-                            "void mirror glass_mirror 0 0 3 .9 .9 .9\n"
-                            "grey polygon wall 0 0 12 -40 20 -40 40 20 -40 40 20 40 -40 20 40\n"
-                            "glass_mirror polygon m 0 0 12 -6.1 19 -6.1 6.1 19 -6.1 6.1 19 6.1 -6.1 19 6.1\n"
-                            "grey polygon behind 0 0 12 -40 -5 -40 0 -5 -40 0 -5 40 -40 -5 40\n";
+const char* const kMirror =
+    "void plastic grey 0 0 5 .5 .5 .5 0 0\n"
+    "void mirror glass_mirror 0 0 3 .9 .9 .9\n"
+    "grey polygon wall 0 0 12 -40 20 -40 40 20 -40 40 20 40 -40 20 40\n"
+    "glass_mirror polygon m 0 0 12 -6.1 19 -6.1 6.1 19 -6.1 6.1 19 6.1 -6.1 19 6.1\n"
+    "grey polygon behind 0 0 12 -40 -5 -40 0 -5 -40 0 -5 40 -40 -5 40\n";
 
 // The two quads seen through a glass pane over the middle of the picture.
-const std::string kPane = std::string(kQuads) + "void glass clear 0 0 3 .96 .96 .96\n"
-                                                "clear polygon pane 0 0 12 -6.1 5 -6.1 6.1 5 -6.1 6.1 5 6.1 -6.1 5 6.1\n";
+const std::string kPane = std::string(kQuads) +
+                          "void glass clear 0 0 3 .96 .96 .96\n"
+                          "clear polygon pane 0 0 12 -6.1 5 -6.1 6.1 5 -6.1 6.1 5 6.1 -6.1 5 6.1\n";
 
 // Columns and rows 10..21 see world -6.1..6.1 (the mirror, the pane).
-bool in_middle(int x, int r) { return x >= 10 && x <= 21 && r >= 10 && r <= 21; }
+bool in_middle(int x, int r) {
+    return x >= 10 && x <= 21 && r >= 10 && r <= 21;
+}
 bool some_in_middle(int xa, int ra, int xb, int rb) {
     return in_middle(xa, ra) || in_middle(xb, ra) || in_middle(xa, rb) || in_middle(xb, rb);
 }
@@ -100,7 +108,8 @@ TEST_CASE("grid lines are every step-th pixel and the last", "[trace_guide]") {
     REQUIRE(qsr::grid_lines(1, 4) == std::vector<int>{0});
 }
 
-TEST_CASE("two materials meeting at a column: the cells across it, and nothing else", "[trace_guide]") {
+TEST_CASE("two materials meeting at a column: the cells across it, and nothing else",
+          "[trace_guide]") {
     Flat f(kQuads, 32, 32, ambient_lit());
     for (int step : {2, 4}) {
         qsr::TraceGuideOptions o;
@@ -108,7 +117,8 @@ TEST_CASE("two materials meeting at a column: the cells across it, and nothing e
         qsr::GuideGrid grid;
         const rt::Guide g = qsr::trace_guide(*f.ren, f.view, 32, 32, o, &grid);
         // The seam at x = 0 lies between columns 15 and 16: the cells from 16 - step to 15.
-        const rt::Guide want = expected(32, 32, step, [&](int xa, int, int xb, int) { return xa < 16 && xb >= 16; });
+        const rt::Guide want =
+            expected(32, 32, step, [&](int xa, int, int xb, int) { return xa < 16 && xb >= 16; });
         REQUIRE(differing(g, want) == 0);
         REQUIRE(grid.primary == grid.xs.size() * grid.ys.size());
         REQUIRE(grid.rays >= grid.primary);
@@ -133,7 +143,8 @@ TEST_CASE("a sphere in front of a wall: the cells its outline crosses", "[trace_
         const rt::Guide g = qsr::trace_guide(*f.ren, f.view, 64, 64, o);
         REQUIRE(differing(g, expected(64, 64, 4, crosses)) == 0);
     }
-    SECTION("with the defaults: also where the ball turns away, not on the wall or the ball's middle") {
+    SECTION(
+        "with the defaults: also where the ball turns away, not on the wall or the ball's middle") {
         const rt::Guide g = qsr::trace_guide(*f.ren, f.view, 64, 64, o);
         const rt::Guide outline = expected(64, 64, 4, crosses);
         for (size_t i = 0; i < g.v.size(); ++i)
@@ -149,7 +160,8 @@ TEST_CASE("a sphere in front of a wall: the cells its outline crosses", "[trace_
     }
 }
 
-TEST_CASE("a mirror and a glass pane: their outlines and where what they show changes", "[trace_guide]") {
+TEST_CASE("a mirror and a glass pane: their outlines and where what they show changes",
+          "[trace_guide]") {
     qsr::TraceGuideOptions o;
     o.step = 4;
     SECTION("a mirror") {
@@ -172,7 +184,8 @@ TEST_CASE("a mirror and a glass pane: their outlines and where what they show ch
         const rt::Guide g = qsr::trace_guide(*f.ren, f.view, 32, 32, o);
         // The seam of the quads behind, through the pane and beside it, and the pane's outline.
         const rt::Guide want = expected(32, 32, 4, [&](int xa, int ra, int xb, int rb) {
-            return (xa < 16 && xb >= 16) || (some_in_middle(xa, ra, xb, rb) && !all_in_middle(xa, ra, xb, rb));
+            return (xa < 16 && xb >= 16) ||
+                   (some_in_middle(xa, ra, xb, rb) && !all_in_middle(xa, ra, xb, rb));
         });
         REQUIRE(differing(g, want) == 0);
         REQUIRE(g.at(17, 17) == 0.0f);
@@ -248,7 +261,8 @@ TEST_CASE("one surface: depth off the tangent plane with slope allowed, creases"
     REQUIRE_FALSE(qsr::one_surface(a, e, o));
 }
 
-TEST_CASE("the light's breaks: a ramp is no edge, a step and a peak are, in their cells only", "[trace_guide]") {
+TEST_CASE("the light's breaks: a ramp is no edge, a step and a peak are, in their cells only",
+          "[trace_guide]") {
     // One plane seen straight on: a grid of 9 x 2 points over 33 x 5 pixels, light varying
     // along the rows only.
     auto grid = [](const std::vector<float>& light) {
@@ -270,35 +284,43 @@ TEST_CASE("the light's breaks: a ramp is no edge, a step and a peak are, in thei
             }
         return g;
     };
-    auto mean_c = [](const std::vector<float>& light) { // a tenth of the mean (grey: luminance = value)
-        double sum = 0;
-        for (float v : light) sum += v;
-        return 0.1 * sum / light.size();
-    };
+    auto mean_c =
+        [](const std::vector<float>& light) { // a tenth of the mean (grey: luminance = value)
+            double sum = 0;
+            for (float v : light)
+                sum += v;
+            return 0.1 * sum / light.size();
+        };
     const qsr::TraceGuideOptions o;
     auto value_at = [](const rt::Guide& g, int x) {
-        for (int r = 1; r < 5; ++r) REQUIRE(g.at(x, r) == g.at(x, 0));
+        for (int r = 1; r < 5; ++r)
+            REQUIRE(g.at(x, r) == g.at(x, 0));
         return g.at(x, 0);
     };
     SECTION("a ramp: interpolated exactly") {
-        const rt::Guide g = qsr::guide_from_grid(grid({1, 1.1f, 1.2f, 1.3f, 1.4f, 1.5f, 1.6f, 1.7f, 1.8f}), o);
-        for (int x = 0; x < 33; ++x) REQUIRE(value_at(g, x) == 0.0f);
+        const rt::Guide g =
+            qsr::guide_from_grid(grid({1, 1.1f, 1.2f, 1.3f, 1.4f, 1.5f, 1.6f, 1.7f, 1.8f}), o);
+        for (int x = 0; x < 33; ++x)
+            REQUIRE(value_at(g, x) == 0.0f);
     }
     SECTION("a step between columns 16 and 20: that cell, relative to its level") {
         const std::vector<float> light{1, 1, 1, 1, 1, 1.5f, 1.5f, 1.5f, 1.5f};
         const rt::Guide g = qsr::guide_from_grid(grid(light), o);
         for (int x = 0; x < 33; ++x)
-            REQUIRE(value_at(g, x) == (x >= 16 && x < 20 ? Approx(0.5 / (1.25 + mean_c(light))) : Approx(0)));
+            REQUIRE(value_at(g, x) ==
+                    (x >= 16 && x < 20 ? Approx(0.5 / (1.25 + mean_c(light))) : Approx(0)));
     }
     SECTION("a peak at column 16: the cells on each side") {
         const std::vector<float> light{1, 1, 1, 1, 2, 1, 1, 1, 1};
         const rt::Guide g = qsr::guide_from_grid(grid(light), o);
         for (int x = 0; x < 33; ++x)
-            REQUIRE(value_at(g, x) == (x >= 12 && x < 20 ? Approx(1 / (1.5 + mean_c(light))) : Approx(0)));
+            REQUIRE(value_at(g, x) ==
+                    (x >= 12 && x < 20 ? Approx(1 / (1.5 + mean_c(light))) : Approx(0)));
     }
 }
 
-TEST_CASE("the traced guide is the same for any thread count, and -ab 1 gives the -ab 0 guide", "[trace_guide]") {
+TEST_CASE("the traced guide is the same for any thread count, and -ab 1 gives the -ab 0 guide",
+          "[trace_guide]") {
     rt::RenderOptions ro;
     qsr_test::Setup s0(61, 45, ro);
     qsr::TraceGuideOptions o;
@@ -310,7 +332,8 @@ TEST_CASE("the traced guide is the same for any thread count, and -ab 1 gives th
     REQUIRE(differing(g1, g3) == 0);
     // The room's two walls (bright and dark) meet in the middle: there is an edge, and 0 too.
     size_t edges = 0, zeros = 0;
-    for (float v : g1.v) edges += v > 0.1f, zeros += v == 0.0f; // smooth shading: under min_step
+    for (float v : g1.v)
+        edges += v > 0.1f, zeros += v == 0.0f; // smooth shading: under min_step
     REQUIRE(edges > 0);
     REQUIRE(zeros > 0);
     ro.ab = 1;
