@@ -41,6 +41,13 @@ cmp -s <(px g.pgm) <(px g1.pgm) && cmp -s <(px g1.pgm) <(px g3.pgm) && cmp -s <(
 "$q" $V -ab 1 -ad 32 -as 8 -Eg 4 $S -Eo ga.pgm cornell.rad > ga.hdr
 cmp -s <(px g.pgm) <(px ga.pgm) && ok "-ab 1: the -ab 0 guide" || bad "-ab 1 changes the guide"
 
+# With an ambient file: the cache set aside for the guide and made again keeps the file, which
+# a later run reads back.
+W="-vf cornell.vf -x 64 -y 64 -w- -ab 1 -ad 32 -as 8"
+"$q" $W -Eg 4 $S -af g.amb cornell.rad > ag.hdr && "$q" $W -ps 1 -af g.amb -t 100 cornell.rad 2> ar.log > ar.hdr &&
+	grep -q "ambient: [0-9]* records ([0-9]* made here, [1-9][0-9]* from file" ar.log &&
+	ok "-af with -Eg: $(sed -n 's/.*made here, \([0-9]*\) from file.*/\1/p' ar.log) records read back" || bad "-af with -Eg: $(grep ambient: ar.log)"
+
 # Interrupted and recovered: the guide traced again, the same picture.
 head -c 20000 g1.hdr > part.hdr
 "$q" $V -Eg 4 $S -ro part.hdr cornell.rad && cmp -s <(body part.hdr) <(body g1.hdr) &&
