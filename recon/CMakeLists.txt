@@ -4,7 +4,8 @@
 
 # The filter's inner loops are where nconv's time goes; -O3 vectorizes them.
 set_source_files_properties(filter.cpp PROPERTIES COMPILE_OPTIONS "-O3")
-add_library(recon STATIC filter.cpp nconv.cpp image_io.cpp metrics.cpp flip.cpp sampling.cpp)
+set_source_files_properties(domain_transform.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+add_library(recon STATIC filter.cpp domain_transform.cpp nconv.cpp image_io.cpp metrics.cpp flip.cpp sampling.cpp)
 target_include_directories(recon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(recon PUBLIC qsr_selective rtrace_core Threads::Threads)
 

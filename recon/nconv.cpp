@@ -2,6 +2,7 @@
 // stability, its variable-scale and edge-aware variants, and OIIO push-pull as a baseline.
 #include "recon/nconv.h"
 
+#include "recon/domain_transform.h"
 #include "recon/filter.h"
 #include "recon/parallel.h"
 #include "rtrace_core/error.h"
@@ -16,7 +17,6 @@ namespace rt::recon {
 
 namespace {
 
-constexpr double kEdge = 1e12; // transformed distance across an id change: nothing crosses it
 // First-order correction: the largest change, relative to the estimate, taken for a slope.
 constexpr double kMaxCorrection = 0.25;
 
@@ -184,51 +184,6 @@ std::vector<float> pyramid_nc(const Picture& work, double sigma, double tau, int
     return out;
 }
 
-// Transformed distances between neighbours from the G-buffer (Gastal and Oliveira eq. 11 with
-// one range tolerance per feature).
-void guide_distances(const GBuffer& g, const NconvOptions& o, double sigma, std::vector<double>& dx,
-                     std::vector<double>& dy) {
-    const int W = g.width, H = g.height;
-    auto dist = [&](size_t i, size_t j) {
-        if (!g.id.empty() && g.id[i] != g.id[j]) return kEdge;
-        double s = 0.0;
-        if (!g.depth.empty()) {
-            double a = g.depth[i], b = g.depth[j];
-            bool fa = std::isfinite(a), fb = std::isfinite(b);
-            if (fa != fb) return kEdge; // geometry against background
-            if (fa) {
-                double m = std::max(std::fabs(a), std::fabs(b));
-                if (m > 0.0) s += std::fabs(a - b) / (m * o.depth_tolerance);
-            }
-        }
-        if (!g.normal.empty()) {
-            double d = 0.0;
-            for (int k = 0; k < 3; ++k)
-                d += std::fabs(g.normal[3 * i + k] - g.normal[3 * j + k]);
-            if (std::isfinite(d)) s += d / o.normal_tolerance;
-        }
-        if (!g.albedo.empty()) {
-            double d = 0.0;
-            for (int k = 0; k < 3; ++k)
-                d += std::fabs(g.albedo[3 * i + k] - g.albedo[3 * j + k]);
-            if (std::isfinite(d)) s += d / o.albedo_tolerance;
-        }
-        if (!g.edges.empty() &&
-            (g.edges[i] > o.edge_threshold) != (g.edges[j] > o.edge_threshold))
-            s += o.edge_weight;
-        return 1.0 + sigma * s;
-    };
-    const size_t n = static_cast<size_t>(W) * H;
-    dx.assign(n, 1.0);
-    dy.assign(n, 1.0);
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            size_t i = static_cast<size_t>(y) * W + x;
-            if (x > 0) dx[i] = dist(i, i - 1);
-            if (y > 0) dy[i] = dist(i, i - W);
-        }
-}
-
 // The first-order correction of a zeroth-order (normalized convolution) estimate R0: where the
 // samples that a pixel's window holds sit off-centre (beside an edge, where the leaves change
 // size), R0 is the value at their weighted mean position m rather than at the pixel x, so
@@ -318,14 +273,17 @@ const char* method_name(Method m) {
         return "ea";
     case Method::PushPull:
         return "pp";
+    case Method::DomainTransform:
+        return "dt";
     }
     return "?";
 }
 
 Method parse_method(const std::string& name) {
-    for (Method m : {Method::Plain, Method::VariableScale, Method::EdgeAware, Method::PushPull})
+    for (Method m : {Method::Plain, Method::VariableScale, Method::EdgeAware, Method::PushPull,
+                     Method::DomainTransform})
         if (name == method_name(m)) return m;
-    throw user_error("unknown method \"" + name + "\" (nc, vnc, ea or pp)");
+    throw user_error("unknown method \"" + name + "\" (nc, vnc, ea, pp or dt)");
 }
 
 double mean_spacing(size_t pixels, size_t samples) {
@@ -365,8 +323,11 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
         }
     }
     if (count == 0) throw user_error("no samples in the picture");
-    if (o.method == Method::EdgeAware) {
-        if (!gbuffer) throw user_error("the edge-aware method needs a G-buffer");
+    if (o.method == Method::EdgeAware || o.method == Method::DomainTransform) {
+        if (!gbuffer)
+            throw user_error(o.method == Method::EdgeAware
+                                 ? "the edge-aware method needs a G-buffer"
+                                 : "the domain-transform method needs an edge map or a G-buffer");
         if (gbuffer->width != W || gbuffer->height != H)
             throw user_error("G-buffer size " + std::to_string(gbuffer->width) + "x" +
                              std::to_string(gbuffer->height) + " does not match the picture's " +
@@ -409,6 +370,16 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
         rgb = sparse.rgb; // every pixel is a sample: nothing to reconstruct
     } else if (o.method == Method::PushPull) {
         rgb = push_pull(*work, thread_count(o.threads));
+    } else if (o.method == Method::DomainTransform) {
+        std::vector<double> dx, dy;
+        guide_distances(*gbuffer, o, sigma, dx, dy);
+        Plane4 p = certainty_planes(*work);
+        recursive_filter(p, dx, dy, sigma, o.dt_iterations, o.threads);
+        const double tau = o.min_certainty * recursive_filter_peak(sigma, o.dt_iterations);
+        rgb.assign(3 * n, 0.0f);
+        if (min_certainty(p) < tau) // where no sample lies inside a pixel's edges: variable scale
+            rgb = pyramid_nc(*work, o.vs_sigma, o.vs_samples, o.threads, &rep.levels);
+        blend_level(p, tau, rgb);
     } else if (o.method == Method::VariableScale) {
         rep.sigma = o.sigma > 0.0 ? o.sigma : o.vs_sigma;
         rgb = pyramid_nc(*work, rep.sigma, o.vs_samples, o.threads, &rep.levels);

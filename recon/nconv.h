@@ -14,8 +14,11 @@ enum class Method {
     EdgeAware,     // domain-transform normalized convolution guided by a G-buffer; where no sample
                    // is inside a pixel's edges, the variable-scale result
     PushPull,      // OpenImageIO's ImageBufAlgo::fillholes_pushpull, as a baseline
+    DomainTransform, // normalized convolution with the domain transform's recursive filter
+                     // (recon/domain_transform.h) guided by an edge map and/or a G-buffer; where
+                     // no sample is inside a pixel's edges, the variable-scale result
 };
-// "nc", "vnc", "ea", "pp"; parse_method throws rt::Error (User) for anything else.
+// "nc", "vnc", "ea", "pp", "dt"; parse_method throws rt::Error (User) for anything else.
 const char* method_name(Method m);
 Method parse_method(const std::string& name);
 
@@ -58,6 +61,8 @@ struct NconvOptions {
     // a step onto or off an edge pixel costs edge_weight Gaussian widths, so the samples on an
     // edge (the quadtree traces every edge pixel) and those on either side of it stay apart.
     double edge_threshold = 0.1, edge_weight = 20.0;
+    // Edge-aware and domain transform: horizontal-then-vertical iterations of the transform, with
+    // decreasing widths (Gastal and Oliveira eq. 14).
     int dt_iterations = 3;
     // Edge-aware: correct the estimate to first order where its samples sit off-centre (beside
     // edges and changes of sample density; see nconv.cpp, first_order_correction).
@@ -82,7 +87,8 @@ double mean_spacing(size_t pixels, size_t samples);
 // sampled pixels are returned exactly, every other pixel gets a finite, non-negative value within
 // the range of the samples. The result's header is the input's without SAMPLED_PIXELS= (the
 // caller adds its command);
-// `gbuffer` (G-buffer channels, an edge map or both) is required for EdgeAware and must match
+// `gbuffer` (G-buffer channels, an edge map or both) is required for EdgeAware and
+// DomainTransform and must match
 // the picture's size.
 Picture reconstruct(const Picture& sparse, const NconvOptions& options,
                     const GBuffer* gbuffer = nullptr, NconvReport* report = nullptr);

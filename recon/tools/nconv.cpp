@@ -23,7 +23,7 @@ struct Options {
     rt::recon::NconvOptions nc;
     std::string input; // empty: standard input
     std::string gbuffer;
-    std::string edges; // -e: an edge map for -M ea
+    std::string edges; // -e: an edge map for -M ea or dt
     std::string output; // empty: RGBE on standard output
     bool overwrite = false;
     bool defaults = false;
@@ -42,10 +42,10 @@ bool is_radiance_name(const std::string& path) {
 rt::OptionTable number_table(Options& o, rt::Color& tolerances) {
     auto& n = o.nc;
     return {
-        {"-G", &n.sigma, "-G %-12g# Gaussian sigma in pixels (0: from the mean sample spacing)\n", "",
+        {"-G", &n.sigma, "-G %-12g# filter sigma in pixels (0: from the mean sample spacing)\n", "",
          "", nullptr, 0, HUGE_VAL, nullptr, "sigma"},
         {"-C", &o.certainty,
-         "-C %-12g# least certainty before a coarser scale is used: in lone samples (nc, ea) or"
+         "-C %-12g# least certainty before a coarser scale is used: in lone samples (nc, ea, dt) or"
          " covered share (vnc)\n",
          "", "", nullptr, 0, HUGE_VAL, nullptr, "frac"},
         {"-E", &tolerances, "-E %g %g %-6g# edge-aware tolerances: relative depth, normal, albedo\n",
@@ -55,6 +55,9 @@ rt::OptionTable number_table(Options& o, rt::Color& tolerances) {
         {"-ew", &n.edge_weight,
          "-ew %-11g# edge map: a step onto or off an edge costs this many widths\n", "", "",
          nullptr, 0, HUGE_VAL, nullptr, "w"},
+        {"-ei", &n.dt_iterations,
+         "-ei %-11d# ea, dt: domain-transform iterations (row and column passes, narrowing)\n", "",
+         "", nullptr, 1, 16, nullptr, "n"},
         {"-F", &n.first_order,
          "-F%c%-12s# edge-aware: first-order correction where samples sit off-centre\n"},
         {"-L", &n.log_domain, "-L%c%-12s# filter log(1 + value / median) instead of the values\n"},
@@ -66,7 +69,7 @@ rt::OptionTable number_table(Options& o, rt::Color& tolerances) {
 std::string usage() {
     Options o;
     rt::Color t;
-    return "usage: nconv [-M nc|vnc|ea|pp]" + rt::table_usage(number_table(o, t)) +
+    return "usage: nconv [-M nc|vnc|ea|pp|dt]" + rt::table_usage(number_table(o, t)) +
            "[-g gbuffer.exr][-e edges][-o out.ext [-ow]][-t][-defaults] [sparse.hdr]";
 }
 
@@ -112,10 +115,13 @@ Options parse(const std::vector<std::string>& a) {
             o.nc.min_certainty = o.certainty;
     }
     // Options against each other, before any work.
-    if (o.nc.method == rt::recon::Method::EdgeAware && o.gbuffer.empty() && o.edges.empty())
-        usage_error("-M ea needs a G-buffer (-g file.exr), an edge map (-e file) or both");
-    if (o.nc.method != rt::recon::Method::EdgeAware && !(o.gbuffer.empty() && o.edges.empty())) {
-        std::fprintf(stderr, "%s: warning - -g and -e guide -M ea only: not read for -M %s\n", kTool,
+    const bool guided_method = o.nc.method == rt::recon::Method::EdgeAware ||
+                               o.nc.method == rt::recon::Method::DomainTransform;
+    if (guided_method && o.gbuffer.empty() && o.edges.empty())
+        usage_error(std::string("-M ") + rt::recon::method_name(o.nc.method) +
+                    " needs a G-buffer (-g file.exr), an edge map (-e file) or both");
+    if (!guided_method && !(o.gbuffer.empty() && o.edges.empty())) {
+        std::fprintf(stderr, "%s: warning - -g and -e guide -M ea and dt only: not read for -M %s\n", kTool,
                      rt::recon::method_name(o.nc.method));
         o.gbuffer.clear();
         o.edges.clear();
@@ -128,7 +134,7 @@ Options parse(const std::vector<std::string>& a) {
 // The values this run would use, from the same table that parsed them.
 void print_defaults(Options o) {
     std::printf("-M %-12s# method: nc (normalized convolution), vnc (variable scale), ea (edge-aware,"
-                " needs -g or -e), pp (OIIO push-pull)\n",
+                " needs -g or -e), pp (OIIO push-pull), dt (domain-transform recursive filter, needs -g or -e)\n",
                 rt::recon::method_name(o.nc.method));
     o.certainty =
         o.nc.method == rt::recon::Method::VariableScale ? o.nc.vs_samples : o.nc.min_certainty;

@@ -2,6 +2,7 @@
 // docs/recon.md (one sample, every pixel, one border, 1e-6..1e6), exactness at samples, edge-aware
 // behaviour on a synthetic G-buffer, and the error paths.
 #include "recon/nconv.h"
+#include "recon/recon_test_helpers.h"
 #include "recon/sampling.h"
 #include "rtrace_core/error.h"
 
@@ -15,19 +16,8 @@ using rt::Picture;
 
 namespace {
 
-const Method kAll[] = {Method::Plain, Method::VariableScale, Method::EdgeAware, Method::PushPull};
-
-Picture full_picture(int w, int h, const std::function<void(int, int, float*)>& f) {
-    Picture p;
-    p.width = w;
-    p.height = h;
-    p.rows_read = h;
-    p.rgb.resize(3 * static_cast<size_t>(w) * h);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            f(x, y, p.px(x, y));
-    return p;
-}
+const Method kAll[] = {Method::Plain, Method::VariableScale, Method::EdgeAware, Method::PushPull,
+                       Method::DomainTransform};
 
 // A G-buffer of one flat surface (same id, depth, normal, albedo everywhere) unless split.
 GBuffer flat_gbuffer(int w, int h, int split_x = -1) {
@@ -58,35 +48,11 @@ Picture run(const Picture& sparse, Method m, const GBuffer* g = nullptr, NconvRe
     o.sigma = sigma;
     o.threads = 2;
     GBuffer flat;
-    if (m == Method::EdgeAware && !g) {
+    if ((m == Method::EdgeAware || m == Method::DomainTransform) && !g) {
         flat = flat_gbuffer(sparse.width, sparse.height);
         g = &flat;
     }
     return reconstruct(sparse, o, g, rep);
-}
-
-// Every pixel finite, within [lo, hi] per channel, and every sample returned exactly.
-void check_sane(const Picture& sparse, const Picture& out) {
-    REQUIRE(out.width == sparse.width);
-    REQUIRE(out.height == sparse.height);
-    REQUIRE(out.rgb.size() == sparse.rgb.size());
-    CHECK(out.sampled.empty());
-    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {0, 0, 0};
-    for (size_t i = 0; i < sparse.sampled.size(); ++i)
-        if (sparse.sampled[i])
-            for (int k = 0; k < 3; ++k) {
-                lo[k] = std::min(lo[k], sparse.rgb[3 * i + k]);
-                hi[k] = std::max(hi[k], sparse.rgb[3 * i + k]);
-            }
-    size_t bad = 0, moved = 0;
-    for (size_t i = 0; i < sparse.sampled.size(); ++i)
-        for (int k = 0; k < 3; ++k) {
-            float v = out.rgb[3 * i + k];
-            bad += !std::isfinite(v) || v < lo[k] || v > hi[k];
-            if (sparse.sampled[i]) moved += v != sparse.rgb[3 * i + k];
-        }
-    CHECK(bad == 0);
-    CHECK(moved == 0);
 }
 
 } // namespace
@@ -161,8 +127,10 @@ TEST_CASE("radiances from 1e-6 to 1e6 in one picture", "[nconv]") {
         Picture out = run(sparse, m, nullptr, &rep);
         check_sane(sparse, out);
         if (m == Method::PushPull) continue; // OIIO's filter: range and finiteness only
-        // Away from the step (8 widths) each side keeps its own radiance.
-        int margin = static_cast<int>(std::ceil(8 * std::max(rep.sigma, 1.0))) + 8;
+        // Away from the step (8 widths) each side keeps its own radiance. The domain transform's
+        // kernel is exponential, not Gaussian: its tail falls by 1e-12 only 20 widths out.
+        const double widths = m == Method::DomainTransform ? 24 : 8;
+        int margin = static_cast<int>(std::ceil(widths * std::max(rep.sigma, 1.0))) + 8;
         size_t off = 0;
         for (int y = 0; y < H; ++y)
             for (int x = 0; x < W; ++x) {
@@ -370,7 +338,7 @@ TEST_CASE("errors: no samples, not sparse, missing or mismatched G-buffer, bad m
         FAIL("no error");
     } catch (const rt::Error& e) {
         CHECK(e.kind() == rt::ErrorKind::User);
-        CHECK(std::string(e.what()) == "unknown method \"bilinear\" (nc, vnc, ea or pp)");
+        CHECK(std::string(e.what()) == "unknown method \"bilinear\" (nc, vnc, ea, pp or dt)");
     }
     CHECK(parse_method("vnc") == Method::VariableScale);
 }
