@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 namespace rt::recon {
@@ -191,9 +192,12 @@ std::vector<float> pyramid_nc(const Picture& work, double sigma, double tau, int
 // the gradient is a central difference of R0 between neighbours on the same side of every edge
 // (one-sided beside an edge, none across one), and the result stays within the estimates of the
 // pixel and those neighbours. Only where the pixel's own window was used (certainty at least tau).
+// `filter` is the method's own edge-aware filter (box domain transform for ea, the recursive one
+// for dt), so that m is the mean position of the very weights R0 used.
 void first_order_correction(const Picture& work, const std::vector<double>& dx,
                             const std::vector<double>& dy, double sigma, double tau,
-                            const NconvOptions& o, std::vector<float>& rgb) {
+                            const NconvOptions& o, const std::function<void(Plane4&)>& filter,
+                            std::vector<float>& rgb) {
     const int W = work.width, H = work.height;
     Plane4 q(W, H);
     for (int y = 0; y < H; ++y)
@@ -206,7 +210,7 @@ void first_order_correction(const Picture& work, const std::vector<double>& dx,
             d[1] = static_cast<float>(y - H / 2);
             d[3] = 1.0f;
         }
-    domain_transform_blur(q, dx, dy, sigma, o.dt_iterations, o.threads);
+    filter(q);
     const double same = 1.0 + sigma; // neighbours closer than one tolerance unit: one surface
     const std::vector<float> r0 = rgb;
     parallel_for(
@@ -380,6 +384,11 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
         if (min_certainty(p) < tau) // where no sample lies inside a pixel's edges: variable scale
             rgb = pyramid_nc(*work, o.vs_sigma, o.vs_samples, o.threads, &rep.levels);
         blend_level(p, tau, rgb);
+        if (o.first_order)
+            first_order_correction(
+                *work, dx, dy, sigma, tau, o,
+                [&](Plane4& q) { recursive_filter(q, dx, dy, sigma, o.dt_iterations, o.threads); },
+                rgb);
     } else if (o.method == Method::VariableScale) {
         rep.sigma = o.sigma > 0.0 ? o.sigma : o.vs_sigma;
         rgb = pyramid_nc(*work, rep.sigma, o.vs_samples, o.threads, &rep.levels);
@@ -397,7 +406,13 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
             if (fallback) // regions no sample reaches inside their edges: variable scale there
                 rgb = pyramid_nc(*work, o.vs_sigma, o.vs_samples, o.threads, &rep.levels);
             blend_level(p, tau, rgb);
-            if (o.first_order) first_order_correction(*work, dx, dy, sigma, tau, o, rgb);
+            if (o.first_order)
+                first_order_correction(*work, dx, dy, sigma, tau, o,
+                                       [&](Plane4& q) {
+                                           domain_transform_blur(q, dx, dy, sigma,
+                                                                 o.dt_iterations, o.threads);
+                                       },
+                                       rgb);
         }
     }
 

@@ -64,8 +64,9 @@ struct NconvOptions {
     // Edge-aware and domain transform: horizontal-then-vertical iterations of the transform, with
     // decreasing widths (Gastal and Oliveira eq. 14).
     int dt_iterations = 3;
-    // Edge-aware: correct the estimate to first order where its samples sit off-centre (beside
-    // edges and changes of sample density; see nconv.cpp, first_order_correction).
+    // Edge-aware and domain transform: correct the estimate to first order where its samples sit
+    // off-centre (beside edges and changes of sample density; see nconv.cpp,
+    // first_order_correction).
     bool first_order = true;
     // Filter log(1 + value / s), s the samples' median luminance, instead of the values: a
     // bright light's samples then no longer bleed far into dim surroundings (convex

@@ -59,7 +59,7 @@ rt::OptionTable number_table(Options& o, rt::Color& tolerances) {
          "-ei %-11d# ea, dt: domain-transform iterations (row and column passes, narrowing)\n", "",
          "", nullptr, 1, 16, nullptr, "n"},
         {"-F", &n.first_order,
-         "-F%c%-12s# edge-aware: first-order correction where samples sit off-centre\n"},
+         "-F%c%-12s# ea, dt: first-order correction where samples sit off-centre\n"},
         {"-L", &n.log_domain, "-L%c%-12s# filter log(1 + value / median) instead of the values\n"},
         {"-n", &n.threads, "-n %-12d# threads (0: every core)\n", "", "", nullptr, 0, 4096,
          nullptr, "threads"},

@@ -1,7 +1,8 @@
 // domain_transform_test.cpp: the domain transform's recursive filter (its kernel's peak, mass and
 // variance, edges that stop it) and nconv's -M dt on analytic pictures: a step that does not
 // bleed across its edge, a constant reproduced exactly, a ramp within a bound, a region without
-// samples still filled, the same bytes on any thread count.
+// samples still filled, the same bytes on any thread count; the ramp also with the first-order
+// correction (-F, on by default).
 #include "recon/domain_transform.h"
 #include "recon/nconv.h"
 #include "recon/recon_test_helpers.h"
@@ -177,22 +178,28 @@ TEST_CASE("dt: a ramp is reproduced within a bound", "[domain_transform]") {
             mask[static_cast<size_t>(y) * W + x] = 1;
     Picture sparse = make_sparse(full, mask);
     GBuffer g = edge_map(W, H, 1.0f, [](int, int) { return false; });
-    NconvReport rep;
-    Picture dt = reconstruct(sparse, dt_options(), &g, &rep);
-    check_sane(sparse, dt);
-    REQUIRE(rep.sigma == Approx(4.0));
-    const double border = 6 * rep.sigma, slope = 0.02 + 0.01;
-    double inner = 0, all = 0;
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            const double e = std::fabs(dt.px(x, y)[0] - f(x, y));
-            all = std::max(all, e);
-            if (x >= border && x < W - border && y >= border && y < H - border)
-                inner = std::max(inner, e);
-        }
-    INFO("inner " << inner << ", everywhere " << all);
-    CHECK(inner < 0.1 * slope);
-    CHECK(all < slope * rep.sigma);
+    // Zeroth order (-F-), then with the first-order correction (the default), which takes the
+    // remaining offset out: in the interior the ramp comes back to float precision.
+    for (bool first : {false, true}) {
+        NconvOptions o = dt_options();
+        o.first_order = first;
+        NconvReport rep;
+        Picture dt = reconstruct(sparse, o, &g, &rep);
+        check_sane(sparse, dt);
+        REQUIRE(rep.sigma == Approx(4.0));
+        const double border = 6 * rep.sigma, slope = 0.02 + 0.01;
+        double inner = 0, all = 0;
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const double e = std::fabs(dt.px(x, y)[0] - f(x, y));
+                all = std::max(all, e);
+                if (x >= border && x < W - border && y >= border && y < H - border)
+                    inner = std::max(inner, e);
+            }
+        INFO((first ? "first" : "zeroth") << " order: inner " << inner << ", everywhere " << all);
+        CHECK(inner < (first ? 1e-5 : 0.1 * slope));
+        CHECK(all < slope * rep.sigma);
+    }
 }
 
 TEST_CASE("dt: a region with no samples inside its edges is still filled", "[domain_transform]") {
