@@ -377,18 +377,35 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
     } else if (o.method == Method::DomainTransform) {
         std::vector<double> dx, dy;
         guide_distances(*gbuffer, o, sigma, dx, dy);
+        const double tau = o.min_certainty * recursive_filter_peak(sigma, o.dt_iterations);
         Plane4 p = certainty_planes(*work);
         recursive_filter(p, dx, dy, sigma, o.dt_iterations, o.threads);
-        const double tau = o.min_certainty * recursive_filter_peak(sigma, o.dt_iterations);
+        // An edge pixel that is not a sample (the quadtree's -En 2 and up) lies in the band of
+        // edge pixels that straddles the edge, on neither side of it: it takes the edge-ignoring
+        // variable-scale fill of the samples around it, as does a pixel no sample reaches
+        // inside its edges.
+        std::vector<uint8_t> band(n, 0);
+        bool any_band = false;
+        if (!gbuffer->edges.empty())
+            for (size_t i = 0; i < n; ++i)
+                if (!work->sampled[i] && gbuffer->edges[i] > o.edge_threshold)
+                    band[i] = 1, any_band = true;
         rgb.assign(3 * n, 0.0f);
-        if (min_certainty(p) < tau) // where no sample lies inside a pixel's edges: variable scale
-            rgb = pyramid_nc(*work, o.vs_sigma, o.vs_samples, o.threads, &rep.levels);
+        std::vector<float> fill;
+        if (any_band || min_certainty(p) < tau) {
+            fill = pyramid_nc(*work, o.vs_sigma, o.vs_samples, o.threads, &rep.levels);
+            rgb = fill;
+        }
         blend_level(p, tau, rgb);
         if (o.first_order)
             first_order_correction(
                 *work, dx, dy, sigma, tau, o,
                 [&](Plane4& q) { recursive_filter(q, dx, dy, sigma, o.dt_iterations, o.threads); },
                 rgb);
+        for (size_t i = 0; i < n; ++i)
+            if (band[i])
+                for (int k = 0; k < 3; ++k)
+                    rgb[3 * i + k] = fill[3 * i + k];
     } else if (o.method == Method::VariableScale) {
         rep.sigma = o.sigma > 0.0 ? o.sigma : o.vs_sigma;
         rgb = pyramid_nc(*work, rep.sigma, o.vs_samples, o.threads, &rep.levels);

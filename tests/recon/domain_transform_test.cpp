@@ -117,6 +117,33 @@ TEST_CASE("dt: a step sampled on both sides of its edge does not bleed across it
     CHECK(worst(reconstruct(sparse, weak, &g), left, step) > 0.1);
 }
 
+TEST_CASE("dt: an edge pixel that is not a sample takes the edge-ignoring fill",
+          "[domain_transform]") {
+    // One column of edge pixels (x = 48), bright (100) above y = 32 and dim (1) below, as where
+    // a light's outline meets another edge; only every fourth of its pixels is a sample (as
+    // the quadtree's -En 4 leaves). The band straddles the edge, on neither side of it: its
+    // other pixels take -M vnc's values, and off the band both sides keep their own value (5).
+    const int W = 96, H = 64;
+    Picture full = full_picture(W, H, [](int x, int y, float* c) {
+        c[0] = c[1] = c[2] = x == 48 ? (y < 32 ? 100.0f : 1.0f) : 5.0f;
+    });
+    std::vector<uint8_t> mask = random_mask(W, H, 0.08, 6);
+    for (int y = 0; y < H; ++y)
+        mask[static_cast<size_t>(y) * W + 48] = y % 4 == 1;
+    GBuffer g = edge_map(W, H, 1.0f, [](int x, int) { return x == 48; });
+    Picture sparse = make_sparse(full, mask);
+    Picture dt = reconstruct(sparse, dt_options(), &g);
+    check_sane(sparse, dt);
+    NconvOptions vnc;
+    vnc.method = Method::VariableScale;
+    Picture fill = reconstruct(sparse, vnc);
+    size_t differ = 0;
+    for (int y = 0; y < H; ++y)
+        differ += dt.px(48, y)[0] != fill.px(48, y)[0];
+    CHECK(differ == 0);
+    CHECK(worst(dt, [](int x, int) { return x != 48; }, [](int, int) { return 5.0; }) < 1e-5);
+}
+
 TEST_CASE("dt: a G-buffer's object boundary stops it as an edge map does", "[domain_transform]") {
     const int W = 96, H = 48;
     Picture full = full_picture(W, H, [](int x, int, float* c) {
