@@ -87,8 +87,7 @@ void guide_distances(const GBuffer& g, const NconvOptions& o, double sigma, std:
                 d += std::fabs(g.albedo[3 * i + k] - g.albedo[3 * j + k]);
             if (std::isfinite(d)) s += d / o.albedo_tolerance;
         }
-        if (!g.edges.empty() &&
-            (g.edges[i] > o.edge_threshold) != (g.edges[j] > o.edge_threshold))
+        if (!g.edges.empty() && (g.edges[i] > o.edge_threshold) != (g.edges[j] > o.edge_threshold))
             s += o.edge_weight;
         return 1.0 + sigma * s;
     };
@@ -137,8 +136,8 @@ void recursive_filter(Plane4& p, const std::vector<double>& dx, const std::vecto
                     for (int j = 0; j < nx; ++j)
                         w[static_cast<size_t>(y) * nx + j] = static_cast<float>(
                             std::exp(-k * dy[static_cast<size_t>(y) * W + x0 + j]));
-                kernel_lines(p.px(x0, 0), 4 * static_cast<size_t>(W), H, nx, w.data(),
-                             orig.data(), b.data(), s);
+                kernel_lines(p.px(x0, 0), 4 * static_cast<size_t>(W), H, nx, w.data(), orig.data(),
+                             b.data(), s);
             }
         });
     }

@@ -15,8 +15,8 @@ namespace rt::recon {
 // normal, albedo; NconvOptions) plus edge_weight where the step goes onto or off an edge pixel
 // of the edge map (value above edge_threshold). A change of id, or geometry against background,
 // is a distance of 1e12: nothing crosses it. Row 0 and column 0 get 1.
-void guide_distances(const GBuffer& g, const NconvOptions& o, double sigma,
-                     std::vector<double>& dx, std::vector<double>& dy);
+void guide_distances(const GBuffer& g, const NconvOptions& o, double sigma, std::vector<double>& dx,
+                     std::vector<double>& dy);
 
 // Edge-aware smoothing of every channel of `p` with the recursive filter in the transformed
 // domain: `iterations` alternating horizontal and vertical passes, the standard deviation of pass

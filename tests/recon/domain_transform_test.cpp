@@ -141,14 +141,14 @@ TEST_CASE("dt: an edge pixel that is not a sample takes the edge-ignoring fill",
     for (int y = 0; y < H; ++y)
         differ += dt.px(48, y)[0] != fill.px(48, y)[0];
     CHECK(differ == 0);
-    CHECK(worst(dt, [](int x, int) { return x != 48; }, [](int, int) { return 5.0; }) < 1e-5);
+    CHECK(worst(
+              dt, [](int x, int) { return x != 48; }, [](int, int) { return 5.0; }) < 1e-5);
 }
 
 TEST_CASE("dt: a G-buffer's object boundary stops it as an edge map does", "[domain_transform]") {
     const int W = 96, H = 48;
-    Picture full = full_picture(W, H, [](int x, int, float* c) {
-        c[0] = c[1] = c[2] = x < 40 ? 1.0f : 30.0f;
-    });
+    Picture full = full_picture(
+        W, H, [](int x, int, float* c) { c[0] = c[1] = c[2] = x < 40 ? 1.0f : 30.0f; });
     Picture sparse = make_sparse(full, random_mask(W, H, 0.06, 9));
     GBuffer g;
     g.width = W;
@@ -160,14 +160,14 @@ TEST_CASE("dt: a G-buffer's object boundary stops it as an edge map does", "[dom
     Picture dt = reconstruct(sparse, dt_options(), &g);
     check_sane(sparse, dt);
     auto step = [](int x, int) { return x < 40 ? 1.0 : 30.0; };
-    CHECK(worst(dt, [](int, int) { return true; }, step) < 1e-5);
+    CHECK(worst(
+              dt, [](int, int) { return true; }, step) < 1e-5);
 }
 
 TEST_CASE("dt: a constant picture is reproduced exactly", "[domain_transform]") {
     const int W = 120, H = 80;
-    Picture full = full_picture(W, H, [](int, int, float* c) {
-        c[0] = 0.3f, c[1] = 1.7f, c[2] = 12.0f;
-    });
+    Picture full =
+        full_picture(W, H, [](int, int, float* c) { c[0] = 0.3f, c[1] = 1.7f, c[2] = 12.0f; });
     Picture sparse = make_sparse(full, random_mask(W, H, 0.03, 17));
     // Edges everywhere at random (isolated pixels, a diagonal, a ring with nothing sampled in
     // it): they split the picture, and every part still takes the one value.
@@ -196,9 +196,8 @@ TEST_CASE("dt: a ramp is reproduced within a bound", "[domain_transform]") {
     // and the estimate lags by at most about the slope times sigma.
     const int W = 128, H = 96;
     auto f = [](int x, int y) { return 1.0 + 0.02 * x + 0.01 * y; };
-    Picture full = full_picture(W, H, [&](int x, int y, float* c) {
-        c[0] = c[1] = c[2] = static_cast<float>(f(x, y));
-    });
+    Picture full = full_picture(
+        W, H, [&](int x, int y, float* c) { c[0] = c[1] = c[2] = static_cast<float>(f(x, y)); });
     std::vector<uint8_t> mask(static_cast<size_t>(W) * H, 0);
     for (int y = 2; y < H; y += 4)
         for (int x = 2; x < W; x += 4)
@@ -236,11 +235,11 @@ TEST_CASE("dt: a region with no samples inside its edges is still filled", "[dom
     const int W = 96, H = 64;
     auto inside = [](int x, int y) { return x >= 40 && x < 56 && y >= 24 && y < 40; };
     auto wall = [](int x, int y) {
-        return x >= 39 && x <= 56 && y >= 23 && y <= 40 && !(x >= 40 && x < 56 && y >= 24 && y < 40);
+        return x >= 39 && x <= 56 && y >= 23 && y <= 40 &&
+               !(x >= 40 && x < 56 && y >= 24 && y < 40);
     };
-    Picture full = full_picture(W, H, [&](int x, int y, float* c) {
-        c[0] = c[1] = c[2] = inside(x, y) ? 7.0f : 2.0f;
-    });
+    Picture full = full_picture(
+        W, H, [&](int x, int y, float* c) { c[0] = c[1] = c[2] = inside(x, y) ? 7.0f : 2.0f; });
     std::vector<uint8_t> mask = random_mask(W, H, 0.1, 2);
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x)
