@@ -253,6 +253,77 @@ void first_order_correction(const Picture& work, const std::vector<double>& dx,
         16);
 }
 
+// First-order normalized convolution (Westin, Knutsson and Westin's linear basis): where R0 is
+// the samples' weighted mean, the weighted least-squares fit of a plane f(s) = R1 + g . (s - x)
+// to the same samples with the same weights gives R1 = R0 - g . (m - x), m their weighted mean
+// position and g the slope that their weighted covariance C and the covariance of positions
+// and values give, g = (C + lambda I)^-1 cov(s, f). Ten moments (1, u, v, u^2, uv, v^2, f, u f,
+// v f per channel) go through `filter` as four planes; positions are relative to the picture's
+// centre (float: at 4096 pixels wide, C carries about 0.25 square pixels of rounding). lambda
+// (square pixels) keeps the fit defined where the samples lie on a line (along an edge). A
+// correction larger than a quarter of the value is not taken, as in first_order_correction.
+// Only where the certainty is at least tau.
+void linear_fit_correction(const Picture& work, double tau,
+                           const std::function<void(Plane4&)>& filter, std::vector<float>& rgb,
+                           int threads) {
+    constexpr double kLambda = 0.1;
+    const int W = work.width, H = work.height;
+    Plane4 a(W, H), b(W, H), c(W, H), d(W, H);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const size_t i = static_cast<size_t>(y) * W + x;
+            if (!work.sampled[i]) continue;
+            const float u = static_cast<float>(x - W / 2), v = static_cast<float>(y - H / 2);
+            const float* s = &work.rgb[3 * i];
+            const float f[3] = {std::max(0.0f, s[0]), std::max(0.0f, s[1]), std::max(0.0f, s[2])};
+            float* pa = &a.v[4 * i];
+            float* pb = &b.v[4 * i];
+            float* pc = &c.v[4 * i];
+            float* pd = &d.v[4 * i];
+            pa[0] = 1.0f, pa[1] = u, pa[2] = v, pa[3] = u * u;
+            pb[0] = u * v, pb[1] = v * v, pb[2] = f[0], pb[3] = f[1];
+            pc[0] = f[2], pc[1] = u * f[0], pc[2] = u * f[1], pc[3] = u * f[2];
+            pd[0] = v * f[0], pd[1] = v * f[1], pd[2] = v * f[2];
+        }
+    filter(a);
+    filter(b);
+    filter(c);
+    filter(d);
+    parallel_for(
+        H, threads,
+        [&](long y0, long y1) {
+            for (long y = y0; y < y1; ++y)
+                for (int x = 0; x < W; ++x) {
+                    const size_t i = static_cast<size_t>(y) * W + x;
+                    const float* pa = &a.v[4 * i];
+                    const double m0 = pa[0];
+                    if (work.sampled[i] || !(m0 >= tau)) continue;
+                    const float* pb = &b.v[4 * i];
+                    const float* pc = &c.v[4 * i];
+                    const float* pd = &d.v[4 * i];
+                    const double mx = pa[1] / m0, my = pa[2] / m0;
+                    const double cxx = std::max(0.0, pa[3] / m0 - mx * mx) + kLambda,
+                                 cxy = pb[0] / m0 - mx * my,
+                                 cyy = std::max(0.0, pb[1] / m0 - my * my) + kLambda;
+                    const double det = cxx * cyy - cxy * cxy;
+                    if (!(det > 0.0)) continue;
+                    const double ox = mx - (x - W / 2), oy = my - (static_cast<int>(y) - H / 2);
+                    const double mf[3] = {pb[2] / m0, pb[3] / m0, pc[0] / m0};
+                    const double uf[3] = {pc[1] / m0, pc[2] / m0, pc[3] / m0};
+                    const double vf[3] = {pd[0] / m0, pd[1] / m0, pd[2] / m0};
+                    for (int k = 0; k < 3; ++k) {
+                        const double sx = uf[k] - mx * mf[k], sy = vf[k] - my * mf[k];
+                        const double gx = (cyy * sx - cxy * sy) / det,
+                                     gy = (cxx * sy - cxy * sx) / det;
+                        const double r0 = rgb[3 * i + k], delta = gx * ox + gy * oy;
+                        if (std::fabs(delta) > kMaxCorrection * r0) continue;
+                        rgb[3 * i + k] = static_cast<float>(std::max(0.0, r0 - delta));
+                    }
+                }
+        },
+        16);
+}
+
 // OpenImageIO's push-pull of the samples (alpha 1) over the holes (alpha 0).
 std::vector<float> push_pull(const Picture& p, int threads) {
     std::vector<float> rgba(4 * static_cast<size_t>(p.width) * p.height, 0.0f);
@@ -279,15 +350,17 @@ const char* method_name(Method m) {
         return "pp";
     case Method::DomainTransform:
         return "dt";
+    case Method::DomainTransformLinear:
+        return "dt1";
     }
     return "?";
 }
 
 Method parse_method(const std::string& name) {
     for (Method m : {Method::Plain, Method::VariableScale, Method::EdgeAware, Method::PushPull,
-                     Method::DomainTransform})
+                     Method::DomainTransform, Method::DomainTransformLinear})
         if (name == method_name(m)) return m;
-    throw user_error("unknown method \"" + name + "\" (nc, vnc, ea, pp or dt)");
+    throw user_error("unknown method \"" + name + "\" (nc, vnc, ea, pp, dt or dt1)");
 }
 
 double mean_spacing(size_t pixels, size_t samples) {
@@ -327,7 +400,8 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
         }
     }
     if (count == 0) throw user_error("no samples in the picture");
-    if (o.method == Method::EdgeAware || o.method == Method::DomainTransform) {
+    if (o.method == Method::EdgeAware || o.method == Method::DomainTransform ||
+        o.method == Method::DomainTransformLinear) {
         if (!gbuffer)
             throw user_error(o.method == Method::EdgeAware
                                  ? "the edge-aware method needs a G-buffer"
@@ -374,7 +448,7 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
         rgb = sparse.rgb; // every pixel is a sample: nothing to reconstruct
     } else if (o.method == Method::PushPull) {
         rgb = push_pull(*work, thread_count(o.threads));
-    } else if (o.method == Method::DomainTransform) {
+    } else if (o.method == Method::DomainTransform || o.method == Method::DomainTransformLinear) {
         std::vector<double> dx, dy;
         guide_distances(*gbuffer, o, sigma, dx, dy);
         const double tau = o.min_certainty * recursive_filter_peak(sigma, o.dt_iterations);
@@ -397,11 +471,13 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
             rgb = fill;
         }
         blend_level(p, tau, rgb);
-        if (o.first_order)
-            first_order_correction(
-                *work, dx, dy, sigma, tau, o,
-                [&](Plane4& q) { recursive_filter(q, dx, dy, sigma, o.dt_iterations, o.threads); },
-                rgb);
+        const auto filter = [&](Plane4& q) {
+            recursive_filter(q, dx, dy, sigma, o.dt_iterations, o.threads);
+        };
+        if (o.method == Method::DomainTransformLinear)
+            linear_fit_correction(*work, tau, filter, rgb, o.threads);
+        else if (o.first_order)
+            first_order_correction(*work, dx, dy, sigma, tau, o, filter, rgb);
         for (size_t i = 0; i < n; ++i)
             if (band[i])
                 for (int k = 0; k < 3; ++k)

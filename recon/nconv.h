@@ -17,8 +17,10 @@ enum class Method {
     DomainTransform, // normalized convolution with the domain transform's recursive filter
                      // (recon/domain_transform.h) guided by an edge map and/or a G-buffer; where
                      // no sample is inside a pixel's edges, the variable-scale result
+    DomainTransformLinear, // the same weights fitting a plane to the samples (first-order
+                           // normalized convolution) instead of the first_order correction
 };
-// "nc", "vnc", "ea", "pp", "dt"; parse_method throws rt::Error (User) for anything else.
+// "nc", "vnc", "ea", "pp", "dt", "dt1"; parse_method throws rt::Error (User) for anything else.
 const char* method_name(Method m);
 Method parse_method(const std::string& name);
 
@@ -88,8 +90,8 @@ double mean_spacing(size_t pixels, size_t samples);
 // sampled pixels are returned exactly, every other pixel gets a finite, non-negative value within
 // the range of the samples. The result's header is the input's without SAMPLED_PIXELS= (the
 // caller adds its command);
-// `gbuffer` (G-buffer channels, an edge map or both) is required for EdgeAware and
-// DomainTransform and must match
+// `gbuffer` (G-buffer channels, an edge map or both) is required for EdgeAware and the
+// DomainTransform methods and must match
 // the picture's size.
 Picture reconstruct(const Picture& sparse, const NconvOptions& options,
                     const GBuffer* gbuffer = nullptr, NconvReport* report = nullptr);

@@ -56,7 +56,7 @@ rt::OptionTable number_table(Options& o, rt::Color& tolerances) {
          "-ew %-11g# edge map: a step onto or off an edge costs this many widths\n", "", "",
          nullptr, 0, HUGE_VAL, nullptr, "w"},
         {"-ei", &n.dt_iterations,
-         "-ei %-11d# ea, dt: domain-transform iterations (row and column passes, narrowing)\n", "",
+         "-ei %-11d# ea, dt, dt1: domain-transform iterations (row and column passes, narrowing)\n", "",
          "", nullptr, 1, 16, nullptr, "n"},
         {"-F", &n.first_order,
          "-F%c%-12s# ea, dt: first-order correction where samples sit off-centre\n"},
@@ -69,7 +69,7 @@ rt::OptionTable number_table(Options& o, rt::Color& tolerances) {
 std::string usage() {
     Options o;
     rt::Color t;
-    return "usage: nconv [-M nc|vnc|ea|pp|dt]" + rt::table_usage(number_table(o, t)) +
+    return "usage: nconv [-M nc|vnc|ea|pp|dt|dt1]" + rt::table_usage(number_table(o, t)) +
            "[-g gbuffer.exr][-e edges][-o out.ext [-ow]][-t][-defaults] [sparse.hdr]";
 }
 
@@ -116,13 +116,15 @@ Options parse(const std::vector<std::string>& a) {
     }
     // Options against each other, before any work.
     const bool guided_method = o.nc.method == rt::recon::Method::EdgeAware ||
-                               o.nc.method == rt::recon::Method::DomainTransform;
+                               o.nc.method == rt::recon::Method::DomainTransform ||
+                               o.nc.method == rt::recon::Method::DomainTransformLinear;
     if (guided_method && o.gbuffer.empty() && o.edges.empty())
         usage_error(std::string("-M ") + rt::recon::method_name(o.nc.method) +
                     " needs a G-buffer (-g file.exr), an edge map (-e file) or both");
     if (!guided_method && !(o.gbuffer.empty() && o.edges.empty())) {
-        std::fprintf(stderr, "%s: warning - -g and -e guide -M ea and dt only: not read for -M %s\n", kTool,
-                     rt::recon::method_name(o.nc.method));
+        std::fprintf(stderr,
+                     "%s: warning - -g and -e guide -M ea, dt and dt1 only: not read for -M %s\n",
+                     kTool, rt::recon::method_name(o.nc.method));
         o.gbuffer.clear();
         o.edges.clear();
     }
@@ -134,7 +136,7 @@ Options parse(const std::vector<std::string>& a) {
 // The values this run would use, from the same table that parsed them.
 void print_defaults(Options o) {
     std::printf("-M %-12s# method: nc (normalized convolution), vnc (variable scale), ea (edge-aware,"
-                " needs -g or -e), pp (OIIO push-pull), dt (domain-transform recursive filter, needs -g or -e)\n",
+                " needs -g or -e), pp (OIIO push-pull), dt (domain-transform recursive filter, needs -g or -e), dt1 (dt with a linear fit)\n",
                 rt::recon::method_name(o.nc.method));
     o.certainty =
         o.nc.method == rt::recon::Method::VariableScale ? o.nc.vs_samples : o.nc.min_certainty;

@@ -83,14 +83,14 @@ IN=/dev/null
 oiiotool --pattern constant:color=5,0,0,1,1 256x256 5 --chnames Z,N.X,N.Y,N.Z,id -d float -o "$T/g2.exr"
 expect_error "nconv: fatal - $T/g2.exr: guide size 256x256 does not match the picture's 512x512" \
     "$BIN/nconv" -M ea -g "$T/g2.exr" "$T/s.hdr"
-expect_error "nconv: fatal - -M ea needs a G-buffer (-g file.exr), an edge map (-e file) or both (usage: nconv [-M nc|vnc|ea|pp|dt][-G sigma][-C frac][-E dz dn da][-et t][-ew w][-ei n][-F][-L][-n threads][-g gbuffer.exr][-e edges][-o out.ext [-ow]][-t][-defaults] [sparse.hdr])" \
+expect_error "nconv: fatal - -M ea needs a G-buffer (-g file.exr), an edge map (-e file) or both (usage: nconv [-M nc|vnc|ea|pp|dt|dt1][-G sigma][-C frac][-E dz dn da][-et t][-ew w][-ei n][-F][-L][-n threads][-g gbuffer.exr][-e edges][-o out.ext [-ow]][-t][-defaults] [sparse.hdr])" \
     "$BIN/nconv" -M ea "$T/s.hdr"
 printf 'P2\n3 2\n255\n0 0 0 0 0 0\n' > "$T/e2.pgm"
 expect_error "nconv: fatal - $T/e2.pgm: guide size 3x2 does not match the picture's 512x512" \
     "$BIN/nconv" -M ea -e "$T/e2.pgm" "$T/s.hdr"
 expect_error "nconv: fatal - $T/e2.pgm: edge map size 3x2 does not match the G-buffer's 512x512" \
     "$BIN/nconv" -M ea -g "$T/g.exr" -e "$T/e2.pgm" "$T/s.hdr"
-"$BIN/nconv" -e "$T/e2.pgm" "$T/s.hdr" 2>&1 >/dev/null | grep -q "^nconv: warning - -g and -e guide -M ea and dt only: not read for -M nc$" ||
+"$BIN/nconv" -e "$T/e2.pgm" "$T/s.hdr" 2>&1 >/dev/null | grep -q "^nconv: warning - -g and -e guide -M ea, dt and dt1 only: not read for -M nc$" ||
     fail "no warning for -e without -M ea"
 expect_error "nconv: fatal - $T/g.exr: not a Radiance picture" "$BIN/nconv" "$T/g.exr"
 

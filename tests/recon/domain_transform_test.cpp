@@ -2,7 +2,7 @@
 // variance, edges that stop it) and nconv's -M dt on analytic pictures: a step that does not
 // bleed across its edge, a constant reproduced exactly, a ramp within a bound, a region without
 // samples still filled, the same bytes on any thread count; the ramp also with the first-order
-// correction (-F, on by default).
+// correction (-F, on by default) and with -M dt1's fitted plane.
 #include "recon/domain_transform.h"
 #include "recon/nconv.h"
 #include "recon/recon_test_helpers.h"
@@ -29,9 +29,9 @@ GBuffer edge_map(int w, int h, float v, const std::function<bool(int, int)>& edg
     return g;
 }
 
-NconvOptions dt_options(int threads = 2) {
+NconvOptions dt_options(int threads = 2, Method m = Method::DomainTransform) {
     NconvOptions o;
-    o.method = Method::DomainTransform;
+    o.method = m;
     o.threads = threads;
     return o;
 }
@@ -102,11 +102,14 @@ TEST_CASE("dt: a step sampled on both sides of its edge does not bleed across it
         mask[static_cast<size_t>(y) * W + 47] = mask[static_cast<size_t>(y) * W + 48] = 0;
     GBuffer g = edge_map(W, H, 0.7f, [](int x, int) { return x == 47 || x == 48; });
     Picture sparse = make_sparse(full, mask);
-    Picture dt = reconstruct(sparse, dt_options(), &g);
-    check_sane(sparse, dt);
     auto step = [](int x, int) { return x < 48 ? 2.0 : 50.0; };
-    CHECK(worst(dt, left, step) < 1e-5);
-    CHECK(worst(dt, right, step) < 1e-5);
+    for (Method m : {Method::DomainTransform, Method::DomainTransformLinear}) {
+        INFO(method_name(m));
+        Picture dt = reconstruct(sparse, dt_options(2, m), &g);
+        check_sane(sparse, dt);
+        CHECK(worst(dt, left, step) < 1e-5);
+        CHECK(worst(dt, right, step) < 1e-5);
+    }
     // Plain normalized convolution on the same samples smears the step by far more.
     NconvOptions nc;
     Picture plain = reconstruct(sparse, nc);
@@ -177,7 +180,8 @@ TEST_CASE("dt: a constant picture is reproduced exactly", "[domain_transform]") 
         return ring || ring2 || x == y || (x * 7 + y * 13) % 29 == 0;
     });
     for (int threads : {1, 3}) {
-        Picture dt = reconstruct(sparse, dt_options(threads), &g);
+        const Method m = threads == 1 ? Method::DomainTransform : Method::DomainTransformLinear;
+        Picture dt = reconstruct(sparse, dt_options(threads, m), &g);
         check_sane(sparse, dt);
         for (size_t i = 0; i < dt.rgb.size(); i += 3) {
             REQUIRE(dt.rgb[i] == Approx(0.3f).epsilon(1e-5));
@@ -228,6 +232,41 @@ TEST_CASE("dt: a ramp is reproduced within a bound", "[domain_transform]") {
     }
 }
 
+TEST_CASE("dt1: a plane fitted to the samples reproduces a ramp up to the borders",
+          "[domain_transform]") {
+    // The same ramp as above beside an edge: f = 1 + 0.02 x + 0.01 y left of x = 64, a flat 40
+    // right of it, the edge map marking x = 63 and 64 (sampled). The weighted least-squares
+    // plane of dt1 fits a linear function exactly wherever its samples span two dimensions, up
+    // to the bias of its regularization (0.1 square pixels against a covariance of sigma^2 or
+    // about half that at a border): near borders and the edge too, where dt's correction,
+    // bounded by its neighbours' estimates, leaves most of the lag.
+    const int W = 128, H = 96;
+    auto f = [](int x, int y) { return x < 64 ? 1.0 + 0.02 * x + 0.01 * y : 40.0; };
+    Picture full = full_picture(
+        W, H, [&](int x, int y, float* c) { c[0] = c[1] = c[2] = static_cast<float>(f(x, y)); });
+    std::vector<uint8_t> mask(static_cast<size_t>(W) * H, 0);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x)
+            mask[static_cast<size_t>(y) * W + x] = (x % 4 == 2 && y % 4 == 2) || x == 63 || x == 64;
+    Picture sparse = make_sparse(full, mask);
+    GBuffer g = edge_map(W, H, 1.0f, [](int x, int) { return x == 63 || x == 64; });
+    double err[2] = {0, 0};
+    for (Method m : {Method::DomainTransform, Method::DomainTransformLinear}) {
+        Picture dt = reconstruct(sparse, dt_options(2, m), &g);
+        check_sane(sparse, dt);
+        double& e = err[m == Method::DomainTransformLinear];
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < 63; ++x)
+                if (f(x, y) >= f(2, 2)) // below the smallest sample the output range clamps
+                    e = std::max(e, std::fabs(dt.px(x, y)[0] - f(x, y)));
+        CHECK(worst(
+                  dt, [](int x, int) { return x > 64; }, [](int, int) { return 40.0; }) < 1e-5);
+    }
+    INFO("largest error left of the edge: dt " << err[0] << ", dt1 " << err[1]);
+    CHECK(err[1] < 0.005);
+    CHECK(err[1] < 0.2 * err[0]);
+}
+
 TEST_CASE("dt: a region with no samples inside its edges is still filled", "[domain_transform]") {
     // A 16x16 square walled in by edge pixels, nothing sampled inside or on the wall: the
     // transform cannot reach it, and the edge-ignoring fallback fills it with the samples'
@@ -262,10 +301,12 @@ TEST_CASE("dt: the same bytes on any thread count", "[domain_transform]") {
     });
     Picture sparse = make_sparse(full, random_mask(W, H, 0.07, 31));
     GBuffer g = edge_map(W, H, 1.0f, [](int x, int y) { return x == 90 || (x + 2 * y) % 37 == 0; });
-    const Picture one = reconstruct(sparse, dt_options(1), &g);
-    for (int threads : {2, 3, 8}) {
-        INFO(threads << " threads");
-        CHECK(reconstruct(sparse, dt_options(threads), &g).rgb == one.rgb);
+    for (Method m : {Method::DomainTransform, Method::DomainTransformLinear}) {
+        const Picture one = reconstruct(sparse, dt_options(1, m), &g);
+        for (int threads : {2, 3, 8}) {
+            INFO(method_name(m) << ", " << threads << " threads");
+            CHECK(reconstruct(sparse, dt_options(threads, m), &g).rgb == one.rgb);
+        }
     }
 }
 
@@ -274,5 +315,8 @@ TEST_CASE("dt: without a guide it is an error", "[domain_transform]") {
     Picture some = make_sparse(full, random_mask(20, 10, 0.2, 1));
     CHECK_THROWS_WITH(reconstruct(some, dt_options()),
                       "the domain-transform method needs an edge map or a G-buffer");
+    CHECK_THROWS_WITH(reconstruct(some, dt_options(2, Method::DomainTransformLinear)),
+                      "the domain-transform method needs an edge map or a G-buffer");
     CHECK(parse_method("dt") == Method::DomainTransform);
+    CHECK(parse_method("dt1") == Method::DomainTransformLinear);
 }

@@ -16,8 +16,8 @@ using rt::Picture;
 
 namespace {
 
-const Method kAll[] = {Method::Plain, Method::VariableScale, Method::EdgeAware, Method::PushPull,
-                       Method::DomainTransform};
+const Method kAll[] = {Method::Plain,    Method::VariableScale,   Method::EdgeAware,
+                       Method::PushPull, Method::DomainTransform, Method::DomainTransformLinear};
 
 // A G-buffer of one flat surface (same id, depth, normal, albedo everywhere) unless split.
 GBuffer flat_gbuffer(int w, int h, int split_x = -1) {
@@ -48,7 +48,9 @@ Picture run(const Picture& sparse, Method m, const GBuffer* g = nullptr, NconvRe
     o.sigma = sigma;
     o.threads = 2;
     GBuffer flat;
-    if ((m == Method::EdgeAware || m == Method::DomainTransform) && !g) {
+    if ((m == Method::EdgeAware || m == Method::DomainTransform ||
+         m == Method::DomainTransformLinear) &&
+        !g) {
         flat = flat_gbuffer(sparse.width, sparse.height);
         g = &flat;
     }
@@ -129,7 +131,8 @@ TEST_CASE("radiances from 1e-6 to 1e6 in one picture", "[nconv]") {
         if (m == Method::PushPull) continue; // OIIO's filter: range and finiteness only
         // Away from the step (8 widths) each side keeps its own radiance. The domain transform's
         // kernel is exponential, not Gaussian: its tail falls by 1e-12 only 20 widths out.
-        const double widths = m == Method::DomainTransform ? 24 : 8;
+        const double widths =
+            m == Method::DomainTransform || m == Method::DomainTransformLinear ? 24 : 8;
         int margin = static_cast<int>(std::ceil(widths * std::max(rep.sigma, 1.0))) + 8;
         size_t off = 0;
         for (int y = 0; y < H; ++y)
@@ -338,7 +341,7 @@ TEST_CASE("errors: no samples, not sparse, missing or mismatched G-buffer, bad m
         FAIL("no error");
     } catch (const rt::Error& e) {
         CHECK(e.kind() == rt::ErrorKind::User);
-        CHECK(std::string(e.what()) == "unknown method \"bilinear\" (nc, vnc, ea, pp or dt)");
+        CHECK(std::string(e.what()) == "unknown method \"bilinear\" (nc, vnc, ea, pp, dt or dt1)");
     }
     CHECK(parse_method("vnc") == Method::VariableScale);
 }
