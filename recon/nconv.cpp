@@ -2,6 +2,7 @@
 // stability, its variable-scale and edge-aware variants, and OIIO push-pull as a baseline.
 #include "recon/nconv.h"
 
+#include "recon/domain_transform.h"
 #include "recon/filter.h"
 #include "recon/parallel.h"
 #include "rtrace_core/error.h"
@@ -10,13 +11,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 namespace rt::recon {
 
 namespace {
 
-constexpr double kEdge = 1e12; // transformed distance across an id change: nothing crosses it
 // First-order correction: the largest change, relative to the estimate, taken for a slope.
 constexpr double kMaxCorrection = 0.25;
 
@@ -184,51 +185,6 @@ std::vector<float> pyramid_nc(const Picture& work, double sigma, double tau, int
     return out;
 }
 
-// Transformed distances between neighbours from the G-buffer (Gastal and Oliveira eq. 11 with
-// one range tolerance per feature).
-void guide_distances(const GBuffer& g, const NconvOptions& o, double sigma, std::vector<double>& dx,
-                     std::vector<double>& dy) {
-    const int W = g.width, H = g.height;
-    auto dist = [&](size_t i, size_t j) {
-        if (!g.id.empty() && g.id[i] != g.id[j]) return kEdge;
-        double s = 0.0;
-        if (!g.depth.empty()) {
-            double a = g.depth[i], b = g.depth[j];
-            bool fa = std::isfinite(a), fb = std::isfinite(b);
-            if (fa != fb) return kEdge; // geometry against background
-            if (fa) {
-                double m = std::max(std::fabs(a), std::fabs(b));
-                if (m > 0.0) s += std::fabs(a - b) / (m * o.depth_tolerance);
-            }
-        }
-        if (!g.normal.empty()) {
-            double d = 0.0;
-            for (int k = 0; k < 3; ++k)
-                d += std::fabs(g.normal[3 * i + k] - g.normal[3 * j + k]);
-            if (std::isfinite(d)) s += d / o.normal_tolerance;
-        }
-        if (!g.albedo.empty()) {
-            double d = 0.0;
-            for (int k = 0; k < 3; ++k)
-                d += std::fabs(g.albedo[3 * i + k] - g.albedo[3 * j + k]);
-            if (std::isfinite(d)) s += d / o.albedo_tolerance;
-        }
-        if (!g.edges.empty() &&
-            (g.edges[i] > o.edge_threshold) != (g.edges[j] > o.edge_threshold))
-            s += o.edge_weight;
-        return 1.0 + sigma * s;
-    };
-    const size_t n = static_cast<size_t>(W) * H;
-    dx.assign(n, 1.0);
-    dy.assign(n, 1.0);
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            size_t i = static_cast<size_t>(y) * W + x;
-            if (x > 0) dx[i] = dist(i, i - 1);
-            if (y > 0) dy[i] = dist(i, i - W);
-        }
-}
-
 // The first-order correction of a zeroth-order (normalized convolution) estimate R0: where the
 // samples that a pixel's window holds sit off-centre (beside an edge, where the leaves change
 // size), R0 is the value at their weighted mean position m rather than at the pixel x, so
@@ -236,9 +192,12 @@ void guide_distances(const GBuffer& g, const NconvOptions& o, double sigma, std:
 // the gradient is a central difference of R0 between neighbours on the same side of every edge
 // (one-sided beside an edge, none across one), and the result stays within the estimates of the
 // pixel and those neighbours. Only where the pixel's own window was used (certainty at least tau).
+// `filter` is the method's own edge-aware filter (box domain transform for ea, the recursive one
+// for dt), so that m is the mean position of the very weights R0 used.
 void first_order_correction(const Picture& work, const std::vector<double>& dx,
                             const std::vector<double>& dy, double sigma, double tau,
-                            const NconvOptions& o, std::vector<float>& rgb) {
+                            const NconvOptions& o, const std::function<void(Plane4&)>& filter,
+                            std::vector<float>& rgb) {
     const int W = work.width, H = work.height;
     Plane4 q(W, H);
     for (int y = 0; y < H; ++y)
@@ -251,7 +210,7 @@ void first_order_correction(const Picture& work, const std::vector<double>& dx,
             d[1] = static_cast<float>(y - H / 2);
             d[3] = 1.0f;
         }
-    domain_transform_blur(q, dx, dy, sigma, o.dt_iterations, o.threads);
+    filter(q);
     const double same = 1.0 + sigma; // neighbours closer than one tolerance unit: one surface
     const std::vector<float> r0 = rgb;
     parallel_for(
@@ -294,6 +253,77 @@ void first_order_correction(const Picture& work, const std::vector<double>& dx,
         16);
 }
 
+// First-order normalized convolution (Westin, Knutsson and Westin's linear basis): where R0 is
+// the samples' weighted mean, the weighted least-squares fit of a plane f(s) = R1 + g . (s - x)
+// to the same samples with the same weights gives R1 = R0 - g . (m - x), m their weighted mean
+// position and g the slope that their weighted covariance C and the covariance of positions
+// and values give, g = (C + lambda I)^-1 cov(s, f). Ten moments (1, u, v, u^2, uv, v^2, f, u f,
+// v f per channel) go through `filter` as four planes; positions are relative to the picture's
+// centre (float: at 4096 pixels wide, C carries about 0.25 square pixels of rounding). lambda
+// (square pixels) keeps the fit defined where the samples lie on a line (along an edge). A
+// correction larger than a quarter of the value is not taken, as in first_order_correction.
+// Only where the certainty is at least tau.
+void linear_fit_correction(const Picture& work, double tau,
+                           const std::function<void(Plane4&)>& filter, std::vector<float>& rgb,
+                           int threads) {
+    constexpr double kLambda = 0.1;
+    const int W = work.width, H = work.height;
+    Plane4 a(W, H), b(W, H), c(W, H), d(W, H);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const size_t i = static_cast<size_t>(y) * W + x;
+            if (!work.sampled[i]) continue;
+            const float u = static_cast<float>(x - W / 2), v = static_cast<float>(y - H / 2);
+            const float* s = &work.rgb[3 * i];
+            const float f[3] = {std::max(0.0f, s[0]), std::max(0.0f, s[1]), std::max(0.0f, s[2])};
+            float* pa = &a.v[4 * i];
+            float* pb = &b.v[4 * i];
+            float* pc = &c.v[4 * i];
+            float* pd = &d.v[4 * i];
+            pa[0] = 1.0f, pa[1] = u, pa[2] = v, pa[3] = u * u;
+            pb[0] = u * v, pb[1] = v * v, pb[2] = f[0], pb[3] = f[1];
+            pc[0] = f[2], pc[1] = u * f[0], pc[2] = u * f[1], pc[3] = u * f[2];
+            pd[0] = v * f[0], pd[1] = v * f[1], pd[2] = v * f[2];
+        }
+    filter(a);
+    filter(b);
+    filter(c);
+    filter(d);
+    parallel_for(
+        H, threads,
+        [&](long y0, long y1) {
+            for (long y = y0; y < y1; ++y)
+                for (int x = 0; x < W; ++x) {
+                    const size_t i = static_cast<size_t>(y) * W + x;
+                    const float* pa = &a.v[4 * i];
+                    const double m0 = pa[0];
+                    if (work.sampled[i] || !(m0 >= tau)) continue;
+                    const float* pb = &b.v[4 * i];
+                    const float* pc = &c.v[4 * i];
+                    const float* pd = &d.v[4 * i];
+                    const double mx = pa[1] / m0, my = pa[2] / m0;
+                    const double cxx = std::max(0.0, pa[3] / m0 - mx * mx) + kLambda,
+                                 cxy = pb[0] / m0 - mx * my,
+                                 cyy = std::max(0.0, pb[1] / m0 - my * my) + kLambda;
+                    const double det = cxx * cyy - cxy * cxy;
+                    if (!(det > 0.0)) continue;
+                    const double ox = mx - (x - W / 2), oy = my - (static_cast<int>(y) - H / 2);
+                    const double mf[3] = {pb[2] / m0, pb[3] / m0, pc[0] / m0};
+                    const double uf[3] = {pc[1] / m0, pc[2] / m0, pc[3] / m0};
+                    const double vf[3] = {pd[0] / m0, pd[1] / m0, pd[2] / m0};
+                    for (int k = 0; k < 3; ++k) {
+                        const double sx = uf[k] - mx * mf[k], sy = vf[k] - my * mf[k];
+                        const double gx = (cyy * sx - cxy * sy) / det,
+                                     gy = (cxx * sy - cxy * sx) / det;
+                        const double r0 = rgb[3 * i + k], delta = gx * ox + gy * oy;
+                        if (std::fabs(delta) > kMaxCorrection * r0) continue;
+                        rgb[3 * i + k] = static_cast<float>(std::max(0.0, r0 - delta));
+                    }
+                }
+        },
+        16);
+}
+
 // OpenImageIO's push-pull of the samples (alpha 1) over the holes (alpha 0).
 std::vector<float> push_pull(const Picture& p, int threads) {
     std::vector<float> rgba(4 * static_cast<size_t>(p.width) * p.height, 0.0f);
@@ -318,14 +348,19 @@ const char* method_name(Method m) {
         return "ea";
     case Method::PushPull:
         return "pp";
+    case Method::DomainTransform:
+        return "dt";
+    case Method::DomainTransformLinear:
+        return "dt1";
     }
     return "?";
 }
 
 Method parse_method(const std::string& name) {
-    for (Method m : {Method::Plain, Method::VariableScale, Method::EdgeAware, Method::PushPull})
+    for (Method m : {Method::Plain, Method::VariableScale, Method::EdgeAware, Method::PushPull,
+                     Method::DomainTransform, Method::DomainTransformLinear})
         if (name == method_name(m)) return m;
-    throw user_error("unknown method \"" + name + "\" (nc, vnc, ea or pp)");
+    throw user_error("unknown method \"" + name + "\" (nc, vnc, ea, pp, dt or dt1)");
 }
 
 double mean_spacing(size_t pixels, size_t samples) {
@@ -365,8 +400,12 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
         }
     }
     if (count == 0) throw user_error("no samples in the picture");
-    if (o.method == Method::EdgeAware) {
-        if (!gbuffer) throw user_error("the edge-aware method needs a G-buffer");
+    if (o.method == Method::EdgeAware || o.method == Method::DomainTransform ||
+        o.method == Method::DomainTransformLinear) {
+        if (!gbuffer)
+            throw user_error(o.method == Method::EdgeAware
+                                 ? "the edge-aware method needs a G-buffer"
+                                 : "the domain-transform method needs an edge map or a G-buffer");
         if (gbuffer->width != W || gbuffer->height != H)
             throw user_error("G-buffer size " + std::to_string(gbuffer->width) + "x" +
                              std::to_string(gbuffer->height) + " does not match the picture's " +
@@ -409,6 +448,40 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
         rgb = sparse.rgb; // every pixel is a sample: nothing to reconstruct
     } else if (o.method == Method::PushPull) {
         rgb = push_pull(*work, thread_count(o.threads));
+    } else if (o.method == Method::DomainTransform || o.method == Method::DomainTransformLinear) {
+        std::vector<double> dx, dy;
+        guide_distances(*gbuffer, o, sigma, dx, dy);
+        const double tau = o.min_certainty * recursive_filter_peak(sigma, o.dt_iterations);
+        Plane4 p = certainty_planes(*work);
+        recursive_filter(p, dx, dy, sigma, o.dt_iterations, o.threads);
+        // An edge pixel that is not a sample (the quadtree's -En 2 and up) lies in the band of
+        // edge pixels that straddles the edge, on neither side of it: it takes the edge-ignoring
+        // variable-scale fill of the samples around it, as does a pixel no sample reaches
+        // inside its edges.
+        std::vector<uint8_t> band(n, 0);
+        bool any_band = false;
+        if (!gbuffer->edges.empty())
+            for (size_t i = 0; i < n; ++i)
+                if (!work->sampled[i] && gbuffer->edges[i] > o.edge_threshold)
+                    band[i] = 1, any_band = true;
+        rgb.assign(3 * n, 0.0f);
+        std::vector<float> fill;
+        if (any_band || min_certainty(p) < tau) {
+            fill = pyramid_nc(*work, o.vs_sigma, o.vs_samples, o.threads, &rep.levels);
+            rgb = fill;
+        }
+        blend_level(p, tau, rgb);
+        const auto filter = [&](Plane4& q) {
+            recursive_filter(q, dx, dy, sigma, o.dt_iterations, o.threads);
+        };
+        if (o.method == Method::DomainTransformLinear)
+            linear_fit_correction(*work, tau, filter, rgb, o.threads);
+        else if (o.first_order)
+            first_order_correction(*work, dx, dy, sigma, tau, o, filter, rgb);
+        for (size_t i = 0; i < n; ++i)
+            if (band[i])
+                for (int k = 0; k < 3; ++k)
+                    rgb[3 * i + k] = fill[3 * i + k];
     } else if (o.method == Method::VariableScale) {
         rep.sigma = o.sigma > 0.0 ? o.sigma : o.vs_sigma;
         rgb = pyramid_nc(*work, rep.sigma, o.vs_samples, o.threads, &rep.levels);
@@ -426,7 +499,13 @@ Picture reconstruct(const Picture& sparse, const NconvOptions& o, const GBuffer*
             if (fallback) // regions no sample reaches inside their edges: variable scale there
                 rgb = pyramid_nc(*work, o.vs_sigma, o.vs_samples, o.threads, &rep.levels);
             blend_level(p, tau, rgb);
-            if (o.first_order) first_order_correction(*work, dx, dy, sigma, tau, o, rgb);
+            if (o.first_order)
+                first_order_correction(*work, dx, dy, sigma, tau, o,
+                                       [&](Plane4& q) {
+                                           domain_transform_blur(q, dx, dy, sigma,
+                                                                 o.dt_iterations, o.threads);
+                                       },
+                                       rgb);
         }
     }
 
