@@ -29,7 +29,7 @@ void look_through(const rt::Renderer& ren, const rt::Hit& first, const rt::Mater
          ++k) {
         if (m->type == rt::MatType::Mirror) dir = dir - n * (2 * rt::dot(dir, n));
         rt::Hit h;
-        ren.stats().rays.fetch_add(1, std::memory_order_relaxed);
+        ren.stats().rays.add();
         if (!ren.bvh().intersect(org, dir, 0.0, skip, h)) {
             s.seen_surf = s.seen_mat = -1;
             return;
@@ -54,7 +54,7 @@ GuideSample trace_point(const rt::Renderer& ren, const rt::View& view, int xres,
     const double tmax = view.ray((x + 0.5) / xres, (y + 0.5) / yres, s.org, s.dir);
     if (tmax < -rt::kFtiny) return s; // outside a fisheye's circle: black, as the picture has it
     rt::Ray r = ren.primary(s.org, s.dir, tmax, &rng);
-    ren.stats().primary_rays.fetch_add(1, std::memory_order_relaxed);
+    ren.stats().primary_rays.add();
     ren.trace(r);
     for (int c = 0; c < 3; ++c) {
         const double v = r.col[c];
