@@ -64,8 +64,14 @@ void check_options(Options& o) {
         usage_error(std::string(kTool) + ": output file \"" + o.rays_out + "\" exists (qsrpict never overwrites)");
     if (!o.tile.empty() && o.grid_index >= 0)
         usage_error(std::string(kTool) + ": -pr and -pT both give the tile: give one of them");
-    if (o.tiled() && (selective || external))
-        usage_error(std::string(kTool) + ": a tile (-pr, -pT) of a selective render (-E) is not supported yet");
+    if (o.tiled() && external)
+        usage_error(std::string(kTool) + ": a tile (-pr, -pT) with -Er or -Ec is not supported yet");
+    if (o.tiled() && selective && o.sel.mode != qsr::Mode::Quadtree && o.sel.mode != qsr::Mode::Corners)
+        usage_error(std::string(kTool) + ": a tile (-pr, -pT) of a selective render needs -Em quadtree or -Em corners");
+    if (o.tiled() && selective && o.sel.mode == qsr::Mode::Quadtree && o.sel.refine > 0)
+        usage_error(std::string(kTool) + ": -Ed on the quadtree traces the whole picture: not with a tile (-pr, -pT)");
+    if (o.tiled() && (!o.sel.quadtree_image.empty() || !o.sel.samples_image.empty() || !o.sel.guide_image.empty()))
+        usage_error(std::string(kTool) + ": -Eq, -Ep and -Eo picture the whole plan: not with a tile (-pr, -pT)");
     if (o.tiled() && !o.recover.empty())
         usage_error(std::string(kTool) + ": recovering a tile (-r, -ro with -pr or -pT) is not supported yet; "
                                          "render the tile again");
@@ -86,13 +92,17 @@ PictureSize picture_size(const Options& o) {
 
 rt::TileRect tile_rect(const Options& o, const PictureSize& size) {
     if (!o.tiled()) return rt::TileRect();
+    // The grid the tiles' edges follow: the frame's -ps (the corners mode's is -Ex), the quadtree's
+    // units of rows.
+    const bool sel = o.selective();
+    const int ps = !sel ? o.pic.ps : o.sel.mode == qsr::Mode::Corners ? o.sel.qt.max_leaf : 1;
     if (o.grid_index >= 0 && (o.grid_cols > size.xres || o.grid_rows > size.yres))
         usage_error(std::string(kTool) + ": -pT: a " + std::to_string(o.grid_cols) + "x" + std::to_string(o.grid_rows) +
                     " grid of tiles over a " + std::to_string(size.xres) + "x" + std::to_string(size.yres) +
                     " picture (at most one tile a pixel)");
     const rt::TileRect t = o.grid_index < 0 ? o.tile
                                             : rt::grid_tile(size.xres, size.yres, o.grid_cols, o.grid_rows, o.grid_index,
-                                                            rt::chunk_span(o.pic.ps), rt::band_height(o.pic.ps));
+                                                            rt::chunk_span(ps), rt::band_height(ps));
     if (std::string err = rt::check_tile(t, size.xres, size.yres); !err.empty())
         usage_error(std::string(kTool) + ": " + (o.grid_index < 0 ? "-pr: " : "-pT: ") + err);
     return t;

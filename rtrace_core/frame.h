@@ -72,6 +72,8 @@ inline int band_height(int ps) { return ps <= 1 ? 4 : ps; }
 class FrameRenderer {
   public:
     FrameRenderer(const Renderer& ren, const View& view, const FrameOptions& fo);
+    // The tile this frame renders (-pr, -pT; empty: the whole picture).
+    const TileRect& region() const { return fo_.region; }
 
     // Traces pixel x (from the left), y (from the bottom) with its jitter; black outside a fisheye.
     Color pixel(int x, int y) const;

@@ -4,6 +4,8 @@
 #include "rtrace_core/error.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -19,6 +21,13 @@ std::string var_of(const std::string& line) {
     while (i < line.size() && (std::isalnum(static_cast<unsigned char>(line[i])) || line[i] == '_'))
         ++i;
     return i > 0 && i < line.size() && line[i] == '=' ? line.substr(0, i) : "";
+}
+
+// Header variables that differ from tile to tile of one render: a selective tile's count of
+// samples (summed in the merge) and its RENDER_STATS= (its own rays and time: left out).
+bool per_tile_var(const std::string& var) {
+    return var == "SAMPLED_PIXELS" || var == "TRACED_PIXELS" || var == "SAMPLED_FRACTION" ||
+           var == "RENDER_STATS";
 }
 
 // The header lines that must agree between the tiles of one render.
@@ -50,8 +59,6 @@ TileFile read_tile(const std::string& path) {
     if (!p)
         throw user_error(path + ": bad QSR_TILE= line \"" + *v + "\" (x0 y0 x1 y1 width height)");
     t.place = *p;
-    if (t.header.is_sparse())
-        throw user_error(path + ": a sparse sample picture: merge finished tiles");
     if (rd.width() != p->rect.width() || rd.height() != p->rect.height())
         throw user_error(path + ": " + size_text(rd.width(), rd.height()) +
                          " pixels, but its QSR_TILE= is " + rect_text(p->rect) + " (" +
@@ -97,7 +104,7 @@ std::pair<int, int> first_hole(const std::vector<TileFile>& tiles, int width, in
 
 std::string tile_invariant_line(const std::string& line) {
     const std::string var = var_of(line);
-    if (var == "QSR_TILE" || var == "CAPDATE" || var == "GMT") return "";
+    if (var == "QSR_TILE" || var == "CAPDATE" || var == "GMT" || per_tile_var(var)) return "";
     if (!var.empty()) return line;
     // A command line: its words, less the options that differ between tiles.
     static const std::map<std::string, int> drop = {{"-pr", 4}, {"-pT", 3}, {"-o", 1},
@@ -172,8 +179,25 @@ TileSet check_tiles(const std::vector<std::string>& paths) {
     const TileFile& top = set.tiles.front();
     for (const std::string& line : top.header.lines) {
         const std::string var = var_of(line);
-        if (var == "QSR_TILE") continue;
+        if (var == "QSR_TILE" || per_tile_var(var)) continue;
         set.header.lines.push_back(var.empty() ? tile_invariant_line(line) : line);
+    }
+    // A selective render's tiles: the whole picture's count is the sum of theirs.
+    for (const char* var : {"SAMPLED_PIXELS", "TRACED_PIXELS"}) {
+        if (!top.header.get(var)) continue;
+        uint64_t n = 0;
+        for (const TileFile& t : set.tiles) {
+            const std::optional<std::string> v = t.header.get(var);
+            char* end = nullptr;
+            const unsigned long long k = v ? std::strtoull(v->c_str(), &end, 10) : 0;
+            if (!v || end == v->c_str())
+                throw user_error(t.path + ": no number in its " + var + "= line");
+            n += k;
+        }
+        set.header.lines.push_back(std::string(var) + "= " + std::to_string(n));
+        char b[64];
+        std::snprintf(b, sizeof b, "SAMPLED_FRACTION= %.4f", static_cast<double>(n) / static_cast<double>(all));
+        set.header.lines.push_back(b);
     }
     set.header.format = top.header.format;
     return set;

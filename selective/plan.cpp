@@ -87,4 +87,28 @@ Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_
     return p;
 }
 
+void crop_plan(Plan& p, const rt::TileRect& t) {
+    auto inside = [&t](const rt::Sample& s) { return s.x >= t.x0 && s.x < t.x1 && s.row >= t.y0 && s.row < t.y1; };
+    p.samples = p.first_samples = 0;
+    for (size_t u = 0; u < p.unit_samples.size(); ++u) {
+        std::vector<rt::Sample>& ss = p.unit_samples[u];
+        const bool marks = u < p.unit_first.size() && !p.unit_first[u].empty();
+        size_t k = 0;
+        for (size_t i = 0; i < ss.size(); ++i) {
+            if (!inside(ss[i])) {
+                p.sampled[static_cast<size_t>(ss[i].row) * p.width + ss[i].x] = 0;
+                continue;
+            }
+            if (marks) {
+                p.unit_first[u][k] = p.unit_first[u][i];
+                p.first_samples += p.unit_first[u][k];
+            }
+            ss[k++] = ss[i];
+        }
+        ss.resize(k);
+        if (marks) p.unit_first[u].resize(k);
+        p.samples += k;
+    }
+}
+
 } // namespace qsr

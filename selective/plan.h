@@ -4,6 +4,7 @@
 #include "selective/adaptive_plan.h"
 #include "selective/guide.h"
 #include "selective/sampling_plan.h"
+#include "rtrace_core/tile.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -64,6 +65,12 @@ struct Plan {
 // The plan of a guide. The corners mode's is made as it is traced (corners.h): its plan holds
 // the mode and size only, and CornersFill::fill() puts in what was traced afterwards.
 Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_t frame_seed);
+
+// A tile's share of a quadtree plan (qsrpict -pr, -pT): the samples whose pixels lie in tile t
+// (columns [x0, x1), rows [y0, y1) from the top). A leaf's one sample lies in one tile, so the
+// tiles' samples together are the whole picture's, each traced once and with the ray it has in
+// one process. The first-pass marks, the sampled map and the count follow.
+void crop_plan(Plan& p, const rt::TileRect& t);
 
 // Rows per work unit of the quadtree (and of refine_plan's passes): units are split into chunks
 // of rt::kChunkWidth columns, the ambient cache's unit of sharing (FrameRenderer::run_chunks).

@@ -36,6 +36,8 @@ void Stage::make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed) 
     seed_ = frame_seed;
     if (corners_) corners_->attach(frame);
     plan_ = qsr::make_plan(guide_, o_, pj, frame_seed);
+    // A tile (-pr, -pT) traces the samples in it; the corners mode's frame keeps to the tile itself.
+    if (!corners_ && !frame.region().empty()) crop_plan(plan_, frame.region());
 }
 
 bool Stage::anchored(const rt::RenderOptions& ro, bool traced_here) const {
@@ -50,12 +52,22 @@ void Stage::render(rt::FrameRenderer& frame, int threads, int first_row, const E
                    const std::atomic<bool>* stop, SampleHook* hook) {
     if (corners_)
         frame.render(first_row, [&](int r, const float* rgb) { emit(r, rgb, nullptr); }, stop);
-    else
+    else if (frame.region().empty())
         render_plan(frame, plan_, threads, first_row, emit, stop, &progress_, hook);
+    else { // a tile: its rows, from its first column
+        const rt::TileRect t = frame.region();
+        auto emit_tile = [&](int r, const float* rgb, const uint8_t* sampled) {
+            if (r < t.y0 || r >= t.y1) return;
+            emit(r, rgb + 3 * static_cast<size_t>(t.x0), sampled ? sampled + t.x0 : nullptr);
+        };
+        render_plan(frame, plan_, threads, first_row, emit_tile, stop, &progress_, hook);
+    }
 }
 
 double Stage::rows_done(const rt::FrameRenderer& frame) const {
-    return corners_ ? frame.progress() * plan_.height : progress_.rows_done.load();
+    // Rows of what is written: the tile's, for a tile (the plan's rows run over the whole picture).
+    const double rows = frame.region().empty() ? plan_.height : frame.region().height();
+    return corners_ ? frame.progress() * rows : progress_.rows_done.load() * rows / plan_.height;
 }
 
 void Stage::finish(const rt::FrameRenderer& frame) {
