@@ -2,9 +2,10 @@
 // one cache line per thread slot, read as the sum of the slots.
 //
 // One std::atomic that every thread increments for every ray keeps its cache line moving between
-// the cores (on two threads scenes/room took 1.3x one thread's CPU time for the same instruction
-// count). Here a thread adds to its own slot, which no other thread writes (while there are at
-// most kSlots threads), so the line stays in its core.
+// the cores (scenes/room 512 -ab 1: two threads took 3-5% more CPU time than one for the same
+// instruction count; with this counter, the same as one). Here a thread adds to its own slot,
+// which no other thread writes (while there are at most kSlots threads), so the line stays in its
+// core.
 #pragma once
 #include <array>
 #include <atomic>
