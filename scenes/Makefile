@@ -6,6 +6,10 @@
 #   make -C scenes RES=256 AB=1     another resolution and ambient setting (each gets its own folder)
 #   make -C scenes twins            regenerate the committed POV-Ray twins (scene/scene.pov)
 #   make -C scenes check-tools      say which tools each method needs and which are missing
+#   make -C scenes frontier         issue 16's fair test: every method's budget swept on room and thin
+#                                   at 1024x1024 -ab 1, warm and cold cache (bench/selective_frontier.sh);
+#                                   table, summary and plots in out/res1024_ab1_pj0/frontier/
+#   make -C scenes SCENES="cornell room thin"   the thin-feature scene too (opt-in: it adds minutes)
 #   make -C scenes farm ENGINE=slurm|parallel TILES=4x4
 #                                   every scene rendered as tiles by qsrfarm (a Slurm job array or
 #                                   GNU parallel), merged, and compared with one process (docs/farm.md)
@@ -115,7 +119,18 @@ SBATCH_OPTS ?=
 FARM_DIR := $(OUTROOT)/farm_$(CFG)_$(ENGINE)_$(TILES)
 farm_amb = $(if $(filter 0,$(AB)),,-af $(FARM_DIR)/$(1).amb)
 
-.PHONY: all main report twins check-tools clean-cfg farm
+# The frontier (issue 16): bench/selective_frontier.sh at its own size and ambient setting, into that
+# configuration's report folder (report.py adds its summary to a report made there).
+FRONTIER_RES    ?= 1024
+FRONTIER_AB     ?= 1
+FRONTIER_SCENES ?= room thin
+FRONTIER_REPEAT ?= 3
+# More options for the script (e.g. -q for its quick mode, -m "ps corners", -p "-ad 256").
+FRONTIER_OPTS   ?=
+FRONTIER_DIR    := $(OUTROOT)/res$(FRONTIER_RES)_ab$(FRONTIER_AB)_pj$(PJ)/frontier
+FRONTIER_SH     := $(abspath ../bench/selective_frontier.sh)
+
+.PHONY: all main report twins check-tools clean-cfg farm frontier
 all: report
 
 report: $(O)/report.md
@@ -133,6 +148,17 @@ $(O)/report.md: $(foreach s,$(SCENES),$(foreach m,$(methods),$(O)/$(s)/$(m).json
     $(O)/startup.rec $(REPORT)
 	python3 $(REPORT) --name $(REPORT_NAME) --res $(RES) --ab $(AB) --pj $(PJ) --threads $(THREADS) \
 	    --methods "$(methods)" $(O) $(SCENES)
+
+frontier: $(FRONTIER_DIR)/frontier.tsv
+	@echo "scenes: frontier in $(abspath $(FRONTIER_DIR)): frontier.tsv, summary.md, frontier_*.png/.svg"
+
+# Made in a folder beside it and renamed when complete, so a stopped run leaves no table behind.
+$(FRONTIER_DIR)/frontier.tsv: $(foreach s,$(FRONTIER_SCENES),$(call scene_files,$(s))) $(QSRPICT) $(SNAPSHOT) $(NCONV) $(IMGCMP) \
+    $(FRONTIER_SH) ../bench/frontier_summary.py
+	rm -rf $(FRONTIER_DIR).tmp
+	bash $(FRONTIER_SH) -x $(FRONTIER_RES) -a $(FRONTIER_AB) -s "$(FRONTIER_SCENES)" -r $(FRONTIER_REPEAT) -n $(THREADS) -j $(PJ) \
+	    $(if $(RPICT_OPTS),-p "$(RPICT_OPTS)") $(FRONTIER_OPTS) -o $(FRONTIER_DIR).tmp $(BIN)
+	rm -rf $(FRONTIER_DIR) && mv $(FRONTIER_DIR).tmp $(FRONTIER_DIR)
 
 # A tool that is not built stops the batch with a message, never a made-up result.
 $(BIN)/%:

@@ -5,7 +5,7 @@ set -u
 BIN=${QSR_BIN:?}; SRC=${QSR_SRC:?}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail=0
-for s in cornell room; do
+for s in cornell room thin; do
     (cd "$SRC/scenes" && "$BIN/rad2pov" -vf $s/$s.vf -x 512 -y 512 -W "$tmp/$s.ini" $s/$s.rad > "$tmp/$s.pov" 2>/dev/null) \
         || { echo "scenes_twins: rad2pov failed on $s"; fail=1; continue; }
     # The first lines record the command, whose -W path differs; everything else must match.
