@@ -488,9 +488,26 @@ def main(argv):
             md.append("Left to right: %s.\n" % ", ".join(lab for lab, f in figs))
         md.append("### What differs from the paper, and why\n")
         md.append(differences(sc, args))
+    md.extend(frontier_section(outdir))
     with open(os.path.join(outdir, "report.md"), "w") as f:
         f.write("\n".join(md) + "\n")
     return 0
+
+
+def frontier_section(outdir):
+    """make -C scenes frontier's summary (bench/selective_frontier.sh), where this folder has one."""
+    path = os.path.join(outdir, "frontier", "summary.md")
+    try:
+        with open(path) as f:
+            text = f.read()
+    except OSError:
+        return []
+    body = text.split("\n", 1)[1] if text.startswith("## ") else text
+    # Its plots lie beside it, in frontier/.
+    body = re.sub(r"\]\((frontier_[^)]*)\)", r"](frontier/\1)", body)
+    return ["## The frontier: every method's budget against rpict's `-ps` (issue 16)\n",
+            "From `frontier/summary.md` (`make -C scenes frontier`); the points are in `frontier/frontier.tsv`.\n",
+            body]
 
 
 def differences(sc, args):
