@@ -6,20 +6,26 @@
 # against the reference. Writes frontier.tsv, summary.txt (the issue's goal, answered) and the
 # error-against-wall and error-against-rays plots (bench/frontier_summary.py, gnuplot).
 #   bench/selective_frontier.sh [-x size] [-a ab] [-s "room thin"] [-r repeats] [-n threads]
-#       [-j pj] [-p "rpict options"] [-c "warm cold"] [-m "methods"] [-o outdir] [-q] [bindir]
+#       [-j pj] [-p "rpict options"] [-c "warm cold"] [-m "methods"] [-b "method=budgets"]...
+#       [-J jobs] [-o outdir] [-q] [bindir]
 # -q: quick mode (one or two budgets per method, one repeat). -m picks methods by name from the
-# table below. -p: options given to every qsrpict run (e.g. "-ad 256"). The warm points are
+# table below; -b replaces one method's budgets (e.g. -b "corners=0.4:8:1:0.1"). -J N: the error
+# metrics (imgcmp, the slow part at 1024x1024) run beside the renders, N processes at a time, on
+# one thread each (default 0: after each setting's renders, never beside a timed run). -p: options given to every qsrpict run (e.g. "-ad 256"). The warm points are
 # measured against the full render with the warm cache (so only sampling and reconstruction
 # differ), the cold points against the reference; the two full renders' distance is reported.
 set -u
 src=$(cd "$(dirname "$0")/.." && pwd)
 bin=${QSR_BIN:-$src/build/bin}
-size=1024 ab=1 scenes="room thin" reps=3 threads=$(nproc) pj=0 settings="warm cold" pick= out= quick=0 popts=
-usage="usage: $0 [-x size] [-a ab] [-s scenes] [-r repeats] [-n threads] [-j pj] [-p opts] [-c \"warm cold\"] [-m methods] [-o outdir] [-q] [bindir]"
-while getopts "x:a:s:r:n:j:p:c:m:o:q" opt; do
+size=1024 ab=1 scenes="room thin" reps=3 threads=$(nproc) pj=0 settings="warm cold" pick= out= quick=0 popts= jobs=0
+declare -A over
+usage="usage: $0 [-x size] [-a ab] [-s scenes] [-r repeats] [-n threads] [-j pj] [-p opts] [-c \"warm cold\"] [-m methods] [-b method=budgets] [-J jobs] [-o outdir] [-q] [bindir]"
+while getopts "x:a:s:r:n:j:p:c:m:b:J:o:q" opt; do
 	case $opt in
 	x) size=$OPTARG ;; a) ab=$OPTARG ;; s) scenes=$OPTARG ;; r) reps=$OPTARG ;; n) threads=$OPTARG ;;
 	j) pj=$OPTARG ;; p) popts=$OPTARG ;; c) settings=$OPTARG ;; m) pick=$OPTARG ;; o) out=$OPTARG ;; q) quick=1 ;;
+	b) [[ $OPTARG == *=* ]] || { echo "$usage" >&2; exit 1; }; over[${OPTARG%%=*}]=${OPTARG#*=} ;;
+	J) jobs=$OPTARG ;;
 	*) echo "$usage" >&2; exit 1 ;;
 	esac
 done
@@ -56,6 +62,7 @@ if [ -n "$pick" ]; then
 else
 	pick=$names
 fi
+for m in "${!over[@]}"; do grep -qx -- "$m" <<< "$names" || fatal "-b: unknown method \"$m\""; done
 # The table's lines of the methods picked, in the table's order.
 picked=$(while IFS= read -r l; do tr ' ' '\n' <<< "$pick" | grep -qx -- "$(field "$l" 1)" && echo "$l"; done <<< "$methods_table")
 use_snap=0
@@ -92,6 +99,39 @@ timed() {
 	done
 	echo "$best $cpu" > "$name".time
 }
+# measure SCENE SETTING SDIR SCENEDIR: every picture of the setting against the setting's full
+# render (cold: the reference) by imgcmp (no Yee: FLIP only), joined to the rows into SDIR/table;
+# for the warm setting, also how far the warm cache alone moves a full render (SDIR/note).
+measure() {
+	local scene=$1 setting=$2 sdir=$3 d=$4 n=$threads
+	cut -f10 "$sdir/rows" > "$sdir/pics"
+	if [ "$jobs" -gt 0 ]; then
+		# Pictures a few at a time, $jobs processes of one thread at once.
+		n=1
+		split -l 4 "$sdir/pics" "$sdir/pics."
+		ls "$sdir"/pics.?? | xargs -P "$jobs" -I{} sh -c '"$1" -j -ny -ft 0.1 -n 1 "$2" $(cat "$3") > "$3.json" 2> "$3.err"' _ "$bin/imgcmp" "$sdir/full.hdr" {} ||
+			fatal "imgcmp failed: $(cat "$sdir"/pics.??.err | head -n 2)"
+		cat "$sdir"/pics.??.json > "$sdir/cmp.json"
+	else
+		"$bin/imgcmp" -j -ny -ft 0.1 -n "$n" "$sdir/full.hdr" $(cat "$sdir/pics") > "$sdir/cmp.json" 2> "$sdir/cmp.err" ||
+			fatal "imgcmp failed: $(head -n 2 "$sdir/cmp.err")"
+	fi
+	sed -n 's/.*"test": "\([^"]*\)".*"flip_mean": \([^,]*\), "flip_share_above": \([^,]*\),.*/\1\t\2\t\3/p' "$sdir/cmp.json" > "$sdir/err.tsv"
+	[ "$(wc -l < "$sdir/err.tsv")" = "$(wc -l < "$sdir/rows")" ] || fatal "imgcmp measured $(wc -l < "$sdir/err.tsv") of $(wc -l < "$sdir/rows") pictures"
+	# rows: method budget wall cpu rays guide qsrpict nconv options picture
+	awk -F'\t' -v OFS='\t' -v s="$scene" -v st="$setting" 'NR == FNR { m[$1] = $2; f[$1] = $3; next }
+		{ if (!($10 in m) || m[$10] == "null") { print "selective_frontier: no FLIP for " $10 > "/dev/stderr"; exit 1 }
+		  print s, st, $1, $2, $3, $4, $5, m[$10], f[$10], $6, $7, $8, $9 }' "$sdir/err.tsv" "$sdir/rows" > "$sdir/table.tmp" ||
+		fatal "errors missing for $scene $setting"
+	if [ "$setting" = warm ]; then
+		"$bin/imgcmp" -j -ny -ft 0.1 -n "$n" "$d/ref.hdr" "$sdir/full.hdr" 2> /dev/null |
+			sed -n 's/.*"flip_mean": \([^,]*\), "flip_share_above": \([^,]*\),.*/\1 \2/p' |
+			awk -v s="$scene" '{ printf "- %s: the warm full render against the cold reference: FLIP %.4f, %.2f%% of pixels above 0.1 (the warm cache alone)\n", s, $1, 100 * $2 }' > "$sdir/note"
+	fi
+	mv "$sdir/table.tmp" "$sdir/table"
+	echo "selective_frontier: $scene $setting: errors measured"
+}
+order=()
 primary() { sed -n 's/.*rays: \([0-9]*\) primary.*/\1/p' "$1" | tail -n 1; }
 
 printf "scene\tsetting\tmethod\tbudget\twall_s\tcpu_s\tprimary_rays\tflip_mean\tflip_above_0.1\tguide_s\tqsrpict_s\tnconv_s\toptions\n" > "$table.tmp"
@@ -129,6 +169,7 @@ for scene in $scenes; do
 			name=$(field "$line" 1)
 			gk=$(field "$line" 2) budgets=$(field "$line" 3) qopts=$(field "$line" 5) nopts=$(field "$line" 6)
 			[ "$quick" = 1 ] && budgets=$(field "$line" 4)
+			[ -n "${over[$name]+set}" ] && budgets=${over[$name]}
 			for b in $budgets; do
 				o=$qopts no=$nopts i=1
 				for f in $(tr ':' ' ' <<< "$b"); do o=${o//\{$i\}/$f} no=${no//\{$i\}/$f}; i=$((i + 1)); done
@@ -155,26 +196,20 @@ for scene in $scenes; do
 					"$(sed "s|$guide|guide|g" <<< "$o$([ "$no" != - ] && echo " | nconv $no")")" "$pic" >> "$rows"
 			done
 		done <<< "$picked"
-		# Every picture of this setting against this setting's full render (cold: the reference), in
-		# one imgcmp run (no Yee: FLIP only).
-		cut -f10 "$rows" > "$sdir/pics"
-		"$bin/imgcmp" -j -ny -ft 0.1 -n "$threads" "$sdir/full.hdr" $(cat "$sdir/pics") > "$sdir/cmp.json" 2> "$sdir/cmp.err" ||
-			fatal "imgcmp failed: $(head -n 2 "$sdir/cmp.err")"
-		sed -n 's/.*"test": "\([^"]*\)".*"flip_mean": \([^,]*\), "flip_share_above": \([^,]*\),.*/\1\t\2\t\3/p' "$sdir/cmp.json" > "$sdir/err.tsv"
-		[ "$(wc -l < "$sdir/err.tsv")" = "$(wc -l < "$rows")" ] || fatal "imgcmp measured $(wc -l < "$sdir/err.tsv") of $(wc -l < "$rows") pictures"
-		# rows: method budget wall cpu rays guide qsrpict nconv options picture
-		awk -F'\t' -v OFS='\t' -v s="$scene" -v st="$setting" 'NR == FNR { m[$1] = $2; f[$1] = $3; next }
-			{ if (!($10 in m) || m[$10] == "null") { print "selective_frontier: no FLIP for " $10 > "/dev/stderr"; exit 1 }
-			  print s, st, $1, $2, $3, $4, $5, m[$10], f[$10], $6, $7, $8, $9 }' "$sdir/err.tsv" "$rows" >> "$table.tmp" ||
-			fatal "errors missing for $scene $setting"
-		echo "selective_frontier: $scene $setting: $(wc -l < "$rows") points"
-		if [ "$setting" = warm ]; then
-			# How far the warm cache alone moves a full render from the reference.
-			"$bin/imgcmp" -j -ny -ft 0.1 -n "$threads" "$d/ref.hdr" "$sdir/full.hdr" 2> /dev/null |
-				sed -n 's/.*"flip_mean": \([^,]*\), "flip_share_above": \([^,]*\),.*/\1 \2/p' |
-				awk -v s="$scene" '{ printf "- %s: the warm full render against the cold reference: FLIP %.4f, %.2f%% of pixels above 0.1 (the warm cache alone)\n", s, $1, 100 * $2 }' >> "$work/notes.md"
+		echo "selective_frontier: $scene $setting: $(wc -l < "$rows") points rendered"
+		if [ "$jobs" -gt 0 ]; then
+			measure "$scene" "$setting" "$sdir" "$d" > "$sdir/measure.log" 2>&1 &
+		else
+			measure "$scene" "$setting" "$sdir" "$d" || exit 1
 		fi
+		order+=("$sdir")
 	done
+done
+wait
+for s in "${order[@]}"; do
+	[ -f "$s/table" ] || fatal "no errors for $s: $(tail -n 2 "$s/measure.log" 2> /dev/null)"
+	cat "$s/table" >> "$table.tmp"
+	cat "$s/note" >> "$work/notes.md" 2> /dev/null
 done
 {
 	echo "- ${size}x${size} \`-ab $ab -pj $pj $popts\`, $threads threads, best wall time of $reps; $(uname -n), $(date -u '+%Y-%m-%d'), qsr $commit"
