@@ -137,6 +137,27 @@ def write_plot(outdir, key, rows, target):
     return [stem + ".png", stem + ".svg"]
 
 
+def side_by_side(rows):
+    """Every point of each scene, one row per method and budget, the settings side by side."""
+    out = []
+    for scene in dict.fromkeys(r["scene"] for r in rows):
+        rs = [r for r in rows if r["scene"] == scene]
+        settings = list(dict.fromkeys(r["setting"] for r in rs))
+        cell = {(r["setting"], r["method"], r["budget"]): r for r in rs}
+        out += ["", f"Every point of {scene} (rays: primary rays; wall: seconds, guide and reconstruction included;"
+                " FLIP: HDR-FLIP mean; >0.1: share of pixels above FLIP 0.1):", "",
+                "| method | budget | " + " | ".join(f"{st} rays | {st} wall | {st} FLIP | {st} >0.1" for st in settings) + " |",
+                "|---|---|" + "---:|" * (4 * len(settings))]
+        for m, b in dict.fromkeys((r["method"], r["budget"]) for r in rs):
+            cells = []
+            for st in settings:
+                r = cell.get((st, m, b))
+                cells += ([f"{r['primary_rays']:.0f}", f"{r['wall_s']:.2f}", f"{r['flip_mean']:.4f}",
+                           f"{100 * r['flip_above_0.1']:.2f}%"] if r else ["", "", "", ""])
+            out.append(f"| {m} | {b} | " + " | ".join(cells) + " |")
+    return out
+
+
 def main(argv):
     if len(argv) != 3:
         print("usage: frontier_summary.py frontier.tsv outdir", file=sys.stderr)
@@ -206,6 +227,7 @@ def main(argv):
                 cells.append(f"{v[0]:.2f}, {v[1]:.2f}")
                 worse = worse or v[0] > 1 or v[1] > 1
         lines.append(f"| {m} | " + " | ".join(cells) + f" | {'yes' if worse else 'no'} |")
+    lines += side_by_side(rows)
     plots = []
     for key, g_rows in groups.items():
         t = next((r for r in g_rows if (r["method"], r["budget"]) == TARGET), None)
