@@ -144,16 +144,16 @@ def side_by_side(rows):
         rs = [r for r in rows if r["scene"] == scene]
         settings = list(dict.fromkeys(r["setting"] for r in rs))
         cell = {(r["setting"], r["method"], r["budget"]): r for r in rs}
-        out += ["", f"Every point of {scene} (rays: primary rays; wall: seconds, guide and reconstruction included;"
+        out += ["", f"Every point of {scene} (rays: primary rays; wall and CPU: seconds, guide and reconstruction included;"
                 " FLIP: HDR-FLIP mean; >0.1: share of pixels above FLIP 0.1):", "",
-                "| method | budget | " + " | ".join(f"{st} rays | {st} wall | {st} FLIP | {st} >0.1" for st in settings) + " |",
-                "|---|---|" + "---:|" * (4 * len(settings))]
+                "| method | budget | " + " | ".join(f"{st} rays | {st} wall | {st} CPU | {st} FLIP | {st} >0.1" for st in settings) + " |",
+                "|---|---|" + "---:|" * (5 * len(settings))]
         for m, b in dict.fromkeys((r["method"], r["budget"]) for r in rs):
             cells = []
             for st in settings:
                 r = cell.get((st, m, b))
-                cells += ([f"{r['primary_rays']:.0f}", f"{r['wall_s']:.2f}", f"{r['flip_mean']:.4f}",
-                           f"{100 * r['flip_above_0.1']:.2f}%"] if r else ["", "", "", ""])
+                cells += ([f"{r['primary_rays']:.0f}", f"{r['wall_s']:.2f}", f"{r['cpu_s']:.2f}", f"{r['flip_mean']:.4f}",
+                           f"{100 * r['flip_above_0.1']:.2f}%"] if r else [""] * 5)
             out.append(f"| {m} | {b} | " + " | ".join(cells) + " |")
     return out
 
@@ -173,14 +173,14 @@ def main(argv):
              f" needs at most {RAY_GOAL} of the primary rays and {WALL_GOAL} of the wall time of the"
              " cheapest `-ps N -pt t` reaching it. Wall times include snapshot and nconv.", ""]
     lines += ["| scene | cache | target (-ps 4 -pt .05) | cheapest -ps reaching it | best selective reaching it"
-              " | rays ratio | wall ratio | goal |", "|---|---|---|---|---|---|---|---|"]
+              " | rays ratio | wall ratio | CPU ratio | goal |", "|---|---|---|---|---|---|---|---|---|"]
     per_method = {}
     details = []
     for key, g_rows in groups.items():
         g = group_summary(g_rows)
         t = g["target"]
         if t is None:
-            lines.append(f"| {key[0]} | {key[1]} | no `-ps 4 -pt .05` point | | | | | |")
+            lines.append(f"| {key[0]} | {key[1]} | no `-ps 4 -pt .05` point | | | | | | |")
             continue
         ps = g["ps"]
         tcell = f"FLIP {t['flip_mean']:.4f}, {100 * t['flip_above_0.1']:.2f}%"
@@ -190,9 +190,9 @@ def main(argv):
             goal = "met" if g["goal"] else "not met"
             lines.append(f"| {key[0]} | {key[1]} | {tcell} | {pcell} | `{label(b)}` {b['primary_rays']:.0f} rays,"
                          f" {b['wall_s']:.2f} s | {ratio(b['primary_rays'], ps['primary_rays']):.2f} |"
-                         f" {ratio(b['wall_s'], ps['wall_s']):.2f} | {goal} |")
+                         f" {ratio(b['wall_s'], ps['wall_s']):.2f} | {ratio(b['cpu_s'], ps['cpu_s']):.2f} | {goal} |")
         else:
-            lines.append(f"| {key[0]} | {key[1]} | {tcell} | {pcell} | none reaches it | | | not met |")
+            lines.append(f"| {key[0]} | {key[1]} | {tcell} | {pcell} | none reaches it | | | | not met |")
         details.append(f"- **{key[0]}, {key[1]}**: target {point(t)}; cheapest -ps {point(ps)}.")
         if g.get("best"):
             details.append(f"  Best selective (least wall) {point(g['best'])}; fewest rays {point(g['fewest'])}.")
