@@ -117,7 +117,8 @@ def write_plot(outdir, key, rows, target):
         f.write("set logscale xy\nset grid\nset key outside right\nset ylabel 'HDR-FLIP mean'\n")
         tline = f"set arrow from graph 0, first {target['flip_mean']} to graph 1, first {target['flip_mean']} nohead dt 2\n" if target else ""
         for term, ext in (("pngcairo size 1500,560 font ',10'", "png"), ("svg size 1500,560", "svg")):
-            f.write(f"set terminal {term}\nset output '{stem}.{ext}'\n")
+            # noenhanced: the methods' names keep their underscores.
+            f.write(f"set terminal {term} noenhanced\nset output '{stem}.{ext}'\n")
             f.write(f"set multiplot layout 1,2 title '{scene}, {setting} cache: error against wall time and primary rays"
                     f" (points; lines: the frontier of each method; dashed: -ps 4 -pt .05)'\n")
             for i, (axis, col, xl) in enumerate((("wall", 1, "wall time (s)"), ("rays", 2, "primary rays"))):
