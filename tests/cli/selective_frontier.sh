@@ -3,7 +3,8 @@
 # scene with two methods (-ps sweeps and -Em corners), warm and cold: the table has its columns,
 # every error is finite, each setting's full render is measured against itself (FLIP 0) and traces
 # the most primary rays (one per pixel), rpict's default point is there, and the summary and plots
-# are written; a second run into the same folder refuses to replace the table.
+# are written (and report.py makes a section of them); a second run into the same folder refuses
+# to replace the table.
 set -u
 BIN=${QSR_BIN:?}; SRC=${QSR_SRC:?}
 for t in qsrpict snapshot imgcmp genbox xform; do
@@ -45,6 +46,13 @@ if command -v gnuplot > /dev/null; then
 		[ -s "$tmp/out/$f" ] && ok "plot $f" || bad "no plot $f"
 	done
 fi
+# A report folder holding the frontier gets its summary as a section, the plots linked inside it.
+mkdir -p "$tmp/rep" && cp -r "$tmp/out" "$tmp/rep/frontier"
+python3 -c 'import sys; sys.path.insert(0, sys.argv[1]); import report; print("\n".join(report.frontier_section(sys.argv[2])))' \
+	"$SRC/scripts" "$tmp/rep" > "$tmp/section.md" 2>&1
+grep -q "^## The frontier" "$tmp/section.md" && grep -q "^| thin | cold | FLIP " "$tmp/section.md" &&
+	{ ! command -v gnuplot > /dev/null || grep -q "(frontier/frontier_thin_cold.png)" "$tmp/section.md"; } &&
+	ok "report.py's frontier section" || bad "report.py's section: $(head -n 3 "$tmp/section.md")"
 before=$(md5sum < "$t")
 if run > "$tmp/log2" 2>&1; then bad "a second run replaced the table"; else
 	grep -q "frontier.tsv exists" "$tmp/log2" && [ "$(md5sum < "$t")" = "$before" ] && ok "an existing table is never replaced" ||
