@@ -6,6 +6,7 @@
 
 #include "rtrace_core/ambient_file.h"
 #include "rtrace_core/ambient_hemi.h"
+#include "rtrace_core/ambient_hessian.h"
 #include "rtrace_core/error.h"
 
 #include <algorithm>
@@ -18,7 +19,7 @@ namespace {
 
 constexpr double kAvgRefl = 0.5;        // Radiance's AVGREFL: assumed reflectance for ray weights
 constexpr size_t kSyncEvery = 128;      // -af: records per append, about stock's BUFSIZ/AMBVALSIZ
-constexpr size_t kMaxRecords = 1 << 20; // memory bound: 96 MB of records, 96 MB of nodes
+constexpr size_t kMaxRecords = 1 << 20; // memory bound: 112 MB of records, 96 MB of nodes
 constexpr int kMinDivCached = 7;        // at least 7 x 7 cells for a cached value
 constexpr double kOutlier = 3;          // see the radius limit for outliers in sample_hemisphere()
 
@@ -27,6 +28,7 @@ struct Cell {
     Color sum;
     double rinv = 0;
     int n = 0;
+    Vec3 hit; // where its first sample hit, from the sample point (-aH's triangles)
 };
 
 void atomic_add(std::atomic<double>& a, double v) {
@@ -113,6 +115,58 @@ double outlier_excess2(const HemiLayout& lay, const std::vector<double>& b) {
     return ex2;
 }
 
+// -aH: the record's radii, axis and positional gradient from the irradiance Hessian of the
+// triangles between the cells' first hits (Schwarzhaupt, Jensen & Jarosz 2012, as Radiance 6.1),
+// with the cell brightnesses b made relative (0.99 b / mean + 0.01, so that a dark hemisphere
+// still has the geometry's Hessian), then limited by nearby occluders. The rotational gradient
+// stays the cells' (res.gdir). An outlier value (see sample_hemisphere()) keeps the -ar minimum.
+void hessian_radii_of(HemisphereResult& res, const HemiLayout& lay, const std::vector<Cell>& cells,
+                      const std::vector<double>& b, double bsum, const Vec3& n, const Vec3& u,
+                      const Vec3& v, double wt, bool outlier, double minarad, double maxarad,
+                      double aa) {
+    const int nd = lay.n1, ncell = lay.cells();
+    std::vector<Vec3> pts(static_cast<size_t>(ncell));
+    std::vector<double> val(static_cast<size_t>(ncell));
+    const bool lit = bsum > kFtiny;
+    const double norm = lit ? 0.99 * ncell / bsum : 0;
+    for (int i = 0; i < ncell; ++i) {
+        pts[static_cast<size_t>(i)] = cells[static_cast<size_t>(i)].hit;
+        val[static_cast<size_t>(i)] = lit ? b[static_cast<size_t>(i)] * norm + 0.01 : 1.0;
+    }
+    const IrradianceField f = triangle_field(nd, pts, val, n, u, v);
+    const double sw = std::sqrt(wt);
+    AnisoRadii ar;
+    if (outlier) {
+        ar.axis[0] = u;
+        ar.axis[1] = v;
+        ar.r[0] = ar.r[1] = std::min(minarad / sw, maxarad);
+        const double g = std::hypot(f.g[0], f.g[1]) * minarad;
+        ar.gpos[0] = g > 1 ? f.g[0] / g : f.g[0];
+        ar.gpos[1] = g > 1 ? f.g[1] / g : f.g[1];
+    } else {
+        ar = hessian_radii(f, u, v, minarad, maxarad, wt, lit);
+    }
+    // The horizon: the square's border cells; overhead: the middle half of the cells.
+    std::vector<Vec3> horizon;
+    double rinv = 0;
+    int nover = 0;
+    for (int i = 0; i < ncell; ++i) {
+        const int i1 = i / nd, i2 = i % nd;
+        if (i1 == 0 || i2 == 0 || i1 == nd - 1 || i2 == nd - 1)
+            horizon.push_back(cells[static_cast<size_t>(i)].hit);
+        if (4 * i1 >= nd && 4 * i1 < 3 * nd && 4 * i2 >= nd && 4 * i2 < 3 * nd) {
+            rinv += cells[static_cast<size_t>(i)].rinv;
+            ++nover;
+        }
+    }
+    const double overhead = rinv > kFtiny ? nover / rinv : kHuge;
+    limit_by_occluders(ar, horizon, overhead, aa, minarad / sw);
+    res.radius = ar.r[0];
+    res.radius1 = ar.r[1];
+    res.udir = ar.axis[0];
+    if (lit) res.gpos = ar.axis[0] * ar.gpos[0] + ar.axis[1] * ar.gpos[1];
+}
+
 } // namespace
 
 struct AmbientChunkScope::Saved {
@@ -149,7 +203,8 @@ std::string IrradianceCache::options_string(const RenderOptions& o) {
                     std::to_string(o.ar) + " -dr " + std::to_string(o.dr) + " -ds " + fmt_g(o.ds) +
                     " -dt " + fmt_g(o.dt) + " -dc " + fmt_g(o.dc) + " -dj " + fmt_g(o.dj) +
                     " -ss " + fmt_g(o.ss) + " -st " + fmt_g(o.st) + " -lr " + std::to_string(o.lr) +
-                    " -lw " + fmt_g(o.lw) + (o.backvis ? " -bv+" : " -bv-");
+                    " -lw " + fmt_g(o.lw) + (o.backvis ? " -bv+" : " -bv-") +
+                    (o.ah ? " -aH+" : " -aH-");
     for (auto& m : o.ae)
         s += " -ae " + m;
     for (auto& m : o.ai)
@@ -331,9 +386,18 @@ double IrradianceCache::lookup(const Ray& r, const Vec3& n, Color& value) const 
             std::max(0.0, 2 - 2 * d); // about the angle squared (d may exceed 1 in floats)
         if (dr2 >= maxangle2) return;
         const Vec3 dp = p - rec.p();
-        if (dot(dp, rn) < behind) return;
-        const double inv_r = 1.0 / rec.radius;
-        const double dt2 = dot(dp, dp) * inv_r * inv_r;
+        const double dn = dot(dp, rn);
+        if (dn < behind) return;
+        double dt2;
+        if (rec.radius1 > 0) { // -aH: the ellipse, and off the surface the smaller radius
+            const Vec3 ud = rec.ud();
+            const double du = dot(dp, ud), dw = dot(dp, cross(rn, ud));
+            const double r0 = rec.radius, r1 = rec.radius1, rn2 = std::min(r0, r1);
+            dt2 = dn * dn / (rn2 * rn2) + du * du / (r0 * r0) + dw * dw / (r1 * r1);
+        } else {
+            const double inv_r = 1.0 / rec.radius;
+            dt2 = dot(dp, dp) * inv_r * inv_r;
+        }
         if (dt2 >= aa * aa) return;
         double f = 1 + dot(rec.gp(), dp) + dot(rec.gd(), cross(rn, n));
         if (f < 0.05) return; // extrapolated too far to trust
@@ -384,6 +448,7 @@ HemisphereResult IrradianceCache::sample_hemisphere(Ray& r, const Vec3& n, const
     const double rci = intens(rc);
     std::vector<Cell> cells(static_cast<size_t>(ncell));
     Rng& rng = *r.rng;
+    const double far = 10 * ren_.scene().cube_size + 1000;
     auto sample = [&](int i) -> bool {
         Ray ar;
         if (!ren_.spawn(ar, r, kAmbientRay, rc)) return false;
@@ -402,6 +467,8 @@ HemisphereResult IrradianceCache::sample_hemisphere(Ray& r, const Vec3& n, const
         for (int c = 0; c < 3; ++c)
             if (!(l[c] >= 0) || !std::isfinite(l[c])) l[c] = 0;
         Cell& cl = cells[static_cast<size_t>(i)];
+        if (cl.n == 0) // as stock, a miss counts as a hit at 10 cube sizes + 1000
+            cl.hit = ar.dir * ((ar.t > kFtiny && ar.t < far) ? ar.t : far);
         cl.sum += l;
         if (ar.t > kFtiny && ar.t < kHuge) cl.rinv += 1.0 / ar.t;
         ++cl.n;
@@ -476,6 +543,13 @@ HemisphereResult IrradianceCache::sample_hemisphere(Ray& r, const Vec3& n, const
     }
     // Radius: harmonic mean distance, shrunk where the gradient is steep, within -ar's limits.
     double arad = rsum > kFtiny ? ncell / rsum : maxarad_;
+    const bool outlier =
+        bsum > kFtiny && std::sqrt(outlier_excess2(lay, b)) > kOutlier * opt_.aa * bsum;
+    if (opt_.ah && res.complete) {
+        hessian_radii_of(res, lay, cells, b, bsum, n, u, v, wt, outlier, minarad_, maxarad_,
+                         opt_.aa);
+        return res;
+    }
     // A value carried by one or two cells much brighter than their neighbours (a small bright
     // thing that a sample found by chance: the cell's true mean could be anything from 0 to what
     // it got) is uncertain by about their excess over their second brightest neighbour (a cell on
@@ -484,8 +558,7 @@ HemisphereResult IrradianceCache::sample_hemisphere(Ray& r, const Vec3& n, const
     // kOutlier x aa keeps only the -ar minimum radius, so its blotch is no larger than the cache's
     // spacing. (Only the lucky records shrink, which darkens the mean a little; the factor keeps
     // that to real outliers: 1 costs the indirect scene 1.5% of its -ab 2 mean, 3 nothing.)
-    if (bsum > kFtiny && std::sqrt(outlier_excess2(lay, b)) > kOutlier * opt_.aa * bsum)
-        arad = minarad_;
+    if (outlier) arad = minarad_;
     const double g2 = length2(res.gpos);
     if (g2 * arad * arad > 1) arad = 1 / std::sqrt(g2);
     if (arad < minarad_) {
@@ -514,6 +587,11 @@ bool IrradianceCache::make_record(Ray& r, const Vec3& n, Color& value) {
         rec.value[i] = static_cast<float>(h.value[i]);
     }
     rec.radius = static_cast<float>(h.radius);
+    if (h.radius1 > 0) {
+        rec.radius1 = static_cast<float>(h.radius1);
+        for (int i = 0; i < 3; ++i)
+            rec.udir[i] = static_cast<float>(h.udir[i]);
+    }
     rec.weight = static_cast<float>(wt);
     rec.level = static_cast<uint8_t>(std::min(al, 255));
     if (!rec.valid()) return true;

@@ -55,6 +55,9 @@ class AmbientChunkScope {
 struct HemisphereResult {
     Color value;       // cosine-weighted mean radiance (irradiance/pi), times the coefficient
     double radius = 0; // split-sphere radius after the gradient and -ar limits, over sqrt(weight)
+    // -aH: radius is the one along udir (unit tangent), radius1 the one across it.
+    double radius1 = 0;
+    Vec3 udir;
     Vec3 gpos, gdir;   // translational (1/length) and rotational (1/radian) gradient over the value
     int cells = 0, rays = 0;
     bool ok = false;       // at least one sample

@@ -10,9 +10,12 @@ namespace rt {
 bool AmbientRecord::valid() const {
     for (int i = 0; i < 3; ++i)
         if (!std::isfinite(pos[i]) || !std::isfinite(normal[i]) || !std::isfinite(gpos[i]) ||
-            !std::isfinite(gdir[i]) || !std::isfinite(value[i]) || value[i] < 0)
+            !std::isfinite(gdir[i]) || !std::isfinite(value[i]) || value[i] < 0 ||
+            !std::isfinite(udir[i]))
             return false;
     double l = length2(n());
+    if (!(std::isfinite(radius1) && radius1 >= 0)) return false;
+    if (radius1 > 0 && std::fabs(length2(ud()) - 1) >= 1e-3) return false;
     return std::isfinite(radius) && radius > 0 && std::isfinite(weight) && weight > 0 &&
            std::fabs(l - 1) < 1e-3;
 }
@@ -28,7 +31,7 @@ const AmbientRecord* AmbientCache::insert(const AmbientRecord& rec) {
     std::lock_guard<std::mutex> lk(mu_);
     if (records_.size() >= max_records_) return nullptr;
     const Vec3 p0 = rec.p();
-    double reach = rec.radius * aa_;
+    double reach = rec.reach_radius() * aa_;
     // The walls of a room lie on the faces of the scene cube, and a position in single precision
     // may fall just outside it: place such a record by its nearest point in the cube and widen
     // its reach by the offset. One farther out (on a surface the cube missed) stays in the root's

@@ -22,6 +22,10 @@ struct AmbientRecord {
     float gdir[3] = {0, 0, 0};   // rotational gradient / value (1/radian), in the tangent plane
     float value[3] = {0, 0, 0};  // irradiance / pi (cosine-weighted mean radiance)
     float radius = 0;            // validity radius: at distance radius*aa the estimated error is aa
+    // -aH: the radius across udir (0: radius in every direction); radius is then the one along
+    // udir (a unit tangent) and the one off the surface.
+    float radius1 = 0;
+    float udir[3] = {0, 0, 0};
     float weight = 1;            // ray weight the value was computed for (0.5^level as a rule)
     uint8_t level = 0;           // ambient bounces above it (0 = seen from a primary hit)
     // The work chunk that made it (ambient.h, AmbientChunk; wave 0: none, from a file or another
@@ -34,6 +38,8 @@ struct AmbientRecord {
     Vec3 n() const { return {normal[0], normal[1], normal[2]}; }
     Vec3 gp() const { return {gpos[0], gpos[1], gpos[2]}; }
     Vec3 gd() const { return {gdir[0], gdir[1], gdir[2]}; }
+    Vec3 ud() const { return {udir[0], udir[1], udir[2]}; }
+    float reach_radius() const { return radius1 > radius ? radius1 : radius; }
     Color val() const { return {value[0], value[1], value[2]}; }
     bool valid() const; // finite, unit normal, positive radius: guards what a file gives us
 };

@@ -137,6 +137,9 @@ void AmbientFile::encode(const AmbientRecord& r, unsigned char* o) {
     for (float f : r.normal)
         put_float(o, f);
     put_float(o, r.radius);
+    put_float(o, r.radius1);
+    for (float f : r.udir)
+        put_float(o, f);
     for (float f : r.gpos)
         put_float(o, f);
     for (float f : r.gdir)
@@ -154,6 +157,9 @@ bool AmbientFile::decode(const unsigned char* i, AmbientRecord& r) {
     for (float& f : r.normal)
         f = get_float(i);
     r.radius = get_float(i);
+    r.radius1 = get_float(i);
+    for (float& f : r.udir)
+        f = get_float(i);
     for (float& f : r.gpos)
         f = get_float(i);
     for (float& f : r.gdir)
@@ -210,6 +216,10 @@ AmbientFile::AmbientFile(const std::string& path, const std::string& command,
             pos_ = static_cast<long long>(end + 2);
             unsigned char magic[4] = {0, 0, 0, 0};
             read_all(fd_, magic, 4, pos_, path);
+            if (has_opt && std::memcmp(magic, kMagic, 3) == 0 && magic[3] != kMagic[3])
+                throw user_error(what + " holds " + std::to_string(magic[3]) +
+                                 "-byte records of another qsrpict version (this one writes " +
+                                 std::to_string(kRecordSize) + "); give another file");
             if (!has_opt || std::memcmp(magic, kMagic, 4) != 0)
                 throw user_error(what + " was written by another program (" +
                                  (lines.empty() ? std::string("?") : lines[0].substr(0, 60)) +

@@ -10,13 +10,14 @@ namespace rt {
 
 // File layout (docs/ambient.md): "#?RADIANCE", the command line, SOFTWARE=, CAPDATE=, GMT=,
 // QSR_AMBIENT= (the options that change ambient values), QSR_SCENE_CUBE=, FORMAT=Radiance_ambval,
-// a blank line, the 4-byte magic "QSA" 69, then 69-byte records: level (1 byte) and 17 big-endian
-// IEEE floats (weight, position, normal, radius, position gradient, direction gradient, value).
+// a blank line, the 4-byte magic "QSA" 85, then 85-byte records: level (1 byte) and 21 big-endian
+// IEEE floats (weight, position, normal, radius, second radius, its axis, position gradient,
+// direction gradient, value). Files of the earlier 69-byte layout (no second radius) are refused.
 // Stock Radiance's own records (magic 561, 67 bytes) are a different layout: each program refuses
 // the other's file with a message instead of misreading it.
 class AmbientFile {
   public:
-    static constexpr size_t kRecordSize = 69;
+    static constexpr size_t kRecordSize = 85;
 
     // Opens path, creating it with this header when it does not exist or is empty. An existing
     // file must carry the same `options` and `cube` strings, else rt::Error (user) says which

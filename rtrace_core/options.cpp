@@ -72,6 +72,7 @@ OptionTable render_table(RenderOptions& o) {
     {"-ar", &o.ar, "-ar %-9d\t\t\t# ambient resolution\n"},
     {"-ad", &o.ad, "-ad %-9d\t\t\t# ambient divisions\n"},
     {"-as", &o.as, "-as %-9d\t\t\t# ambient super-samples\n"},
+    {"-aH", &o.ah, "-aH%c\t\t\t\t# %s ambient radii\n", "Hessian (anisotropic)", "split-sphere"},
     {"-me", &o.me, "-me %.2e %.2e %.2e\t# mist extinction coefficient\n", "", "",
      "participating media"},
     {"-ma", &o.ma, "-ma %f %f %f\t# mist scattering albedo\n", "", "",

@@ -22,6 +22,7 @@ struct RenderOptions {
     Color av{0, 0, 0};
     int aw = 0, ab = 0, ar = 64, ad = 512, as = 128;
     double aa = 0.2;
+    bool ah = false; // -aH: Hessian-based anisotropic record radii (docs/ambient.md)
     std::string af;
     std::vector<std::string> ae, ai; // excluded / included modifiers (only one list may be used)
     // limits

@@ -199,6 +199,9 @@ TEST_CASE("ambient: -af records survive the round trip through their file encodi
         r.value[k] = v[14 + k];
     }
     r.radius = v[7];
+    r.radius1 = 0.375f;
+    r.udir[0] = 0.8f;
+    r.udir[2] = -0.6f;
     r.level = 3;
     unsigned char buf[AmbientFile::kRecordSize];
     AmbientFile::encode(r, buf);
@@ -207,7 +210,9 @@ TEST_CASE("ambient: -af records survive the round trip through their file encodi
     CHECK(back.level == 3);
     CHECK(back.weight == r.weight);
     CHECK(back.radius == r.radius);
+    CHECK(back.radius1 == r.radius1);
     for (int k = 0; k < 3; ++k) {
+        CHECK(back.udir[k] == r.udir[k]);
         CHECK(back.pos[k] == r.pos[k]);
         CHECK(back.normal[k] == r.normal[k]);
         CHECK(back.gpos[k] == r.gpos[k]);
@@ -222,6 +227,10 @@ TEST_CASE("ambient: -af records survive the round trip through their file encodi
         buf[k] = 0xff;
     CHECK_FALSE(AmbientFile::decode(buf, back));
     r.radius = 0;
+    AmbientFile::encode(r, buf);
+    CHECK_FALSE(AmbientFile::decode(buf, back));
+    r.radius = 0.5f; // a second radius needs a unit axis
+    r.udir[0] = 0.5f;
     AmbientFile::encode(r, buf);
     CHECK_FALSE(AmbientFile::decode(buf, back));
 }
@@ -502,8 +511,10 @@ TEST_CASE("ambient: the error figures hold for 1 and 3 threads", "[ambient][refe
     RenderOptions ro;
     ro.ab = 1;
     Picture ref = read_picture_file(kRef + "indirect_ab1.hdr");
-    for (int threads : {1, 3}) {
-        RefComparison c = compare_to_reference(ref, render(sc, v, ro, 128, threads).pic);
+    for (int threads : {1, 3, -1}) { // -1: -aH+ (Hessian radii) on 2 threads
+        ro.ah = threads < 0;
+        RefComparison c =
+            compare_to_reference(ref, render(sc, v, ro, 128, threads < 0 ? 2 : threads).pic);
         INFO(threads << " threads: mean " << c.mean_rel_diff[1] << ", rrms4_clamped "
                      << c.rrms4_clamped);
         for (int k = 0; k < 3; ++k)
@@ -513,7 +524,7 @@ TEST_CASE("ambient: the error figures hold for 1 and 3 threads", "[ambient][refe
 }
 
 TEST_CASE("ambient: with the cache, 1, 2 and 3 threads give the same picture, and so does every "
-          "run (-ab 1 and 2, -ps 1 and 4, -aw)",
+          "run (-ab 1 and 2, -ps 1 and 4, -aw, -aH+)",
           "[ambient]") {
     // 136 pixels across: three chunks a band (64, 64, 8), so chunks share the cache sideways.
     Scene sc = ref_scene("indirect");
@@ -521,13 +532,17 @@ TEST_CASE("ambient: with the cache, 1, 2 and 3 threads give the same picture, an
     struct Case {
         const char* what;
         int ab, ps, aw;
+        bool ah;
     };
-    for (const Case& c : {Case{"-ab 1 -ps 1", 1, 1, 0}, Case{"-ab 1 -ps 4", 1, 4, 0},
-                          Case{"-ab 2 -ps 1", 2, 1, 0}, Case{"-ab 2 -ps 4", 2, 4, 0},
-                          Case{"-ab 1 -ps 1 -aw 10", 1, 1, 10}}) {
+    for (const Case& c :
+         {Case{"-ab 1 -ps 1", 1, 1, 0, false}, Case{"-ab 1 -ps 4", 1, 4, 0, false},
+          Case{"-ab 2 -ps 1", 2, 1, 0, false}, Case{"-ab 2 -ps 4", 2, 4, 0, false},
+          Case{"-ab 1 -ps 1 -aw 10", 1, 1, 10, false}, Case{"-ab 1 -ps 1 -aH+", 1, 1, 0, true},
+          Case{"-ab 2 -ps 4 -aH+", 2, 4, 0, true}}) {
         RenderOptions ro;
         ro.ab = c.ab;
         ro.aw = c.aw;
+        ro.ah = c.ah;
         ro.ad = 128; // fewer rays: the same cache, sooner
         ro.as = 32;
         INFO(c.what);
