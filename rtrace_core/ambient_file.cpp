@@ -86,8 +86,8 @@ std::string value_of(const std::vector<std::string>& lines, const std::string& v
     return v;
 }
 
-// The options that differ between two option strings ("-ab 1 -ad 512 ..."), as "-ab 2 (file: -ab
-// 1)".
+// The options that differ between two option strings ("-ab 1 -ad 512 ... -bv+"), as "-ab 2 (file:
+// -ab 1)" or "-aH- (file: -aH+)".
 std::string option_differences(const std::string& file, const std::string& mine) {
     auto split = [](const std::string& s) {
         std::vector<std::pair<std::string, std::string>> v;
@@ -99,7 +99,10 @@ std::string option_differences(const std::string& file, const std::string& mine)
             if (w.empty()) continue;
             const bool name =
                 w[0] == '-' && w.size() > 1 && !(w[1] >= '0' && w[1] <= '9') && w[1] != '.';
-            if (name || v.empty())
+            const char last = w.back();
+            if (name && w.size() > 2 && (last == '+' || last == '-')) // a switch: "-bv+"
+                v.push_back({w.substr(0, w.size() - 1), std::string(1, last)});
+            else if (name || v.empty())
                 v.push_back({w, ""});
             else
                 v.back().second += (v.back().second.empty() ? "" : " ") + w;
@@ -115,15 +118,18 @@ std::string option_differences(const std::string& file, const std::string& mine)
         return nullptr;
     };
     auto add = [&](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
+    auto show = [](const std::string& k, const std::string& v) {
+        return v == "+" || v == "-" ? k + v : k + " " + v;
+    };
     for (auto& p : b) {
         const std::string* f = find(a, p.first);
         if (!f)
-            add(p.first + " " + p.second + " (file: none)");
+            add(show(p.first, p.second) + " (file: none)");
         else if (*f != p.second)
-            add(p.first + " " + p.second + " (file: " + p.first + " " + *f + ")");
+            add(show(p.first, p.second) + " (file: " + show(p.first, *f) + ")");
     }
     for (auto& p : a)
-        if (!find(b, p.first)) add("no " + p.first + " (file: " + p.first + " " + p.second + ")");
+        if (!find(b, p.first)) add("no " + p.first + " (file: " + show(p.first, p.second) + ")");
     return out.empty() ? file : out;
 }
 

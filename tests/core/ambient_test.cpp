@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <unistd.h>
@@ -280,6 +281,25 @@ TEST_CASE(
               "ambient file \"" + path +
                   "\" was written with other ambient options: this run has -ab 2 (file: "
                   "-ab 1), -ad 1024 (file: -ad 512); give the same options or another file");
+    }
+    // A switch that differs (-aH, the Hessian radii) is named as a switch.
+    {
+        const std::string p2 = dir + "/h.amb";
+        { AmbientFile h(p2, "qsrpict", "-ab 1 -bv+ -aH+", cube); }
+        CHECK_THROWS_WITH(AmbientFile(p2, "qsrpict", "-ab 1 -bv+ -aH-", cube),
+                          Catch::Contains("this run has -aH- (file: -aH+); give the same"));
+        // A file of the earlier 69-byte records (magic "QSA" 69) is refused by name.
+        std::fstream f(p2, std::ios::in | std::ios::out | std::ios::binary);
+        std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+        const size_t m = all.find(std::string("\n\nQSA") + char(AmbientFile::kRecordSize));
+        REQUIRE(m != std::string::npos);
+        f.seekp(static_cast<std::streamoff>(m + 5));
+        f.put(char(69));
+        f.close();
+        CHECK_THROWS_WITH(AmbientFile(p2, "qsrpict", "-ab 1 -bv+ -aH+", cube),
+                          Catch::Contains("holds 69-byte records of another qsrpict version (this "
+                                          "one writes 85); give another file"));
+        std::remove(p2.c_str());
     }
     CHECK_THROWS_WITH(
         AmbientFile(path, "qsrpict", opts, "0 0 0 7"),
