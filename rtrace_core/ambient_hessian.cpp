@@ -80,45 +80,44 @@ IrradianceField triangle_field(int n, const std::vector<Vec3>& pts, const std::v
     IrradianceField F;
     if (n < 2) return F;
     auto at = [n](int i, int j) { return i * n + j; };
-    // Each edge once: along j (row edges), along i (column edges), and the diagonals from
-    // (i, j + 1) to (i + 1, j) that cut each quad into two triangles.
-    std::vector<EdgeTerm> er(static_cast<size_t>(n * (n - 1))), ec(er.size()),
-        ed(static_cast<size_t>((n - 1) * (n - 1)));
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j + 1 < n; ++j) {
-            er[static_cast<size_t>(i * (n - 1) + j)] =
-                edge_term(pts[at(i, j)], pts[at(i, j + 1)], nrm, u, w);
-            ec[static_cast<size_t>(j * n + i)] =
-                edge_term(pts[at(j, i)], pts[at(j + 1, i)], nrm, u, w);
-        }
-    for (int i = 0; i + 1 < n; ++i)
-        for (int j = 0; j + 1 < n; ++j)
-            ed[static_cast<size_t>(i * (n - 1) + j)] =
-                edge_term(pts[at(i, j + 1)], pts[at(i + 1, j)], nrm, u, w);
+    // Quad (i, j) is cut by the diagonal from (i, j + 1) to (i + 1, j) into triangle 1,
+    // (i,j) -> (i,j+1) -> (i+1,j), and triangle 2, (i+1,j+1) -> (i+1,j) -> (i,j+1): the same
+    // turning sense in the grid. Each carries its farthest vertex's value (t1, t2).
+    const int m = n - 1;
+    std::vector<double> t1(static_cast<size_t>(m * m)), t2(t1.size());
     auto farthest = [&](int p, int q, int r) {
         const double dp = length2(pts[p]), dq = length2(pts[q]), dr = length2(pts[r]);
         return dp >= dq && dp >= dr ? val[p] : dq >= dr ? val[q] : val[r];
     };
-    auto add = [&F](double v, const EdgeTerm& x, double sx, const EdgeTerm& y, double sy,
-                    const EdgeTerm& z, double sz) {
-        F.e += v * (sx * x.f + sy * y.f + sz * z.f);
+    for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j) {
+            t1[static_cast<size_t>(i * m + j)] = farthest(at(i, j), at(i, j + 1), at(i + 1, j));
+            t2[static_cast<size_t>(i * m + j)] =
+                farthest(at(i + 1, j + 1), at(i + 1, j), at(i, j + 1));
+        }
+    auto T1 = [&](int i, int j) { return t1[static_cast<size_t>(i * m + j)]; };
+    auto T2 = [&](int i, int j) { return t2[static_cast<size_t>(i * m + j)]; };
+    // Summed over triangles, every edge counts once per side with the value of that side's
+    // triangle, in opposite directions: it adds (value on its left - value on its right) times its
+    // term, which is exactly 0 between triangles of the same value (the same farthest vertex, or a
+    // uniform patch): those edges are skipped.
+    auto add = [&](double c, int a, int b) {
+        if (c == 0) return;
+        const EdgeTerm x = edge_term(pts[a], pts[b], nrm, u, w);
+        F.e += c * x.f;
         for (int k = 0; k < 2; ++k)
-            F.g[k] += v * (sx * x.g[k] + sy * y.g[k] + sz * z.g[k]);
+            F.g[k] += c * x.g[k];
         for (int k = 0; k < 3; ++k)
-            F.h[k] += v * (sx * x.h[k] + sy * y.h[k] + sz * z.h[k]);
+            F.h[k] += c * x.h[k];
     };
-    for (int i = 0; i + 1 < n; ++i)
-        for (int j = 0; j + 1 < n; ++j) {
-            const EdgeTerm& row0 = er[static_cast<size_t>(i * (n - 1) + j)]; // (i,j)->(i,j+1)
-            const EdgeTerm& row1 =
-                er[static_cast<size_t>((i + 1) * (n - 1) + j)];             // (i+1,j)->(i+1,j+1)
-            const EdgeTerm& col0 = ec[static_cast<size_t>(i * n + j)];      // (i,j)->(i+1,j)
-            const EdgeTerm& col1 = ec[static_cast<size_t>(i * n + j + 1)];  // (i,j+1)->(i+1,j+1)
-            const EdgeTerm& dia = ed[static_cast<size_t>(i * (n - 1) + j)]; // (i,j+1)->(i+1,j)
-            // (i,j) -> (i,j+1) -> (i+1,j) -> (i,j), and (i+1,j+1) -> (i+1,j) -> (i,j+1) -> back:
-            // the same turning sense in the grid, so the shared diagonal cancels between them.
-            add(farthest(at(i, j), at(i, j + 1), at(i + 1, j)), row0, 1, dia, 1, col0, -1);
-            add(farthest(at(i + 1, j + 1), at(i + 1, j), at(i, j + 1)), row1, -1, dia, -1, col1, 1);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            if (j < m) // (i,j) -> (i,j+1): triangle 1 of quad (i, j), triangle 2 of (i - 1, j)
+                add((i < m ? T1(i, j) : 0) - (i > 0 ? T2(i - 1, j) : 0), at(i, j), at(i, j + 1));
+            if (i < m) // (i,j) -> (i+1,j): triangle 2 of quad (i, j - 1), triangle 1 of (i, j)
+                add((j > 0 ? T2(i, j - 1) : 0) - (j < m ? T1(i, j) : 0), at(i, j), at(i + 1, j));
+            if (i < m && j < m) // the diagonal (i,j+1) -> (i+1,j)
+                add(T1(i, j) - T2(i, j), at(i, j + 1), at(i + 1, j));
         }
     if (F.e < 0) { // the grid turned the other way round as seen along the normal
         F.e = -F.e;

@@ -145,20 +145,29 @@ TEST_CASE("hessian radii: uniform sky, uniform ceiling, symmetry", "[ambient][he
         const AnisoRadii rw = hessian_radii(c, u, w, 1e-3, 1e3, 0.25, true);
         REQUIRE(rw.r[0] == Approx(2 * hessian_radii(c, u, w, 1e-3, 1e3, 1, true).r[0]));
     }
-    // A brightness ramp across the ceiling: the gradient points up the ramp and limits the
-    // radius along it, which then is the smaller one.
+    // Brightness curving up along x (1 + 0.3 x^2 on the ceiling): the Hessian's larger eigenvalue
+    // lies along x, so the smaller radius does; no gradient at the centre, by symmetry.
     std::vector<Vec3> pts = ceiling(n, 1);
-    std::vector<double> ramp(n * n);
-    for (int i = 0; i < n * n; ++i)
-        ramp[i] = 1 + 0.5 * std::tanh(pts[i].x);
+    std::vector<double> bowl(n * n), ramp(n * n);
+    for (int i = 0; i < n * n; ++i) {
+        bowl[i] = 1 + 0.3 * pts[i].x * pts[i].x;
+        ramp[i] = 1 + 0.9 * std::tanh(2 * pts[i].x);
+    }
+    const IrradianceField b = triangle_field(n, pts, bowl, nrm, u, w);
+    REQUIRE(std::fabs(b.g[0]) < 1e-3 * b.e);
+    r = hessian_radii(b, u, w, 1e-3, 1e3, 1, true);
+    REQUIRE(std::fabs(r.axis[0].x) > 0.99);
+    REQUIRE(r.r[0] < 0.9 * r.r[1]);
+    REQUIRE(r.r[1] <= 2 * r.r[0]);
+    // A steep ramp along x: the gradient points up it and limits the radii below the uniform
+    // ceiling's (the gradient then changes the value by at most 1 within them).
     const IrradianceField g = triangle_field(n, pts, ramp, nrm, u, w);
-    REQUIRE(g.g[0] > 0.05);
+    REQUIRE(g.g[0] > 0.5);
     REQUIRE(std::fabs(g.g[1]) < 0.2 * g.g[0]); // the diagonals all run one way: not quite 0
     r = hessian_radii(g, u, w, 1e-3, 1e3, 1, true);
-    REQUIRE(std::fabs(r.axis[0].x) > 0.9);
-    REQUIRE(r.r[0] <= 1 / std::fabs(r.gpos[0]) + 1e-9);
-    REQUIRE(r.r[0] < r.r[1]);
-    REQUIRE(r.r[1] <= 2 * r.r[0]);
+    REQUIRE(r.r[0] < 0.9 * r1);
+    REQUIRE(r.gpos[0] * r.gpos[0] * r.r[0] * r.r[0] + r.gpos[1] * r.gpos[1] * r.r[1] * r.r[1] <=
+            1 + 1e-9);
 }
 
 TEST_CASE("limit_by_occluders: a wall limits the radius toward it", "[ambient][hessian]") {
