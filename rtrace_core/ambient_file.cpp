@@ -86,8 +86,8 @@ std::string value_of(const std::vector<std::string>& lines, const std::string& v
     return v;
 }
 
-// The options that differ between two option strings ("-ab 1 -ad 512 ..."), as "-ab 2 (file: -ab
-// 1)".
+// The options that differ between two option strings ("-ab 1 -ad 512 ... -bv+"), as "-ab 2 (file:
+// -ab 1)" or "-aH- (file: -aH+)".
 std::string option_differences(const std::string& file, const std::string& mine) {
     auto split = [](const std::string& s) {
         std::vector<std::pair<std::string, std::string>> v;
@@ -99,7 +99,10 @@ std::string option_differences(const std::string& file, const std::string& mine)
             if (w.empty()) continue;
             const bool name =
                 w[0] == '-' && w.size() > 1 && !(w[1] >= '0' && w[1] <= '9') && w[1] != '.';
-            if (name || v.empty())
+            const char last = w.back();
+            if (name && w.size() > 2 && (last == '+' || last == '-')) // a switch: "-bv+"
+                v.push_back({w.substr(0, w.size() - 1), std::string(1, last)});
+            else if (name || v.empty())
                 v.push_back({w, ""});
             else
                 v.back().second += (v.back().second.empty() ? "" : " ") + w;
@@ -115,15 +118,18 @@ std::string option_differences(const std::string& file, const std::string& mine)
         return nullptr;
     };
     auto add = [&](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
+    auto show = [](const std::string& k, const std::string& v) {
+        return v == "+" || v == "-" ? k + v : k + " " + v;
+    };
     for (auto& p : b) {
         const std::string* f = find(a, p.first);
         if (!f)
-            add(p.first + " " + p.second + " (file: none)");
+            add(show(p.first, p.second) + " (file: none)");
         else if (*f != p.second)
-            add(p.first + " " + p.second + " (file: " + p.first + " " + *f + ")");
+            add(show(p.first, p.second) + " (file: " + show(p.first, *f) + ")");
     }
     for (auto& p : a)
-        if (!find(b, p.first)) add("no " + p.first + " (file: " + p.first + " " + p.second + ")");
+        if (!find(b, p.first)) add("no " + p.first + " (file: " + show(p.first, p.second) + ")");
     return out.empty() ? file : out;
 }
 
@@ -137,6 +143,9 @@ void AmbientFile::encode(const AmbientRecord& r, unsigned char* o) {
     for (float f : r.normal)
         put_float(o, f);
     put_float(o, r.radius);
+    put_float(o, r.radius1);
+    for (float f : r.udir)
+        put_float(o, f);
     for (float f : r.gpos)
         put_float(o, f);
     for (float f : r.gdir)
@@ -154,6 +163,9 @@ bool AmbientFile::decode(const unsigned char* i, AmbientRecord& r) {
     for (float& f : r.normal)
         f = get_float(i);
     r.radius = get_float(i);
+    r.radius1 = get_float(i);
+    for (float& f : r.udir)
+        f = get_float(i);
     for (float& f : r.gpos)
         f = get_float(i);
     for (float& f : r.gdir)
@@ -210,6 +222,10 @@ AmbientFile::AmbientFile(const std::string& path, const std::string& command,
             pos_ = static_cast<long long>(end + 2);
             unsigned char magic[4] = {0, 0, 0, 0};
             read_all(fd_, magic, 4, pos_, path);
+            if (has_opt && std::memcmp(magic, kMagic, 3) == 0 && magic[3] != kMagic[3])
+                throw user_error(what + " holds " + std::to_string(magic[3]) +
+                                 "-byte records of another qsrpict version (this one writes " +
+                                 std::to_string(kRecordSize) + "); give another file");
             if (!has_opt || std::memcmp(magic, kMagic, 4) != 0)
                 throw user_error(what + " was written by another program (" +
                                  (lines.empty() ? std::string("?") : lines[0].substr(0, 60)) +
