@@ -62,7 +62,7 @@ for ab in 1 2; do
 	echo "  qsrpict -n $cores against stock's 512x512 picture: $("$bin/pcompare" "$stockpic" "$tmp/q$ab-$cores.hdr" | tail -2 | tr '\n' ' ')"
 done
 echo
-echo "Cache bound: at most 1048576 records (96 MB) and 524288 blocks of 8 octree nodes (96 MB) per"
+echo "Cache bound: at most 1048576 records (112 MB) and 524288 blocks of 8 octree nodes (96 MB) per"
 echo "process; past them values are computed and used but not kept. Below it, a record is made only"
 echo "where no record of its level reaches, so their number is bounded by the surface area that rays"
 echo "reach over (aa x cube/-ar)^2, per level."
