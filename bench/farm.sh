@@ -8,7 +8,9 @@
 # what does not), and from them the paper estimate of a 4096x4096 -ab 2 picture on 1, 8 and 64
 # nodes of NODE_CORES cores.
 #   bench/farm.sh [bin]      NODE_CORES=32 by default; PAPER_SCENE=room measures the per-tile costs
-#                            on scenes/room instead of the Cornell box; PARTS="overhead paper" by default
+#                            on scenes/room instead of the Cornell box; OVERHEAD_SCENE=room the
+#                            overhead; OVERHEAD_SETTINGS replaces its list of settings (one a line,
+#                            "RES qsrpict-options[:first-pass divisor]"); PARTS="overhead paper" by default
 set -eu
 bin=${1:-$(dirname "$0")/../build/bin}
 bin=$(cd "$bin" && pwd)
@@ -20,8 +22,11 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp "$src/cornell.rad" "$src/cornell.vf" "$work"
 paper_scene=${PAPER_SCENE:-cornell}
+overhead_scene=${OVERHEAD_SCENE:-cornell}
 parts=${PARTS:-overhead paper}
-[ "$paper_scene" = cornell ] || cp "$(dirname "$0")/../scenes/$paper_scene"/* "$work"
+for sc in "$paper_scene" "$overhead_scene"; do
+	[ "$sc" = cornell ] || cp "$(dirname "$0")/../scenes/$sc"/* "$work"
+done
 cd "$work"
 
 # qsrpict and qsrmerge through wrappers that log each process's CPU seconds: "cpu TAG user sys",
@@ -56,14 +61,17 @@ farm_cpu() { # grid, first-pass divisor, qsrpict options -> "tiles first-pass al
 pct() { echo "$1 $2" | awk '{ printf "%+.1f%%", 100 * ($1 / $2 - 1) }'; }
 
 if [[ $parts == *overhead* ]]; then
-echo "== Tiling overhead on one machine ($cores cores): the Cornell box in 16 tiles (4x4) on GNU parallel -jobs $cores,"
+echo "== Tiling overhead on one machine ($cores cores): $overhead_scene in 16 tiles (4x4) on GNU parallel -jobs $cores,"
 echo "   each tile -n 1, against one qsrpict -n $cores. CPU seconds (user + system), one run each, on a machine shared"
 echo "   with other sessions (so no wall times). tiles: the tiles' qsrpict processes; first: the ambient first pass;"
 echo "   all: everything qsrfarm ran (tiles, first pass, parallel, shells, merge). The one process writes the same -af."
 printf '   %-36s %6s %6s %7s %6s %6s %7s   %s\n' setting one tiles "" first all "" "tiled vs one: mean diff R G B, rrms"
 declare -A one_of
-for setting in "1024 -ab 0 -ps 1" "1024 -ab 0" "512 -ab 1" "512 -ab 1 -af a.amb:0" "512 -ab 1 -af a.amb:8" \
-	"512 -ab 2" "512 -ab 2 -af a.amb:0" "512 -ab 2 -af a.amb:4" "512 -ab 2 -af a.amb:8" "1536 -ab 1 -af a.amb:8"; do
+settings=("1024 -ab 0 -ps 1" "1024 -ab 0" "512 -ab 1" "512 -ab 1 -af a.amb:0" "512 -ab 1 -af a.amb:8"
+	"512 -ab 2" "512 -ab 2 -af a.amb:0" "512 -ab 2 -af a.amb:4" "512 -ab 2 -af a.amb:8" "1536 -ab 1 -af a.amb:8")
+# OVERHEAD_SETTINGS (one setting per line) replaces the list, e.g. a picture of a minute's CPU.
+[ -z "${OVERHEAD_SETTINGS:-}" ] || mapfile -t settings <<<"$OVERHEAD_SETTINGS"
+for setting in "${settings[@]}"; do
 	first=0
 	if [[ $setting == *:* ]]; then first=${setting##*:} setting=${setting%:*}; fi
 	# shellcheck disable=SC2206
@@ -73,11 +81,11 @@ for setting in "1024 -ab 0 -ps 1" "1024 -ab 0" "512 -ab 1" "512 -ab 1 -af a.amb:
 	key="$res${opts[*]// /}"
 	if [ -z "${one_of[$key]:-}" ]; then
 		rm -f a.amb
-		one_of[$key]=$(one_cpu -vf cornell.vf -x "$res" -y "$res" -w- -n "$cores" "${opts[@]}")
+		one_of[$key]=$(scene=$overhead_scene one_cpu -vf $overhead_scene.vf -x "$res" -y "$res" -w- -n "$cores" "${opts[@]}")
 		cp one.hdr "one_$key.hdr"
 	fi
 	rm -f a.amb
-	read -r ct cf ca <<<"$(farm_cpu 4x4 "$first" -vf cornell.vf -x "$res" -y "$res" -w- -n 1 "${opts[@]}")"
+	read -r ct cf ca <<<"$(scene=$overhead_scene farm_cpu 4x4 "$first" -vf $overhead_scene.vf -x "$res" -y "$res" -w- -n 1 "${opts[@]}")"
 	close=$("$bin/pcompare" "one_$key.hdr" farm.hdr | awk '/^mean diff/ { m = $3 " " $4 " " $5 } /^rrms / { r = $2 } END { print m ", " r }')
 	label="$res ${opts[*]}"
 	if [[ $setting == *-af* ]]; then
@@ -90,7 +98,7 @@ done
 echo
 # The machinery of tiling alone, in instructions (callgrind; deterministic, unlike CPU seconds):
 # 16 tiles against one process at -ab 0, each on one thread.
-if command -v valgrind >/dev/null; then
+if [ "${CALLGRIND:-1}" != 0 ] && command -v valgrind >/dev/null; then # CALLGRIND=0 skips it
 	ir() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 >/dev/null | awk '/Collected :/ { print $4 }'; }
 	echo
 	echo "== Instructions (callgrind), 256x256 -ab 0 on one thread: 16 tiles (-pT 4 4 i) against one process"
