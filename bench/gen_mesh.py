@@ -4,6 +4,9 @@
     gen_mesh.py obj N OUT.obj   a wavy N x N grid of quads (2 N^2 triangles) with vertex normals
                                 and (u,v), for obj2mesh
     gen_mesh.py rad N OUT.rad   N separate triangles (polygons) over a unit cube, for oconv -f
+    gen_mesh.py oct N OUT.oct   the same triangles in OUT.rad and an unfrozen octree naming it, for
+                                machines without stock oconv: its tree only lists the objects (511
+                                to a leaf, in order), which qsr reads and stock would not render
 
 The grid is a height field z = 0.05 sin(6x) cos(5y) over the unit square, its normals analytic,
 its (u,v) the grid position; the triangles of the .rad file are small, random (fixed seed) and
@@ -67,11 +70,46 @@ def write_rad(n, path):
             f.write("%s polygon t%d\n0\n0\n9 %s\n" % ("red" if k % 2 else "grey", k, " ".join(pts)))
 
 
+def write_oct(n, path):
+    rad = path[:-4] + ".rad" if path.endswith(".oct") else path + ".rad"
+    write_rad(n, rad)
+    nobj = n + 2  # two materials, then the triangles
+    leaves = [list(range(2 + k, min(2 + k + 511, nobj))) for k in range(0, n, 511)]
+    depth = 0
+    while 8 ** depth < len(leaves):
+        depth += 1
+    out = bytearray(b"#?RADIANCE\ngen_mesh.py oct %d\nFORMAT=Radiance_octree\n\n" % n)
+    out += (283 + 4).to_bytes(2, "big")  # oconv's magic number with 4-byte object indices
+    for v in ("-1", "-1", "-1", "3"):  # the cube (qsr computes its own)
+        out += v.encode() + b"\0"
+    out += rad.split("/")[-1].encode() + b"\0\0"  # the scene file, then the end of the names
+    out += nobj.to_bytes(4, "big")
+
+    def node(level, first):  # a full tree of 8**depth leaves, filled in order
+        nonlocal out
+        if level == depth:
+            objs = leaves[first] if first < len(leaves) else []
+            if not objs:
+                out += b"\0"
+                return
+            out += b"\1" + len(objs).to_bytes(4, "big")
+            for o in objs:
+                out += o.to_bytes(4, "big")
+            return
+        out += b"\2"
+        for c in range(8):
+            node(level + 1, first * 8 + c)
+
+    node(0, 0)
+    with open(path, "wb") as f:
+        f.write(out)
+
+
 def main():
-    if len(sys.argv) != 4 or sys.argv[1] not in ("obj", "rad"):
-        sys.exit("usage: gen_mesh.py obj|rad N OUT")
+    if len(sys.argv) != 4 or sys.argv[1] not in ("obj", "rad", "oct"):
+        sys.exit("usage: gen_mesh.py obj|rad|oct N OUT")
     n = int(sys.argv[2])
-    (write_obj if sys.argv[1] == "obj" else write_rad)(n, sys.argv[3])
+    {"obj": write_obj, "rad": write_rad, "oct": write_oct}[sys.argv[1]](n, sys.argv[3])
 
 
 if __name__ == "__main__":

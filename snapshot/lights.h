@@ -71,8 +71,36 @@ struct LightSet {
 LightSet collect_lights(const Scene& scene, const LightOptions& opt);
 
 // Whether a view ray sees the surface at all: an illum with no alternate material (or "void") is
-// invisible to everything but the shadow rays aimed at it.
+// invisible to everything but the shadow rays aimed at it. The second form: drawn with `m`.
 bool visible_to_view(const Surface& s);
+bool visible_to_view(const Material& m);
+
+// The material the preview shades a surface drawn with `m` by: an illum's or mirror's alternate,
+// a mixture's first material.
+inline const Material& shading_material(const Material* m) {
+    if ((m->type == MatType::Illum || m->type == MatType::Mirror) && m->has_alt && m->alt)
+        m = m->alt;
+    // A mixture of materials: the preview shows its first (or only) material.
+    while (m->type == MatType::Mixture && (m->mix_fore || m->mix_back))
+        m = m->mix_fore ? m->mix_fore : m->mix_back;
+    return *m;
+}
+inline const Material& shading_material(const Surface& s) {
+    return shading_material(s.mat);
+}
+
+inline bool pure_specular(const Material& m) {
+    switch (m.type) {
+    case MatType::Mirror:
+        return true;
+    case MatType::Plastic:
+    case MatType::Metal:
+    case MatType::Trans:
+        return m.spec > kFtiny && m.rough * m.rough <= kFtiny;
+    default:
+        return false;
+    }
+}
 
 } // namespace snap
 } // namespace rt

@@ -16,7 +16,10 @@ namespace rt {
 namespace snap {
 
 bool is_transparent(const Surface& s) {
-    const Material* m = s.mat;
+    return is_transparent(s.mat);
+}
+
+bool is_transparent(const Material* m) {
     if (m->type == MatType::Illum && m->alt) m = m->alt;
     switch (m->type) {
     case MatType::Glass:
@@ -102,8 +105,9 @@ Frame Rasterizer::Impl::render() {
 }
 
 Rasterizer::Rasterizer(const Scene& scene, const LightSet& lights, const View& view, int xres,
-                       int yres, const RasterOptions& opt)
+                       int yres, const RasterOptions& opt, const Placements* placed)
     : impl_(new Impl(scene, lights, view, xres, yres, opt, stats_)) {
+    impl_->placed = placed;
     impl_->build();
 }
 

@@ -14,6 +14,8 @@
 namespace rt {
 namespace snap {
 
+struct Placements; // placed.h
+
 struct RasterOptions {
     Color ambient;           // -av: constant ambient radiance, as rpict at -ab 0
     int shadow_res = 512;    // -M: cube face / distant map size
@@ -36,7 +38,9 @@ struct Frame {
 };
 
 struct RasterStats {
-    size_t triangles = 0;
+    size_t triangles = 0;          // drawn, instanced ones once per placement
+    size_t instanced_triangles = 0; // of them: drawn by instanced draws
+    int placements = 0, placed_files = 0;
     int point_lights = 0, distant_lights = 0, shadow_maps = 0, mirrors = 0, env_maps = 0;
     int cube_faces = 0; // fisheye views: faces rendered
 };
@@ -44,9 +48,11 @@ struct RasterStats {
 class Rasterizer {
   public:
     // Tessellates the scene for `view` at xres x yres (density follows that view), uploads it and
-    // builds the shaders. The GL context must be current.
+    // builds the shaders. The GL context must be current. `placed`: the flat surfaces of
+    // instances and meshes (place_instances, made with opt.reflections), each file uploaded
+    // once and drawn once per placement with its transform; it must outlive the renderer.
     Rasterizer(const Scene& scene, const LightSet& lights, const View& view, int xres, int yres,
-               const RasterOptions& opt);
+               const RasterOptions& opt, const Placements* placed = nullptr);
     ~Rasterizer();
     Rasterizer(const Rasterizer&) = delete;
     Rasterizer& operator=(const Rasterizer&) = delete;
@@ -70,6 +76,7 @@ class Rasterizer {
 // Whether the preview draws the surface in its transparent pass (glass, dielectric, interface,
 // and trans with a specular transmission that shows what lies behind).
 bool is_transparent(const Surface& s);
+bool is_transparent(const Material* m); // a surface drawn with m
 
 } // namespace snap
 } // namespace rt

@@ -130,35 +130,18 @@ struct LightGpu {
 struct BgGpu {
     float dir[4], rad[4];
 };
+// One placement: rows of its transform from the file's coordinates (about its centre) to
+// eye-relative ones; misc: first shading record, first G-buffer id.
+struct InstGpu {
+    float row[3][4];
+    int32_t misc[4];
+};
 
 inline void set4(float* d, double a, double b, double c, double e) {
     d[0] = static_cast<float>(a);
     d[1] = static_cast<float>(b);
     d[2] = static_cast<float>(c);
     d[3] = static_cast<float>(e);
-}
-
-inline const Material& shading_material(const Surface& s) {
-    const Material* m = s.mat;
-    if ((m->type == MatType::Illum || m->type == MatType::Mirror) && m->has_alt && m->alt)
-        m = m->alt;
-    // A mixture of materials: the preview shows its first (or only) material.
-    while (m->type == MatType::Mixture && (m->mix_fore || m->mix_back))
-        m = m->mix_fore ? m->mix_fore : m->mix_back;
-    return *m;
-}
-
-inline bool pure_specular(const Material& m) {
-    switch (m.type) {
-    case MatType::Mirror:
-        return true;
-    case MatType::Plastic:
-    case MatType::Metal:
-    case MatType::Trans:
-        return m.spec > kFtiny && m.rough * m.rough <= kFtiny;
-    default:
-        return false;
-    }
 }
 
 // A texture array of `layers` res x res images (6 a cube in a cube map array), filtered linearly
@@ -178,7 +161,16 @@ struct Rasterizer::Impl {
 
     Mesh mesh;
     GLuint vao = 0, vbo = 0, ebo = 0;
-    GLuint ssbo[5] = {0, 0, 0, 0, 0};
+    GLuint ssbo[6] = {0, 0, 0, 0, 0, 0}; // binding 5: the placements (InstGpu)
+    // Instances and meshes: each group's (file, modifier) index ranges, opaque and transparent,
+    // drawn over its placements, insts[first_inst, first_inst + insts).
+    const Placements* placed = nullptr;
+    struct GroupDraw {
+        size_t start[2] = {0, 0}, count[2] = {0, 0};
+        int first_inst = 0, insts = 0;
+    };
+    std::vector<GroupDraw> group_draws;
+    bool instanced() const { return !group_draws.empty(); }
     // [0]: polygons (fixed-function depth), [1]: curved surfaces (exact depth per pixel).
     Prog depth[2], main[2], trans[2], shadow[2], bg;
     GLuint cube_shadow = 0, dir_shadow = 0, env = 0;
@@ -187,6 +179,7 @@ struct Rasterizer::Impl {
     std::vector<int> env_surfaces;      // surface of each environment map layer
     std::vector<int> planar_reflectors; // surfaces
     std::vector<SurfGpu> surf_gpu;
+    std::vector<InstGpu> inst_gpu; // until uploaded
     double scene_far = 1;    // farthest scene point from the eye
     Vec3 scene_lo, scene_hi; // eye-relative bounds
 
@@ -211,7 +204,7 @@ struct Rasterizer::Impl {
         glDeleteFramebuffers(4, fbos);
         GLuint tex[] = {cube_shadow, dir_shadow, env};
         glDeleteTextures(3, tex);
-        glDeleteBuffers(5, ssbo);
+        glDeleteBuffers(6, ssbo);
         GLuint bufs[] = {vbo, ebo};
         glDeleteBuffers(2, bufs);
         glDeleteVertexArrays(1, &vao);
@@ -250,6 +243,7 @@ struct Rasterizer::Impl {
     void upload_ssbo(int binding, const void* data, size_t bytes);
     int face_resolution() const;
     void build_surfaces();
+    void build_placed(std::vector<MeshVertex>& verts, std::vector<uint32_t>& index);
     void build_lights();
 
     // raster_shadows.cpp: shadow maps
@@ -273,7 +267,7 @@ struct Rasterizer::Impl {
     void render_environment_maps();
 
     // raster_passes.cpp: the depth, shaded, background and transparent passes of one view
-    void draw_range(int k);
+    void draw_range(Prog& p, int k);
     void set_depth_uniforms(Prog& p, const PassSetup& s);
     void set_main_uniforms(Prog& p, const PassSetup& s);
     void draw_background(const PassSetup& s);

@@ -10,10 +10,21 @@
 namespace rt {
 namespace snap {
 
-void Rasterizer::Impl::draw_range(int k) {
+// Range k of the scene's own geometry, then (flat ranges) every group of instances and meshes
+// over its placements; `p` is the program in use.
+void Rasterizer::Impl::draw_range(Prog& p, int k) {
+    if (instanced()) glUniform1i(p["u_inst"], 0);
     if (mesh.count(k))
         glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.count(k)), GL_UNSIGNED_INT,
                        reinterpret_cast<void*>(mesh.start[k] * sizeof(uint32_t)));
+    if (k != Mesh::OpaqueFlat && k != Mesh::TransparentFlat) return;
+    const int r = k == Mesh::OpaqueFlat ? 0 : 1;
+    for (const GroupDraw& g : group_draws) {
+        if (!g.count[r]) continue;
+        glUniform1i(p["u_inst"], g.first_inst);
+        glDrawElementsInstanced(GL_TRIANGLES, static_cast<GLsizei>(g.count[r]), GL_UNSIGNED_INT,
+                                reinterpret_cast<void*>(g.start[r] * sizeof(uint32_t)), g.insts);
+    }
 }
 
 void Rasterizer::Impl::set_depth_uniforms(Prog& p, const PassSetup& s) {
@@ -119,7 +130,7 @@ void Rasterizer::Impl::draw_passes(const PassSetup& s, bool gbuffer) {
     glDrawBuffers(1, none);
     for (int k = 0; k < nk; ++k) {
         set_depth_uniforms(depth[k], s);
-        draw_range(opaque[k]);
+        draw_range(depth[k], opaque[k]);
     }
     glDrawBuffers(gbuffer ? gbuffer_attachments() : 1, all);
     glDepthMask(GL_FALSE);
@@ -127,7 +138,7 @@ void Rasterizer::Impl::draw_passes(const PassSetup& s, bool gbuffer) {
         set_main_uniforms(main[k], s);
         glUniform1f(main[k]["u_depth_scale"], 1.000001f);
         glDepthFunc(k ? GL_GEQUAL : GL_EQUAL);
-        draw_range(opaque[k]);
+        draw_range(main[k], opaque[k]);
     }
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_GREATER);
@@ -140,7 +151,7 @@ void Rasterizer::Impl::draw_passes(const PassSetup& s, bool gbuffer) {
         glDepthMask(GL_FALSE);
         for (int k = 0; k < nk; ++k) {
             set_main_uniforms(trans[k], s);
-            draw_range(clear[k]);
+            draw_range(trans[k], clear[k]);
         }
         // Mesa checks the dual-source factors against the draw buffers even with blending off.
         glBlendFunc(GL_ONE, GL_ZERO);
@@ -150,7 +161,7 @@ void Rasterizer::Impl::draw_passes(const PassSetup& s, bool gbuffer) {
             glDrawBuffers(gbuffer_attachments(), gb_only);
             for (int k = 0; k < nk; ++k) {
                 set_main_uniforms(main[k], s);
-                draw_range(clear[k]);
+                draw_range(main[k], clear[k]);
             }
         }
     }

@@ -27,8 +27,8 @@ void Rasterizer::Impl::draw_casters() {
         for (int pass = 0; pass < 2; ++pass) {
             glPolygonMode(GL_FRONT_AND_BACK, pass ? GL_LINE : GL_FILL);
             glLineWidth(pass ? 3.0f : 1.0f);
-            draw_range(k ? Mesh::OpaqueCurved : Mesh::OpaqueFlat);
-            draw_range(k ? Mesh::TransparentCurved : Mesh::TransparentFlat);
+            draw_range(shadow[k], k ? Mesh::OpaqueCurved : Mesh::OpaqueFlat);
+            draw_range(shadow[k], k ? Mesh::TransparentCurved : Mesh::TransparentFlat);
         }
     }
     glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
@@ -96,8 +96,8 @@ std::vector<Vec3> Rasterizer::Impl::visible_points() {
         glClear(GL_DEPTH_BUFFER_BIT);
         for (int k = 0; k < (has_curved() ? 2 : 1); ++k) {
             set_depth_uniforms(depth[k], ps);
-            draw_range(k ? Mesh::OpaqueCurved : Mesh::OpaqueFlat);
-            draw_range(k ? Mesh::TransparentCurved : Mesh::TransparentFlat);
+            draw_range(depth[k], k ? Mesh::OpaqueCurved : Mesh::OpaqueFlat);
+            draw_range(depth[k], k ? Mesh::TransparentCurved : Mesh::TransparentFlat);
         }
         glPixelStorei(GL_PACK_ALIGNMENT, 4);
         glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, z.data());

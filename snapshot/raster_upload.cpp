@@ -2,6 +2,8 @@
 // and light sources as shader storage, and the shader programs compiled with the features it uses.
 #include "snapshot/raster_impl.h"
 #include "snapshot/pattern_mean.h"
+#include "rtrace_core/instance.h"
+#include "snapshot/placed.h"
 
 #include "snapshot/shaders.h"
 #include <algorithm>
@@ -35,6 +37,12 @@ void Rasterizer::Impl::build() {
         scene, to, [](const Surface& s) { return visible_to_view(s); },
         [](const Surface& s) { return is_transparent(s); });
     stats.triangles = mesh.index.size() / 3;
+    // Instances and meshes after the scene's own: each file's vertices once, each group's
+    // index ranges into them, one shading record per file surface and group.
+    build_surfaces();
+    std::vector<MeshVertex> verts = std::move(mesh.verts);
+    std::vector<uint32_t> index = std::move(mesh.index);
+    if (placed && !placed->list.empty()) build_placed(verts, index);
 
     gl_clip_control(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
     glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
@@ -42,12 +50,14 @@ void Rasterizer::Impl::build() {
     glBindVertexArray(vao);
     glGenBuffers(1, &vbo);
     glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    glBufferData(GL_ARRAY_BUFFER, mesh.verts.size() * sizeof(MeshVertex), mesh.verts.data(),
+    glBufferData(GL_ARRAY_BUFFER, verts.size() * sizeof(MeshVertex), verts.data(),
                  GL_STATIC_DRAW);
     glGenBuffers(1, &ebo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.index.size() * sizeof(uint32_t), mesh.index.data(),
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, index.size() * sizeof(uint32_t), index.data(),
                  GL_STATIC_DRAW);
+    verts = {};
+    index = {};
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
                           reinterpret_cast<void*>(offsetof(MeshVertex, p)));
@@ -58,9 +68,8 @@ void Rasterizer::Impl::build() {
     glVertexAttribIPointer(2, 1, GL_UNSIGNED_INT, sizeof(MeshVertex),
                            reinterpret_cast<void*>(offsetof(MeshVertex, surf)));
 
-    build_surfaces();
     build_lights();
-    glGenBuffers(5, ssbo);
+    glGenBuffers(6, ssbo);
     upload_ssbo(0, surf_gpu.data(), surf_gpu.size() * sizeof(SurfGpu));
     std::vector<PieceGpu> pg;
     for (auto& p : lightset.pieces) {
@@ -87,12 +96,18 @@ void Rasterizer::Impl::build() {
     }
     upload_ssbo(3, bgs.data(), bgs.size() * sizeof(BgGpu));
     upload_ssbo(4, nullptr, 0);
+    upload_ssbo(5, inst_gpu.data(), inst_gpu.size() * sizeof(InstGpu));
+    inst_gpu = {};
 
     bool curved = mesh.count(Mesh::OpaqueCurved) + mesh.count(Mesh::TransparentCurved) > 0;
     bool transparent = mesh.count(Mesh::TransparentFlat) + mesh.count(Mesh::TransparentCurved) > 0;
+    for (const GroupDraw& g : group_draws)
+        transparent |= g.count[1] > 0;
     const std::string features = shader_features();
     GLuint vs = compile_shader("vertex", GL_VERTEX_SHADER,
-                               std::string(shaders::kCommon) + shaders::kMainVertex);
+                               std::string(shaders::kCommon) +
+                                   (instanced() ? "#define INSTANCED 1\n" : "") +
+                                   shaders::kMainVertex);
     auto program = [&](const std::string& name, const std::string& fragment) {
         GLuint fs = compile_shader(name, GL_FRAGMENT_SHADER, fragment);
         GLuint p = link_program(name, vs, fs);
@@ -146,9 +161,21 @@ std::string Rasterizer::Impl::shader_features() const {
         distant |= p.kind == LightPiece::Distant;
     }
     bool trans = false, glass = false, pure = false, rough = false;
-    for (const auto& srf : scene.surfaces) {
-        if (!visible_to_view(srf)) continue;
-        const Material& m = shading_material(srf);
+    std::vector<const Material*> drawn;
+    for (const auto& srf : scene.surfaces)
+        drawn.push_back(srf.mat);
+    if (placed)
+        for (const PlacedGroup& g : placed->groups) {
+            if (g.mod) {
+                drawn.push_back(g.mod);
+                continue;
+            }
+            for (const Surface& srf : placed->files[static_cast<size_t>(g.file)].flat)
+                if (srf.mat && (drawn.empty() || drawn.back() != srf.mat)) drawn.push_back(srf.mat);
+        }
+    for (const Material* dm : drawn) {
+        if (!visible_to_view(*dm)) continue;
+        const Material& m = shading_material(dm);
         spot |= m.type == MatType::Spotlight;
         trans |= m.type == MatType::Trans;
         glass |= m.type == MatType::Glass || m.type == MatType::Dielectric ||
@@ -170,6 +197,7 @@ std::string Rasterizer::Impl::shader_features() const {
     add(glass, "HAS_GLASS");
     add(pure, "HAS_PURE_SPECULAR");
     add(rough, "HAS_ROUGH_SPECULAR");
+    add(instanced(), "INSTANCED");
     return f;
 }
 
@@ -199,46 +227,74 @@ int Rasterizer::Impl::face_resolution() const {
     return std::max(64, std::min(4096, f));
 }
 
+namespace {
+
+// A surface's shading record from the material it is drawn with (`drawn`, null: nothing) and
+// its patterns' mean colour: kind, colours and the shadow and specular bits; the shape, the
+// reflections and kFlat are the caller's.
+SurfGpu material_record(const Material* drawn, const Color& pattern) {
+    SurfGpu g{};
+    if (!drawn) return g;
+    const Material& m = shading_material(drawn);
+    int kind = shaders::kPlastic;
+    switch (m.type) {
+    case MatType::Plastic:
+        kind = shaders::kPlastic;
+        break;
+    case MatType::Metal:
+        kind = shaders::kMetal;
+        break;
+    case MatType::Trans:
+        kind = shaders::kTrans;
+        break;
+    case MatType::Mirror:
+        kind = shaders::kMirror;
+        break;
+    case MatType::Glass:
+        kind = shaders::kGlass;
+        break;
+    case MatType::Dielectric:
+    case MatType::Interface:
+        kind = shaders::kDielectric;
+        break;
+    default:
+        kind = shaders::kEmitter;
+        break;
+    }
+    int bits = 0;
+    // What stops shadow rays: not invisible illums, not glass, not a clear trans (Radiance
+    // lets shadow rays through those); dielectrics refract them away, so they do stop.
+    if (!visible_to_view(*drawn) || m.type == MatType::Glass ||
+        (m.type == MatType::Trans && m.rough <= kFtiny && m.tspec > kFtiny) ||
+        m.type == MatType::Interface)
+        bits |= shaders::kNoShadow;
+    if (pure_specular(m)) bits |= shaders::kPure;
+    // Patterns at their mean over the surface (emitters too: a patterned sky or luminaire).
+    const Color col = m.color * pattern;
+    set4(g.color, col.r, col.g, col.b, m.spec);
+    set4(g.mat, m.rough * m.rough, m.trans, m.tspec, m.rindex);
+    set4(g.spot, 0, 0, 0, -2);
+    if (m.type == MatType::Spotlight) {
+        Vec3 a = normalized(m.spot_dir);
+        set4(g.spot, a.x, a.y, a.z, std::cos(m.spot_angle * kPi / 360));
+    }
+    if (kind != shaders::kEmitter) set4(g.albedo, col.r, col.g, col.b, 0);
+    g.flags[1] = kind;
+    g.flags[2] = -1;
+    g.flags[3] = bits;
+    return g;
+}
+
+} // namespace
+
 void Rasterizer::Impl::build_surfaces() {
     surf_gpu.resize(scene.surfaces.size());
     int nplanar = 0;
     for (const auto& s : scene.surfaces) {
-        SurfGpu g{};
+        SurfGpu g = material_record(s.mat, pattern_mean(scene, s));
         const Material& m = shading_material(s);
-        int kind = shaders::kPlastic;
-        switch (m.type) {
-        case MatType::Plastic:
-            kind = shaders::kPlastic;
-            break;
-        case MatType::Metal:
-            kind = shaders::kMetal;
-            break;
-        case MatType::Trans:
-            kind = shaders::kTrans;
-            break;
-        case MatType::Mirror:
-            kind = shaders::kMirror;
-            break;
-        case MatType::Glass:
-            kind = shaders::kGlass;
-            break;
-        case MatType::Dielectric:
-        case MatType::Interface:
-            kind = shaders::kDielectric;
-            break;
-        default:
-            kind = shaders::kEmitter;
-            break;
-        }
-        int bits = 0;
-        // What stops shadow rays: not invisible illums, not glass, not a clear trans (Radiance
-        // lets shadow rays through those); dielectrics refract them away, so they do stop.
-        if (!visible_to_view(s) || m.type == MatType::Glass ||
-            (m.type == MatType::Trans && m.rough <= kFtiny && m.tspec > kFtiny) ||
-            m.type == MatType::Interface)
-            bits |= shaders::kNoShadow;
+        int& bits = g.flags[3];
         bool pure = pure_specular(m);
-        if (pure) bits |= shaders::kPure;
         if (s.is_flat()) bits |= shaders::kFlat;
         bool reflector = (pure || m.type == MatType::Glass) && opt.reflections;
         if (reflector && s.is_flat() && nplanar < opt.max_mirrors) {
@@ -246,10 +302,9 @@ void Rasterizer::Impl::build_surfaces() {
             planar_reflectors.push_back(s.index);
             ++nplanar;
         }
-        int env_layer = -1;
         if (reflector && pure && !s.is_flat() &&
             static_cast<int>(env_surfaces.size()) < opt.max_env_maps) {
-            env_layer = static_cast<int>(env_surfaces.size());
+            g.flags[2] = static_cast<int>(env_surfaces.size());
             env_surfaces.push_back(s.index);
         }
         int shape = 0;
@@ -271,24 +326,97 @@ void Rasterizer::Impl::build_surfaces() {
             set4(g.geo2, ax.x, ax.y, ax.z, (s.r1 - s.r0) / h);
             g.albedo[3] = static_cast<float>(h);
         }
-        // Patterns at their mean over the surface (emitters too: a patterned sky or luminaire).
-        const Color col = m.color * pattern_mean(scene, s);
-        set4(g.color, col.r, col.g, col.b, m.spec);
-        set4(g.mat, m.rough * m.rough, m.trans, m.tspec, m.rindex);
-        set4(g.spot, 0, 0, 0, -2);
-        if (m.type == MatType::Spotlight) {
-            Vec3 a = normalized(m.spot_dir);
-            set4(g.spot, a.x, a.y, a.z, std::cos(m.spot_angle * kPi / 360));
-        }
-        if (kind != shaders::kEmitter) set4(g.albedo, col.r, col.g, col.b, g.albedo[3]);
         g.flags[0] = shape;
-        g.flags[1] = kind;
-        g.flags[2] = env_layer;
-        g.flags[3] = bits;
         surf_gpu[s.index] = g;
     }
     stats.mirrors = static_cast<int>(planar_reflectors.size());
     stats.env_maps = static_cast<int>(env_surfaces.size());
+}
+
+// Instanced drawing (issue 15): each file's flat surfaces are tessellated once, about the file's
+// centre, and appended to the scene's vertices; each group (file, replacing modifier) gets its
+// shading records and the index ranges of the surfaces it draws, and each placement one InstGpu
+// (its transform and where its records and ids start). Insts[0] is the scene's own geometry.
+void Rasterizer::Impl::build_placed(std::vector<MeshVertex>& verts, std::vector<uint32_t>& index) {
+    const Placements& pl = *placed;
+    InstGpu world{};
+    for (int i = 0; i < 3; ++i)
+        world.row[i][i] = 1;
+    world.misc[1] = 1; // ids: surface index + 1
+    inst_gpu.push_back(world);
+    // Each file's vertices, and where each of its surfaces' triangles lie in `local`.
+    std::vector<size_t> vbase(pl.files.size());
+    std::vector<std::vector<uint32_t>> local(pl.files.size());
+    std::vector<std::vector<size_t>> first(pl.files.size());
+    for (size_t f = 0; f < pl.files.size(); ++f) {
+        const PlacedFile& file = pl.files[f];
+        TessOptions to;
+        to.origin = file.centre;
+        Mesh m;
+        first[f].reserve(file.flat.size() + 1);
+        for (const Surface& s : file.flat) {
+            first[f].push_back(m.index.size());
+            tessellate_surface(s, to, m);
+        }
+        first[f].push_back(m.index.size());
+        vbase[f] = verts.size();
+        verts.insert(verts.end(), m.verts.begin(), m.verts.end());
+        local[f] = std::move(m.index);
+    }
+    stats.placed_files = static_cast<int>(pl.files.size());
+    for (const PlacedGroup& g : pl.groups) {
+        const PlacedFile& file = pl.files[static_cast<size_t>(g.file)];
+        const size_t f = static_cast<size_t>(g.file);
+        const int record_base = static_cast<int>(surf_gpu.size());
+        GroupDraw d;
+        std::vector<uint32_t> clear; // transparent surfaces, after the opaque ones
+        d.start[0] = index.size();
+        for (const Surface& s : file.flat) {
+            const Material* m = g.material(s);
+            Color pattern(1, 1, 1);
+            if (m && m->pattern) {
+                // Inside an instance its own materials' patterns run in its coordinates, as in
+                // stock; a replacing modifier's are the world's (at its first placement).
+                if (g.mod) {
+                    Surface w = moved_surface(s, pl.list[static_cast<size_t>(g.placements[0])].xf);
+                    w.mat = m;
+                    pattern = pattern_mean(scene, w);
+                } else {
+                    pattern = pattern_mean(file.obj->scene, s);
+                }
+            }
+            SurfGpu r = material_record(m, pattern);
+            r.flags[3] |= shaders::kFlat;
+            surf_gpu.push_back(r);
+            if (!m || !visible_to_view(*m) || placed_per_copy(s, *m, opt.reflections)) continue;
+            std::vector<uint32_t>& to = is_transparent(m) ? clear : index;
+            const size_t i = static_cast<size_t>(s.index);
+            for (size_t k = first[f][i]; k < first[f][i + 1]; ++k)
+                to.push_back(static_cast<uint32_t>(vbase[f] + local[f][k]));
+        }
+        d.count[0] = index.size() - d.start[0];
+        d.start[1] = index.size();
+        index.insert(index.end(), clear.begin(), clear.end());
+        d.count[1] = clear.size();
+        d.first_inst = static_cast<int>(inst_gpu.size());
+        d.insts = static_cast<int>(g.placements.size());
+        for (int pi : g.placements) {
+            const Placement& p = pl.list[static_cast<size_t>(pi)];
+            InstGpu in{};
+            const Vec3 t = p.xf.point(file.centre) - vp; // in double, before rounding
+            const Vec3 cols[3] = {p.xf.vector(Vec3(1, 0, 0)), p.xf.vector(Vec3(0, 1, 0)),
+                                  p.xf.vector(Vec3(0, 0, 1))};
+            for (int r = 0; r < 3; ++r)
+                set4(in.row[r], cols[0][r], cols[1][r], cols[2][r], t[r]);
+            in.misc[0] = record_base;
+            in.misc[1] = static_cast<int32_t>(p.first_id);
+            inst_gpu.push_back(in);
+        }
+        stats.instanced_triangles += (d.count[0] + d.count[1]) / 3 * g.placements.size();
+        group_draws.push_back(d);
+    }
+    stats.placements = static_cast<int>(pl.list.size());
+    stats.triangles += stats.instanced_triangles;
 }
 
 void Rasterizer::Impl::build_lights() {

@@ -107,16 +107,36 @@ out vec3 v_rpos;
 out vec3 v_nrm;
 flat out uint v_surf;
 out float gl_ClipDistance[2];
+#ifdef INSTANCED
+// Instances and meshes: a file's vertices (about its centre) drawn once per placement, insts[0]
+// being the scene's own geometry. row: the transform to eye-relative space (a similarity, so its
+// linear part also turns normals, up to a scale the fragment stages normalise away); misc.x:
+// the placement's first shading record, misc.y: its first G-buffer id.
+struct Inst { vec4 row[3]; ivec4 misc; };
+layout(std430, binding = 5) readonly buffer Insts { Inst insts[]; };
+uniform int u_inst; // the draw's first placement
+flat out uint v_id;
+#endif
 void main() {
-    v_pos = a_pos;
+#ifdef INSTANCED
+    Inst I = insts[u_inst + gl_InstanceID];
+    vec4 a = vec4(a_pos, 1.0);
+    vec3 pos = vec3(dot(I.row[0], a), dot(I.row[1], a), dot(I.row[2], a));
+    v_nrm = vec3(dot(I.row[0].xyz, a_nrm), dot(I.row[1].xyz, a_nrm), dot(I.row[2].xyz, a_nrm));
+    int si = I.misc.x + int(a_surf);
+    v_id = uint(I.misc.y) + a_surf;
+#else
+    vec3 pos = a_pos;
     v_nrm = a_nrm;
-    v_surf = a_surf;
-    vec4 r = u_model * vec4(a_pos, 1.0);
-    v_rpos = r.xyz;
     int si = int(a_surf);
+#endif
+    v_pos = pos;
+    v_surf = uint(si);
+    vec4 r = u_model * vec4(pos, 1.0);
+    v_rpos = r.xyz;
     gl_ClipDistance[0] = si == u_exclude || (u_casters != 0 && (surfs[si].flags.w & NOSHADOW) != 0)
                              ? -1.0
-                             : dot(u_clip0.xyz, a_pos) + u_clip0.w;
+                             : dot(u_clip0.xyz, pos) + u_clip0.w;
     gl_ClipDistance[1] = dot(u_clip1.xyz, r.xyz) + u_clip1.w;
     gl_Position = u_proj * r;
 }
@@ -138,6 +158,9 @@ in vec3 v_pos;
 in vec3 v_rpos;
 in vec3 v_nrm;
 flat in uint v_surf;
+#ifdef INSTANCED
+flat in uint v_id; // the G-buffer id (else v_surf + 1)
+#endif
 vec3 g_pos; // the shaded point (eye-relative, unreflected)
 void fragment_point() {
 #ifdef RADIAL
@@ -171,6 +194,9 @@ void main() {
     o_sink = vec4(v_rpos + v_nrm, float(v_surf));
 #else
     o_sink = vec4(v_pos + v_nrm, float(v_surf));
+#endif
+#ifdef INSTANCED
+    o_sink.w += float(v_id);
 #endif
 }
 )";
@@ -537,7 +563,11 @@ void main() {
     o_trans = vec4(tfac, 1.0);
 #else
     o_nz = vec4(nf, z);
+#ifdef INSTANCED
+    o_aid = vec4(s.albedo.rgb, float(v_id));
+#else
     o_aid = vec4(s.albedo.rgb, float(si + 1));
+#endif
     o_refl = vec4(refl, 0.0);
 #endif
 }
@@ -555,6 +585,9 @@ in vec3 v_pos;
 in vec3 v_rpos;
 in vec3 v_nrm;
 flat in uint v_surf;
+#ifdef INSTANCED
+flat in uint v_id;
+#endif
 layout(location = 0) out vec4 o_sink;
 void main() {
 #ifdef CURVED
@@ -575,6 +608,9 @@ void main() {
 #endif
 #else
     o_sink = vec4(v_nrm, float(v_surf));
+#endif
+#ifdef INSTANCED
+    o_sink.w += float(v_id);
 #endif
 }
 )";

@@ -27,7 +27,9 @@ namespace rt {
 namespace snap {
 namespace {
 
-// Surfaces that instances and meshes may add to the preview (each a few hundred bytes of GPU data).
+// Curved surfaces and mirrors that instances and meshes may add to the preview, moved into the
+// world once per placement (each a few hundred bytes of GPU data); their flat surfaces are drawn
+// instanced, one copy per file, and need no limit.
 constexpr size_t kMaxPlacedSurfaces = 4000000;
 
 double now() {
@@ -206,14 +208,16 @@ SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges,
         if (m->type == MatType::Antimatter)
             throw user_error(m->loc.file, m->loc.line,
                              "antimatter \"" + m->name + "\" is not drawn yet");
-    // Instances and meshes: their surfaces placed in the world, drawn as the scene's own.
+    // Instances and meshes: each file's flat surfaces drawn instanced, once per placement; their
+    // curved surfaces and mirrors placed in the world, drawn as the scene's own.
     std::string placed_warning;
-    const size_t own_surfaces = place_instances(scene, kMaxPlacedSurfaces, &placed_warning);
+    auto placed = std::make_shared<Placements>(
+        place_instances(scene, opt.render.reflections, kMaxPlacedSurfaces, &placed_warning));
     if (!placed_warning.empty()) r.warnings.push_back(placed_warning);
-    size_t drawable = 0;
+    size_t drawable = placed->instanced_surfaces();
     for (auto& s : scene.surfaces)
         drawable += s.type != SurfType::Source;
-    if (scene.surfaces.empty()) {
+    if (scene.surfaces.empty() && placed->list.empty()) {
         std::string names;
         for (auto& f : opt.scenes)
             names += (names.empty() ? "" : " ") + (f == "-" ? std::string("(standard input)") : f);
@@ -228,14 +232,14 @@ SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges,
     r.times.context = t2 - t1;
 
     LightOptions lopt;
-    lopt.lit_surfaces = own_surfaces; // sources inside instances light nothing
+    lopt.lit_surfaces = placed->own_surfaces; // sources inside instances light nothing
     LightSet lights = collect_lights(scene, lopt);
     r.notes = lights.notes;
     if (lights.lights.empty() && opt.render.ambient.is_black())
         r.warnings.push_back(
             "the scene has no light sources and -av is 0: only emitters will show in the preview");
-    auto ren =
-        std::make_unique<Rasterizer>(scene, lights, opt.view, opt.xres, opt.yres, opt.render);
+    auto ren = std::make_unique<Rasterizer>(scene, lights, opt.view, opt.xres, opt.yres,
+                                            opt.render, placed.get());
     double t3 = now();
     r.times.setup = t3 - t2;
     ren->render_shadow_maps();
@@ -250,11 +254,13 @@ SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges,
     if (background_teardown) {
         gl->release();
         r.teardown =
-            std::async(std::launch::async, [gl = std::move(gl), ren = std::move(ren)]() mutable {
-                gl->make_current();
-                ren.reset();
-                gl.reset();
-            });
+            std::async(std::launch::async,
+                       [gl = std::move(gl), ren = std::move(ren), placed]() mutable {
+                           gl->make_current();
+                           ren.reset();
+                           gl.reset();
+                           placed.reset();
+                       });
     } else {
         ren.reset();
         gl.reset();
