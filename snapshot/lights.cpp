@@ -179,13 +179,13 @@ void add_distant_pieces(Light& L, int li, double piece_deg, std::vector<LightPie
 
 } // namespace
 
-bool visible_to_view(const Material& m) {
+bool visible_material(const Material& m) {
     if (m.type == MatType::Illum) return m.has_alt && m.alt != nullptr;
     return true;
 }
 
 bool visible_to_view(const Surface& s) {
-    return visible_to_view(*s.mat);
+    return visible_material(*s.mat);
 }
 
 LightSet collect_lights(const Scene& scene, const LightOptions& opt) {

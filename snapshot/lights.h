@@ -71,9 +71,9 @@ struct LightSet {
 LightSet collect_lights(const Scene& scene, const LightOptions& opt);
 
 // Whether a view ray sees the surface at all: an illum with no alternate material (or "void") is
-// invisible to everything but the shadow rays aimed at it. The second form: drawn with `m`.
+// invisible to everything but the shadow rays aimed at it. visible_material: a surface drawn with m.
 bool visible_to_view(const Surface& s);
-bool visible_to_view(const Material& m);
+bool visible_material(const Material& m);
 
 // The material the preview shades a surface drawn with `m` by: an illum's or mirror's alternate,
 // a mixture's first material.

@@ -21,6 +21,11 @@ void report(const SnapshotOptions& opt, const SnapshotResult& r, double total) {
                  r.xres, r.yres, s.triangles, s.point_lights, s.distant_lights, s.shadow_maps,
                  s.mirrors, s.env_maps, s.cube_faces ? ", drawn through 6 cube faces" : "",
                  r.renderer.c_str());
+    if (s.placements)
+        std::fprintf(stderr,
+                     "snapshot: instances and meshes: %d placements of %d files, %zu triangles "
+                     "drawn instanced\n",
+                     s.placements, s.placed_files, s.instanced_triangles);
     for (auto& n : r.notes)
         std::fprintf(stderr, "snapshot: %s\n", n.c_str());
     if (!opt.ignored.empty()) {

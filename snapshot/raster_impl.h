@@ -170,6 +170,10 @@ struct Rasterizer::Impl {
         int first_inst = 0, insts = 0;
     };
     std::vector<GroupDraw> group_draws;
+    // Eye-relative bounds of each placement (indexed as insts, [0] unused), and the clip matrix
+    // of the pass being drawn: placements wholly outside its frustum are not drawn.
+    std::vector<std::array<Vec3, 2>> inst_bounds;
+    Mat4 cull = identity();
     bool instanced() const { return !group_draws.empty(); }
     // [0]: polygons (fixed-function depth), [1]: curved surfaces (exact depth per pixel).
     Prog depth[2], main[2], trans[2], shadow[2], bg;
@@ -268,6 +272,7 @@ struct Rasterizer::Impl {
 
     // raster_passes.cpp: the depth, shaded, background and transparent passes of one view
     void draw_range(Prog& p, int k);
+    bool in_frustum(int inst) const;
     void set_depth_uniforms(Prog& p, const PassSetup& s);
     void set_main_uniforms(Prog& p, const PassSetup& s);
     void draw_background(const PassSetup& s);

@@ -19,16 +19,58 @@ void Rasterizer::Impl::draw_range(Prog& p, int k) {
                        reinterpret_cast<void*>(mesh.start[k] * sizeof(uint32_t)));
     if (k != Mesh::OpaqueFlat && k != Mesh::TransparentFlat) return;
     const int r = k == Mesh::OpaqueFlat ? 0 : 1;
+    // Each run of placements the pass can see, one instanced draw (llvmpipe shades every vertex
+    // of a draw, even of triangles it then clips away whole).
     for (const GroupDraw& g : group_draws) {
         if (!g.count[r]) continue;
-        glUniform1i(p["u_inst"], g.first_inst);
-        glDrawElementsInstanced(GL_TRIANGLES, static_cast<GLsizei>(g.count[r]), GL_UNSIGNED_INT,
-                                reinterpret_cast<void*>(g.start[r] * sizeof(uint32_t)), g.insts);
+        int i = g.first_inst;
+        const int end = g.first_inst + g.insts;
+        while (i < end) {
+            while (i < end && !in_frustum(i))
+                ++i;
+            int j = i;
+            while (j < end && in_frustum(j))
+                ++j;
+            if (j > i) {
+                glUniform1i(p["u_inst"], i);
+                glDrawElementsInstanced(GL_TRIANGLES, static_cast<GLsizei>(g.count[r]),
+                                        GL_UNSIGNED_INT,
+                                        reinterpret_cast<void*>(g.start[r] * sizeof(uint32_t)),
+                                        j - i);
+            }
+            i = j;
+        }
     }
+}
+
+// Whether placement i's bounds may show through the current pass's clip matrix: not when all
+// eight corners lie beyond one side of the frustum (or behind the eye).
+bool Rasterizer::Impl::in_frustum(int i) const {
+    const auto& b = inst_bounds[static_cast<size_t>(i)];
+    int out[5] = {0, 0, 0, 0, 0};
+    for (int c = 0; c < 8; ++c) {
+        const double q[4] = {(c & 1) ? b[1].x : b[0].x, (c & 2) ? b[1].y : b[0].y,
+                             (c & 4) ? b[1].z : b[0].z, 1};
+        double x = 0, y = 0, w = 0;
+        for (int j = 0; j < 4; ++j) {
+            x += cull[j] * q[j];
+            y += cull[4 + j] * q[j];
+            w += cull[12 + j] * q[j];
+        }
+        out[0] += x < -w;
+        out[1] += x > w;
+        out[2] += y < -w;
+        out[3] += y > w;
+        out[4] += w <= 0;
+    }
+    for (int n : out)
+        if (n == 8) return false;
+    return true;
 }
 
 void Rasterizer::Impl::set_depth_uniforms(Prog& p, const PassSetup& s) {
     glUseProgram(p.id);
+    cull = mul(s.cam.m, s.model);
     upload(p["u_proj"], s.cam.m);
     upload(p["u_model"], s.model);
     glUniform4f(p["u_clip0"], static_cast<float>(s.clip0[0]), static_cast<float>(s.clip0[1]),

@@ -52,6 +52,7 @@ void Rasterizer::Impl::shadow_uniform3f(const char* n, float x, float y, float z
 }
 
 void Rasterizer::Impl::shadow_matrix(const Mat4& m) {
+    cull = m;
     float f[16];
     for (int i = 0; i < 16; ++i)
         f[i] = static_cast<float>(m[i]);

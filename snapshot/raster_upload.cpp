@@ -174,7 +174,7 @@ std::string Rasterizer::Impl::shader_features() const {
                 if (srf.mat && (drawn.empty() || drawn.back() != srf.mat)) drawn.push_back(srf.mat);
         }
     for (const Material* dm : drawn) {
-        if (!visible_to_view(*dm)) continue;
+        if (!visible_material(*dm)) continue;
         const Material& m = shading_material(dm);
         spot |= m.type == MatType::Spotlight;
         trans |= m.type == MatType::Trans;
@@ -264,7 +264,7 @@ SurfGpu material_record(const Material* drawn, const Color& pattern) {
     int bits = 0;
     // What stops shadow rays: not invisible illums, not glass, not a clear trans (Radiance
     // lets shadow rays through those); dielectrics refract them away, so they do stop.
-    if (!visible_to_view(*drawn) || m.type == MatType::Glass ||
+    if (!visible_material(*drawn) || m.type == MatType::Glass ||
         (m.type == MatType::Trans && m.rough <= kFtiny && m.tspec > kFtiny) ||
         m.type == MatType::Interface)
         bits |= shaders::kNoShadow;
@@ -344,6 +344,7 @@ void Rasterizer::Impl::build_placed(std::vector<MeshVertex>& verts, std::vector<
         world.row[i][i] = 1;
     world.misc[1] = 1; // ids: surface index + 1
     inst_gpu.push_back(world);
+    inst_bounds.push_back({Vec3(-kHuge, -kHuge, -kHuge), Vec3(kHuge, kHuge, kHuge)});
     // Each file's vertices, and where each of its surfaces' triangles lie in `local`.
     std::vector<size_t> vbase(pl.files.size());
     std::vector<std::vector<uint32_t>> local(pl.files.size());
@@ -388,7 +389,7 @@ void Rasterizer::Impl::build_placed(std::vector<MeshVertex>& verts, std::vector<
             SurfGpu r = material_record(m, pattern);
             r.flags[3] |= shaders::kFlat;
             surf_gpu.push_back(r);
-            if (!m || !visible_to_view(*m) || placed_per_copy(s, *m, opt.reflections)) continue;
+            if (!m || !visible_material(*m) || placed_per_copy(s, *m, opt.reflections)) continue;
             std::vector<uint32_t>& to = is_transparent(m) ? clear : index;
             const size_t i = static_cast<size_t>(s.index);
             for (size_t k = first[f][i]; k < first[f][i + 1]; ++k)
@@ -411,6 +412,21 @@ void Rasterizer::Impl::build_placed(std::vector<MeshVertex>& verts, std::vector<
             in.misc[0] = record_base;
             in.misc[1] = static_cast<int32_t>(p.first_id);
             inst_gpu.push_back(in);
+            std::array<Vec3, 2> b{Vec3(-kHuge, -kHuge, -kHuge), Vec3(kHuge, kHuge, kHuge)};
+            const Vec3 &lo = file.obj->lo, &hi = file.obj->hi;
+            if (lo.x <= hi.x) {
+                b = {Vec3(kHuge, kHuge, kHuge), Vec3(-kHuge, -kHuge, -kHuge)};
+                for (int c = 0; c < 8; ++c) {
+                    const Vec3 q = p.xf.point(Vec3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y,
+                                                   (c & 4) ? hi.z : lo.z)) -
+                                   vp;
+                    for (int a = 0; a < 3; ++a) {
+                        b[0][a] = std::min(b[0][a], q[a]);
+                        b[1][a] = std::max(b[1][a], q[a]);
+                    }
+                }
+            }
+            inst_bounds.push_back(b);
         }
         stats.instanced_triangles += (d.count[0] + d.count[1]) / 3 * g.placements.size();
         group_draws.push_back(d);
