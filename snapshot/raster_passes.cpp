@@ -17,7 +17,7 @@ void Rasterizer::Impl::draw_range(Prog& p, int k) {
     if (mesh.count(k))
         glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.count(k)), GL_UNSIGNED_INT,
                        reinterpret_cast<void*>(mesh.start[k] * sizeof(uint32_t)));
-    if (k != Mesh::OpaqueFlat && k != Mesh::TransparentFlat) return;
+    if (!placements_drawn || (k != Mesh::OpaqueFlat && k != Mesh::TransparentFlat)) return;
     const int r = k == Mesh::OpaqueFlat ? 0 : 1;
     // Each run of placements the pass can see, one instanced draw (llvmpipe shades every vertex
     // of a draw, even of triangles it then clips away whole).

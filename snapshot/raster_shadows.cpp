@@ -19,7 +19,11 @@ GLuint Rasterizer::Impl::make_depth_2d_array(int res, int layers) {
 
 // Casters drawn a second time as 3-pixel-wide outlines: the map's occluders grow by a texel,
 // so light cannot leak through the seams where a closed room's walls meet (a caster's edge is
-// otherwise covered only where texel centres fall inside it).
+// otherwise covered only where texel centres fall inside it). Not the instanced files': their
+// models are mostly closed meshes of triangles much smaller than a texel, which the outlines
+// turn into solid occluders (1000 placements of 100k triangles: -69% in mean against qsrpict;
+// 40 of them at 256x256: -8.1% with, -0.08% without), and their outlines cost more than all
+// the other passes together.
 void Rasterizer::Impl::draw_casters() {
     for (int k = 0; k < 2; ++k) {
         if (k && !has_curved()) break;
@@ -27,9 +31,11 @@ void Rasterizer::Impl::draw_casters() {
         for (int pass = 0; pass < 2; ++pass) {
             glPolygonMode(GL_FRONT_AND_BACK, pass ? GL_LINE : GL_FILL);
             glLineWidth(pass ? 3.0f : 1.0f);
+            placements_drawn = pass == 0;
             draw_range(shadow[k], k ? Mesh::OpaqueCurved : Mesh::OpaqueFlat);
             draw_range(shadow[k], k ? Mesh::TransparentCurved : Mesh::TransparentFlat);
         }
+        placements_drawn = true;
     }
     glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     glLineWidth(1.0f);
