@@ -9,11 +9,13 @@
 #     oconv -f) at 512x512 -ab 0; goal: peak memory within 2 GB. (c) octrees give the same
 #     pixels as their scene files: the reference octrees in SHARED/reference/octrees, and with
 #     stock the octrees made here.
-# Each row gives wall, user+system CPU seconds and peak memory (/usr/bin/time), for qsrpict and,
-# with STOCK_RADIANCE, stock rpict on stock's octree. The machine may be shared: wall times then
+# Each row gives wall, user+system CPU seconds and peak memory (/usr/bin/time), for qsrpict (and
+# in (b) snapshot's preview of the same view) and, with STOCK_RADIANCE, stock rpict on stock's
+# octree. The machine may be shared: wall times then
 # mean little; INSTR=1 adds qsrpict's instruction count on one thread (valgrind callgrind), which
 # does not depend on load. Without STOCK_RADIANCE the parts that need stock's obj2mesh and oconv
-# to make their input are skipped (or give MESH=file.rtm for (a)).
+# to make their input are skipped (or give MESH=file.rtm for (a)); (b) then names its triangles
+# with an unfrozen octree written by gen_mesh.py.
 # Environment: QSR_THREADS (default: all cores), SHARED (default: ../shared beside the
 # repository), KEEP (a folder to keep the inputs in between runs; they take about 200 MB).
 set -eu
@@ -76,27 +78,35 @@ fi
 
 # --- (b) 1000 instances of an octree of 100k triangles
 echo "(b) 1000 instances of a 100k-triangle octree, 512x512 -ab 0 (goal: peak memory <= 2 GB)"
-if [ -z "$stock" ]; then
-	echo "  skipped: set STOCK_RADIANCE (its oconv makes the octree)"
-else
-	cd "$work"
+cd "$work"
+if [ -n "$stock" ]; then
 	[ -s tri.oct ] || { python3 "$top/bench/gen_mesh.py" rad 100000 tri.rad && "$stock/oconv" -f tri.rad > tri.oct; }
-	{
-		printf 'void light bright\n0\n0\n3 1000 1000 1000\nbright source sun\n0\n0\n4 .3 .4 1 2\n'
-		printf 'void plastic floor\n0\n0\n5 .4 .4 .4 0 0\nfloor polygon ground\n0\n0\n12 -1 -1 -0.5 31 -1 -0.5 31 31 -0.5 -1 31 -0.5\n'
-		for i in $(seq 0 999); do
-			printf 'void instance c%d\n7 tri.oct -rz %d -t %d %d %d\n0\n0\n' $i $((i * 37 % 360)) \
-				$((i % 10 * 3)) $((i / 10 % 10 * 3)) $((i / 100 * 3))
-		done
-	} > many.rad
-	"$stock/oconv" many.rad > many.oct
-	view="-vp -12 -12 40 -vd 1 1 -1.1 -vu 0 0 1 -vh 50 -vv 50 -x 512 -y 512 -ps 1 -pj 0 -ab 0"
-	measure "qsrpict" "$bin/qsrpict" $view -n "$threads" many.rad
-	qm=$(peak_mb)
-	cp "$tmp/out.hdr" many_rad.hdr
-	measure "stock rpict" "$stock/rpict" $view many.oct
-	awk -v m="$qm" 'BEGIN {printf "  goal %s (peak %.0f MB <= 2048 MB)\n", m <= 2048 ? "met" : "not met", m}'
+else
+	# Without stock oconv: the same triangles in tri.rad, named by an unfrozen octree of our own.
+	[ -s tri.oct ] || python3 "$top/bench/gen_mesh.py" oct 100000 tri.oct
 fi
+{
+	printf 'void light bright\n0\n0\n3 1000 1000 1000\nbright source sun\n0\n0\n4 .3 .4 1 2\n'
+	printf 'void plastic floor\n0\n0\n5 .4 .4 .4 0 0\nfloor polygon ground\n0\n0\n12 -1 -1 -0.5 31 -1 -0.5 31 31 -0.5 -1 31 -0.5\n'
+	for i in $(seq 0 999); do
+		printf 'void instance c%d\n7 tri.oct -rz %d -t %d %d %d\n0\n0\n' $i $((i * 37 % 360)) \
+			$((i % 10 * 3)) $((i / 10 % 10 * 3)) $((i / 100 * 3))
+	done
+} > many.rad
+view="-vp -12 -12 40 -vd 1 1 -1.1 -vu 0 0 1 -vh 50 -vv 50 -x 512 -y 512 -ps 1 -pj 0 -ab 0"
+measure "qsrpict" "$bin/qsrpict" $view -n "$threads" many.rad
+qm=$(peak_mb)
+cp "$tmp/out.hdr" many_rad.hdr
+# snapshot's preview of the same view: one upload per file, one instanced draw per placement run.
+if [ -x "$bin/snapshot" ]; then
+	measure "snapshot (preview)" "$bin/snapshot" $view many.rad
+	"$bin/pcompare" many_rad.hdr "$tmp/out.hdr" 2> /dev/null | awk '/mean diff/ {printf "  snapshot against qsrpict: mean diff %s %s %s\n", $3, $4, $5}' || true
+fi
+if [ -n "$stock" ]; then
+	"$stock/oconv" many.rad > many.oct
+	measure "stock rpict" "$stock/rpict" $view many.oct
+fi
+awk -v m="$qm" 'BEGIN {printf "  goal %s (qsrpict peak %.0f MB <= 2048 MB)\n", m <= 2048 ? "met" : "not met", m}'
 
 # --- (c) octree input gives the pixels of its scene files
 echo "(c) rendering an octree gives the same pixels as rendering its scene files"
