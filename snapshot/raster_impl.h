@@ -174,7 +174,8 @@ struct Rasterizer::Impl {
     // of the pass being drawn: placements wholly outside its frustum are not drawn.
     std::vector<std::array<Vec3, 2>> inst_bounds;
     Mat4 cull = identity();
-    bool placements_drawn = true; // false: draw_range draws the scene's own geometry only
+    // What draw_range draws: the scene's own geometry, the placements of instances and meshes.
+    bool world_drawn = true, placements_drawn = true;
     bool instanced() const { return !group_draws.empty(); }
     // [0]: polygons (fixed-function depth), [1]: curved surfaces (exact depth per pixel).
     Prog depth[2], main[2], trans[2], shadow[2], bg;

@@ -14,7 +14,7 @@ namespace snap {
 // over its placements; `p` is the program in use.
 void Rasterizer::Impl::draw_range(Prog& p, int k) {
     if (instanced()) glUniform1i(p["u_inst"], 0);
-    if (mesh.count(k))
+    if (world_drawn && mesh.count(k))
         glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.count(k)), GL_UNSIGNED_INT,
                        reinterpret_cast<void*>(mesh.start[k] * sizeof(uint32_t)));
     if (!placements_drawn || (k != Mesh::OpaqueFlat && k != Mesh::TransparentFlat)) return;
@@ -169,7 +169,12 @@ void Rasterizer::Impl::draw_passes(const PassSetup& s, bool gbuffer) {
     const int clear[2] = {Mesh::TransparentFlat, Mesh::TransparentCurved};
     // Depth first, then shade each pixel once: polygons with GL_EQUAL on the same invariant
     // positions, curved surfaces with GL_GEQUAL on their exact depth raised by 1e-6.
+    // Instances and meshes skip the pre-pass: their triangles are mostly smaller than a pixel, so
+    // they cost a pass over every vertex and save little shading; they are shaded last with
+    // GL_GEQUAL, over what the scene's own surfaces left (a tie goes to the placement, as the
+    // pre-pass and GL_EQUAL gave it: coplanar floors and plates otherwise fight).
     glDrawBuffers(1, none);
+    placements_drawn = false;
     for (int k = 0; k < nk; ++k) {
         set_depth_uniforms(depth[k], s);
         draw_range(depth[k], opaque[k]);
@@ -181,7 +186,19 @@ void Rasterizer::Impl::draw_passes(const PassSetup& s, bool gbuffer) {
         glUniform1f(main[k]["u_depth_scale"], 1.000001f);
         glDepthFunc(k ? GL_GEQUAL : GL_EQUAL);
         draw_range(main[k], opaque[k]);
+        if (k == 0 && instanced()) {
+            // Before the curved surfaces, which win their near ties against flat ones.
+            placements_drawn = true;
+            world_drawn = false;
+            glDepthMask(GL_TRUE);
+            glDepthFunc(GL_GEQUAL);
+            draw_range(main[0], Mesh::OpaqueFlat);
+            glDepthMask(GL_FALSE);
+            world_drawn = true;
+            placements_drawn = false;
+        }
     }
+    placements_drawn = true;
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_GREATER);
     // Without distant sources the background is nothing, which the targets were cleared to.
