@@ -71,7 +71,8 @@ struct LightSet {
 LightSet collect_lights(const Scene& scene, const LightOptions& opt);
 
 // Whether a view ray sees the surface at all: an illum with no alternate material (or "void") is
-// invisible to everything but the shadow rays aimed at it. visible_material: a surface drawn with m.
+// invisible to everything but the shadow rays aimed at it. visible_material: a surface drawn with
+// m.
 bool visible_to_view(const Surface& s);
 bool visible_material(const Material& m);
 

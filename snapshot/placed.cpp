@@ -13,9 +13,7 @@
 
 namespace rt {
 namespace snap {
-namespace {
-
-} // namespace
+namespace {} // namespace
 
 Surface moved_surface(const Surface& s, const Transform& t) {
     Surface m = s;
@@ -181,8 +179,10 @@ Placements place_instances(Scene& scene, bool reflections, size_t copy_limit,
                   .flat.size();
     }
     if (fl.left_out && warning)
-        *warning = std::to_string(fl.left_out) + " curved surfaces and mirrors of instances and "
-                   "meshes not drawn (more than " + std::to_string(copy_limit) + " placed)";
+        *warning = std::to_string(fl.left_out) +
+                   " curved surfaces and mirrors of instances and "
+                   "meshes not drawn (more than " +
+                   std::to_string(copy_limit) + " placed)";
     return std::move(fl.out);
 }
 

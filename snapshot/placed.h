@@ -66,8 +66,7 @@ Surface moved_surface(const Surface& s, const Transform& t);
 // (their index numbered on), at most `copy_limit` of them: past it the rest are left out and
 // *warning says so. The flat ones are kept once per file; each placement's ids follow every
 // surface of the scene, in reading order.
-Placements place_instances(Scene& scene, bool reflections, size_t copy_limit,
-                           std::string* warning);
+Placements place_instances(Scene& scene, bool reflections, size_t copy_limit, std::string* warning);
 
 } // namespace snap
 } // namespace rt

@@ -38,7 +38,7 @@ struct Frame {
 };
 
 struct RasterStats {
-    size_t triangles = 0;          // drawn, instanced ones once per placement
+    size_t triangles = 0;           // drawn, instanced ones once per placement
     size_t instanced_triangles = 0; // of them: drawn by instanced draws
     int placements = 0, placed_files = 0;
     int point_lights = 0, distant_lights = 0, shadow_maps = 0, mirrors = 0, env_maps = 0;

@@ -186,8 +186,8 @@ struct Rasterizer::Impl {
     std::vector<int> planar_reflectors; // surfaces
     std::vector<SurfGpu> surf_gpu;
     std::vector<InstGpu> inst_gpu; // until uploaded
-    double scene_far = 1;    // farthest scene point from the eye
-    Vec3 scene_lo, scene_hi; // eye-relative bounds
+    double scene_far = 1;          // farthest scene point from the eye
+    Vec3 scene_lo, scene_hi;       // eye-relative bounds
 
     // Frame buffers: the G-buffer target, the mirror target, the cube-face targets.
     GLuint fbo = 0, rb[5] = {0, 0, 0, 0, 0};

@@ -33,10 +33,9 @@ void Rasterizer::Impl::draw_range(Prog& p, int k) {
                 ++j;
             if (j > i) {
                 glUniform1i(p["u_inst"], i);
-                glDrawElementsInstanced(GL_TRIANGLES, static_cast<GLsizei>(g.count[r]),
-                                        GL_UNSIGNED_INT,
-                                        reinterpret_cast<void*>(g.start[r] * sizeof(uint32_t)),
-                                        j - i);
+                glDrawElementsInstanced(
+                    GL_TRIANGLES, static_cast<GLsizei>(g.count[r]), GL_UNSIGNED_INT,
+                    reinterpret_cast<void*>(g.start[r] * sizeof(uint32_t)), j - i);
             }
             i = j;
         }

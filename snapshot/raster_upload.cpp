@@ -50,8 +50,7 @@ void Rasterizer::Impl::build() {
     glBindVertexArray(vao);
     glGenBuffers(1, &vbo);
     glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    glBufferData(GL_ARRAY_BUFFER, verts.size() * sizeof(MeshVertex), verts.data(),
-                 GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, verts.size() * sizeof(MeshVertex), verts.data(), GL_STATIC_DRAW);
     glGenBuffers(1, &ebo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, index.size() * sizeof(uint32_t), index.data(),
@@ -104,10 +103,10 @@ void Rasterizer::Impl::build() {
     for (const GroupDraw& g : group_draws)
         transparent |= g.count[1] > 0;
     const std::string features = shader_features();
-    GLuint vs = compile_shader("vertex", GL_VERTEX_SHADER,
-                               std::string(shaders::kCommon) +
-                                   (instanced() ? "#define INSTANCED 1\n" : "") +
-                                   shaders::kMainVertex);
+    GLuint vs =
+        compile_shader("vertex", GL_VERTEX_SHADER,
+                       std::string(shaders::kCommon) +
+                           (instanced() ? "#define INSTANCED 1\n" : "") + shaders::kMainVertex);
     auto program = [&](const std::string& name, const std::string& fragment) {
         GLuint fs = compile_shader(name, GL_FRAGMENT_SHADER, fragment);
         GLuint p = link_program(name, vs, fs);

@@ -238,8 +238,8 @@ SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges,
     if (lights.lights.empty() && opt.render.ambient.is_black())
         r.warnings.push_back(
             "the scene has no light sources and -av is 0: only emitters will show in the preview");
-    auto ren = std::make_unique<Rasterizer>(scene, lights, opt.view, opt.xres, opt.yres,
-                                            opt.render, placed.get());
+    auto ren = std::make_unique<Rasterizer>(scene, lights, opt.view, opt.xres, opt.yres, opt.render,
+                                            placed.get());
     double t3 = now();
     r.times.setup = t3 - t2;
     ren->render_shadow_maps();
@@ -253,14 +253,13 @@ SnapshotResult render_snapshot(const SnapshotOptions& opt, bool always_edges,
     // Nothing below needs GL. The renderer goes first (its GL objects), then the context.
     if (background_teardown) {
         gl->release();
-        r.teardown =
-            std::async(std::launch::async,
-                       [gl = std::move(gl), ren = std::move(ren), placed]() mutable {
-                           gl->make_current();
-                           ren.reset();
-                           gl.reset();
-                           placed.reset();
-                       });
+        r.teardown = std::async(std::launch::async,
+                                [gl = std::move(gl), ren = std::move(ren), placed]() mutable {
+                                    gl->make_current();
+                                    ren.reset();
+                                    gl.reset();
+                                    placed.reset();
+                                });
     } else {
         ren.reset();
         gl.reset();

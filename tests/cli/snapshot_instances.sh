@@ -1,6 +1,7 @@
 #!/bin/bash
-# snapshot_instances.sh: snapshot draws instances and meshes (their surfaces placed by their
-# transforms, a replacing modifier's material, lights inside lighting nothing): its -ab 0 previews
+# snapshot_instances.sh: snapshot draws instances and meshes (instanced draws of each file by
+# the placements' transforms, a replacing modifier's material, lights inside lighting nothing,
+# curved surfaces copied per placement): its -ab 0 previews
 # of tests/data/octrees' instances.rad and mesh.rad against qsrpict's pictures: mean within 3%,
 # clamped rRMS of 4x4 means within 0.12 (instances left out: 0.49 on instances.rad).
 set -u

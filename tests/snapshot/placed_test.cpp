@@ -140,8 +140,8 @@ TEST_CASE("nested instances and meshes flatten depth first with composed transfo
     uint64_t id = scene.surfaces.size() + 1;
     for (const Placement& p : pl.list) {
         CHECK(p.first_id == id);
-        id += pl.files[static_cast<size_t>(pl.groups[static_cast<size_t>(p.group)].file)]
-                  .flat.size();
+        id +=
+            pl.files[static_cast<size_t>(pl.groups[static_cast<size_t>(p.group)].file)].flat.size();
     }
 }
 
@@ -169,8 +169,8 @@ TEST_CASE("copies stop at the limit with a warning; what is copied per placement
         return *m.materials[0];
     };
     CHECK_FALSE(placed_per_copy(poly, mat("paint"), true));
-    CHECK(placed_per_copy(poly, mat("glass_like"), true));  // a planar mirror: a pass of its own
+    CHECK(placed_per_copy(poly, mat("glass_like"), true)); // a planar mirror: a pass of its own
     CHECK_FALSE(placed_per_copy(poly, mat("glass_like"), false)); // -Rf-: no mirror passes
-    CHECK(placed_per_copy(poly, mat("shiny"), true));        // pure specular plastic
-    CHECK(placed_per_copy(sphere, mat("paint"), false));     // curved: its mesh follows the view
+    CHECK(placed_per_copy(poly, mat("shiny"), true));             // pure specular plastic
+    CHECK(placed_per_copy(sphere, mat("paint"), false)); // curved: its mesh follows the view
 }
