@@ -10,14 +10,66 @@
 namespace rt {
 namespace snap {
 
-void Rasterizer::Impl::draw_range(int k) {
-    if (mesh.count(k))
+// Range k of the scene's own geometry, then (flat ranges) every group of instances and meshes
+// over its placements; `p` is the program in use.
+void Rasterizer::Impl::draw_range(Prog& p, int k) {
+    if (instanced()) glUniform1i(p["u_inst"], 0);
+    if (world_drawn && mesh.count(k))
         glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.count(k)), GL_UNSIGNED_INT,
                        reinterpret_cast<void*>(mesh.start[k] * sizeof(uint32_t)));
+    if (!placements_drawn || (k != Mesh::OpaqueFlat && k != Mesh::TransparentFlat)) return;
+    const int r = k == Mesh::OpaqueFlat ? 0 : 1;
+    // Each run of placements the pass can see, one instanced draw (llvmpipe shades every vertex
+    // of a draw, even of triangles it then clips away whole).
+    for (const GroupDraw& g : group_draws) {
+        if (!g.count[r]) continue;
+        int i = g.first_inst;
+        const int end = g.first_inst + g.insts;
+        while (i < end) {
+            while (i < end && !in_frustum(i))
+                ++i;
+            int j = i;
+            while (j < end && in_frustum(j))
+                ++j;
+            if (j > i) {
+                glUniform1i(p["u_inst"], i);
+                glDrawElementsInstanced(
+                    GL_TRIANGLES, static_cast<GLsizei>(g.count[r]), GL_UNSIGNED_INT,
+                    reinterpret_cast<void*>(g.start[r] * sizeof(uint32_t)), j - i);
+            }
+            i = j;
+        }
+    }
+}
+
+// Whether placement i's bounds may show through the current pass's clip matrix: not when all
+// eight corners lie beyond one side of the frustum (or behind the eye).
+bool Rasterizer::Impl::in_frustum(int i) const {
+    const auto& b = inst_bounds[static_cast<size_t>(i)];
+    int out[5] = {0, 0, 0, 0, 0};
+    for (int c = 0; c < 8; ++c) {
+        const double q[4] = {(c & 1) ? b[1].x : b[0].x, (c & 2) ? b[1].y : b[0].y,
+                             (c & 4) ? b[1].z : b[0].z, 1};
+        double x = 0, y = 0, w = 0;
+        for (int j = 0; j < 4; ++j) {
+            x += cull[j] * q[j];
+            y += cull[4 + j] * q[j];
+            w += cull[12 + j] * q[j];
+        }
+        out[0] += x < -w;
+        out[1] += x > w;
+        out[2] += y < -w;
+        out[3] += y > w;
+        out[4] += w <= 0;
+    }
+    for (int n : out)
+        if (n == 8) return false;
+    return true;
 }
 
 void Rasterizer::Impl::set_depth_uniforms(Prog& p, const PassSetup& s) {
     glUseProgram(p.id);
+    cull = mul(s.cam.m, s.model);
     upload(p["u_proj"], s.cam.m);
     upload(p["u_model"], s.model);
     glUniform4f(p["u_clip0"], static_cast<float>(s.clip0[0]), static_cast<float>(s.clip0[1]),
@@ -116,10 +168,15 @@ void Rasterizer::Impl::draw_passes(const PassSetup& s, bool gbuffer) {
     const int clear[2] = {Mesh::TransparentFlat, Mesh::TransparentCurved};
     // Depth first, then shade each pixel once: polygons with GL_EQUAL on the same invariant
     // positions, curved surfaces with GL_GEQUAL on their exact depth raised by 1e-6.
+    // Instances and meshes skip the pre-pass: their triangles are mostly smaller than a pixel, so
+    // they cost a pass over every vertex and save little shading; they are shaded last with
+    // GL_GEQUAL, over what the scene's own surfaces left (a tie goes to the placement, as the
+    // pre-pass and GL_EQUAL gave it: coplanar floors and plates otherwise fight).
     glDrawBuffers(1, none);
+    placements_drawn = false;
     for (int k = 0; k < nk; ++k) {
         set_depth_uniforms(depth[k], s);
-        draw_range(opaque[k]);
+        draw_range(depth[k], opaque[k]);
     }
     glDrawBuffers(gbuffer ? gbuffer_attachments() : 1, all);
     glDepthMask(GL_FALSE);
@@ -127,8 +184,20 @@ void Rasterizer::Impl::draw_passes(const PassSetup& s, bool gbuffer) {
         set_main_uniforms(main[k], s);
         glUniform1f(main[k]["u_depth_scale"], 1.000001f);
         glDepthFunc(k ? GL_GEQUAL : GL_EQUAL);
-        draw_range(opaque[k]);
+        draw_range(main[k], opaque[k]);
+        if (k == 0 && instanced()) {
+            // Before the curved surfaces, which win their near ties against flat ones.
+            placements_drawn = true;
+            world_drawn = false;
+            glDepthMask(GL_TRUE);
+            glDepthFunc(GL_GEQUAL);
+            draw_range(main[0], Mesh::OpaqueFlat);
+            glDepthMask(GL_FALSE);
+            world_drawn = true;
+            placements_drawn = false;
+        }
     }
+    placements_drawn = true;
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_GREATER);
     // Without distant sources the background is nothing, which the targets were cleared to.
@@ -140,7 +209,7 @@ void Rasterizer::Impl::draw_passes(const PassSetup& s, bool gbuffer) {
         glDepthMask(GL_FALSE);
         for (int k = 0; k < nk; ++k) {
             set_main_uniforms(trans[k], s);
-            draw_range(clear[k]);
+            draw_range(trans[k], clear[k]);
         }
         // Mesa checks the dual-source factors against the draw buffers even with blending off.
         glBlendFunc(GL_ONE, GL_ZERO);
@@ -150,7 +219,7 @@ void Rasterizer::Impl::draw_passes(const PassSetup& s, bool gbuffer) {
             glDrawBuffers(gbuffer_attachments(), gb_only);
             for (int k = 0; k < nk; ++k) {
                 set_main_uniforms(main[k], s);
-                draw_range(clear[k]);
+                draw_range(main[k], clear[k]);
             }
         }
     }
