@@ -114,7 +114,7 @@ std::unique_ptr<qsr::Stage> traced_stage(const Options& o, rt::Renderer& ren, co
     times.guide_primary = grid.primary;
     if (!o.sel.guide_image.empty())
         rt::write_image_file(o.sel.guide_image, g.width, g.height, 1, g.v, o.command_line);
-    return std::make_unique<qsr::Stage>(o.sel, std::move(g), fo.xres, fo.yres);
+    return std::make_unique<qsr::Stage>(o.sel, std::move(g), fo.xres, fo.yres, o.external());
 }
 
 // An interrupted render: the rows written stay, to be recovered (a whole picture's, with -r/-ro).
@@ -139,8 +139,7 @@ int run(int argc, char** argv) {
     const rt::TileRect tile = tile_rect(o, size); // -pr, -pT: the picture written is this tile
     const bool external = o.external(); // another renderer traces (-Er, -Ec): no scene is read
     std::unique_ptr<qsr::Stage> stage;  // the selective stage: reads the guide
-    if (o.selective() && o.sel.trace_step == 0) stage = std::make_unique<qsr::Stage>(o.sel, xres, yres);
-    if (stage && stage->guide_nonfinite()) warn(o, {guide_nonfinite_warning(o, *stage)});
+    if (o.selective() && o.sel.trace_step == 0) stage = std::make_unique<qsr::Stage>(o.sel, xres, yres, external);
 
     const rt::Scene scene = read_scenes(o);
     rt::Renderer ren(scene, o.render);
@@ -153,12 +152,14 @@ int run(int argc, char** argv) {
     if (stage) stage->configure(fo);
     rt::FrameRenderer frame(ren, o.pic.view, fo);
     const Stopwatch plan_time;
-    if (stage) stage->make_plan(frame, o.pic.pj, fo.seed);
+    if (stage) stage->make_plan(frame, o.pic.pj, fo.seed); // reads the whole guide
+    if (stage && o.sel.trace_step == 0 && stage->guide_nonfinite()) warn(o, {guide_nonfinite_warning(o, *stage)});
     qsr::Plan* const plan = stage ? &stage->plan() : nullptr;
     const bool corners = stage && stage->corners();
     const bool anchored = stage && stage->anchored(o.render, !external);
     const qsr::AmbientChain amb =
         qsr::install_ambient(ren, anchored ? plan : nullptr, o.sel.anchors, o.report_interval > 0);
+    if (anchored) stage->share_ambient();
     times.plan_s = plan_time.seconds();
     const uint64_t planned_samples = plan ? plan->samples : 0;
     if (stage && stage->refines()) { // every sample traced now: the header holds the refined count

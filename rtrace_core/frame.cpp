@@ -205,6 +205,7 @@ void FrameRenderer::run_chunks(int waves, int per_wave, int threads,
     std::exception_ptr failure;
     const int nt = std::max(1, threads);
     int workers_left = nt;
+    size_t handed = 0; // waves whose wave_done has returned
     // Chunk i may start once the three chunks above it are done: then its whole cone is.
     auto ready = [&](size_t i) {
         if (i < pw) return true;
@@ -217,7 +218,10 @@ void FrameRenderer::run_chunks(int waves, int per_wave, int threads,
         std::unique_lock<std::mutex> lk(mu);
         while (!failed && !(stop && stop->load()) && first_todo < total) {
             // Chunks per_wave - 1 waves or more below the first one not done have it in their cone.
-            const size_t limit = std::min(total, (first_undone / pw + pw) * pw);
+            // Counted from the last wave handed out instead where wave_done lags (a caller that
+            // writes slower than the threads trace): the waves in flight, and their memory, stay
+            // per_wave deep.
+            const size_t limit = std::min(total, (std::min(first_undone / pw, handed) + pw) * pw);
             size_t pick = total;
             for (size_t i = first_todo; i < limit && pick == total; ++i)
                 if (state(i) == 0 && ready(i)) pick = i;
@@ -277,6 +281,11 @@ void FrameRenderer::run_chunks(int waves, int per_wave, int threads,
                 if (left[w] != 0) break;
             }
             if (wave_done) wave_done(static_cast<int>(w));
+            {
+                std::lock_guard<std::mutex> lk(mu);
+                handed = w + 1;
+            }
+            cv.notify_all();
         }
     } catch (...) {
         finish();

@@ -100,7 +100,9 @@ class FrameRenderer {
     // picture, depend neither on the thread count nor on timing). The first ready chunk in
     // reading order goes first, so one thread works in reading order, and at most per_wave chunks
     // run at once (a chunk waits for the one above it). Calls wave_done(wave) (may be empty) from
-    // the calling thread for every wave in order once its chunks are done; `stop` (may be null)
+    // the calling thread for every wave in order once its chunks are done, and starts no chunk
+    // per_wave waves or more below the last wave it handed out (a slow wave_done holds the
+    // threads back, so that the waves in flight stay per_wave deep); `stop` (may be null)
     // keeps further chunks from starting. A call numbers its waves after the previous call's,
     // and its chunks see every record made in earlier calls. One call at a time.
     void run_chunks(int waves, int per_wave, int threads,

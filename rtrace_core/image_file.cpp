@@ -65,48 +65,77 @@ bool pnm_int(std::istream& in, long& v) {
     return *end == '\0' && v > 0 && v <= 1 << 30;
 }
 
-// P2 P3 P5 P6 (maxval up to 65535) and PFM (Pf grey, PF colour; rows bottom up; the scale's
-// sign gives the byte order). Returns false for anything else (P1, P4, P7: left to OIIO).
-bool read_pnm(const std::string& path, Image& img) {
-    std::ifstream in(path, std::ios::binary);
+// A PNM or PFM header as read_pnm and ImageRows read it.
+struct PnmHead {
+    char kind = 0;
+    bool pfm = false;
+    long width = 0, height = 0, maxval = 0;
+    int channels = 1;
+    double scale = 1;
+    std::streamoff data = 0; // where the pixels start
+};
+
+// P2 P3 P5 P6 (maxval up to 65535) and PFM (Pf grey, PF colour); false for anything else (P1,
+// P4, P7: left to OIIO). Throws for a damaged header.
+bool read_pnm_head(std::istream& in, const std::string& path, PnmHead& h) {
     char m[2] = {0, 0};
     in.read(m, 2);
     if (in.gcount() != 2 || m[0] != 'P') return false;
     const char k = m[1];
-    const bool pfm = k == 'f' || k == 'F';
-    if (!pfm && k != '2' && k != '3' && k != '5' && k != '6') return false;
+    h.kind = k;
+    h.pfm = k == 'f' || k == 'F';
+    if (!h.pfm && k != '2' && k != '3' && k != '5' && k != '6') return false;
+    auto bad = [&](const std::string& why) { return Error(ErrorKind::User, path + ": bad " + (h.pfm ? "PFM" : "PNM") + " file (" + why + ")"); };
+    if (!pnm_int(in, h.width) || !pnm_int(in, h.height)) throw bad("size");
+    if (static_cast<double>(h.width) * h.height > 1e9) throw bad("size");
+    h.channels = (k == '3' || k == '6' || k == 'F') ? 3 : 1;
+    if (h.pfm) {
+        std::string s;
+        if (!pnm_word(in, s)) throw bad("scale");
+        h.scale = std::strtod(s.c_str(), nullptr);
+        if (h.scale == 0 || !std::isfinite(h.scale)) throw bad("scale");
+    } else if (!pnm_int(in, h.maxval) || h.maxval > 65535) {
+        throw bad("maximum value");
+    }
+    h.data = in.tellg();
+    return true;
+}
+
+// A PFM sample, in the byte order its scale's sign gives.
+float pfm_value(const unsigned char* b, bool little) {
+    const uint32_t u = little ? (b[0] | b[1] << 8 | b[2] << 16 | static_cast<uint32_t>(b[3]) << 24)
+                              : (b[3] | b[2] << 8 | b[1] << 16 | static_cast<uint32_t>(b[0]) << 24);
+    float f;
+    std::memcpy(&f, &u, 4);
+    return f;
+}
+
+// P2 P3 P5 P6 and PFM (rows bottom up) whole. Returns false for anything else.
+bool read_pnm(const std::string& path, Image& img) {
+    std::ifstream in(path, std::ios::binary);
+    PnmHead head;
+    if (!read_pnm_head(in, path, head)) return false;
+    const char k = head.kind;
+    const bool pfm = head.pfm;
     auto bad = [&](const std::string& why) { return Error(ErrorKind::User, path + ": bad " + (pfm ? "PFM" : "PNM") + " file (" + why + ")"); };
-    long w = 0, h = 0;
-    if (!pnm_int(in, w) || !pnm_int(in, h)) throw bad("size");
-    if (static_cast<double>(w) * h > 1e9) throw bad("size");
+    const long w = head.width, h = head.height;
     img.width = static_cast<int>(w), img.height = static_cast<int>(h);
-    img.channels = (k == '3' || k == '6' || k == 'F') ? 3 : 1;
+    img.channels = head.channels;
     img.colour.assign(img.channels, true);
     const size_t n = static_cast<size_t>(w) * h * img.channels;
     img.data.resize(n);
     if (pfm) {
-        std::string s;
-        if (!pnm_word(in, s)) throw bad("scale");
-        const double scale = std::strtod(s.c_str(), nullptr);
-        if (scale == 0 || !std::isfinite(scale)) throw bad("scale");
         std::vector<unsigned char> raw(n * 4);
         in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size()));
         if (static_cast<size_t>(in.gcount()) != raw.size()) throw bad("truncated");
-        const bool little = scale < 0;
+        const bool little = head.scale < 0;
         const size_t row = static_cast<size_t>(w) * img.channels;
         for (long r = 0; r < h; ++r) // PFM stores the bottom row first
-            for (size_t i = 0; i < row; ++i) {
-                const unsigned char* b = &raw[4 * (static_cast<size_t>(h - 1 - r) * row + i)];
-                uint32_t u = little ? (b[0] | b[1] << 8 | b[2] << 16 | static_cast<uint32_t>(b[3]) << 24)
-                                    : (b[3] | b[2] << 8 | b[1] << 16 | static_cast<uint32_t>(b[0]) << 24);
-                float f;
-                std::memcpy(&f, &u, 4);
-                img.data[static_cast<size_t>(r) * row + i] = f;
-            }
+            for (size_t i = 0; i < row; ++i)
+                img.data[static_cast<size_t>(r) * row + i] = pfm_value(&raw[4 * (static_cast<size_t>(h - 1 - r) * row + i)], little);
         return true;
     }
-    long maxval = 0;
-    if (!pnm_int(in, maxval) || maxval > 65535) throw bad("maximum value");
+    const long maxval = head.maxval;
     const double inv = 1.0 / maxval;
     if (k == '2' || k == '3') {
         for (size_t i = 0; i < n; ++i) {
@@ -247,6 +276,124 @@ ImagePlane read_image_plane(const std::string& path, const std::string& what) {
         g.v[i] = v;
     }
     return g;
+}
+
+ImageRows::ImageRows(const std::string& path, const std::string& what) : path_(path), what_(what) {
+    if (!file_exists(path)) throw system_error(path + ": cannot open " + what);
+    if (is_radiance(path)) {
+        open_radiance();
+    } else {
+        in_.open(path, std::ios::binary);
+        PnmHead h;
+        if (in_ && read_pnm_head(in_, path, h) && h.kind != '2' && h.kind != '3') {
+            channels_ = h.channels;
+            pfm_ = h.pfm;
+            little_ = h.scale < 0;
+            maxval_ = h.maxval;
+            bytes_ = pfm_ ? 4 : maxval_ > 255 ? 2 : 1;
+            data_ = h.data;
+            width_ = static_cast<int>(h.width), height_ = static_cast<int>(h.height);
+            struct stat st;
+            const double need = static_cast<double>(data_) + static_cast<double>(bytes_) * channels_ * width_ * height_;
+            // A short file is refused as read_pnm refuses it (read whole, below).
+            if (data_ >= 0 && ::stat(path.c_str(), &st) == 0 && static_cast<double>(st.st_size) >= need)
+                kind_ = Kind::Pnm;
+        }
+    }
+    if (kind_ == Kind::Memory) { // every other picture, read whole (or refused with its error)
+        in_.close();
+        pic_.reset();
+        plane_ = read_image_plane(path, what);
+        width_ = plane_.width, height_ = plane_.height;
+        nonfinite_ = plane_.nonfinite;
+        return;
+    }
+    counted_.assign(static_cast<size_t>(height_), false);
+}
+
+ImageRows::~ImageRows() = default;
+
+void ImageRows::open_radiance() {
+    pic_.reset();
+    in_.close();
+    in_.clear();
+    open_picture_file(in_, path_);
+    try {
+        pic_ = std::make_unique<PictureReader>(in_, path_);
+    } catch (const Error&) {
+        pic_.reset(); // another orientation, or a damaged header: read_picture's to judge
+        return;
+    }
+    // What read_picture refuses (a picture too large, a resolution the data cannot hold) is
+    // read whole, to be refused with its error.
+    const double npix = static_cast<double>(pic_->width()) * pic_->height();
+    struct stat st;
+    const std::streamoff at = in_.tellg();
+    const double data = ::stat(path_.c_str(), &st) == 0 && at >= 0 ? static_cast<double>(st.st_size - at) : 0.0;
+    if (npix > static_cast<double>(1LL << 31) || 12.0 * npix > 200.0 * data + 64.0 * (1 << 20)) {
+        pic_.reset();
+        return;
+    }
+    kind_ = Kind::Radiance;
+    width_ = pic_->width(), height_ = pic_->height();
+    next_ = 0;
+    last_ = -1;
+    rgb_.resize(3 * static_cast<size_t>(width_));
+}
+
+void ImageRows::read(int r0, int r1, float* out) {
+    if (r0 < 0 || r1 > height_ || r0 > r1) throw Error(ErrorKind::Internal, path_ + ": rows out of range");
+    if (kind_ == Kind::Memory) {
+        std::copy(plane_.v.begin() + static_cast<std::ptrdiff_t>(r0) * width_,
+                  plane_.v.begin() + static_cast<std::ptrdiff_t>(r1) * width_, out);
+        return;
+    }
+    for (int r = r0; r < r1; ++r) read_row(r, out + static_cast<size_t>(r - r0) * width_);
+}
+
+void ImageRows::read_row(int r, float* out) {
+    const bool count = !counted_[static_cast<size_t>(r)];
+    counted_[static_cast<size_t>(r)] = true;
+    if (kind_ == Kind::Radiance) {
+        // The last row read is at hand (bands that share a row); an earlier one means the start again.
+        if (r < next_ - 1 || (r == next_ - 1 && last_ != r)) open_radiance();
+        for (; next_ <= r; ++next_)
+            if (!pic_->read_row(rgb_.data()))
+                throw user_error(path_ + ": truncated picture: " + std::to_string(next_) + " of " +
+                                 std::to_string(height_) + " scanlines");
+        last_ = r;
+        for (int x = 0; x < width_; ++x)
+            out[x] = clean(std::max({rgb_[3 * x], rgb_[3 * x + 1], rgb_[3 * x + 2]}));
+        return;
+    }
+    // PNM rows top down; PFM stores the bottom row first.
+    const size_t n = static_cast<size_t>(width_) * channels_;
+    raw_.resize(n * bytes_);
+    const long fr = pfm_ ? height_ - 1 - r : r;
+    in_.clear();
+    in_.seekg(data_ + static_cast<std::streamoff>(fr) * static_cast<std::streamoff>(raw_.size()));
+    in_.read(reinterpret_cast<char*>(raw_.data()), static_cast<std::streamsize>(raw_.size()));
+    if (static_cast<size_t>(in_.gcount()) != raw_.size())
+        throw system_error(path_ + ": cannot read " + what_);
+    const double inv = 1.0 / maxval_;
+    for (int x = 0; x < width_; ++x) {
+        float v = -INFINITY;
+        bool finite = true;
+        for (int c = 0; c < channels_; ++c) {
+            const size_t i = static_cast<size_t>(x) * channels_ + c;
+            float f;
+            if (pfm_) {
+                f = pfm_value(&raw_[4 * i], little_);
+            } else {
+                const long u = bytes_ == 2 ? (raw_[2 * i] << 8 | raw_[2 * i + 1]) : raw_[i];
+                f = static_cast<float>(std::min(u, maxval_) * inv);
+            }
+            finite = finite && std::isfinite(f);
+            v = std::max(v, std::isfinite(f) ? f : 0.0f);
+        }
+        if (count) nonfinite_ += !finite;
+        out[x] = v;
+    }
 }
 
 void write_oiio_image(const std::string& path, int width, int height, int channels,

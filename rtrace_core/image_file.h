@@ -3,6 +3,9 @@
 // module (OpenImageIO), loaded on first use.
 #pragma once
 #include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,6 +26,53 @@ struct ImagePlane {
 // (alpha and depth left out), so a grey, RGB or RGBA map reads the same. NaNs read as 0. Throws
 // rt::Error naming the file and `what` it was to be ("path: cannot read guide").
 ImagePlane read_image_plane(const std::string& path, const std::string& what = "image");
+
+class PictureReader;
+
+// A picture's plane read a band of rows at a time, so that a guide far larger than memory can
+// drive a render: Radiance pictures in the usual orientation ("-Y h +X w") are read on scanline by
+// scanline, binary PGM/PPM (P5, P6) and PFM by seeking to the rows asked for; any other picture is
+// read whole (read_image_plane) and handed out from memory. The values are read_image_plane's,
+// pixel for pixel, and a file it would refuse is refused with its error.
+class ImageRows {
+  public:
+    ImageRows(const std::string& path, const std::string& what = "image");
+    ~ImageRows();
+    ImageRows(const ImageRows&) = delete;
+    ImageRows& operator=(const ImageRows&) = delete;
+    int width() const { return width_; }
+    int height() const { return height_; }
+    // False where the picture is held whole in memory.
+    bool banded() const { return kind_ != Kind::Memory; }
+    // Rows [r0, r1) (0 <= r0 <= r1 <= height) into out, width floats a row. Any rows may be asked
+    // for; a Radiance picture reads on from the last row read, or from its start again.
+    void read(int r0, int r1, float* out);
+    // Pixels read so far that were NaN or infinite in the file (read as 0), each row counted the
+    // first time it is read: the whole file's count once every row has been read.
+    size_t nonfinite() const { return nonfinite_; }
+
+  private:
+    enum class Kind { Memory, Radiance, Pnm };
+    Kind kind_ = Kind::Memory;
+    std::string path_, what_;
+    int width_ = 0, height_ = 0;
+    size_t nonfinite_ = 0;
+    std::vector<bool> counted_; // rows whose non-finite pixels are counted
+    ImagePlane plane_;          // Memory
+    // Pnm: where the rows start, their layout.
+    std::ifstream in_;
+    std::streamoff data_ = 0;
+    int channels_ = 1, bytes_ = 1;
+    long maxval_ = 255;
+    bool pfm_ = false, little_ = false;
+    std::vector<unsigned char> raw_;
+    // Radiance: the reader and the next row it gives.
+    std::unique_ptr<PictureReader> pic_;
+    int next_ = 0, last_ = -1; // the next row it gives; the row in rgb_
+    std::vector<float> rgb_;
+    void open_radiance();
+    void read_row(int r, float* out);
+};
 
 enum class PixelType { Auto, UInt8, UInt16, Float };
 

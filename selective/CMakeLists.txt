@@ -10,6 +10,7 @@ add_library(qsr_selective STATIC
   plan_header.cpp
   plan_pictures.cpp
   plan_render.cpp
+  plan_stream.cpp
   refine.cpp
   sampling_plan.cpp
   sparse_ambient.cpp

@@ -10,7 +10,7 @@
 
 namespace rt {
 
-void AdaptivePlan::weights(const Cell& c, int x, int row, double w[4]) const {
+void AdaptivePlan::weights(const Cell& c, int x, int row, double w[4]) {
     const double u = c.xb > c.xa ? static_cast<double>(x - c.xa) / (c.xb - c.xa) : 0.0;
     const double v = c.rb > c.ra ? static_cast<double>(row - c.ra) / (c.rb - c.ra) : 0.0;
     w[0] = (1 - u) * (1 - v);
@@ -24,22 +24,24 @@ void AdaptivePlan::fill_row(int row, const float* rgb, float* out) const {
     fill_row(row, [&](int r) { return rgb + 3 * static_cast<size_t>(r) * W; }, out);
 }
 
+void AdaptivePlan::interpolate(const Cell& c, int x, int row, const float* top, const float* bottom, float* out) {
+    double w[4];
+    weights(c, x, row, w);
+    const float* c00 = &top[3 * static_cast<size_t>(c.xa)];
+    const float* c10 = &top[3 * static_cast<size_t>(c.xb)];
+    const float* c01 = &bottom[3 * static_cast<size_t>(c.xa)];
+    const float* c11 = &bottom[3 * static_cast<size_t>(c.xb)];
+    for (int i = 0; i < 3; ++i)
+        out[i] = static_cast<float>(w[0] * c00[i] + w[1] * c10[i] + w[2] * c01[i] + w[3] * c11[i]);
+}
+
 void AdaptivePlan::fill_row(int row, const std::function<const float*(int)>& row_at, float* out) const {
     const int W = width;
     for (int x = 0; x < W; ++x) {
         const int32_t k = owner[static_cast<size_t>(row) * W + x];
         if (k < 0) continue;
         const Cell& c = cells[static_cast<size_t>(k)];
-        double w[4];
-        weights(c, x, row, w);
-        const float* top = row_at(c.ra);
-        const float* bottom = row_at(c.rb);
-        const float* c00 = &top[3 * static_cast<size_t>(c.xa)];
-        const float* c10 = &top[3 * static_cast<size_t>(c.xb)];
-        const float* c01 = &bottom[3 * static_cast<size_t>(c.xa)];
-        const float* c11 = &bottom[3 * static_cast<size_t>(c.xb)];
-        for (int i = 0; i < 3; ++i)
-            out[3 * x + i] = static_cast<float>(w[0] * c00[i] + w[1] * c10[i] + w[2] * c01[i] + w[3] * c11[i]);
+        interpolate(c, x, row, row_at(c.ra), row_at(c.rb), &out[3 * x]);
     }
 }
 

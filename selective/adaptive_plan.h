@@ -26,7 +26,10 @@ struct AdaptivePlan {
     uint64_t traced_count = 0;
 
     // Bilinear weights of the corners (xa,ra) (xb,ra) (xa,rb) (xb,rb) for pixel (x, row) of cell c.
-    void weights(const Cell& c, int x, int row, double w[4]) const;
+    static void weights(const Cell& c, int x, int row, double w[4]);
+    // Pixel (x, row) of cell c from its corners in the cell's top and bottom rows (3 floats a
+    // pixel, whole rows), into out (3 floats).
+    static void interpolate(const Cell& c, int x, int row, const float* top, const float* bottom, float* out);
     // Interpolates the untraced pixels of picture row `row` (into out, 3 floats per pixel) from
     // their cells' corners in rgb (the whole picture, 3 floats per pixel, row 0 at the top).
     void fill_row(int row, const float* rgb, float* out) const;

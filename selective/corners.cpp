@@ -1,12 +1,15 @@
 // corners.cpp: the corners mode's guided -ps plan and the plan of what it traced.
 #include "selective/corners.h"
 
+#include <algorithm>
+
 namespace qsr {
 
-CornersFill::CornersFill(const rt::Guide& g, const SelectiveOptions& o)
-    : edges_(g, o.qt.threshold), min_cell_(o.qt.min_leaf), max_leaf_(o.qt.max_leaf), refine_(o.refine) {}
+CornersFill::CornersFill(rt::GuideRows& g, const SelectiveOptions& o, bool keep)
+    : edges_(g, o.qt.threshold, std::max(8, o.qt.max_leaf)), keep_(keep), min_cell_(o.qt.min_leaf),
+      max_leaf_(o.qt.max_leaf), refine_(o.refine) {}
 
-void CornersFill::configure(rt::FrameOptions& fo) const {
+void CornersFill::configure(rt::FrameOptions& fo) {
     fo.ps = max_leaf_;
     const int max_leaf = max_leaf_;
     fo.spacing_at = [&edges = edges_, min_cell = min_cell_, max_leaf](int xa, int ra, int xb, int rb) {
@@ -22,6 +25,7 @@ void CornersFill::configure(rt::FrameOptions& fo) const {
 
 void CornersFill::fill(Plan& plan, const rt::FrameRenderer& frame) const {
     plan.samples = frame.pixels_traced();
+    if (!keep_) return;
     plan.sampled = record_.traced;
     plan.adaptive.cells = record_.cells;
     plan.adaptive.traced = record_.traced;

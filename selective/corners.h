@@ -10,19 +10,29 @@ namespace qsr {
 
 class CornersFill {
   public:
-    CornersFill(const rt::Guide& g, const SelectiveOptions& o);
+    // The guide is read in bands as the frame renderer asks (rt::EdgeBands). With `keep`, what was
+    // traced is kept for the plan pictures (-Eq, -Ep: a flag per pixel of the whole picture).
+    CornersFill(rt::GuideRows& g, const SelectiveOptions& o, bool keep);
     CornersFill(const CornersFill&) = delete; // configure()'s split test refers to this object
     CornersFill& operator=(const CornersFill&) = delete;
 
     // The frame options of the guided -ps plan: grid, contrast test and the guide's split test.
-    void configure(rt::FrameOptions& fo) const;
-    // Keeps what the frame renderer traces (call before it renders).
-    void attach(rt::FrameRenderer& frame) { frame.record(&record_); }
-    // The plan of what was traced, once the frame is rendered: its traced pixels and blocks.
+    void configure(rt::FrameOptions& fo);
+    // Keeps what the frame renderer traces, if asked to (call before it renders).
+    void attach(rt::FrameRenderer& frame) {
+        if (keep_) frame.record(&record_);
+    }
+    // Row `row` of the picture is written: the guide's bands above it are let go.
+    void written(int row) { edges_.release_below(row - 2 * max_leaf_ - 1); }
+    // The plan of what was traced, once the frame is rendered: the count, and if kept its
+    // traced pixels and blocks.
     void fill(Plan& plan, const rt::FrameRenderer& frame) const;
+    // Bands of the guide held at once so far, at most.
+    size_t most_held() const { return edges_.most_held(); }
 
   private:
-    rt::EdgeCount edges_;
+    rt::EdgeBands edges_;
+    bool keep_;
     int min_cell_, max_leaf_;
     double refine_;
     rt::FrameRecord record_;

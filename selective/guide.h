@@ -3,6 +3,7 @@
 #pragma once
 #include "rtrace_core/image_file.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,5 +22,27 @@ struct Guide {
 // Reads a guide: any picture as read_image_plane reads it (non-finite values as 0, counted in
 // nonfinite). Throws rt::Error naming the file.
 Guide read_guide(const std::string& path);
+
+// A guide handed out a band of rows at a time, so that a plan can be made band by band in the
+// memory of a few bands: read from its file as the bands are asked for (ImageRows: the values
+// read_guide reads, pixel for pixel), or held whole (a guide made in memory: -Eg).
+class GuideRows {
+  public:
+    explicit GuideRows(const std::string& path);
+    explicit GuideRows(Guide whole);
+    int width() const { return width_; }
+    int height() const { return height_; }
+    // Rows [r0, r1) as a guide of their own (its row 0 is row r0).
+    Guide band(int r0, int r1);
+    // Reads every row once, a band at a time (for the file's errors and non-finite pixels).
+    void scan();
+    // As Guide::nonfinite, once every row has been asked for.
+    size_t nonfinite() const { return rows_ ? rows_->nonfinite() : whole_.nonfinite; }
+
+  private:
+    std::unique_ptr<ImageRows> rows_;
+    Guide whole_;
+    int width_ = 0, height_ = 0;
+};
 
 } // namespace rt

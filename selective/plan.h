@@ -53,6 +53,9 @@ struct Plan {
     std::vector<float> traced_rgb;
     uint64_t refined_samples = 0;
     int refine_passes = 0;
+    // Made unit by unit as it is traced (PlanStream, plan_stream.h): of the above only the mode,
+    // the size and the counts are set.
+    bool streamed = false;
     // Blocks interpolated from their corners: a full picture (adaptive, corners).
     bool interpolated() const { return mode == Mode::Adaptive || mode == Mode::Corners; }
     // A unit's rows are final once the next unit is traced too (interpolation reads the corner

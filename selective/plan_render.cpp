@@ -3,6 +3,8 @@
 // picture for every thread count).
 #include "selective/plan_render.h"
 
+#include "selective/plan_stream.h"
+
 #include <algorithm>
 #include <map>
 #include <mutex>
@@ -67,10 +69,20 @@ void render_plan(const rt::FrameRenderer& frame, const Plan& plan, int threads, 
         }
         return;
     }
-    const size_t nu = plan.unit_samples.size();
+    WholeUnits units(plan);
+    render_units(frame, units, threads, first_row, emit, stop, progress, hook);
+}
+
+void render_units(const rt::FrameRenderer& frame, UnitSource& src, int threads, int first_row,
+                  const std::function<void(int, const float*, const uint8_t*)>& emit,
+                  const std::atomic<bool>* stop, PlanProgress* progress, SampleHook* hook) {
+    const Plan& plan = src.plan();
+    const int W = plan.width, H = plan.height;
+    if (first_row >= H) return;
+    const size_t nu = src.units();
     // Rows before first_row are already in the output; the adaptive mode also retraces the unit
     // above, whose corner row the first rows may be interpolated from.
-    size_t u0 = unit_of(plan, first_row);
+    size_t u0 = src.unit_of(first_row);
     if (plan.needs_next() && u0 > 0) --u0;
     RowStore rows(W);
     const int waves = static_cast<int>(nu - u0), per_wave = chunks_across(W);
@@ -80,34 +92,37 @@ void render_plan(const rt::FrameRenderer& frame, const Plan& plan, int threads, 
     // A chunk: its unit's samples in its span of columns, in the unit's order. Each pass traces
     // its own chunks, so the second sees everything the first made.
     auto chunk = [&](int w, int k, bool first_pass) {
-        const size_t u = u0 + static_cast<size_t>(w);
-        const auto& ss = plan.unit_samples[u];
+        const PlanUnit& pu = src.unit(u0 + static_cast<size_t>(w));
+        const auto& ss = pu.samples;
         for (size_t i = 0; i < ss.size(); ++i) {
             if (ss[i].x / rt::kChunkWidth != k) continue;
-            const bool first = !plan.unit_first.empty() && plan.unit_first[u][i];
+            const bool first = !pu.first.empty() && pu.first[i];
             if (first == first_pass) trace(ss[i], first);
         }
     };
     frame.warm_up(threads); // -ab 2 and up: secondary bounces' records first (frame.h)
-    if (!plan.unit_first.empty()) // the first pass: every unit's first samples, before any row is out
-        frame.run_chunks(waves, per_wave, threads, [&](int w, int k) { chunk(w, k, true); }, nullptr, stop);
-    const auto& ap = plan.adaptive;
+    if (src.has_first()) { // the first pass: every unit's first samples, before any row is out
+        src.begin_pass(u0);
+        frame.run_chunks(waves, per_wave, threads, [&](int w, int k) { chunk(w, k, true); },
+                         [&](int w) { src.release_below(u0 + static_cast<size_t>(w) + 1); }, stop);
+    }
+    src.begin_pass(u0);
     auto row_at = [&](int r) -> const float* { return rows.row(r); };
     auto emit_unit = [&](size_t u) {
-        for (int r = std::max(plan.unit_row[u], first_row); r < plan.unit_row[u + 1]; ++r) {
+        const PlanUnit& pu = src.unit(u);
+        for (int r = std::max(pu.row0, first_row); r < pu.row1; ++r) {
             float* row = rows.row(r);
-            if (plan.interpolated()) ap.fill_row(r, row_at, row);
-            emit(r, row, plan.sparse() ? &plan.sampled[static_cast<size_t>(r) * W] : nullptr);
+            if (plan.interpolated()) fill_unit_row(pu, W, r, row_at, row);
+            emit(r, row, plan.sparse() ? &pu.sampled[static_cast<size_t>(r - pu.row0) * W] : nullptr);
             if (progress) progress->rows_done.fetch_add(1);
         }
         // What the next unit's interpolated pixels read is kept: its cells' top corner rows.
-        int keep = plan.unit_row[u + 1];
-        if (plan.interpolated() && u + 1 < nu)
-            for (int r = plan.unit_row[u + 1]; r < plan.unit_row[u + 2]; ++r)
-                for (int x = 0; x < W; ++x) {
-                    const int32_t k = ap.owner[static_cast<size_t>(r) * W + x];
-                    if (k >= 0) keep = std::min(keep, ap.cells[static_cast<size_t>(k)].ra);
-                }
+        int keep = pu.row1;
+        if (plan.interpolated() && u + 1 < nu) {
+            const PlanUnit& next = src.unit(u + 1);
+            for (int32_t k : next.owner)
+                if (k >= 0) keep = std::min(keep, next.cells[static_cast<size_t>(k)].ra);
+        }
         rows.drop_below(keep);
     };
     // A unit's rows go out once it is traced; the adaptive mode's once the next is too.
@@ -116,10 +131,13 @@ void render_plan(const rt::FrameRenderer& frame, const Plan& plan, int threads, 
                      [&](int w) {
                          ++done;
                          const size_t u = u0 + static_cast<size_t>(w);
-                         if (!plan.needs_next())
+                         if (!plan.needs_next()) {
                              emit_unit(u);
-                         else if (u > u0)
+                             src.release_below(u + 1);
+                         } else if (u > u0) {
                              emit_unit(u - 1);
+                             src.release_below(u);
+                         }
                      },
                      stop);
     if (plan.needs_next() && done == waves && !(stop && stop->load())) emit_unit(nu - 1);

@@ -32,6 +32,14 @@ void render_plan(const rt::FrameRenderer& frame, const Plan& plan, int threads, 
                  const std::function<void(int row, const float* rgb, const uint8_t* sampled)>& emit,
                  const std::atomic<bool>* stop, PlanProgress* progress, SampleHook* hook = nullptr);
 
+class UnitSource;
+
+// The same over a plan's units as `src` makes them (plan_stream.h: made as they are asked for,
+// or a whole plan's), in the memory of the units in flight.
+void render_units(const rt::FrameRenderer& frame, UnitSource& src, int threads, int first_row,
+                  const std::function<void(int row, const float* rgb, const uint8_t* sampled)>& emit,
+                  const std::atomic<bool>* stop, PlanProgress* progress, SampleHook* hook = nullptr);
+
 // Traces `samples` (sorted by row, then column) into rgb (3 floats per pixel of a W x H picture,
 // row 0 at the top) on `threads` threads, in chunks of kUnitRows rows and rt::kChunkWidth columns
 // as render_plan traces a quadtree plan.

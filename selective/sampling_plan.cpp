@@ -31,16 +31,21 @@ std::string check(const QuadtreeOptions& o) {
     return "";
 }
 
-std::vector<Leaf> quadtree_leaves(const Guide& g, const QuadtreeOptions& o) {
+std::vector<Leaf> quadtree_leaves(const Guide& g, const QuadtreeOptions& o) { return quadtree_leaves(g, 0, g.height, o); }
+
+std::vector<Leaf> quadtree_leaves(const Guide& band, int row0, int height, const QuadtreeOptions& o) {
     if (std::string err = check(o); !err.empty()) throw Error(ErrorKind::User, err);
-    const int W = g.width, H = g.height;
-    EdgeCount edges(g, o.threshold);
+    if (row0 % o.max_leaf != 0 || (row0 + band.height != height && band.height % o.max_leaf != 0))
+        throw Error(ErrorKind::Internal, "a quadtree band that is not whole rows of tiles");
+    const int W = band.width, H = row0 + band.height;
+    EdgeCount edges(band, o.threshold);
     std::vector<Leaf> leaves;
-    // A node is the square of side s at (x, r), clipped to the picture.
+    // A node is the square of side s at (x, r), clipped to the picture (rows of the picture; the
+    // band's edge count is asked in its own rows).
     std::function<void(int, int, int)> node = [&](int x, int r, int s) {
         const int w = std::min(s, W - x), h = std::min(s, H - r);
         if (w <= 0 || h <= 0) return;
-        if (s > o.min_leaf && edges.any(x, r, x + w, r + h)) {
+        if (s > o.min_leaf && edges.any(x, r - row0, x + w, r - row0 + h)) {
             const int q = s / 2;
             node(x, r, q);
             node(x + q, r, q);
@@ -50,7 +55,7 @@ std::vector<Leaf> quadtree_leaves(const Guide& g, const QuadtreeOptions& o) {
             leaves.push_back(Leaf{x, r, w, h});
         }
     };
-    for (int r = 0; r < H; r += o.max_leaf)
+    for (int r = row0; r < H; r += o.max_leaf)
         for (int x = 0; x < W; x += o.max_leaf) node(x, r, o.max_leaf);
     return leaves;
 }

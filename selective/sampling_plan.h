@@ -30,6 +30,11 @@ std::string check(const QuadtreeOptions& o);
 // tiles from the top), each tile depth first in the order top-left, top-right, bottom-left,
 // bottom-right, so the order never depends on anything but the guide and the options.
 std::vector<Leaf> quadtree_leaves(const Guide& g, const QuadtreeOptions& o);
+// The same for the rows of tiles in a band of the picture: `band` holds picture rows row0 ..
+// row0 + band.height - 1 of a picture `height` rows tall, row0 is a multiple of max_leaf and the
+// band ends on a tile row or at the bottom; the leaves (rows counted in the picture) are those
+// quadtree_leaves gives for these tiles, in its order (the tiles are independent).
+std::vector<Leaf> quadtree_leaves(const Guide& band, int row0, int height, const QuadtreeOptions& o);
 
 // One ray to trace: it lands in picture pixel (x, row) (row from the top); (px, py) is the image
 // point in pixel units with py counted from the bottom, as View::ray wants it (times 1/xres,

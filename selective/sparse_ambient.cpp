@@ -179,7 +179,8 @@ std::string SparseAmbient::report() const {
 void choose_anchors(Plan& p, int spacing) {
     p.unit_first.clear();
     p.first_samples = 0;
-    if (spacing <= 0 || p.mode != Mode::Quadtree) return;
+    // A plan made as it is traced chooses the same anchors band by band (PlanStream::set_anchors).
+    if (spacing <= 0 || p.mode != Mode::Quadtree || p.streamed) return;
     const int W = p.width, H = p.height;
     const int cw = (W + spacing - 1) / spacing, ch = (H + spacing - 1) / spacing;
     // The size of each sample's leaf, by pixel (a leaf holds exactly one sampled pixel).

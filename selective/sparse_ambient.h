@@ -66,7 +66,8 @@ class SparseAmbient : public rt::Ambient, public SampleHook {
 
 // Marks the plan's anchors for the ambient cache: in each spacing x spacing block of the picture,
 // the sample of the largest leaf in it (the first in plan order among equals). They are traced
-// in a first pass over the whole picture (render_plan).
+// in a first pass over the whole picture (render_plan). A plan made as it is traced (streamed)
+// is left alone: it makes the same choice itself (PlanStream::set_anchors).
 void choose_anchors(Plan& plan, int spacing);
 
 // The ambient calculation of a render put in place of the renderer's own (which goes first: one

@@ -10,38 +10,71 @@
 
 namespace qsr {
 
-Stage::Stage(const SelectiveOptions& o, int xres, int yres) : o_(o), guide_(rt::read_guide(o.guide)) {
-    check_size(xres, yres);
-    if (corners()) corners_ = std::make_unique<CornersFill>(guide_, o_);
+Stage::Stage(const SelectiveOptions& o, int xres, int yres, bool whole) : o_(o) {
+    if (whole_plan(whole)) {
+        guide_ = rt::read_guide(o.guide);
+        check_size(guide_.width, guide_.height, xres, yres);
+    } else {
+        rows_ = std::make_unique<rt::GuideRows>(o.guide);
+        check_size(rows_->width(), rows_->height(), xres, yres);
+    }
+    if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_, pictures());
 }
 
-Stage::Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres) : o_(o), guide_(std::move(guide)) {
-    check_size(xres, yres);
-    if (corners()) corners_ = std::make_unique<CornersFill>(guide_, o_);
+Stage::Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres, bool whole) : o_(o) {
+    check_size(guide.width, guide.height, xres, yres);
+    if (whole_plan(whole))
+        guide_ = std::move(guide);
+    else
+        rows_ = std::make_unique<rt::GuideRows>(std::move(guide));
+    if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_, pictures());
 }
 
-void Stage::check_size(int xres, int yres) const {
-    if (guide_.width != xres || guide_.height != yres)
-        throw rt::user_error(o_.guide_name() + ": guide is " + std::to_string(guide_.width) + "x" +
-                             std::to_string(guide_.height) + ", picture is " + std::to_string(xres) + "x" +
-                             std::to_string(yres));
+bool Stage::pictures() const { return !o_.quadtree_image.empty() || !o_.samples_image.empty(); }
+
+bool Stage::whole_plan(bool whole) const {
+    // The corners mode plans as it traces, whatever it is asked (and keeps what it traced for
+    // the pictures).
+    return !corners() && (whole || o_.refine > 0 || pictures());
 }
 
-void Stage::configure(rt::FrameOptions& fo) const {
+void Stage::check_size(int w, int h, int xres, int yres) const {
+    if (w != xres || h != yres)
+        throw rt::user_error(o_.guide_name() + ": guide is " + std::to_string(w) + "x" + std::to_string(h) +
+                             ", picture is " + std::to_string(xres) + "x" + std::to_string(yres));
+}
+
+void Stage::configure(rt::FrameOptions& fo) {
     if (corners_) corners_->configure(fo);
 }
 
 void Stage::make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed) {
     pj_ = pj;
     seed_ = frame_seed;
-    if (corners_) corners_->attach(frame);
+    if (corners_) { // nothing to plan before: every row of the guide read, for its errors
+        corners_->attach(frame);
+        rows_->scan();
+        plan_ = Plan();
+        plan_.mode = o_.mode;
+        plan_.width = rows_->width(), plan_.height = rows_->height();
+        return;
+    }
+    if (rows_) {
+        stream_ = std::make_unique<PlanStream>(*rows_, o_, pj, frame_seed, frame.region());
+        plan_ = stream_->plan();
+        return;
+    }
     plan_ = qsr::make_plan(guide_, o_, pj, frame_seed);
     // A tile (-pr, -pT) traces the samples in it; the corners mode's frame keeps to the tile itself.
-    if (!corners_ && !frame.region().empty()) crop_plan(plan_, frame.region());
+    if (!frame.region().empty()) crop_plan(plan_, frame.region());
 }
 
 bool Stage::anchored(const rt::RenderOptions& ro, bool traced_here) const {
     return traced_here && plan_.mode == Mode::Quadtree && o_.anchors > 0 && SparseAmbient::applies(ro);
+}
+
+void Stage::share_ambient() {
+    if (stream_) stream_->set_anchors(o_.anchors);
 }
 
 void Stage::refine(const rt::FrameRenderer& frame, int threads, SampleHook* hook) {
@@ -50,17 +83,26 @@ void Stage::refine(const rt::FrameRenderer& frame, int threads, SampleHook* hook
 
 void Stage::render(rt::FrameRenderer& frame, int threads, int first_row, const Emit& emit,
                    const std::atomic<bool>* stop, SampleHook* hook) {
+    auto traced = [&](const Emit& e) {
+        if (stream_)
+            render_units(frame, *stream_, threads, first_row, e, stop, &progress_, hook);
+        else
+            render_plan(frame, plan_, threads, first_row, e, stop, &progress_, hook);
+    };
     if (corners_)
-        frame.render(first_row, [&](int r, const float* rgb) { emit(r, rgb, nullptr); }, stop);
+        frame.render(first_row, [&](int r, const float* rgb) {
+            emit(r, rgb, nullptr);
+            corners_->written(r);
+        }, stop);
     else if (frame.region().empty())
-        render_plan(frame, plan_, threads, first_row, emit, stop, &progress_, hook);
+        traced(emit);
     else { // a tile: its rows, from its first column
         const rt::TileRect t = frame.region();
         auto emit_tile = [&](int r, const float* rgb, const uint8_t* sampled) {
             if (r < t.y0 || r >= t.y1) return;
             emit(r, rgb + 3 * static_cast<size_t>(t.x0), sampled ? sampled + t.x0 : nullptr);
         };
-        render_plan(frame, plan_, threads, first_row, emit_tile, stop, &progress_, hook);
+        traced(emit_tile);
     }
 }
 

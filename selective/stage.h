@@ -6,6 +6,7 @@
 #include "selective/corners.h"
 #include "selective/plan.h"
 #include "selective/plan_render.h"
+#include "selective/plan_stream.h"
 
 #include <atomic>
 #include <functional>
@@ -17,27 +18,36 @@ class Stage {
   public:
     using Emit = std::function<void(int row, const float* rgb, const uint8_t* sampled)>;
 
-    // Reads the guide, which must have the picture's size, pixel for pixel (no resampling behind
-    // the user's back): a user error naming it otherwise.
-    Stage(const SelectiveOptions& o, int xres, int yres);
+    // Opens the guide, which must have the picture's size, pixel for pixel (no resampling behind
+    // the user's back): a user error naming it otherwise. The plan is made unit by unit as it is
+    // traced, from the guide's rows around each unit (plan_stream.h), unless something needs the
+    // whole plan at once: -Ed on the quadtree, -Eq, -Ep, or `whole` (-Er, -Ec: all the rays out
+    // before the colours come back).
+    Stage(const SelectiveOptions& o, int xres, int yres, bool whole = false);
     // A guide made by the caller (the traced guide, -Eg: trace_guide.h), checked the same way.
-    Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres);
+    Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres, bool whole = false);
 
     const SelectiveOptions& options() const { return o_; }
-    // Guide values that were NaN or infinite, read as 0 (no edge): the tool warns of them.
-    size_t guide_nonfinite() const { return guide_.nonfinite; }
+    // Guide values that were NaN or infinite, read as 0 (no edge): the tool warns of them. Known
+    // once the plan is made (make_plan reads every row of the guide).
+    size_t guide_nonfinite() const { return rows_ ? rows_->nonfinite() : guide_.nonfinite; }
+    // Whether the plan is made as it is traced (else it is made whole before).
+    bool streamed() const { return rows_ != nullptr; }
     bool corners() const { return o_.mode == Mode::Corners; }
     Plan& plan() { return plan_; }
     const Plan& plan() const { return plan_; }
 
     // Before the frame renderer is made: the corners mode is rpict's -ps plan, guided (corners.h).
-    void configure(rt::FrameOptions& fo) const;
+    void configure(rt::FrameOptions& fo);
     // Makes the plan, its samples placed with -pj and the frame's seed; the corners mode records
     // what `frame` traces instead.
     void make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed);
     // Whether the plan's samples share the ambient cache through anchors (sparse_ambient.h):
     // a quadtree plan traced here, with -Ea above 0 and a cache to share.
     bool anchored(const rt::RenderOptions& ro, bool traced_here) const;
+    // The plan's anchors are traced first, for the SparseAmbient that install_ambient puts in
+    // place (a whole plan's are chosen there: choose_anchors).
+    void share_ambient();
     // -Ed on the quadtree: traces every sample now (refine.h). The corners mode refines as it
     // traces, and the other modes do not.
     bool refines() const { return o_.refine > 0 && !corners(); }
@@ -53,10 +63,14 @@ class Stage {
 
   private:
     SelectiveOptions o_;
-    rt::Guide guide_;
-    Plan plan_;
+    rt::Guide guide_;                     // a guide held whole, for a whole plan
+    std::unique_ptr<rt::GuideRows> rows_; // a guide read by bands, for the plan made as traced
+    std::unique_ptr<PlanStream> stream_;
+    Plan plan_; // whole, or the stream's mode, size and count
     std::unique_ptr<CornersFill> corners_;
-    void check_size(int xres, int yres) const;
+    void check_size(int w, int h, int xres, int yres) const;
+    bool whole_plan(bool whole) const;
+    bool pictures() const; // -Eq, -Ep
     double pj_ = 0;
     uint64_t seed_ = 0;
     PlanProgress progress_;

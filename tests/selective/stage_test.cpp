@@ -68,6 +68,7 @@ TEST_CASE("the corners mode: rpict's -ps plan split where the guide has edges", 
     qsr::SelectiveOptions o;
     o.guide = guide_file("corners.pgm", 33, 17);
     o.mode = qsr::Mode::Corners;
+    o.samples_image = "samples.pgm"; // the plan pictures need what was traced: kept
     qsr_test::Setup s(33, 17);
     qsr::Stage stage(o, 33, 17);
     REQUIRE(stage.corners());
@@ -96,5 +97,18 @@ TEST_CASE("the corners mode: rpict's -ps plan split where the guide has edges", 
     for (int r = 0; r < 17; ++r) REQUIRE(p.sampled[static_cast<size_t>(r) * 33 + 10] == 1);
     REQUIRE(p.sampled[static_cast<size_t>(4) * 33 + 20] == 0);
     REQUIRE_FALSE(p.adaptive.cells.empty());
+    // Without plan pictures only the count is kept (no flag per pixel of the picture), and the
+    // guide is held a few bands at a time.
+    o.samples_image.clear();
+    qsr::Stage lean(o, 33, 17);
+    qsr_test::Setup u(33, 17);
+    lean.configure(u.fo);
+    rt::FrameRenderer lean_frame(*u.ren, u.view, u.fo);
+    lean.make_plan(lean_frame, 0.67, 0);
+    lean.render(lean_frame, 2, 0, [](int, const float*, const uint8_t*) {}, nullptr, nullptr);
+    lean.finish(lean_frame);
+    REQUIRE(lean.plan().samples == p.samples);
+    REQUIRE(lean.plan().sampled.empty());
+    REQUIRE(lean.plan().adaptive.cells.empty());
     std::remove(o.guide.c_str());
 }
