@@ -86,30 +86,71 @@ void render_units(const rt::FrameRenderer& frame, UnitSource& src, int threads, 
     if (plan.needs_next() && u0 > 0) --u0;
     RowStore rows(W);
     const int waves = static_cast<int>(nu - u0), per_wave = chunks_across(W);
-    auto trace = [&](const rt::Sample& s, bool first) {
-        trace_sample(frame, s, first, hook, rows.row(s.row) + 3 * static_cast<size_t>(s.x));
-    };
-    // A chunk: its unit's samples in its span of columns, in the unit's order. Each pass traces
-    // its own chunks, so the second sees everything the first made.
-    auto chunk = [&](int w, int k, bool first_pass) {
+    // A chunk: its unit's samples in its span of columns, in the unit's order, but those the
+    // first pass traced (first_chunk, below). Each pass traces its own chunks, so the second sees
+    // every record the first made.
+    auto chunk = [&](int w, int k) {
         const PlanUnit& pu = src.unit(u0 + static_cast<size_t>(w));
         const auto& ss = pu.samples;
         for (size_t i = 0; i < ss.size(); ++i) {
-            if (ss[i].x / rt::kChunkWidth != k) continue;
-            const bool first = !pu.first.empty() && pu.first[i];
-            if (first == first_pass) trace(ss[i], first);
+            if (ss[i].x / rt::kChunkWidth != k || (!pu.first.empty() && pu.first[i])) continue;
+            trace_sample(frame, ss[i], false, hook, rows.row(ss[i].row) + 3 * static_cast<size_t>(ss[i].x));
         }
+    };
+    // The first pass's colours by unit, 3 floats per first sample in the unit's order, until the
+    // unit is written: the anchors are a sparse subset, and a row apiece for them would hold the
+    // whole picture by the end of the pass. (Each first sample's place among them, while its
+    // unit is traced.)
+    std::vector<std::vector<float>> first_rgb(src.has_first() ? nu - u0 : 0);
+    std::vector<std::vector<uint32_t>> first_rank(first_rgb.size());
+    std::mutex first_mu;
+    auto first_chunk = [&](int w, int k) {
+        const PlanUnit& pu = src.unit(u0 + static_cast<size_t>(w));
+        if (pu.first.empty()) return;
+        const size_t wu = static_cast<size_t>(w);
+        const std::vector<uint32_t>* rank;
+        {
+            std::lock_guard<std::mutex> lk(first_mu);
+            std::vector<uint32_t>& rk = first_rank[wu];
+            if (rk.empty()) {
+                rk.resize(pu.samples.size());
+                uint32_t n = 0;
+                for (size_t i = 0; i < rk.size(); ++i) rk[i] = n, n += pu.first[i];
+                first_rgb[wu].assign(3 * static_cast<size_t>(n), 0.0f);
+            }
+            rank = &rk;
+        }
+        const auto& ss = pu.samples;
+        for (size_t i = 0; i < ss.size(); ++i)
+            if (pu.first[i] && ss[i].x / rt::kChunkWidth == k)
+                trace_sample(frame, ss[i], true, hook, &first_rgb[wu][3 * static_cast<size_t>((*rank)[i])]);
     };
     frame.warm_up(threads); // -ab 2 and up: secondary bounces' records first (frame.h)
     if (src.has_first()) { // the first pass: every unit's first samples, before any row is out
         src.begin_pass(u0);
-        frame.run_chunks(waves, per_wave, threads, [&](int w, int k) { chunk(w, k, true); },
-                         [&](int w) { src.release_below(u0 + static_cast<size_t>(w) + 1); }, stop);
+        frame.run_chunks(waves, per_wave, threads, first_chunk,
+                         [&](int w) {
+                             src.release_below(u0 + static_cast<size_t>(w) + 1);
+                             std::lock_guard<std::mutex> lk(first_mu);
+                             std::vector<uint32_t>().swap(first_rank[static_cast<size_t>(w)]);
+                         },
+                         stop);
     }
     src.begin_pass(u0);
     auto row_at = [&](int r) -> const float* { return rows.row(r); };
     auto emit_unit = [&](size_t u) {
         const PlanUnit& pu = src.unit(u);
+        if (!first_rgb.empty() && !pu.first.empty()) { // the first pass's samples join their rows
+            std::vector<float>& c = first_rgb[u - u0];
+            size_t n = 0;
+            for (size_t i = 0; i < pu.samples.size(); ++i)
+                if (pu.first[i]) {
+                    const rt::Sample& s = pu.samples[i];
+                    std::copy(&c[3 * n], &c[3 * n + 3], rows.row(s.row) + 3 * static_cast<size_t>(s.x));
+                    ++n;
+                }
+            std::vector<float>().swap(c);
+        }
         for (int r = std::max(pu.row0, first_row); r < pu.row1; ++r) {
             float* row = rows.row(r);
             if (plan.interpolated()) fill_unit_row(pu, W, r, row_at, row);
@@ -127,7 +168,7 @@ void render_units(const rt::FrameRenderer& frame, UnitSource& src, int threads, 
     };
     // A unit's rows go out once it is traced; the adaptive mode's once the next is too.
     int done = 0;
-    frame.run_chunks(waves, per_wave, threads, [&](int w, int k) { chunk(w, k, false); },
+    frame.run_chunks(waves, per_wave, threads, chunk,
                      [&](int w) {
                          ++done;
                          const size_t u = u0 + static_cast<size_t>(w);

@@ -1,0 +1,164 @@
+// guide_rows_test.cpp: guides read a band of rows at a time (rt::ImageRows, rt::GuideRows): the
+// values read_guide reads, pixel for pixel, in every format, whatever order the bands come in.
+#include "rtrace_core/error.h"
+#include "rtrace_core/picture.h"
+#include "selective/guide.h"
+#include "test_guides.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+using qsr_test::temp_path;
+
+namespace {
+
+constexpr int kW = 37, kH = 29;
+
+// Values as floats, NaN compared equal to NaN (bit for bit).
+bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+// Every row of the guide at `path` read through GuideRows in bands of `rows` rows that overlap
+// by one (the adaptive plan's), then in a shuffled order, then top down again.
+void check_bands(const std::string& path, const rt::Guide& whole) {
+    rt::GuideRows g(path);
+    REQUIRE(g.width() == whole.width);
+    REQUIRE(g.height() == whole.height);
+    auto check = [&](int r0, int r1) {
+        INFO("rows " << r0 << ".." << r1);
+        const rt::Guide b = g.band(r0, r1);
+        REQUIRE(b.width == whole.width);
+        REQUIRE(b.height == r1 - r0);
+        const std::vector<float> want(whole.v.begin() + static_cast<std::ptrdiff_t>(r0) * whole.width,
+                                      whole.v.begin() + static_cast<std::ptrdiff_t>(r1) * whole.width);
+        REQUIRE(same_bits(b.v, want));
+    };
+    for (int r = 0; r < kH - 1; r += 4) check(r, std::min(kH, r + 5));
+    REQUIRE(g.nonfinite() == whole.nonfinite); // every row read once
+    std::mt19937 gen(3);
+    for (int k = 0; k < 20; ++k) {
+        const int r0 = std::uniform_int_distribution<int>(0, kH - 1)(gen);
+        check(r0, std::uniform_int_distribution<int>(r0, kH)(gen));
+    }
+    for (int r = 0; r < kH; r += 8) check(r, std::min(kH, r + 8));
+    REQUIRE(g.nonfinite() == whole.nonfinite); // each row counted once
+}
+
+} // namespace
+
+TEST_CASE("guides read in bands: every format, any order of bands", "[guide]") {
+    std::mt19937 gen(7);
+    std::uniform_real_distribution<float> u(0, 1);
+    std::vector<float> grey(static_cast<size_t>(kW) * kH), rgb(3 * grey.size());
+    for (auto& v : grey) v = u(gen) < 0.8f ? 0.0f : u(gen);
+    for (size_t i = 0; i < grey.size(); ++i)
+        for (int c = 0; c < 3; ++c) rgb[3 * i + c] = grey[i] * (c == 1 ? 1.0f : u(gen));
+    std::vector<float> odd = grey; // non-finite values, in a PFM
+    odd[5] = NAN, odd[40] = INFINITY, odd[700] = -INFINITY;
+    struct Case {
+        const char* name;
+        const std::vector<float>& data;
+        int channels;
+        rt::PixelType type;
+        bool banded;
+    };
+    for (const Case& c : {Case{"grey.pgm", grey, 1, rt::PixelType::UInt8, true},
+                          Case{"grey16.pgm", grey, 1, rt::PixelType::UInt16, true},
+                          Case{"rgb.ppm", rgb, 3, rt::PixelType::UInt8, true},
+                          Case{"grey.pfm", odd, 1, rt::PixelType::Float, true},
+                          Case{"rgb.pfm", rgb, 3, rt::PixelType::Float, true},
+                          Case{"rgb.hdr", rgb, 3, rt::PixelType::Auto, true},
+                          Case{"grey.png", grey, 1, rt::PixelType::UInt8, false}}) {
+        INFO(c.name);
+        const std::string path = temp_path(c.name);
+        std::remove(path.c_str());
+        rt::ImageWriteOptions wo;
+        wo.type = c.type;
+        rt::write_image_file(path, kW, kH, c.channels, c.data, "guide_rows_test", wo);
+        const rt::Guide whole = rt::read_guide(path);
+        if (std::string(c.name) == "grey.pfm") REQUIRE(whole.nonfinite == 3);
+        REQUIRE(rt::ImageRows(path, "guide").banded() == c.banded);
+        check_bands(path, whole);
+        std::remove(path.c_str());
+    }
+    // ASCII PGM and a Radiance picture stored bottom up: read whole, handed out in bands alike.
+    {
+        const std::string path = temp_path("ascii.pgm");
+        FILE* f = std::fopen(path.c_str(), "w");
+        std::fprintf(f, "P2\n%d %d\n255\n", kW, kH);
+        for (float v : grey) std::fprintf(f, "%d\n", static_cast<int>(v * 255));
+        std::fclose(f);
+        REQUIRE_FALSE(rt::ImageRows(path).banded());
+        check_bands(path, rt::read_guide(path));
+        std::remove(path.c_str());
+    }
+    {
+        const std::string path = temp_path("bottom_up.hdr");
+        FILE* f = std::fopen(path.c_str(), "wb");
+        std::fprintf(f, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n+Y %d +X %d\n", kH, kW);
+        for (int r = kH - 1; r >= 0; --r)
+            for (int x = 0; x < kW; ++x) {
+                uint8_t e[4];
+                const float px[3] = {grey[static_cast<size_t>(r) * kW + x], 0.5f, 0.0f};
+                rt::rgb_to_rgbe(px, e);
+                std::fwrite(e, 1, 4, f);
+            }
+        std::fclose(f);
+        REQUIRE_FALSE(rt::ImageRows(path).banded());
+        check_bands(path, rt::read_guide(path));
+        std::remove(path.c_str());
+    }
+}
+
+TEST_CASE("guides read in bands: a damaged file is refused as read_guide refuses it", "[guide]") {
+    auto message = [](const std::string& path, auto read) -> std::string {
+        try {
+            read(path);
+        } catch (const rt::Error& e) {
+            return e.what();
+        }
+        return "no error";
+    };
+    auto whole = [](const std::string& p) { rt::read_guide(p); };
+    auto bands = [](const std::string& p) {
+        rt::GuideRows g(p);
+        g.scan();
+    };
+    // A binary PGM short of its last rows, a PFM with a bad scale, a truncated Radiance picture.
+    const std::string pgm = temp_path("short.pgm"), pfm = temp_path("scale.pfm"), hdr = temp_path("short.hdr");
+    {
+        FILE* f = std::fopen(pgm.c_str(), "wb");
+        std::fprintf(f, "P5\n10 10\n255\n");
+        for (int i = 0; i < 95; ++i) std::fputc(i, f);
+        std::fclose(f);
+        f = std::fopen(pfm.c_str(), "wb");
+        std::fprintf(f, "Pf\n2 2\nnan\n");
+        std::fclose(f);
+        rt::Picture p;
+        p.width = 40, p.height = 30;
+        p.rgb.assign(3 * 40 * 30, 0.25f);
+        std::remove(hdr.c_str());
+        rt::write_picture_file(hdr, p);
+        std::vector<char> bytes(200000);
+        f = std::fopen(hdr.c_str(), "rb");
+        const size_t n = std::fread(bytes.data(), 1, bytes.size(), f);
+        std::fclose(f);
+        f = std::fopen(hdr.c_str(), "wb");
+        std::fwrite(bytes.data(), 1, n * 2 / 3, f);
+        std::fclose(f);
+    }
+    for (const std::string& path : {pgm, pfm, hdr, temp_path("missing.pgm")}) {
+        INFO(path);
+        const std::string want = message(path, whole);
+        REQUIRE(want != "no error");
+        REQUIRE(message(path, bands) == want);
+        std::remove(path.c_str());
+    }
+}
