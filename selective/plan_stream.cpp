@@ -5,7 +5,6 @@
 #include "rtrace_core/error.h"
 
 #include <algorithm>
-#include <numeric>
 
 namespace qsr {
 
@@ -102,13 +101,14 @@ PlanStream::PlanStream(rt::GuideRows& guide, const SelectiveOptions& o, double p
     }
     // Every unit once, for the count; every row of the guide read, for its errors and non-finite
     // pixels, also outside a tile.
-    scan_all_ = true;
+    counting_ = true;
     begin_pass(0);
     for (size_t u = 0; u < units_; ++u) {
-        plan_.samples += unit(u).samples.size();
+        counted_ += unit(u).samples.size();
         release_below(u + 1);
     }
-    scan_all_ = false;
+    counting_ = false;
+    plan_.samples = counted_;
 }
 
 int PlanStream::unit_row(size_t u) const {
@@ -206,29 +206,38 @@ void PlanStream::plan_block() {
     for (size_t u = u0; u < u1; ++u) slot(u);
     // A tile's samples lie in its rows: the tiles of other rows are not planned.
     const bool wanted = region_.empty() || (r0 < region_.y1 && r1 > region_.y0);
-    if (wanted || scan_all_) {
+    if (wanted || counting_) {
         const rt::Guide band = guide_.band(r0, r1);
-        if (wanted)
-            for (const rt::Leaf& leaf : rt::quadtree_leaves(band, r0, H, o_.qt)) {
+        const std::vector<rt::Leaf> leaves = wanted ? rt::quadtree_leaves(band, r0, H, o_.qt) : std::vector<rt::Leaf>();
+        if (counting_ && region_.empty()) {
+            counted_ += leaves.size(); // a sample a leaf
+        } else {
+            for (const rt::Leaf& leaf : leaves) {
                 const rt::Sample s = rt::leaf_sample(leaf, H, pj_, seed_);
                 if (!inside(s)) continue;
                 Slot& sl = slot(static_cast<size_t>(s.row / kUnitRows));
                 sl.unit.samples.push_back(s);
                 sl.leaf.push_back(std::max(leaf.w, leaf.h));
             }
+        }
     }
-    // Each unit by pixel, as distribute() sorts it (no two samples share a pixel).
+    // Each unit by pixel, as distribute() sorts it. The leaves come tile by tile, each in Z
+    // order, so the samples of one row come left to right (two leaves that share rows lie side
+    // by side, the left one first): ordering them by row alone, keeping their order within a
+    // row, is the sort.
     for (size_t u = u0; u < u1; ++u) {
         Slot& sl = slot(u);
-        std::vector<size_t> order(sl.unit.samples.size());
-        std::iota(order.begin(), order.end(), size_t{0});
         const auto& ss = sl.unit.samples;
-        std::sort(order.begin(), order.end(), [&ss](size_t a, size_t b) {
-            return ss[a].row != ss[b].row ? ss[a].row < ss[b].row : ss[a].x < ss[b].x;
-        });
-        std::vector<rt::Sample> samples(order.size());
-        std::vector<int> leaf(order.size());
-        for (size_t i = 0; i < order.size(); ++i) samples[i] = ss[order[i]], leaf[i] = sl.leaf[order[i]];
+        const int row0 = sl.unit.row0, rows = sl.unit.row1 - row0;
+        std::vector<size_t> start(static_cast<size_t>(rows) + 1, 0);
+        for (const rt::Sample& smp : ss) ++start[static_cast<size_t>(smp.row - row0) + 1];
+        for (int r = 0; r < rows; ++r) start[static_cast<size_t>(r) + 1] += start[static_cast<size_t>(r)];
+        std::vector<rt::Sample> samples(ss.size());
+        std::vector<int> leaf(ss.size());
+        for (size_t i = 0; i < ss.size(); ++i) {
+            const size_t k = start[static_cast<size_t>(ss[i].row - row0)]++;
+            samples[k] = ss[i], leaf[k] = sl.leaf[i];
+        }
         sl.unit.samples = std::move(samples);
         sl.leaf = std::move(leaf);
     }
@@ -300,7 +309,9 @@ void PlanStream::make_adaptive_unit(size_t u) {
         }
         return at;
     };
-    pu.owner.assign(static_cast<size_t>(pu.row1 - pu.row0) * W, -1);
+    // Counting the whole picture's samples, the traced pixels are all there is to know.
+    const bool count_only = counting_ && region_.empty();
+    if (!count_only) pu.owner.assign(static_cast<size_t>(pu.row1 - pu.row0) * W, -1);
     for (int r = pu.row0; r < pu.row1; ++r)
         for (int x = 0; x < W; ++x) {
             const size_t i = static_cast<size_t>(r - g) * W + x;
@@ -311,7 +322,14 @@ void PlanStream::make_adaptive_unit(size_t u) {
                 // the band above's cell, the first in plan order to hold it.
                 const size_t j = static_cast<size_t>(g - gp) * W + x;
                 traced = traced || prev->traced[j];
+                if (count_only) {
+                    counted_ += traced;
+                    continue;
+                }
                 if (!traced) own = prev->owner[j] >= 0 ? cell(true, prev->owner[j]) : cur.owner[i] >= 0 ? cell(false, cur.owner[i]) : -1;
+            } else if (count_only) {
+                counted_ += traced;
+                continue;
             } else if (!traced && cur.owner[i] >= 0) {
                 own = cell(false, cur.owner[i]);
             }
@@ -330,7 +348,14 @@ void PlanStream::make_full_unit(size_t u) {
     const int W = plan_.width, H = plan_.height;
     Slot& sl = slot(u);
     PlanUnit& pu = sl.unit;
-    if (scan_all_) guide_.band(pu.row0, pu.row1); // read, for its errors and non-finite pixels
+    if (counting_) {
+        guide_.band(pu.row0, pu.row1); // read, for its errors and non-finite pixels
+        if (region_.empty()) {
+            counted_ += static_cast<uint64_t>(pu.row1 - pu.row0) * W;
+            finish_unit(sl);
+            return;
+        }
+    }
     for (int r = pu.row0; r < pu.row1; ++r)
         for (int x = 0; x < W; ++x) {
             const rt::Sample s = rt::pixel_sample(x, r, H, pj_, seed_);

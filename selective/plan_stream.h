@@ -108,7 +108,9 @@ class PlanStream : public UnitSource {
     Plan plan_; // mode, size and counts
     size_t units_ = 0;
     int anchors_ = 0;
-    bool scan_all_ = false; // the counting pass: every guide row read
+    // The counting pass: every guide row read; without a tile the samples are counted, not made.
+    bool counting_ = false;
+    uint64_t counted_ = 0;
     std::mutex mu_;
     std::map<size_t, std::unique_ptr<Slot>> slots_;
     size_t most_held_ = 0;
