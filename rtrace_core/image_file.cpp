@@ -298,6 +298,13 @@ ImageRows::ImageRows(const std::string& path, const std::string& what) : path_(p
             // A short file is refused as read_pnm refuses it (read whole, below).
             if (data_ >= 0 && ::stat(path.c_str(), &st) == 0 && static_cast<double>(st.st_size) >= need)
                 kind_ = Kind::Pnm;
+            // Every integer's value, computed as read_pnm computes it.
+            if (!pfm_) {
+                const double inv = 1.0 / maxval_;
+                lut_.resize(bytes_ == 2 ? 65536 : 256);
+                for (size_t u = 0; u < lut_.size(); ++u)
+                    lut_[u] = static_cast<float>(std::min(static_cast<long>(u), maxval_) * inv);
+            }
         }
     }
     if (kind_ == Kind::Memory) { // every other picture, read whole (or refused with its error)
@@ -375,19 +382,28 @@ void ImageRows::read_row(int r, float* out) {
     in_.read(reinterpret_cast<char*>(raw_.data()), static_cast<std::streamsize>(raw_.size()));
     if (static_cast<size_t>(in_.gcount()) != raw_.size())
         throw system_error(path_ + ": cannot read " + what_);
-    const double inv = 1.0 / maxval_;
+    if (!pfm_ && channels_ == 1 && bytes_ == 1) { // 8-bit grey, the usual edge map
+        const unsigned char* b = raw_.data();
+        const float* lut = lut_.data();
+        for (int x = 0; x < width_; ++x) out[x] = lut[b[x]];
+        return;
+    }
+    if (!pfm_) { // integers: each sample's value from the table, the largest of a pixel's
+        for (int x = 0; x < width_; ++x) {
+            const size_t i = static_cast<size_t>(x) * channels_;
+            float v = -INFINITY;
+            for (int c = 0; c < channels_; ++c)
+                v = std::max(v, lut_[bytes_ == 2 ? (raw_[2 * (i + c)] << 8 | raw_[2 * (i + c) + 1]) : raw_[i + c]]);
+            out[x] = v;
+        }
+        return;
+    }
     for (int x = 0; x < width_; ++x) {
         float v = -INFINITY;
         bool finite = true;
         for (int c = 0; c < channels_; ++c) {
             const size_t i = static_cast<size_t>(x) * channels_ + c;
-            float f;
-            if (pfm_) {
-                f = pfm_value(&raw_[4 * i], little_);
-            } else {
-                const long u = bytes_ == 2 ? (raw_[2 * i] << 8 | raw_[2 * i + 1]) : raw_[i];
-                f = static_cast<float>(std::min(u, maxval_) * inv);
-            }
+            const float f = pfm_value(&raw_[4 * i], little_);
             finite = finite && std::isfinite(f);
             v = std::max(v, std::isfinite(f) ? f : 0.0f);
         }

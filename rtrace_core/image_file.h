@@ -66,6 +66,7 @@ class ImageRows {
     long maxval_ = 255;
     bool pfm_ = false, little_ = false;
     std::vector<unsigned char> raw_;
+    std::vector<float> lut_; // PGM/PPM: the value of each integer
     // Radiance: the reader and the next row it gives.
     std::unique_ptr<PictureReader> pic_;
     int next_ = 0, last_ = -1; // the next row it gives; the row in rgb_

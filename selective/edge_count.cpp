@@ -9,10 +9,13 @@ EdgeCount::EdgeCount(const Guide& g, double threshold) : w_(g.width), h_(g.heigh
     sat_.assign(static_cast<size_t>(w_ + 1) * (h_ + 1), 0);
     const size_t stride = static_cast<size_t>(w_) + 1;
     for (int r = 0; r < h_; ++r) {
+        const float* in = &g.v[static_cast<size_t>(r) * w_];
+        const uint32_t* above = &sat_[static_cast<size_t>(r) * stride + 1];
+        uint32_t* out = &sat_[static_cast<size_t>(r + 1) * stride + 1];
         uint32_t run = 0;
         for (int x = 0; x < w_; ++x) {
-            run += g.at(x, r) > threshold ? 1 : 0;
-            sat_[(r + 1) * stride + x + 1] = sat_[r * stride + x + 1] + run;
+            run += in[x] > threshold ? 1 : 0;
+            out[x] = above[x] + run;
         }
     }
 }
