@@ -45,3 +45,5 @@ foreach(t farm_parallel farm_slurm)
 endforeach()
 # The fuzz test first builds the core again with clang and sanitizers: minutes on two cores.
 set_tests_properties("cli: fuzz_brief" PROPERTIES TIMEOUT 900)
+# The streamed selective render reads a 400 MB guide several times over: minutes on a loaded machine.
+set_tests_properties("cli: selective_stream" PROPERTIES TIMEOUT 600)

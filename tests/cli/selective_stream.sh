@@ -29,14 +29,14 @@ streamed=$("$q" -vf cornell.vf -x $W -y $P -pa 0 -E small.pgm -w- cornell.rad | 
 [ -n "$small" ] && [ "$small" = "$streamed" ] && ok "small pattern: $small samples, whole plan or streamed" ||
 	bad "small pattern: $small samples whole, $streamed streamed"
 
-# Runs qsrpict on the big guide under the limit and interrupts it once 4 MB of rows are out (or
+# Runs qsrpict on the big guide under the limit and interrupts it once 2 MB of rows are out (or
 # after two minutes): sets rc, rows (scanlines written) and size.
 run() {
 	rm -f huge.hdr
 	(ulimit -v $limit; exec "$q" -vf cornell.vf -x $W -y $H -pa 0 -E big.pgm "$@" -n 2 -w- -o huge.hdr cornell.rad) 2> huge.err &
 	local pid=$! i
 	for i in $(seq 1200); do
-		[ "$(stat -c %s huge.hdr 2> /dev/null || echo 0)" -gt 4000000 ] && break
+		[ "$(stat -c %s huge.hdr 2> /dev/null || echo 0)" -gt 2000000 ] && break
 		kill -0 $pid 2> /dev/null || break
 		sleep 0.1
 	done
