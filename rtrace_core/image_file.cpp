@@ -76,8 +76,9 @@ struct PnmHead {
 };
 
 // P2 P3 P5 P6 (maxval up to 65535) and PFM (Pf grey, PF colour); false for anything else (P1,
-// P4, P7: left to OIIO). Throws for a damaged header.
-bool read_pnm_head(std::istream& in, const std::string& path, PnmHead& h) {
+// P4, P7: left to OIIO). Throws for a damaged header, or one of more than max_pixels pixels (a
+// damaged size, where the whole picture is to be read into memory).
+bool read_pnm_head(std::istream& in, const std::string& path, PnmHead& h, double max_pixels = 1e9) {
     char m[2] = {0, 0};
     in.read(m, 2);
     if (in.gcount() != 2 || m[0] != 'P') return false;
@@ -87,7 +88,7 @@ bool read_pnm_head(std::istream& in, const std::string& path, PnmHead& h) {
     if (!h.pfm && k != '2' && k != '3' && k != '5' && k != '6') return false;
     auto bad = [&](const std::string& why) { return Error(ErrorKind::User, path + ": bad " + (h.pfm ? "PFM" : "PNM") + " file (" + why + ")"); };
     if (!pnm_int(in, h.width) || !pnm_int(in, h.height)) throw bad("size");
-    if (static_cast<double>(h.width) * h.height > 1e9) throw bad("size");
+    if (static_cast<double>(h.width) * h.height > max_pixels) throw bad("size");
     h.channels = (k == '3' || k == '6' || k == 'F') ? 3 : 1;
     if (h.pfm) {
         std::string s;
@@ -285,7 +286,9 @@ ImageRows::ImageRows(const std::string& path, const std::string& what) : path_(p
     } else {
         in_.open(path, std::ios::binary);
         PnmHead h;
-        if (in_ && read_pnm_head(in_, path, h) && h.kind != '2' && h.kind != '3') {
+        // Read in bands, a guide may be larger than memory: its size is checked against the
+        // file's instead (below).
+        if (in_ && read_pnm_head(in_, path, h, 1e15) && h.kind != '2' && h.kind != '3') {
             channels_ = h.channels;
             pfm_ = h.pfm;
             little_ = h.scale < 0;

@@ -7,6 +7,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -161,4 +164,27 @@ TEST_CASE("guides read in bands: a damaged file is refused as read_guide refuses
         REQUIRE(message(path, bands) == want);
         std::remove(path.c_str());
     }
+}
+
+TEST_CASE("guides read in bands may be larger than memory", "[guide]") {
+    // A PGM of 40000 x 30000 pixels (1.2 GB, a sparse file here): more than read_guide takes into
+    // memory, read a band at a time all the same.
+    const std::string path = temp_path("huge.pgm");
+    FILE* f = std::fopen(path.c_str(), "wb");
+    std::fprintf(f, "P5\n40000 30000\n255\n");
+    const long head = std::ftell(f);
+    std::fclose(f);
+    REQUIRE(::truncate(path.c_str(), head + 40000L * 30000L) == 0);
+    f = std::fopen(path.c_str(), "r+b");
+    std::fseek(f, head + 29999L * 40000L + 7, SEEK_SET); // the last row's pixel 7
+    std::fputc(255, f);
+    std::fclose(f);
+    REQUIRE_THROWS_WITH(rt::read_guide(path), path + ": bad PNM file (size)");
+    rt::GuideRows g(path);
+    REQUIRE(g.width() == 40000);
+    REQUIRE(g.height() == 30000);
+    const rt::Guide last = g.band(29998, 30000);
+    REQUIRE(last.v[40000 + 7] == 1.0f);
+    REQUIRE(std::count(last.v.begin(), last.v.end(), 0.0f) == 2 * 40000 - 1);
+    std::remove(path.c_str());
 }
