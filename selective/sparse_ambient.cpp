@@ -83,7 +83,8 @@ SparseAmbient::Anchors SparseAmbient::gather(const rt::Vec3& p, const rt::Vec3& 
     a.at = p;
     for (int y = std::max(0, cy - 1); y <= std::min(ch_ - 1, cy + 1); ++y)
         for (int x = std::max(0, cx - 1); x <= std::min(cw_ - 1, cx + 1); ++x)
-            for (const Value& v : cells_[static_cast<size_t>(y) * cw_ + x]) {
+            for (uint32_t k = 0, c = static_cast<uint32_t>(y) * cw_ + x; k < cells_[c].n; ++k) {
+                const Value& v = k == 0 ? cells_[c].first : more_.at(c)[k - 1];
                 if (v.surf != surf || rt::dot(v.n, normal) < cos_max_) continue;
                 const rt::Vec3 d = v.p - p;
                 const double d2 = rt::dot(d, d);
@@ -139,7 +140,15 @@ rt::Color SparseAmbient::multambient(rt::Ray& r, const rt::Vec3& normal, const r
         // An anchor: the cache's own value, kept for the samples around it. Only this thread
         // writes this cell, and no one reads it before the first pass has ended.
         const rt::Color v = inner_->multambient(r, normal, rt::Color(1, 1, 1));
-        cells_[static_cast<size_t>(cy) * cw_ + cx].push_back(Value{r.hit.point, normal, r.hit.surf, v});
+        Cell& cell = cells_[static_cast<size_t>(cy) * cw_ + cx];
+        const Value val{r.hit.point, normal, r.hit.surf, v};
+        if (cell.n == 0) {
+            cell.first = val;
+        } else { // a second value (a primary ray shaded twice): rare, kept aside
+            std::lock_guard<std::mutex> lk(more_mu_);
+            more_[static_cast<uint32_t>(cy) * cw_ + cx].push_back(val);
+        }
+        ++cell.n;
         n_anchor_.fetch_add(1, std::memory_order_relaxed);
         return coef * v;
     }

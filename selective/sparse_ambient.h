@@ -10,6 +10,8 @@
 
 #include <atomic>
 #include <memory>
+#include <mutex>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -43,7 +45,16 @@ class SparseAmbient : public rt::Ambient, public SampleHook {
     std::unique_ptr<rt::Ambient> inner_;
     rt::IrradianceCache* cache_; // inner_, when it is the cache (else null: no sharing)
     int w_, h_, spacing_, cw_, ch_;
-    std::vector<std::vector<Value>> cells_; // anchor values by spacing x spacing cell
+    // Anchor values by spacing x spacing cell, kept from the first pass to the end: a cell's
+    // first value in place (one anchor a cell, and one value an anchor but where a primary ray
+    // is shaded twice), any more aside, so that the picture holds about 88 bytes a cell.
+    struct Cell {
+        Value first;
+        uint32_t n = 0; // values: first, then more_[cell]
+    };
+    std::vector<Cell> cells_;
+    std::mutex more_mu_;
+    std::unordered_map<uint32_t, std::vector<Value>> more_;
     std::vector<uint8_t> excluded_;         // by material index: -ae/-ai
     double cos_max_ = 0, max_dist_ = 0;
     std::atomic<uint64_t> n_anchor_{0}, n_exact_{0}, n_interp_{0}, n_own_{0};
