@@ -65,7 +65,8 @@ void Stage::make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed) 
         return;
     }
     plan_ = qsr::make_plan(guide_, o_, pj, frame_seed);
-    // A tile (-pr, -pT) traces the samples in it; the corners mode's frame keeps to the tile itself.
+    // A tile (-pr, -pT) traces the samples in it (the corners mode's frame keeps to the tile
+    // itself).
     if (!frame.region().empty()) crop_plan(plan_, frame.region());
 }
 

@@ -31,8 +31,6 @@ class Stage {
     // Guide values that were NaN or infinite, read as 0 (no edge): the tool warns of them. Known
     // once the plan is made (make_plan reads every row of the guide).
     size_t guide_nonfinite() const { return rows_ ? rows_->nonfinite() : guide_.nonfinite; }
-    // Whether the plan is made as it is traced (else it is made whole before).
-    bool streamed() const { return rows_ != nullptr; }
     bool corners() const { return o_.mode == Mode::Corners; }
     Plan& plan() { return plan_; }
     const Plan& plan() const { return plan_; }
