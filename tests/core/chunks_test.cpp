@@ -113,3 +113,32 @@ TEST_CASE("run_chunks: a failing chunk stops the rest and its error comes out; a
     for (size_t i = 0; i < reported.size(); ++i)
         CHECK(reported[i] == static_cast<int>(i));
 }
+
+TEST_CASE("run_chunks: a slow wave_done holds the threads back, per_wave waves deep at most",
+          "[frame][chunks]") {
+    // A writer far slower than the chunks (which do nothing): threads that ran on regardless
+    // would finish every wave while it writes the first. No chunk may start per_wave waves or
+    // more below the last wave handed out.
+    Fixture f;
+    const int waves = 40, per_wave = 3;
+    for (int threads : {1, 2, 4}) {
+        INFO(threads << " threads");
+        std::mutex mu;
+        int handed = 0, deepest = 0;
+        f.frame.run_chunks(
+            waves, per_wave, threads,
+            [&](int w, int) {
+                std::lock_guard<std::mutex> lk(mu);
+                deepest = std::max(deepest, w - handed);
+            },
+            [&](int w) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(2)); // the writer at work
+                std::lock_guard<std::mutex> lk(mu);
+                handed = w + 1;
+            },
+            nullptr);
+        REQUIRE(handed == waves);
+        REQUIRE(deepest < per_wave);
+        REQUIRE(deepest >= 1); // the threads ran ahead of the writer, as far as they may
+    }
+}
