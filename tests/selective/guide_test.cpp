@@ -24,7 +24,10 @@ TEST_CASE("guides in any format OIIO reads", "[guide]") {
             for (int c = 0; c < nch; ++c)
                 data[static_cast<size_t>(i) * nch + c] =
                     (nch == 4 && c == 3) ? alpha : ramp[i] * ((nch == 1 || c == 1) ? 1.0f : 0.5f);
-        rt::write_image_file(path, w, h, nch, data, "sampling_plan_test", {type, nch == 4 ? 3 : -1});
+        rt::ImageWriteOptions wo;
+        wo.type = type;
+        wo.alpha = nch == 4 ? 3 : -1;
+        rt::write_image_file(path, w, h, nch, data, "sampling_plan_test", wo);
     };
     struct Case {
         const char* name;
