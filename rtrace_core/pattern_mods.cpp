@@ -204,22 +204,25 @@ void PatternSet::note_warnings(const PatternModifier& m, cal::Context& ctx,
 // Stock's raymixture() for two patterns: the chains' colours and perturbations weighed by the
 // coefficient (bounded to 0..1); a side of (almost) no weight is not evaluated.
 void PatternSet::mix(const PatternModifier& m, double coef, const PatternHit& hit,
-                     const ObjectFrame* frame, Color& c, Vec3& pert) const {
+                     const ObjectFrame* frame, Color& c, Vec3* pert) const {
     constexpr double kFtiny = 1e-6;
     coef = coef > 1 ? 1 : coef > 0 ? coef : 0;
     Color cf(1, 1, 1), cb(1, 1, 1);
     Vec3 pf, pb;
-    if (coef > kFtiny && m.fore) apply(*m.fore, hit, frame, cf, pf);
-    if (coef < 1 - kFtiny && m.back) apply(*m.back, hit, frame, cb, pb);
+    if (coef > kFtiny && m.fore) apply(*m.fore, hit, frame, cf, pert ? &pf : nullptr);
+    if (coef < 1 - kFtiny && m.back) apply(*m.back, hit, frame, cb, pert ? &pb : nullptr);
     for (int k = 0; k < 3; ++k)
         c[k] *= coef * cf[k] + (1 - coef) * cb[k];
-    pert += pf * coef + pb * (1 - coef);
+    if (pert) *pert += pf * coef + pb * (1 - coef);
 }
 
 double PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
-                            const ObjectFrame* frame, Color& c, Vec3& pert) const {
+                            const ObjectFrame* frame, Color& c, Vec3* pert) const {
     using Kind = PatternModifier::Kind;
     if (m.next) apply(*m.next, hit, frame, c, pert);
+    // A texture changes only the perturbation: with no use for it, nothing to compute (stock
+    // computes it and drops it, so the colour is the same).
+    if (!pert && (m.kind == Kind::TexFunc || m.kind == Kind::TexData)) return -1;
     if (m.kind == Kind::Text || m.kind == Kind::MixText) {
         // Inside instances the text lies in the object's frame.
         bool on = m.text->foreground(frame ? frame->to_object.point(hit.point) : hit.point);
@@ -245,7 +248,7 @@ double PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
                   c[2] * m.pattern.eval(ctx, 2));
         break;
     case Kind::TexFunc:
-        add_perturbation(m, ctx, 0, frame, pert);
+        add_perturbation(m, ctx, 0, frame, *pert);
         break;
     default: {
         double pt[cal::DataFile::kMaxDimensions];
@@ -262,7 +265,7 @@ double PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
         else if (m.kind == Kind::MixData)
             coef = m.pattern.eval(ctx, f0);
         else if (m.kind == Kind::TexData)
-            add_perturbation(m, ctx, f0, frame, pert);
+            add_perturbation(m, ctx, f0, frame, *pert);
         else
             c = Color(c[0] * m.pattern.eval(ctx, f0), c[1] * m.pattern.eval(ctx, f0 + 1),
                       c[2] * m.pattern.eval(ctx, f0 + 2));
@@ -276,8 +279,7 @@ double PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
 double PatternSet::coefficient(const PatternModifier& mix, const PatternHit& hit,
                                const ObjectFrame* frame) const {
     Color c(1, 1, 1);
-    Vec3 pert;
-    const double coef = apply(mix, hit, frame, c, pert);
+    const double coef = apply(mix, hit, frame, c, nullptr);
     return coef > 1 ? 1 : coef > 0 ? coef : 0;
 }
 
@@ -285,13 +287,13 @@ Color PatternSet::color(const PatternModifier* chain, const PatternHit& hit, Vec
                         const ObjectFrame* frame) const {
     Color c(1, 1, 1);
     Vec3 p;
-    if (chain) apply(*chain, hit, frame, c, p);
+    if (chain) apply(*chain, hit, frame, c, pert ? &p : nullptr);
     if (pert) *pert = p;
     return c;
 }
 
 double PatternSet::apply(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame,
-                         Color& c, Vec3& pert) const {
+                         Color& c, Vec3* pert) const {
     try {
         return evaluate(m, hit, frame, c, pert);
     } catch (const Error& e) { // errors met while rendering (a missing real argument...)

@@ -100,13 +100,14 @@ class PatternSet {
     mutable std::atomic<std::uint64_t> warnings_{0};
     mutable std::mutex warn_mutex_;
     mutable std::string first_warning_;
-    // Both return a mixture's coefficient (-1 for the other kinds).
+    // Both return a mixture's coefficient (-1 for the other kinds). A null pert: the caller
+    // has no use for the perturbation (a light), and textures are not evaluated.
     double apply(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame,
-                 Color& c, Vec3& pert) const;
+                 Color& c, Vec3* pert) const;
     double evaluate(const PatternModifier& m, const PatternHit& hit, const ObjectFrame* frame,
-                    Color& c, Vec3& pert) const;
+                    Color& c, Vec3* pert) const;
     void mix(const PatternModifier& m, double coef, const PatternHit& hit,
-             const ObjectFrame* frame, Color& c, Vec3& pert) const;
+             const ObjectFrame* frame, Color& c, Vec3* pert) const;
     void note_warnings(const PatternModifier& m, cal::Context& ctx, std::uint64_t before) const;
     int arity(const std::string& file, const std::string& fn); // parameters of a function
     // The readers of each family (pattern_mods.cpp, pattern_text.cpp, pattern_pict.cpp).

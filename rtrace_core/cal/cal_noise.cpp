@@ -47,16 +47,6 @@ double gradient(int hash, double x, double y, double z) {
 
 constexpr double kStep = .0005; // Radiance's noise EPSILON: difference step and fractal unit
 
-// Radiance's lattice hash: an integer polynomial in the seed, mapped to (-1,1]. The arithmetic
-// wraps in 64 bits as stock's `long` does on LP64 machines.
-double lattice_random(std::int64_t x, std::int64_t y, std::int64_t z) {
-    std::uint64_t s = 17u * static_cast<std::uint64_t>(x) + 23u * static_cast<std::uint64_t>(y) +
-                      29u * static_cast<std::uint64_t>(z);
-    s = (s << 13) ^ s;
-    std::uint64_t h = (s * (s * s * 15731u + 789221u) + 1376312589u) & 0x7fffffffu;
-    return 1.0 - static_cast<double>(h) / 1073741824.0;
-}
-
 // Beyond this magnitude (or for NaN) the lattice index would not fit an integer; stock's
 // result there is undefined; ours is 0 for fnoise3, and noise3 uses its period of 256 beyond 1e9.
 constexpr double kHuge = 1e15;
@@ -128,62 +118,146 @@ double perlin_noise_slope(double x, double y, double z, int axis) {
     return m.slope[axis] = (m.value - back) / kStep;
 }
 
-// The corners of the cube's faces: kFace[i][b], the four corners (ascending, the order stock sums
-// them in) whose bit i is b.
+namespace {
+
+// Radiance's lattice hash of a seed 17x+23y+29z. Only the low 31 bits of stock's 64-bit
+// arithmetic reach the result, and shifts, products and sums carry no high bits down, so
+// 32-bit arithmetic gives the same values. 2^-30 is exact, as stock's division by 2^30 is.
+inline double seed_random(std::uint32_t s) {
+    s ^= s << 13;
+    const std::uint32_t h = (s * (s * s * 15731u + 789221u) + 1376312589u) & 0x7fffffffu;
+    return 1.0 - static_cast<double>(static_cast<std::int32_t>(h)) * 0x1p-30;
+}
+
+// The four corners (ascending, the order stock sums them in) whose bit i is b.
 constexpr int kFace[3][2][4] = {{{0, 2, 4, 6}, {1, 3, 5, 7}},
                                 {{0, 1, 4, 5}, {2, 3, 6, 7}},
                                 {{0, 1, 2, 3}, {4, 5, 6, 7}}};
 
+// The face centre of the sub-cube toward octant O across axis I: the mean of the old cube's
+// four corners on the point's side of the axis (stock adds them to 0.0, which is exact).
+template <int O, int I>
+inline double face(const double (&old)[8], double scale, double r) {
+    constexpr const int* f = kFace[I][(O >> I) & 1];
+    return 0.25 * (((old[f[0]] + old[f[1]]) + old[f[2]]) + old[f[3]]) + scale * r;
+}
+// The midpoint of the sub-cube's edge along axis I from corner O.
+template <int O, int I>
+inline double edge(const double (&old)[8], double scale, double r) {
+    return 0.5 * (old[O & ~(1 << I)] + old[O | 1 << I]) + scale * r;
+}
+
+// One subdivision step toward octant O (bit i set: the point lies on the high side of the
+// cube's centre on axis i): the seven new corners of the sub-cube, corner O kept, each from
+// the old corners. Every sum is in stock's order so that the values agree to the last bit;
+// the octant as a template argument makes every index a constant (written out: -O2 does not
+// unroll), so the corners stay in registers.
+template <int O>
+inline void subdivide(double (&c)[8], double mean, double scale, const double (&r)[7]) {
+    const double old[8] = {c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]};
+    c[~O & 7] = mean + scale * r[0];
+    c[~(O ^ 1) & 7] = face<O, 0>(old, scale, r[1]);
+    c[~(O ^ 2) & 7] = face<O, 1>(old, scale, r[2]);
+    c[~(O ^ 4) & 7] = face<O, 2>(old, scale, r[3]);
+    c[O ^ 1] = edge<O, 0>(old, scale, r[4]);
+    c[O ^ 2] = edge<O, 1>(old, scale, r[5]);
+    c[O ^ 4] = edge<O, 2>(old, scale, r[6]);
+}
+
+// The corner sums start from the lowest corner (stock adds it to 0.0, which is exact, no
+// corner being -0).
+inline double corner_mean(const double (&c)[8]) {
+    return (((((((c[0] + c[1]) + c[2]) + c[3]) + c[4]) + c[5]) + c[6]) + c[7]) * 0.125;
+}
+
+// fnoise3 depends on the point only through its lattice cell (the point's and its unit cube's
+// indices in steps of 1/2000), so a cell met again has the value already computed: shadow rays
+// aimed at a patterned light's fixed sample points (-dj 0) come back to a few cells, and a
+// colorfunc often asks the same point three times. A small direct-mapped memo per thread.
+struct FractalMemo {
+    static constexpr int kSize = 256;
+    struct Entry {
+        std::int64_t key[6];
+        double value;
+        bool valid;
+    };
+    Entry e[kSize];
+};
+thread_local FractalMemo t_fractal;
+
+double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)[3]) {
+    std::int64_t side = static_cast<std::int64_t>(1.0 / kStep);
+    std::int64_t lo[3] = {start[0], start[1], start[2]};
+    auto seed = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+        return 17u * static_cast<std::uint32_t>(x) + 23u * static_cast<std::uint32_t>(y) +
+               29u * static_cast<std::uint32_t>(z);
+    };
+    // Corner j has bit i set when it lies on the high side of axis i.
+    std::uint32_t base = seed(lo[0], lo[1], lo[2]);
+    const std::uint32_t s0 = static_cast<std::uint32_t>(side);
+    double c[8];
+    for (int j = 0; j < 8; ++j)
+        c[j] = seed_random(base + ((j & 1) ? 17u * s0 : 0u) + ((j & 2) ? 23u * s0 : 0u) +
+                           ((j & 4) ? 29u * s0 : 0u));
+    for (;;) {
+        const double mean = corner_mean(c);
+        if ((side >>= 1) == 0) return mean;
+        const double scale = static_cast<double>(side) * kStep;
+        const std::uint32_t h = static_cast<std::uint32_t>(side);
+        const int octant = (target[0] > lo[0] + side) | (target[1] > lo[1] + side) << 1 |
+                           (target[2] > lo[2] + side) << 2;
+        // The centre's seed, and the steps to the neighbouring lattice points toward the
+        // octant on each axis.
+        const std::uint32_t centre = base + 69u * h;
+        const std::uint32_t d0 = (octant & 1) ? 17u * h : 0u - 17u * h;
+        const std::uint32_t d1 = (octant & 2) ? 23u * h : 0u - 23u * h;
+        const std::uint32_t d2 = (octant & 4) ? 29u * h : 0u - 29u * h;
+        const double r[7] = {seed_random(centre),           seed_random(centre + d0),
+                             seed_random(centre + d1),      seed_random(centre + d2),
+                             seed_random(centre + d1 + d2), seed_random(centre + d0 + d2),
+                             seed_random(centre + d0 + d1)};
+        switch (octant) {
+        case 0: subdivide<0>(c, mean, scale, r); break;
+        case 1: subdivide<1>(c, mean, scale, r); break;
+        case 2: subdivide<2>(c, mean, scale, r); break;
+        case 3: subdivide<3>(c, mean, scale, r); break;
+        case 4: subdivide<4>(c, mean, scale, r); break;
+        case 5: subdivide<5>(c, mean, scale, r); break;
+        case 6: subdivide<6>(c, mean, scale, r); break;
+        default: subdivide<7>(c, mean, scale, r); break;
+        }
+        if (octant & 1) lo[0] += side, base += 17u * h;
+        if (octant & 2) lo[1] += side, base += 23u * h;
+        if (octant & 4) lo[2] += side, base += 29u * h;
+    }
+}
+
+} // namespace
+
 double fractal_noise(double x, double y, double z) {
     // Integer lattice in units of kStep; the starting cube is the unit cube holding the point.
     if (!(std::fabs(x) < kHuge && std::fabs(y) < kHuge && std::fabs(z) < kHuge)) return 0;
-    std::int64_t side = static_cast<std::int64_t>(1.0 / kStep);
-    const double p[3] = {x, y, z};
-    std::int64_t target[3], lo[3];
+    const double side = static_cast<double>(static_cast<std::int64_t>(1.0 / kStep));
+    const std::int64_t target[3] = {static_cast<std::int64_t>(side * x),
+                                    static_cast<std::int64_t>(side * y),
+                                    static_cast<std::int64_t>(side * z)};
+    const std::int64_t lo[3] = {static_cast<std::int64_t>(side * std::floor(x)),
+                                static_cast<std::int64_t>(side * std::floor(y)),
+                                static_cast<std::int64_t>(side * std::floor(z))};
+    std::uint64_t hash = 0;
     for (int i = 0; i < 3; ++i) {
-        target[i] = static_cast<std::int64_t>(side * p[i]);
-        lo[i] = static_cast<std::int64_t>(side * std::floor(p[i]));
+        hash = (hash ^ static_cast<std::uint64_t>(target[i])) * 0x9e3779b97f4a7c15u;
+        hash = (hash ^ static_cast<std::uint64_t>(lo[i])) * 0x9e3779b97f4a7c15u;
     }
-    // Corner values, corner j having bit i set when it lies on the high side of axis i.
-    double corner[8];
-    for (int j = 0; j < 8; ++j)
-        corner[j] = lattice_random(lo[0] + ((j & 1) ? side : 0), lo[1] + ((j & 2) ? side : 0),
-                                   lo[2] + ((j & 4) ? side : 0));
-    for (;;) {
-        // The mean in stock's order (ascending), so that the values agree to the last bit.
-        double mean = corner[0];
-        for (int j = 1; j < 8; ++j)
-            mean += corner[j];
-        mean *= 0.125;
-        if ((side >>= 1) == 0) return mean;
-        const double scale = side * kStep;
-        // The centre of the cube, perturbed in proportion to the cube's size.
-        const std::int64_t c[3] = {lo[0] + side, lo[1] + side, lo[2] + side};
-        const int octant = (target[0] > c[0]) | (target[1] > c[1]) << 1 | (target[2] > c[2]) << 2;
-        // The neighbouring lattice coordinate, toward the point's octant, on each axis.
-        const std::int64_t n[3] = {c[0] + ((octant & 1) ? side : -side),
-                                   c[1] + ((octant & 2) ? side : -side),
-                                   c[2] + ((octant & 4) ? side : -side)};
-        // The seven lattice values this step adds do not depend on one another: all first.
-        const double r[7] = {lattice_random(c[0], c[1], c[2]),   lattice_random(n[0], c[1], c[2]),
-                             lattice_random(c[0], n[1], c[2]),   lattice_random(c[0], c[1], n[2]),
-                             lattice_random(c[0], n[1], n[2]),   lattice_random(n[0], c[1], n[2]),
-                             lattice_random(n[0], n[1], c[2])};
-        corner[~octant & 7] = mean + scale * r[0];
-        // Face centres of the sub-cube holding the point: means of the four face corners.
-        for (int i = 0; i < 3; ++i) {
-            const int* f = kFace[i][(octant >> i) & 1];
-            const double sum = corner[f[0]] + corner[f[1]] + corner[f[2]] + corner[f[3]];
-            corner[~(octant ^ 1 << i) & 7] = 0.25 * sum + scale * r[1 + i];
-        }
-        // Edge midpoints: means of the two edge ends.
-        for (int i = 0; i < 3; ++i) {
-            const double ends = corner[octant & ~(1 << i)] + corner[octant | 1 << i];
-            corner[octant ^ 1 << i] = 0.5 * ends + scale * r[4 + i];
-        }
-        for (int i = 0; i < 3; ++i)
-            if (octant >> i & 1) lo[i] += side;
-    }
+    FractalMemo::Entry& e = t_fractal.e[hash >> 56];
+    if (e.valid && e.key[0] == target[0] && e.key[1] == target[1] && e.key[2] == target[2] &&
+        e.key[3] == lo[0] && e.key[4] == lo[1] && e.key[5] == lo[2])
+        return e.value;
+    e.value = fractal_cell(target, lo);
+    e.valid = true;
+    for (int i = 0; i < 3; ++i)
+        e.key[i] = target[i], e.key[3 + i] = lo[i];
+    return e.value;
 }
 
 double cal_rand(double x) {

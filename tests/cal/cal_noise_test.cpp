@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <vector>
+
 using namespace rt::cal;
 
 namespace {
@@ -39,6 +41,24 @@ TEST_CASE("noise3 and noise3x/y/z and fnoise3 give stock Radiance's values", "[c
         CHECK(close(perlin_noise_slope(r.x, r.y, z, 1), r.ny));
         CHECK(close(perlin_noise_slope(r.x, r.y, z, 2), r.nz));
     }
+}
+
+// fnoise3 reads the point only through its lattice cell (steps of 1/2000 from the unit cube
+// holding it), which is what lets fractal_noise keep the values of cells it has met.
+TEST_CASE("fnoise3 is constant on cells of 1/2000 and the same when asked again", "[cal][noise]") {
+    const double x = 0.3 * 2000, y = 1.7 * 2000, z = -2.2 * 2000; // cell corners, in steps
+    const double in_cell = fractal_noise((x + .25) / 2000, (y + .5) / 2000, (z - .75) / 2000);
+    CHECK(in_cell == fractal_noise((x + .75) / 2000, (y + .125) / 2000, (z - .25) / 2000));
+    CHECK(in_cell != fractal_noise((x + 1.5) / 2000, (y + .5) / 2000, (z - .75) / 2000));
+    // Values first computed, then asked again after many other cells (in another order).
+    std::vector<double> first;
+    for (int i = 0; i < 2000; ++i)
+        first.push_back(fractal_noise(i * 0.0137, 1.3 - i * 0.0071, i * 0.0029 - 2.2));
+    for (int i = 1999; i >= 0; --i)
+        REQUIRE(fractal_noise(i * 0.0137, 1.3 - i * 0.0071, i * 0.0029 - 2.2) ==
+                first[static_cast<std::size_t>(i)]);
+    for (const Ref& r : kRef) // and stock's values still, after all that
+        CHECK(close(fractal_noise(r.x, r.y, r.x * .37 + r.y * 1.3), r.fnoise3));
 }
 
 // Both are documented as -1 to 1; improved noise peaks a little above 1 in theory (about

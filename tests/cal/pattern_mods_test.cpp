@@ -124,6 +124,27 @@ TEST_CASE("texfunc perturbations: transformed to world space, summed along the c
     CHECK(c.g == 1);
 }
 
+TEST_CASE("without a use for the perturbation (a light) textures are not evaluated", "[cal][scene]") {
+    // The texture warns (log of a negative number) wherever it is evaluated.
+    Scene s = read_scene_text("void colorfunc c 4 .5 1 1 . 0 0\n"
+                              "c texfunc t 4 log(-1-Px*Px) 0 0 . 0 0\n"
+                              "t brightfunc b 2 .25 . 0 0\n"
+                              "b light m 0 0 3 1 1 1\n",
+                              "t.rad");
+    const Material& m = material(s, "m");
+    REQUIRE(m.pattern != nullptr);
+    Color c = s.patterns->color(m.pattern, sky_ray({0, 0, -1}));
+    CHECK(c.r == Approx(0.125));
+    CHECK(c.g == Approx(0.25));
+    CHECK(s.patterns->warning_count() == 0);
+    Vec3 pert;
+    Color cp = s.patterns->color(m.pattern, sky_ray({0, 0, -1}), &pert);
+    CHECK(cp.r == c.r);
+    CHECK(cp.g == c.g);
+    CHECK(s.patterns->warning_count() == 1); // log(): domain error, 0 used
+    CHECK(pert.x == 0);
+}
+
 TEST_CASE("perturbed_normal: normalised, kept on the ray's side as stock's raynormal", "[cal]") {
     const Vec3 dir(0, 0, -1), ron(0, 0, 1);
     Vec3 pn;
