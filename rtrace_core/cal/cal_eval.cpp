@@ -16,13 +16,17 @@ void Context::warn(const std::string& what) {
     if (warnings.size() < 8) warnings.push_back(what);
 }
 
-Evaluator::Evaluator(const Program& p, Context& c) : p_(p), c_(c) {
-    if (c_.bound_ != &p_ || c_.var_tick_.size() != p_.var_.size()) {
+Evaluator::Evaluator(const Program& p, Context& c)
+    : p_(p), c_(c), nodes_(p.node_.data()), kids_(p.kid_.data()), folding_(c.folding_) {
+    // Programs without variables (most patterns) need no cache, nor rebinding when the
+    // thread's context moves between patterns.
+    if (!p_.var_.empty() && (c_.bound_ != &p_ || c_.var_tick_.size() != p_.var_.size())) {
         c_.bound_ = &p_;
         c_.var_tick_.assign(p_.var_.size(), 0);
         c_.var_value_.assign(p_.var_.size(), 0.0);
     }
     if (c_.chan.size() < p_.channels_) c_.chan.resize(p_.channels_, 0.0);
+    chan_ = c_.chan.data();
 }
 
 void Evaluator::fail(std::uint32_t at, const std::string& what) const {
@@ -30,12 +34,13 @@ void Evaluator::fail(std::uint32_t at, const std::string& what) const {
 }
 
 void Evaluator::warn(const std::string& what) {
-    if (c_.folding_) throw FoldAbort{true};
+    if (folding_) throw FoldAbort{true};
     c_.warn(what);
 }
 
 // Library results that are not numbers (or infinite) are stock's domain and range errors.
 double Evaluator::checked(double r, const char* name) {
+    if (std::isfinite(r)) return r;
     if (std::isnan(r)) {
         warn(std::string(name) + "(): domain error");
         return 0;
@@ -47,40 +52,57 @@ double Evaluator::checked(double r, const char* name) {
     return r;
 }
 
-void Evaluator::enter(const SrcLoc& at, const std::string& name) {
+void Evaluator::enter(const SrcLoc& at, const std::string& name, const char* suffix,
+                      std::uint32_t depth) {
     if (++c_.depth_ > kMaxCallDepth) {
         c_.depth_ = 0;
-        if (c_.folding_) throw FoldAbort{false};
-        throw Error(ErrorKind::User, at.str() + ": " + name + ": recursion deeper than " +
+        if (folding_) throw FoldAbort{false};
+        throw Error(ErrorKind::User, at.str() + ": " + name + suffix + ": recursion deeper than " +
                                          std::to_string(kMaxCallDepth) +
                                          " calls (infinite recursion?)");
+    }
+    c_.nodes_deep_ += depth;
+    if (c_.nodes_deep_ > kMaxNodeDepth) {
+        c_.nodes_deep_ = 0;
+        if (folding_) throw FoldAbort{false};
+        throw Error(ErrorKind::User, at.str() + ": " + name + suffix +
+                                         ": evaluation nested deeper than " +
+                                         std::to_string(kMaxNodeDepth) +
+                                         " levels (infinite recursion?)");
     }
 }
 
 // The nesting of node evaluations is bounded too, so that deep expressions inside deep
-// recursion stay well within a thread's stack.
-double Evaluator::node(std::uint32_t i) {
-    if (++c_.nodes_deep_ > kMaxNodeDepth) {
+// recursion stay well within a thread's stack. It is counted where evaluation enters a body
+// (an entry, a call, a variable, an argument), by that body's static depth, which bounds the
+// nesting inside it: no count per node.
+void Evaluator::nest(std::uint32_t at, std::uint32_t depth) {
+    c_.nodes_deep_ += depth;
+    if (c_.nodes_deep_ > kMaxNodeDepth) {
         c_.nodes_deep_ = 0;
-        if (c_.folding_) throw FoldAbort{false};
-        fail(p_.node_[i].loc, "evaluation nested deeper than " + std::to_string(kMaxNodeDepth) +
-                                  " levels (infinite recursion?)");
+        if (folding_) throw FoldAbort{false};
+        fail(at, "evaluation nested deeper than " + std::to_string(kMaxNodeDepth) +
+                     " levels (infinite recursion?)");
     }
-    double r = node_value(i);
-    --c_.nodes_deep_;
-    return r;
 }
 
-double Evaluator::node_value(std::uint32_t i) {
-    const Program::Node& n = p_.node_[i];
-    if (c_.folding_ && --c_.budget_ < 0) throw FoldAbort{false};
-    const std::uint32_t* k = p_.kid_.data() + n.kids;
+double Evaluator::entry(std::uint32_t i) {
+    c_.depth_ = 0;
+    c_.nodes_deep_ = 0;
+    nest(nodes_[i].loc, nodes_[i].depth);
+    return node(i);
+}
+
+double Evaluator::node(std::uint32_t i) {
+    const Program::Node& n = nodes_[i];
+    if (folding_ && --c_.budget_ < 0) throw FoldAbort{false};
+    const std::uint32_t* k = kids_ + n.kids;
     switch (n.op) {
     case Program::Num:
         return n.num;
     case Program::Chan:
-        if (c_.folding_) throw FoldAbort{false};
-        return c_.chan[n.a];
+        if (folding_) throw FoldAbort{false};
+        return chan_[n.a];
     case Program::Var:
         return variable(n.a);
     case Program::Param:
@@ -94,23 +116,23 @@ double Evaluator::node_value(std::uint32_t i) {
     case Program::Builtin:
         return builtin(n.a, k, n.nkids, n.loc);
     case Program::Neg:
-        return -node(k[0]);
+        return -val(k[0]);
     case Program::Add:
-        return node(k[0]) + node(k[1]);
+        return val(k[0]) + val(k[1]);
     case Program::Sub:
-        return node(k[0]) - node(k[1]);
+        return val(k[0]) - val(k[1]);
     case Program::Mul:
-        return node(k[0]) * node(k[1]);
+        return val(k[0]) * val(k[1]);
     case Program::Div: {
-        double den = node(k[1]);
+        double den = val(k[1]);
         if (den == 0.0) {
             warn("Division by zero");
             return 0;
         }
-        return node(k[0]) / den;
+        return val(k[0]) / den;
     }
     case Program::Pow: {
-        double b = node(k[0]), e = node(k[1]);
+        double b = val(k[0]), e = val(k[1]);
         double r = std::pow(b, e);
         if (!std::isfinite(r)) {
             warn("Illegal power");
@@ -125,12 +147,13 @@ double Evaluator::node_value(std::uint32_t i) {
 double Evaluator::variable(int v) {
     if (c_.var_tick_[v] == c_.tick_) return c_.var_value_[v];
     const Program::Variable& var = p_.var_[v];
-    enter(var.loc, var.name);
+    const std::uint32_t depth = nodes_[var.body].depth;
+    enter(var.loc, var.name, "", depth);
     Activation* saved = act_;
     act_ = nullptr; // a variable's definition sees no function's parameters
     double r = node(var.body);
     act_ = saved;
-    leave();
+    leave(depth);
     c_.var_tick_[v] = c_.tick_;
     c_.var_value_[v] = r;
     return r;
@@ -141,7 +164,10 @@ double Evaluator::param(int i) {
     if (i < 16 && (a->have >> i & 1)) return a->val[i];
     if (i >= a->nargs) fail(a->at, a->fn->name + "(): too few arguments");
     act_ = a->caller;
+    const std::uint32_t depth = nodes_[a->args[i]].depth;
+    nest(a->at, depth);
     double r = node(a->args[i]);
+    c_.nodes_deep_ -= depth;
     act_ = a;
     if (i < 16) {
         a->val[i] = r;
@@ -152,7 +178,8 @@ double Evaluator::param(int i) {
 
 double Evaluator::call_user(int fn, const std::uint32_t* args, int nargs, std::uint32_t at) {
     const Program::Function& f = p_.fn_[fn];
-    enter(p_.loc_[at], f.name + "()");
+    const std::uint32_t depth = nodes_[f.body].depth;
+    enter(p_.loc_[at], f.name, "()", depth);
     Activation a;
     a.fn = &f;
     a.args = args;
@@ -162,7 +189,7 @@ double Evaluator::call_user(int fn, const std::uint32_t* args, int nargs, std::u
     act_ = &a;
     double r = node(f.body);
     act_ = a.caller;
-    leave();
+    leave(depth);
     return r;
 }
 
@@ -191,7 +218,7 @@ double Evaluator::call_param(const Program::Node& n) {
 
 double Evaluator::builtin(int b, const std::uint32_t* k, int nargs, std::uint32_t at) {
     const BuiltinInfo& info = builtin_info(static_cast<Builtin>(b));
-    auto arg = [&](int i) { return node(k[i]); };
+    auto arg = [&](int i) { return val(k[i]); };
     switch (static_cast<Builtin>(b)) {
     case Builtin::If:
         return arg(0) > 0.0 ? arg(1) : arg(2);
@@ -309,7 +336,7 @@ double Evaluator::builtin(int b, const std::uint32_t* k, int nargs, std::uint32_
 
 // rt/func.c's photometric helpers for light source distributions, in terms of the channels.
 double Evaluator::source_function(Builtin b, const std::uint32_t* k, std::uint32_t at) {
-    if (c_.folding_) throw FoldAbort{false};
+    if (folding_) throw FoldAbort{false};
     const std::vector<double>& ch = c_.chan;
     constexpr double kPi = 3.14159265358979323846;
     if (b == Builtin::SourceTheta) {

@@ -14,6 +14,8 @@ struct FoldAbort {
 class Evaluator {
   public:
     Evaluator(const Program& p, Context& c);
+    // An entry's value (or a subtree's, while folding): the nesting bound starts here.
+    double entry(std::uint32_t i);
     double node(std::uint32_t i);
 
   private:
@@ -31,8 +33,19 @@ class Evaluator {
     const Program& p_;
     Context& c_;
     Activation* act_ = nullptr;
+    // What node() reads at every step, held here rather than reached through p_ and c_.
+    const Program::Node* nodes_;
+    const std::uint32_t* kids_;
+    const double* chan_;
+    bool folding_;
 
-    double node_value(std::uint32_t i);
+    // A kid's value: numbers and channels (most operands) without a call.
+    double val(std::uint32_t k) {
+        const Program::Node& n = nodes_[k];
+        if (n.op == Program::Num) return n.num;
+        if (n.op == Program::Chan && !folding_) return chan_[n.a];
+        return node(k);
+    }
     double param(int i);
     double call_user(int fn, const std::uint32_t* args, int nargs, std::uint32_t at);
     double call_param(const Program::Node& n);
@@ -41,8 +54,14 @@ class Evaluator {
     double source_function(Builtin b, const std::uint32_t* args, std::uint32_t at);
     double checked(double r, const char* name);
     void warn(const std::string& what);
-    void enter(const SrcLoc& at, const std::string& name);
-    void leave() { --c_.depth_; }
+    // A call or variable (name and suffix name it in errors) whose body is `depth` deep.
+    void enter(const SrcLoc& at, const std::string& name, const char* suffix,
+               std::uint32_t depth);
+    void leave(std::uint32_t depth) {
+        --c_.depth_;
+        c_.nodes_deep_ -= depth;
+    }
+    void nest(std::uint32_t at, std::uint32_t depth);
     [[noreturn]] void fail(std::uint32_t at, const std::string& what) const;
 };
 

@@ -5,6 +5,7 @@
 #include "rtrace_core/cal/cal_eval.h"
 #include "rtrace_core/error.h"
 
+#include <algorithm>
 #include <map>
 
 namespace rt::cal {
@@ -43,6 +44,7 @@ class Linker {
             else
                 p_.var_[job.index].body = body;
         }
+        compute_depths();
         var_state_.assign(p_.var_.size(), 0);
         for (std::size_t i = 0; i < p_.var_.size(); ++i)
             fold_variable(static_cast<int>(i), 0);
@@ -50,6 +52,7 @@ class Linker {
             fold(f.body, 0);
         for (std::uint32_t e : p_.entry_)
             fold(e, 0);
+        compute_depths(); // folding only shortens the trees
     }
 
   private:
@@ -65,6 +68,17 @@ class Linker {
     std::vector<Pending> pending_;
     std::map<const Definition*, int> index_of_;
     std::vector<char> var_state_; // 0 unknown, 1 being folded, 2 done
+
+    // A node's kids are always made before it (and a folded `if` takes a kid's place), so one
+    // pass in index order sees every kid's depth before its parent's.
+    void compute_depths() {
+        for (Program::Node& n : p_.node_) {
+            std::uint32_t d = 0;
+            for (int j = 0; j < n.nkids; ++j)
+                d = std::max(d, p_.node_[p_.kid_[n.kids + j]].depth);
+            n.depth = d + 1;
+        }
+    }
 
     [[noreturn]] static void fail(const SrcLoc& at, const std::string& what) {
         throw Error(ErrorKind::User, at.str() + ": " + what);
@@ -243,7 +257,7 @@ class Linker {
         fc.budget_ = 100000;
         try {
             Evaluator ev(p_, fc);
-            *out = ev.node(i);
+            *out = ev.entry(i);
             return true;
         } catch (const FoldAbort& a) {
             *bad = a.bad;
@@ -335,10 +349,8 @@ Program Program::compile(const Unit* global, const std::vector<const Unit*>& fil
 double Program::eval(Context& ctx, std::size_t i) const {
     const Node& n = node_[entry_.at(i)];
     if (n.op == Num) return n.num;
-    ctx.depth_ = 0;
-    ctx.nodes_deep_ = 0;
     Evaluator ev(*this, ctx);
-    double r = ev.node(entry_[i]);
+    double r = ev.entry(entry_[i]);
     if (r != r) { // cannot happen with the checks above; never hand on a NaN
         ctx.warn("expression: result is not a number");
         return 0;

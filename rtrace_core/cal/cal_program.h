@@ -73,7 +73,7 @@ class Context {
     std::vector<std::uint64_t> var_tick_;
     std::vector<double> var_value_;
     int depth_ = 0;      // calls and variables being evaluated
-    int nodes_deep_ = 0; // nested node evaluations
+    long nodes_deep_ = 0; // nested node evaluations at most (the static depths of what is open)
     // Compile-time folding: channel reads abort, and the work is bounded.
     bool folding_ = false;
     long budget_ = 0;
@@ -127,7 +127,8 @@ class Program {
         std::int32_t a = 0;     // channel, variable, parameter, function or built-in index
         std::uint32_t kids = 0; // first kid's index in kid_
         double num = 0;
-        std::uint32_t loc = 0; // index in loc_
+        std::uint32_t loc = 0;   // index in loc_
+        std::uint32_t depth = 1; // nodes on the longest path down from here (bounds the stack)
     };
     struct Function {
         std::string name;
