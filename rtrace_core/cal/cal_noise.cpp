@@ -25,24 +25,34 @@ constexpr unsigned char kPerm[256] = {
     115, 121, 50,  45,  127, 4,   150, 254, 138, 236, 205, 93,  222, 114, 67,  29,  24,  72,  243,
     141, 128, 195, 78,  66,  215, 61,  156, 180};
 
-int perm(int i) {
+inline int perm(int i) {
     return kPerm[i & 0xff];
 }
 
 // Quintic fade 6t^5 - 15t^4 + 10t^3, in the nesting Perlin gives it.
-double fade(double t) {
+inline double fade(double t) {
     return t * t * t * (t * (t * 6. - 15.) + 10.);
 }
-double mix(double t, double a, double b) {
+inline double mix(double t, double a, double b) {
     return a + t * (b - a);
 }
 
-// Dot product of (x,y,z) with one of the 12 edge directions picked by the low 4 bits.
-double gradient(int hash, double x, double y, double z) {
-    int h = hash & 15;
-    double u = h < 8 ? x : y;
-    double v = h < 4 ? y : (h == 12 || h == 14) ? x : z;
-    return ((h & 1) ? -u : u) + ((h & 2) ? -v : v);
+// Dot product of (x,y,z) with one of the 12 edge directions picked by the low 4 bits: Perlin's
+// u +- v, u and v chosen among x, y, z by the hash. Tabled (which coordinates, which signs) so
+// that no branch depends on the hash; a product by +-1 is exact, signed zeros included, so the
+// values are those of the choices written out.
+struct GradientTerm {
+    unsigned char u, v; // coordinate indices
+    double su, sv;      // signs
+};
+constexpr GradientTerm kGradient[16] = {
+    {0, 1, 1, 1},  {0, 1, -1, 1},  {0, 1, 1, -1},  {0, 1, -1, -1}, {0, 2, 1, 1},  {0, 2, -1, 1},
+    {0, 2, 1, -1}, {0, 2, -1, -1}, {1, 2, 1, 1},   {1, 2, -1, 1},  {1, 2, 1, -1}, {1, 2, -1, -1},
+    {1, 0, 1, 1},  {1, 2, -1, 1},  {1, 0, 1, -1},  {1, 2, -1, -1}};
+inline double gradient(int hash, double x, double y, double z) {
+    const GradientTerm& g = kGradient[hash & 15];
+    const double c[3] = {x, y, z};
+    return g.su * c[g.u] + g.sv * c[g.v];
 }
 
 constexpr double kStep = .0005; // Radiance's noise EPSILON: difference step and fractal unit
