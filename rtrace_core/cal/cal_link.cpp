@@ -53,6 +53,16 @@ class Linker {
         for (std::uint32_t e : p_.entry_)
             fold(e, 0);
         compute_depths(); // folding only shortens the trees
+        // Every channel a compiled node reads (nodes folded away leave theirs: a superset);
+        // the photometric built-ins read the ray themselves.
+        for (const Program::Node& n : p_.node_) {
+            if (n.op == Program::Chan && n.a <= kStandardChannels) p_.channel_mask_ |= 1u << n.a;
+            bool per_ray = (n.op == Program::Builtin &&
+                            builtin_info(static_cast<Builtin>(n.a)).per_ray) ||
+                           (n.op == Program::FuncRef && n.a < 0 &&
+                            builtin_info(static_cast<Builtin>(-n.a - 1)).per_ray);
+            if (per_ray) p_.channel_mask_ = ~0u;
+        }
     }
 
   private:

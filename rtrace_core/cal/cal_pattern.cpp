@@ -42,24 +42,39 @@ Pattern Pattern::compile(CalFiles& files, const Spec& spec) {
     return p;
 }
 
+// Only the channel groups the program reads are computed (the others keep older values, which
+// it never reads): most patterns read the point alone.
 void Pattern::set_ray(Context& ctx, const RayState& r, const Transform* world_to_object) const {
-    Transform xf = world_to_object ? world_to_object->then(inverse_) : inverse_;
-    double sca = std::fabs(xf.sca);
+    Transform framed;
+    if (world_to_object) framed = world_to_object->then(inverse_);
+    const Transform& xf = world_to_object ? framed : inverse_;
+    const double sca = std::fabs(xf.sca);
     std::vector<double>& c = ctx.chan;
     if (c.size() < program_.channels()) c.resize(program_.channels(), 0.0);
-    Vec3 d = xf.vector(r.dir) / sca, n = xf.vector(r.normal) / sca, p = xf.point(r.point);
-    c[kDx] = d.x, c[kDy] = d.y, c[kDz] = d.z;
-    c[kNx] = n.x, c[kNy] = n.y, c[kNz] = n.z;
-    c[kPx] = p.x, c[kPy] = p.y, c[kPz] = p.z;
+    const std::uint32_t used = program_.channel_mask();
+    auto any = [&](int from, int to) { return (used >> from & ((2u << (to - from)) - 1)) != 0; };
+    if (any(kDx, kDz)) {
+        const Vec3 d = xf.vector(r.dir) / sca;
+        c[kDx] = d.x, c[kDy] = d.y, c[kDz] = d.z;
+    }
+    if (any(kNx, kNz)) {
+        const Vec3 n = xf.vector(r.normal) / sca;
+        c[kNx] = n.x, c[kNy] = n.y, c[kNz] = n.z;
+    }
+    if (any(kPx, kPz)) {
+        const Vec3 p = xf.point(r.point);
+        c[kPx] = p.x, c[kPy] = p.y, c[kPz] = p.z;
+    }
     c[kT] = r.dist * sca;
     c[kRdot] = std::max(-1.0, std::min(1.0, r.rdot));
     c[kS] = sca;
-    for (int j = 0; j < 3; ++j) {
-        c[kTx + j] = xf.m[3][j];
-        c[kIx + j] = xf.m[0][j] / sca;
-        c[kJx + j] = xf.m[1][j] / sca;
-        c[kKx + j] = xf.m[2][j] / sca;
-    }
+    if (any(kTx, kKz))
+        for (int j = 0; j < 3; ++j) {
+            c[kTx + j] = xf.m[3][j];
+            c[kIx + j] = xf.m[0][j] / sca;
+            c[kJx + j] = xf.m[1][j] / sca;
+            c[kKx + j] = xf.m[2][j] / sca;
+        }
     c[kTs] = r.shadow_dist * sca;
     c[kLu] = r.u;
     c[kLv] = r.v;

@@ -99,6 +99,9 @@ class Program {
     // True when entry i folded to a constant (it reads no channel).
     bool is_constant(std::size_t i) const;
     std::size_t channels() const { return channels_; } // size ctx.chan must have
+    // Bit n set: the program may read ray channel n (1..kStandardChannels), so a host fills
+    // only those.
+    std::uint32_t channel_mask() const { return channel_mask_; }
     // How many nodes the compiled entries and definitions hold (for tests of folding).
     std::size_t node_count() const { return node_.size(); }
     std::size_t function_count() const { return fn_.size(); }
@@ -154,6 +157,7 @@ class Program {
     std::vector<std::uint32_t> entry_;
     std::vector<double> real_args_;
     std::size_t channels_ = kStandardChannels + 1;
+    std::uint32_t channel_mask_ = 0;
 };
 
 } // namespace rt::cal

@@ -202,6 +202,18 @@ TEST_CASE("constant folding", "[cal]") {
     CHECK(error_of("", "sqrt(-1)") == "expr:1:1: bad constant expression");
 }
 
+TEST_CASE("a program says which ray channels it reads", "[cal]") {
+    // Through definitions (rayinit.cal's dot() reads D and N) and $n as well as by name.
+    CHECK(compile("", "fnoise3(Px/40, Py/40, Pz/40)").channel_mask() ==
+          (1u << kPx | 1u << kPy | 1u << kPz));
+    CHECK(compile("f(x) = x*Dz;", "f($10) + Rdot").channel_mask() ==
+          (1u << kDz | 1u << kT | 1u << kRdot));
+    CHECK(compile("", "dot(D, N)").channel_mask() ==
+          (1u << kDx | 1u << kDy | 1u << kDz | 1u << kNx | 1u << kNy | 1u << kNz));
+    CHECK(compile("", "2*PI").channel_mask() == 0);
+    CHECK(compile("", "source_theta(1)").channel_mask() == ~0u); // reads the ray itself
+}
+
 TEST_CASE("undefined names are errors at compile time where referenced", "[cal]") {
     CHECK(error_of("", "E") == "expr:1:1: undefined variable \"E\"");
     CHECK(error_of("x = 1 + nothere;", "x") == "test.cal:1:9: undefined variable \"nothere\"");
