@@ -131,6 +131,12 @@ double Evaluator::node(std::uint32_t i) {
         }
         return val(k[0]) / den;
     }
+    case Program::ChanAddNum:
+    case Program::ChanSubNum:
+    case Program::ChanMulNum:
+    case Program::ChanDivNum:
+        if (folding_) throw FoldAbort{false};
+        return val(i);
     case Program::Pow: {
         double b = val(k[0]), e = val(k[1]);
         double r = std::pow(b, e);
@@ -217,7 +223,6 @@ double Evaluator::call_param(const Program::Node& n) {
 }
 
 double Evaluator::builtin(int b, const std::uint32_t* k, int nargs, std::uint32_t at) {
-    const BuiltinInfo& info = builtin_info(static_cast<Builtin>(b));
     auto arg = [&](int i) { return val(k[i]); };
     switch (static_cast<Builtin>(b)) {
     case Builtin::If:
@@ -331,7 +336,8 @@ double Evaluator::builtin(int b, const std::uint32_t* k, int nargs, std::uint32_
         }
     }
     }
-    return checked(r, info.name);
+    if (std::isfinite(r)) return r; // the name only for the warning
+    return checked(r, builtin_info(static_cast<Builtin>(b)).name);
 }
 
 // rt/func.c's photometric helpers for light source distributions, in terms of the channels.

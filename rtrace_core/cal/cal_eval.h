@@ -39,11 +39,26 @@ class Evaluator {
     const double* chan_;
     bool folding_;
 
-    // A kid's value: numbers and channels (most operands) without a call.
+    // A kid's value: numbers and channels and their fused arithmetic (most operands) without
+    // a call.
     double val(std::uint32_t k) {
         const Program::Node& n = nodes_[k];
-        if (n.op == Program::Num) return n.num;
-        if (n.op == Program::Chan && !folding_) return chan_[n.a];
+        if (!folding_) switch (n.op) {
+            case Program::Num:
+                return n.num;
+            case Program::Chan:
+                return chan_[n.a];
+            case Program::ChanAddNum:
+                return chan_[n.a] + n.num;
+            case Program::ChanSubNum:
+                return chan_[n.a] - n.num;
+            case Program::ChanMulNum:
+                return chan_[n.a] * n.num;
+            case Program::ChanDivNum:
+                return chan_[n.a] / n.num;
+            default:
+                break;
+            }
         return node(k);
     }
     double param(int i);

@@ -63,6 +63,7 @@ class Linker {
                             builtin_info(static_cast<Builtin>(-n.a - 1)).per_ray);
             if (per_ray) p_.channel_mask_ = ~0u;
         }
+        fuse_operands();
     }
 
   private:
@@ -87,6 +88,47 @@ class Linker {
             for (int j = 0; j < n.nkids; ++j)
                 d = std::max(d, p_.node_[p_.kid_[n.kids + j]].depth);
             n.depth = d + 1;
+        }
+    }
+
+    // Arithmetic on a channel and a number becomes one node (the kids stay, unreferenced).
+    void fuse_operands() {
+        for (Program::Node& n : p_.node_) {
+            if (n.nkids != 2) continue;
+            const Program::Node& x = p_.node_[p_.kid_[n.kids]];
+            const Program::Node& y = p_.node_[p_.kid_[n.kids + 1]];
+            const bool commutes = n.op == Program::Add || n.op == Program::Mul;
+            const Program::Node* chan = nullptr;
+            const Program::Node* num = nullptr;
+            if (x.op == Program::Chan && y.op == Program::Num)
+                chan = &x, num = &y;
+            else if (commutes && x.op == Program::Num && y.op == Program::Chan)
+                chan = &y, num = &x;
+            if (!chan) continue;
+            Program::Op op;
+            switch (n.op) {
+            case Program::Add:
+                op = Program::ChanAddNum;
+                break;
+            case Program::Sub:
+                op = Program::ChanSubNum;
+                break;
+            case Program::Mul:
+                op = Program::ChanMulNum;
+                break;
+            case Program::Div:
+                if (num->num == 0) continue;
+                op = Program::ChanDivNum;
+                break;
+            default:
+                continue;
+            }
+            const int c = chan->a;
+            const double v = num->num;
+            n.op = op;
+            n.a = c;
+            n.num = v;
+            n.nkids = 0;
         }
     }
 

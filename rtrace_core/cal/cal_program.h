@@ -122,7 +122,14 @@ class Program {
         Sub,
         Mul,
         Div,
-        Pow
+        Pow,
+        // A channel and a number, fused after folding (Chan op Num, or Num op Chan for the
+        // commutative two): the commonest operands, read without a call. A number is
+        // never 0 in ChanDivNum (a constant zero divisor is an error at compile time).
+        ChanAddNum,
+        ChanSubNum,
+        ChanMulNum,
+        ChanDivNum
     };
     struct Node {
         Op op = Num;

@@ -202,6 +202,19 @@ TEST_CASE("constant folding", "[cal]") {
     CHECK(error_of("", "sqrt(-1)") == "expr:1:1: bad constant expression");
 }
 
+TEST_CASE("arithmetic on a channel and a number keeps its value and its warnings", "[cal]") {
+    Program p = compile("", "Px/40 + 3*Py - (Pz - 2) + Dx*.5 + (.25 + Dy) - 1/Dz");
+    Context c;
+    c.chan[kPx] = 7.3, c.chan[kPy] = -1.1, c.chan[kPz] = 0.6;
+    c.chan[kDx] = 0.2, c.chan[kDy] = -0.4, c.chan[kDz] = 0.8;
+    CHECK(p.eval(c, 0) == 7.3 / 40 + 3 * -1.1 - (0.6 - 2) + 0.2 * .5 + (.25 + -0.4) - 1 / 0.8);
+    c.new_evaluation();
+    c.chan[kDz] = 0; // 1/Dz: the division by a channel still checks
+    CHECK(p.eval(c, 0) == 7.3 / 40 + 3 * -1.1 - (0.6 - 2) + 0.2 * .5 + (.25 + -0.4) - 0);
+    CHECK(c.warning_count == 1);
+    CHECK(error_of("", "Px/0") == "expr:1:3: divide by zero constant");
+}
+
 TEST_CASE("a program says which ray channels it reads", "[cal]") {
     // Through definitions (rayinit.cal's dot() reads D and N) and $n as well as by name.
     CHECK(compile("", "fnoise3(Px/40, Py/40, Pz/40)").channel_mask() ==
