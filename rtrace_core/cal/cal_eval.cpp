@@ -76,14 +76,11 @@ void Evaluator::enter(const SrcLoc& at, const std::string& name, const char* suf
 // recursion stay well within a thread's stack. It is counted where evaluation enters a body
 // (an entry, a call, a variable, an argument), by that body's static depth, which bounds the
 // nesting inside it: no count per node.
-void Evaluator::nest(std::uint32_t at, std::uint32_t depth) {
-    c_.nodes_deep_ += depth;
-    if (c_.nodes_deep_ > kMaxNodeDepth) {
-        c_.nodes_deep_ = 0;
-        if (folding_) throw FoldAbort{false};
-        fail(at, "evaluation nested deeper than " + std::to_string(kMaxNodeDepth) +
-                     " levels (infinite recursion?)");
-    }
+void Evaluator::too_deep(std::uint32_t at) {
+    c_.nodes_deep_ = 0;
+    if (folding_) throw FoldAbort{false};
+    fail(at, "evaluation nested deeper than " + std::to_string(kMaxNodeDepth) +
+                 " levels (infinite recursion?)");
 }
 
 double Evaluator::entry(std::uint32_t i) {
@@ -265,79 +262,165 @@ double Evaluator::builtin(int b, const std::uint32_t* k, int nargs, std::uint32_
     default:
         break;
     }
-    double x = arg(0), r = 0;
-    switch (static_cast<Builtin>(b)) {
+    double x[3];
+    const int n = builtin_info(static_cast<Builtin>(b)).min_args; // the pure ones: 1 to 3
+    for (int i = 0; i < n; ++i)
+        x[i] = arg(i);
+    return math(static_cast<Builtin>(b), x);
+}
+
+// The built-ins that are functions of their arguments' values alone, at x[0..min_args).
+double Evaluator::math(Builtin b, const double* x) {
+    double r = 0;
+    switch (b) {
     case Builtin::Acos:
-        r = std::acos(x);
+        r = std::acos(x[0]);
         break;
     case Builtin::Asin:
-        r = std::asin(x);
+        r = std::asin(x[0]);
         break;
     case Builtin::Atan:
-        r = std::atan(x);
+        r = std::atan(x[0]);
         break;
     case Builtin::Atan2:
-        r = std::atan2(x, arg(1));
+        r = std::atan2(x[0], x[1]);
         break;
     case Builtin::Ceil:
-        r = std::ceil(x);
+        r = std::ceil(x[0]);
         break;
     case Builtin::Cos:
-        r = std::cos(x);
+        r = std::cos(x[0]);
         break;
     case Builtin::Exp:
-        r = std::exp(x);
+        r = std::exp(x[0]);
         break;
     case Builtin::Floor:
-        r = std::floor(x);
+        r = std::floor(x[0]);
         break;
     case Builtin::Log:
-        r = std::log(x);
+        r = std::log(x[0]);
         break;
     case Builtin::Log10:
-        r = std::log10(x);
+        r = std::log10(x[0]);
         break;
     case Builtin::Rand:
-        r = cal_rand(x);
+        r = cal_rand(x[0]);
         break;
     case Builtin::Sin:
-        r = std::sin(x);
+        r = std::sin(x[0]);
         break;
     case Builtin::Sqrt:
-        r = std::sqrt(x);
+        r = std::sqrt(x[0]);
         break;
     case Builtin::Tan:
-        r = std::tan(x);
+        r = std::tan(x[0]);
         break;
     case Builtin::Erf:
-        r = std::erf(x);
+        r = std::erf(x[0]);
         break;
     case Builtin::Erfc:
-        r = std::erfc(x);
+        r = std::erfc(x[0]);
         break;
-    default: {
-        double y = arg(1), z = arg(2);
-        switch (static_cast<Builtin>(b)) {
-        case Builtin::Noise3:
-            r = perlin_noise(x, y, z);
-            break;
-        case Builtin::Noise3x:
-            r = perlin_noise_slope(x, y, z, 0);
-            break;
-        case Builtin::Noise3y:
-            r = perlin_noise_slope(x, y, z, 1);
-            break;
-        case Builtin::Noise3z:
-            r = perlin_noise_slope(x, y, z, 2);
-            break;
-        default:
-            r = fractal_noise(x, y, z);
-            break;
-        }
-    }
+    case Builtin::Noise3:
+        r = perlin_noise(x[0], x[1], x[2]);
+        break;
+    case Builtin::Noise3x:
+        r = perlin_noise_slope(x[0], x[1], x[2], 0);
+        break;
+    case Builtin::Noise3y:
+        r = perlin_noise_slope(x[0], x[1], x[2], 1);
+        break;
+    case Builtin::Noise3z:
+        r = perlin_noise_slope(x[0], x[1], x[2], 2);
+        break;
+    case Builtin::Fnoise3:
+        r = fractal_noise(x[0], x[1], x[2]);
+        break;
+    default:
+        throw Error(ErrorKind::Internal, "math(): not a pure built-in");
     }
     if (std::isfinite(r)) return r; // the name only for the warning
-    return checked(r, builtin_info(static_cast<Builtin>(b)).name);
+    return checked(r, builtin_info(b).name);
+}
+
+// The code of an entry (Program::Code): a stack of values, each operation on its top.
+double Evaluator::run(std::uint32_t start, std::uint32_t entry) {
+    c_.depth_ = 0;
+    c_.nodes_deep_ = 0;
+    nest(nodes_[entry].loc, nodes_[entry].depth); // bounds what CTree operations open below
+    double st[Program::kCodeStack];
+    int sp = 0;
+    for (const Program::Code* c = p_.code_.data() + start;; ++c) {
+        switch (c->op) {
+        case Program::CNum:
+            st[sp++] = c->num;
+            break;
+        case Program::CChan:
+            st[sp++] = chan_[c->a];
+            break;
+        case Program::CChanAddNum:
+            st[sp++] = chan_[c->a] + c->num;
+            break;
+        case Program::CChanSubNum:
+            st[sp++] = chan_[c->a] - c->num;
+            break;
+        case Program::CChanMulNum:
+            st[sp++] = chan_[c->a] * c->num;
+            break;
+        case Program::CChanDivNum:
+            st[sp++] = chan_[c->a] / c->num;
+            break;
+        case Program::CNeg:
+            st[sp - 1] = -st[sp - 1];
+            break;
+        case Program::CAdd:
+            --sp;
+            st[sp - 1] = st[sp - 1] + st[sp];
+            break;
+        case Program::CSub:
+            --sp;
+            st[sp - 1] = st[sp - 1] - st[sp];
+            break;
+        case Program::CMul:
+            --sp;
+            st[sp - 1] = st[sp - 1] * st[sp];
+            break;
+        case Program::CDiv:
+            --sp;
+            if (st[sp] == 0.0) {
+                warn("Division by zero");
+                st[sp - 1] = 0;
+            } else {
+                st[sp - 1] = st[sp - 1] / st[sp];
+            }
+            break;
+        case Program::CPow: {
+            --sp;
+            const double r = std::pow(st[sp - 1], st[sp]);
+            if (!std::isfinite(r)) {
+                warn("Illegal power");
+                st[sp - 1] = 0;
+            } else {
+                st[sp - 1] = r;
+            }
+            break;
+        }
+        case Program::CMath: {
+            sp -= c->nargs;
+            st[sp] = math(static_cast<Builtin>(c->a), st + sp);
+            ++sp;
+            break;
+        }
+        case Program::CVar:
+            st[sp++] = variable(c->a);
+            break;
+        case Program::CTree:
+            st[sp++] = node(c->node);
+            break;
+        case Program::CEnd:
+            return st[0];
+        }
+    }
 }
 
 // rt/func.c's photometric helpers for light source distributions, in terms of the channels.

@@ -16,6 +16,8 @@ class Evaluator {
     Evaluator(const Program& p, Context& c);
     // An entry's value (or a subtree's, while folding): the nesting bound starts here.
     double entry(std::uint32_t i);
+    // An entry's code (Program::Code from `start`), the entry being node `entry`.
+    double run(std::uint32_t start, std::uint32_t entry);
     double node(std::uint32_t i);
 
   private:
@@ -65,6 +67,7 @@ class Evaluator {
     double call_user(int fn, const std::uint32_t* args, int nargs, std::uint32_t at);
     double call_param(const Program::Node& n);
     double builtin(int b, const std::uint32_t* args, int nargs, std::uint32_t at);
+    double math(Builtin b, const double* x);
     double variable(int v);
     double source_function(Builtin b, const std::uint32_t* args, std::uint32_t at);
     double checked(double r, const char* name);
@@ -76,7 +79,11 @@ class Evaluator {
         --c_.depth_;
         c_.nodes_deep_ -= depth;
     }
-    void nest(std::uint32_t at, std::uint32_t depth);
+    void nest(std::uint32_t at, std::uint32_t depth) {
+        c_.nodes_deep_ += depth;
+        if (c_.nodes_deep_ > kMaxNodeDepth) too_deep(at);
+    }
+    [[noreturn]] void too_deep(std::uint32_t at);
     [[noreturn]] void fail(std::uint32_t at, const std::string& what) const;
 };
 

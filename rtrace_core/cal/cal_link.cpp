@@ -64,6 +64,8 @@ class Linker {
             if (per_ray) p_.channel_mask_ = ~0u;
         }
         fuse_operands();
+        for (std::uint32_t e : p_.entry_)
+            p_.entry_code_.push_back(code_of(e));
     }
 
   private:
@@ -89,6 +91,105 @@ class Linker {
                 d = std::max(d, p_.node_[p_.kid_[n.kids + j]].depth);
             n.depth = d + 1;
         }
+    }
+
+    // The built-ins code may call directly: functions of their arguments' values alone.
+    static bool is_math(Builtin b) {
+        switch (b) {
+        case Builtin::If:
+        case Builtin::Select:
+        case Builtin::Max:
+        case Builtin::Min:
+        case Builtin::Arg:
+        case Builtin::SourceCorr:
+        case Builtin::SourceTheta:
+        case Builtin::SourcePhi:
+            return false;
+        default:
+            return true;
+        }
+    }
+
+    // Emits node i's code; sp: the stack's height before it, top: the highest it reaches.
+    void emit(std::uint32_t i, int sp, int& top) {
+        const Program::Node& n = p_.node_[i];
+        Program::Code c;
+        c.node = i;
+        c.a = n.a;
+        c.num = n.num;
+        auto kids = [&]() {
+            for (int j = 0; j < n.nkids; ++j)
+                emit(p_.kid_[n.kids + j], sp + j, top);
+        };
+        switch (n.op) {
+        case Program::Num:
+            c.op = Program::CNum;
+            break;
+        case Program::Chan:
+            c.op = Program::CChan;
+            break;
+        case Program::ChanAddNum:
+            c.op = Program::CChanAddNum;
+            break;
+        case Program::ChanSubNum:
+            c.op = Program::CChanSubNum;
+            break;
+        case Program::ChanMulNum:
+            c.op = Program::CChanMulNum;
+            break;
+        case Program::ChanDivNum:
+            c.op = Program::CChanDivNum;
+            break;
+        case Program::Var:
+            c.op = Program::CVar;
+            break;
+        case Program::Neg:
+        case Program::Add:
+        case Program::Sub:
+        case Program::Mul:
+        case Program::Div:
+        case Program::Pow:
+            kids();
+            c.op = n.op == Program::Neg   ? Program::CNeg
+                   : n.op == Program::Add ? Program::CAdd
+                   : n.op == Program::Sub ? Program::CSub
+                   : n.op == Program::Mul ? Program::CMul
+                   : n.op == Program::Div ? Program::CDiv
+                                          : Program::CPow;
+            break;
+        case Program::Builtin:
+            if (is_math(static_cast<Builtin>(n.a)) &&
+                n.nkids == builtin_info(static_cast<Builtin>(n.a)).min_args) {
+                kids();
+                c.op = Program::CMath;
+                c.nargs = static_cast<std::uint8_t>(n.nkids);
+                break;
+            }
+            c.op = Program::CTree;
+            break;
+        default:
+            c.op = Program::CTree;
+            break;
+        }
+        top = std::max(top, sp + 1);
+        p_.code_.push_back(c);
+    }
+
+    // An entry's code, or kNoCode for a tree that is a single node or too deep for the stack.
+    std::uint32_t code_of(std::uint32_t e) {
+        if (p_.node_[e].nkids == 0 || p_.node_[e].depth > 200) return Program::kNoCode;
+        const std::size_t start = p_.code_.size();
+        int top = 0;
+        emit(e, 0, top);
+        if (top > Program::kCodeStack) {
+            p_.code_.resize(start);
+            return Program::kNoCode;
+        }
+        Program::Code end;
+        end.op = Program::CEnd;
+        end.node = e;
+        p_.code_.push_back(end);
+        return static_cast<std::uint32_t>(start);
     }
 
     // Arithmetic on a channel and a number becomes one node (the kids stay, unreferenced).
@@ -402,7 +503,8 @@ double Program::eval(Context& ctx, std::size_t i) const {
     const Node& n = node_[entry_.at(i)];
     if (n.op == Num) return n.num;
     Evaluator ev(*this, ctx);
-    double r = ev.entry(entry_[i]);
+    const std::uint32_t code = entry_code_[i];
+    double r = code != kNoCode ? ev.run(code, entry_[i]) : ev.entry(entry_[i]);
     if (r != r) { // cannot happen with the checks above; never hand on a NaN
         ctx.warn("expression: result is not a number");
         return 0;

@@ -140,6 +140,36 @@ class Program {
         std::uint32_t loc = 0;   // index in loc_
         std::uint32_t depth = 1; // nodes on the longest path down from here (bounds the stack)
     };
+    // An entry as code for a stack machine: what its tree does, in postfix order, without a
+    // call per node. Subtrees that call functions, are lazy (if, select) or read the ray
+    // through built-ins stay trees (CTree); variables keep their per-evaluation cache (CVar).
+    enum CodeOp : std::uint8_t {
+        CNum,
+        CChan,
+        CChanAddNum,
+        CChanSubNum,
+        CChanMulNum,
+        CChanDivNum,
+        CNeg,
+        CAdd,
+        CSub,
+        CMul,
+        CDiv,
+        CPow,
+        CMath, // a built-in of its arguments' values alone (a), its arguments on the stack
+        CVar,
+        CTree,
+        CEnd
+    };
+    struct Code {
+        CodeOp op = CEnd;
+        std::uint8_t nargs = 0; // CMath: the built-in's arguments
+        std::int32_t a = 0;     // channel, variable or built-in
+        std::uint32_t node = 0; // the node it comes from (CTree: the subtree)
+        double num = 0;
+    };
+    static constexpr int kCodeStack = 64; // deeper entries stay trees
+    static constexpr std::uint32_t kNoCode = ~0u;
     struct Function {
         std::string name;
         int nparams = 0;
@@ -162,6 +192,8 @@ class Program {
     std::vector<Function> fn_;
     std::vector<Variable> var_;
     std::vector<std::uint32_t> entry_;
+    std::vector<std::uint32_t> entry_code_; // start in code_, or kNoCode
+    std::vector<Code> code_;
     std::vector<double> real_args_;
     std::size_t channels_ = kStandardChannels + 1;
     std::uint32_t channel_mask_ = 0;
