@@ -67,42 +67,73 @@ double wrap256(double x) {
 
 } // namespace
 
+namespace {
+
+// The unit cube holding a point (its lower corner, before the period of 256 is taken) and the
+// hashes of its corners, in the order the blend takes them.
+struct PerlinCell {
+    int floor[3];
+    int hash[8];
+};
+
+inline int floor_int(double x) {
+    return static_cast<int>(x) - (x < 0);
+}
+
+inline void perlin_cell(int fx, int fy, int fz, PerlinCell& c) {
+    c.floor[0] = fx, c.floor[1] = fy, c.floor[2] = fz;
+    const int ix = fx & 0xff, iy = fy & 0xff, iz = fz & 0xff;
+    const int a = perm(ix) + iy, aa = perm(a) + iz, ab = perm(a + 1) + iz;
+    const int b = perm(ix + 1) + iy, ba = perm(b) + iz, bb = perm(b + 1) + iz;
+    c.hash[0] = perm(aa), c.hash[1] = perm(ba), c.hash[2] = perm(ab), c.hash[3] = perm(bb);
+    c.hash[4] = perm(aa + 1), c.hash[5] = perm(ba + 1), c.hash[6] = perm(ab + 1);
+    c.hash[7] = perm(bb + 1);
+}
+
+// The corners' gradients at the point's place (x, y, z) in the cube, blended by the fades.
+[[gnu::always_inline]] inline double perlin_blend(const int (&h)[8], const double (&p)[3],
+                                                const double (&f)[3]) {
+    const double x = p[0], y = p[1], z = p[2], u = f[0], v = f[1], w = f[2];
+    const double near_z = mix(v, mix(u, gradient(h[0], x, y, z), gradient(h[1], x - 1, y, z)),
+                              mix(u, gradient(h[2], x, y - 1, z), gradient(h[3], x - 1, y - 1, z)));
+    const double far_z =
+        mix(v, mix(u, gradient(h[4], x, y, z - 1), gradient(h[5], x - 1, y, z - 1)),
+            mix(u, gradient(h[6], x, y - 1, z - 1), gradient(h[7], x - 1, y - 1, z - 1)));
+    return mix(w, near_z, far_z);
+}
+
+// Noise at a finite point already within the period's range: its cell, place and fades too.
+[[gnu::always_inline]] inline double perlin_at(double x, double y, double z, PerlinCell& cell,
+                                             double (&place)[3], double (&fades)[3]) {
+    perlin_cell(floor_int(x), floor_int(y), floor_int(z), cell);
+    place[0] = x - cell.floor[0], place[1] = y - cell.floor[1], place[2] = z - cell.floor[2];
+    for (int i = 0; i < 3; ++i)
+        fades[i] = fade(place[i]);
+    return perlin_blend(cell.hash, place, fades);
+}
+
+} // namespace
+
 double perlin_noise(double x, double y, double z) {
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) return 0;
-    x = wrap256(x);
-    y = wrap256(y);
-    z = wrap256(z);
-    // Unit cube holding the point, and the point's place within it.
-    int ix = static_cast<int>(x) - (x < 0), iy = static_cast<int>(y) - (y < 0),
-        iz = static_cast<int>(z) - (z < 0);
-    x -= ix;
-    y -= iy;
-    z -= iz;
-    ix &= 0xff;
-    iy &= 0xff;
-    iz &= 0xff;
-    double u = fade(x), v = fade(y), w = fade(z);
-    // Hashes of the cube's corners.
-    int a = perm(ix) + iy, aa = perm(a) + iz, ab = perm(a + 1) + iz;
-    int b = perm(ix + 1) + iy, ba = perm(b) + iz, bb = perm(b + 1) + iz;
-    double near_z =
-        mix(v, mix(u, gradient(perm(aa), x, y, z), gradient(perm(ba), x - 1, y, z)),
-            mix(u, gradient(perm(ab), x, y - 1, z), gradient(perm(bb), x - 1, y - 1, z)));
-    double far_z =
-        mix(v, mix(u, gradient(perm(aa + 1), x, y, z - 1), gradient(perm(ba + 1), x - 1, y, z - 1)),
-            mix(u, gradient(perm(ab + 1), x, y - 1, z - 1),
-                gradient(perm(bb + 1), x - 1, y - 1, z - 1)));
-    return mix(w, near_z, far_z);
+    PerlinCell cell;
+    double place[3], fades[3];
+    return perlin_at(wrap256(x), wrap256(y), wrap256(z), cell, place, fades);
 }
 
 namespace {
 
 // The last point's noise and slopes, per thread: a texture asks noise3x, noise3y and noise3z at
-// one point, and each slope needs the noise there (stock keeps the same).
+// one point, and each slope needs the noise there (stock keeps the same). The point's cell is
+// kept too: a slope's point, a step back along one axis, almost always lies in the same cube,
+// and then only that axis's place and fade change.
 struct NoiseMemo {
     double x = std::nan(""), y = 0, z = 0;
     double value = 0, slope[3] = {0, 0, 0};
     bool has_value = false, has_slope[3] = {false, false, false};
+    bool direct = false; // the point needed no wrapping: cell, place and fades are its own
+    PerlinCell cell;
+    double place[3], fades[3];
     void at(double px, double py, double pz) {
         if (px == x && py == y && pz == z) return;
         x = px, y = py, z = pz;
@@ -117,13 +148,25 @@ double perlin_noise_slope(double x, double y, double z, int axis) {
     NoiseMemo& m = t_memo;
     m.at(x, y, z);
     if (m.has_slope[axis]) return m.slope[axis];
+    const double p[3] = {x, y, z};
     if (!m.has_value) {
-        m.value = perlin_noise(x, y, z);
+        m.direct = std::isfinite(x) && std::isfinite(y) && std::isfinite(z) &&
+                   wrap256(x) == x && wrap256(y) == y && wrap256(z) == z;
+        m.value = m.direct ? perlin_at(x, y, z, m.cell, m.place, m.fades) : perlin_noise(x, y, z);
         m.has_value = true;
     }
-    const double back = axis == 0   ? perlin_noise(x - kStep, y, z)
-                        : axis == 1 ? perlin_noise(x, y - kStep, z)
-                                    : perlin_noise(x, y, z - kStep);
+    double q[3] = {x, y, z};
+    q[axis] = p[axis] - kStep;
+    double back;
+    if (m.direct && wrap256(q[axis]) == q[axis] && floor_int(q[axis]) == m.cell.floor[axis]) {
+        double place[3] = {m.place[0], m.place[1], m.place[2]};
+        double fades[3] = {m.fades[0], m.fades[1], m.fades[2]};
+        place[axis] = q[axis] - m.cell.floor[axis];
+        fades[axis] = fade(place[axis]);
+        back = perlin_blend(m.cell.hash, place, fades);
+    } else {
+        back = perlin_noise(q[0], q[1], q[2]);
+    }
     m.has_slope[axis] = true;
     return m.slope[axis] = (m.value - back) / kStep;
 }

@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <vector>
 
 using namespace rt::cal;
@@ -40,6 +41,27 @@ TEST_CASE("noise3 and noise3x/y/z and fnoise3 give stock Radiance's values", "[c
         CHECK(close(perlin_noise_slope(r.x, r.y, z, 0), r.nx));
         CHECK(close(perlin_noise_slope(r.x, r.y, z, 1), r.ny));
         CHECK(close(perlin_noise_slope(r.x, r.y, z, 2), r.nz));
+    }
+}
+
+// The slopes reuse the point's cube for the step back, except where the step leaves it: both
+// must be the backward difference of noise3 itself, to the last bit.
+TEST_CASE("noise3x/y/z are noise3's backward differences, inside a cube and across its faces",
+          "[cal][noise]") {
+    const double step = .0005;
+    for (int i = 0; i < 300; ++i) {
+        double p[3] = {i * 0.731 - 40, i * -0.377 + 3, i * 0.119};
+        if (i % 3 == 1) p[1] = std::floor(p[1]) + step * 0.5; // the step back crosses a face
+        if (i % 3 == 2) p[2] = std::floor(p[2]) + step * 0.25;
+        if (i % 50 == 7) p[0] = 2e9 + i; // beyond the period's plain range
+        const double n = perlin_noise(p[0], p[1], p[2]);
+        for (int axis = 0; axis < 3; ++axis) {
+            double q[3] = {p[0], p[1], p[2]};
+            q[axis] -= step;
+            INFO("at " << p[0] << " " << p[1] << " " << p[2] << " axis " << axis);
+            REQUIRE(perlin_noise_slope(p[0], p[1], p[2], axis) ==
+                    (n - perlin_noise(q[0], q[1], q[2])) / step);
+        }
     }
 }
 
