@@ -405,6 +405,21 @@ double Evaluator::run(std::uint32_t start, std::uint32_t entry) {
             }
             break;
         }
+        case Program::CAddNum:
+            st[sp - 1] = st[sp - 1] + c->num;
+            break;
+        case Program::CSubNum:
+            st[sp - 1] = st[sp - 1] - c->num;
+            break;
+        case Program::CNumSub:
+            st[sp - 1] = c->num - st[sp - 1];
+            break;
+        case Program::CMulNum:
+            st[sp - 1] = st[sp - 1] * c->num;
+            break;
+        case Program::CDivNum:
+            st[sp - 1] = st[sp - 1] / c->num;
+            break;
         case Program::CMath: {
             sp -= c->nargs;
             st[sp] = math(static_cast<Builtin>(c->a), st + sp);

@@ -143,19 +143,43 @@ class Linker {
         case Program::Var:
             c.op = Program::CVar;
             break;
-        case Program::Neg:
         case Program::Add:
         case Program::Sub:
         case Program::Mul:
-        case Program::Div:
+        case Program::Div: {
+            // One operand a number: the other's code, then one operation with the number.
+            const Program::Node& x = p_.node_[p_.kid_[n.kids]];
+            const Program::Node& y = p_.node_[p_.kid_[n.kids + 1]];
+            const bool commutes = n.op == Program::Add || n.op == Program::Mul;
+            std::uint32_t other = 0;
+            bool num_first = false;
+            if (y.op == Program::Num && !(n.op == Program::Div && y.num == 0)) {
+                other = p_.kid_[n.kids];
+                c.num = y.num;
+            } else if (x.op == Program::Num && (commutes || n.op == Program::Sub)) {
+                other = p_.kid_[n.kids + 1];
+                c.num = x.num;
+                num_first = true;
+            } else {
+                kids();
+                c.op = n.op == Program::Add   ? Program::CAdd
+                       : n.op == Program::Sub ? Program::CSub
+                       : n.op == Program::Mul ? Program::CMul
+                                              : Program::CDiv;
+                break;
+            }
+            emit(other, sp, top);
+            c.op = n.op == Program::Add   ? Program::CAddNum
+                   : n.op == Program::Mul ? Program::CMulNum
+                   : n.op == Program::Div ? Program::CDivNum
+                   : num_first            ? Program::CNumSub
+                                          : Program::CSubNum;
+            break;
+        }
+        case Program::Neg:
         case Program::Pow:
             kids();
-            c.op = n.op == Program::Neg   ? Program::CNeg
-                   : n.op == Program::Add ? Program::CAdd
-                   : n.op == Program::Sub ? Program::CSub
-                   : n.op == Program::Mul ? Program::CMul
-                   : n.op == Program::Div ? Program::CDiv
-                                          : Program::CPow;
+            c.op = n.op == Program::Neg ? Program::CNeg : Program::CPow;
             break;
         case Program::Builtin:
             if (is_math(static_cast<Builtin>(n.a)) &&

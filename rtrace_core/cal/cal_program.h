@@ -156,6 +156,11 @@ class Program {
         CMul,
         CDiv,
         CPow,
+        CAddNum, // the top and a number (num); a divisor is never 0
+        CSubNum,
+        CNumSub,
+        CMulNum,
+        CDivNum,
         CMath, // a built-in of its arguments' values alone (a), its arguments on the stack
         CVar,
         CTree,

@@ -213,6 +213,16 @@ TEST_CASE("arithmetic on a channel and a number keeps its value and its warnings
     CHECK(p.eval(c, 0) == 7.3 / 40 + 3 * -1.1 - (0.6 - 2) + 0.2 * .5 + (.25 + -0.4) - 0);
     CHECK(c.warning_count == 1);
     CHECK(error_of("", "Px/0") == "expr:1:3: divide by zero constant");
+    // A number with any other operand, on either side.
+    Program q = compile("", "(2 - sin(Px)) + (sin(Px) - 2)*3 + 5/(sin(Px)+5) + sin(Px)/4 + 1/sin(Px)");
+    Context d;
+    d.chan[kPx] = 0.7;
+    const double v = std::sin(0.7);
+    CHECK(q.eval(d, 0) == (2 - v) + (v - 2) * 3 + 5 / (v + 5) + v / 4 + 1 / v);
+    d.new_evaluation();
+    d.chan[kPx] = 0;
+    CHECK(q.eval(d, 0) == (2 - 0.0) + (0.0 - 2) * 3 + 5 / (0.0 + 5) + 0.0 / 4 + 0);
+    CHECK(d.warning_count == 1); // 1/sin(0)
 }
 
 TEST_CASE("a program says which ray channels it reads", "[cal]") {
