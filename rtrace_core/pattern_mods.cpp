@@ -27,8 +27,9 @@ cal::Context& thread_context() {
 // (through the object's frame inside instances), divided by the transforms' scale as stock does.
 void add_perturbation(const PatternModifier& m, cal::Context& ctx, std::size_t first,
                       const ObjectFrame* frame, Vec3& pert) {
-    Vec3 d(m.pattern.eval(ctx, first), m.pattern.eval(ctx, first + 1),
-           m.pattern.eval(ctx, first + 2));
+    double v[3];
+    m.pattern.eval(ctx, first, 3, v);
+    Vec3 d(v[0], v[1], v[2]);
     d = m.to_world.vector(d) / std::fabs(m.to_world.sca);
     if (frame) d = frame->to_world.vector(d) / std::fabs(frame->to_world.sca);
     pert += d;
@@ -243,10 +244,12 @@ double PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
     case Kind::MixFunc:
         coef = m.pattern.eval(ctx, 0);
         break;
-    case Kind::ColorFunc:
-        c = Color(c[0] * m.pattern.eval(ctx, 0), c[1] * m.pattern.eval(ctx, 1),
-                  c[2] * m.pattern.eval(ctx, 2));
+    case Kind::ColorFunc: {
+        double v[3];
+        m.pattern.eval(ctx, 0, 3, v);
+        c = Color(c[0] * v[0], c[1] * v[1], c[2] * v[2]);
         break;
+    }
     case Kind::TexFunc:
         add_perturbation(m, ctx, 0, frame, *pert);
         break;

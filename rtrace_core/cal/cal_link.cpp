@@ -523,17 +523,32 @@ Program Program::compile(const Unit* global, const std::vector<const Unit*>& fil
     return p;
 }
 
-double Program::eval(Context& ctx, std::size_t i) const {
-    const Node& n = node_[entry_.at(i)];
-    if (n.op == Num) return n.num;
-    Evaluator ev(*this, ctx);
-    const std::uint32_t code = entry_code_[i];
-    double r = code != kNoCode ? ev.run(code, entry_[i]) : ev.entry(entry_[i]);
+namespace {
+double entry_value(const Program& p, Evaluator& ev, std::uint32_t code, std::uint32_t node,
+                   Context& ctx) {
+    double r = code != Program::kNoCode ? ev.run(code, node) : ev.entry(node);
     if (r != r) { // cannot happen with the checks above; never hand on a NaN
         ctx.warn("expression: result is not a number");
         return 0;
     }
     return r;
+}
+} // namespace
+
+double Program::eval(Context& ctx, std::size_t i) const {
+    const Node& n = node_[entry_.at(i)];
+    if (n.op == Num) return n.num;
+    Evaluator ev(*this, ctx);
+    return entry_value(*this, ev, entry_code_[i], entry_[i], ctx);
+}
+
+void Program::eval(Context& ctx, std::size_t first, std::size_t n, double* out) const {
+    if (first + n > entry_.size()) throw Error(ErrorKind::Internal, "Program::eval: no such entry");
+    Evaluator ev(*this, ctx);
+    for (std::size_t i = first; i < first + n; ++i) {
+        const Node& e = node_[entry_[i]];
+        out[i - first] = e.op == Num ? e.num : entry_value(*this, ev, entry_code_[i], entry_[i], ctx);
+    }
 }
 
 bool Program::is_constant(std::size_t i) const {

@@ -45,6 +45,9 @@ class Pattern {
                  const Transform* world_to_object = nullptr) const;
     // Entry i's value for the ray last set in ctx.
     double eval(Context& ctx, std::size_t i) const { return program_.eval(ctx, i); }
+    void eval(Context& ctx, std::size_t first, std::size_t n, double* out) const {
+        program_.eval(ctx, first, n, out);
+    }
     const Program& program() const { return program_; }
     const Transform& to_pattern() const { return inverse_; }
 

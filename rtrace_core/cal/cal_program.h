@@ -96,6 +96,8 @@ class Program {
     std::size_t entries() const { return entry_.size(); }
     // Value of entry i for the channels in ctx. Thread-safe with one Context per thread.
     double eval(Context& ctx, std::size_t i) const;
+    // Entries first..first+n-1 into out (a colour's three, a texture's three), as eval each.
+    void eval(Context& ctx, std::size_t first, std::size_t n, double* out) const;
     // True when entry i folded to a constant (it reads no channel).
     bool is_constant(std::size_t i) const;
     std::size_t channels() const { return channels_; } // size ctx.chan must have
