@@ -238,38 +238,91 @@ struct FractalMemo {
 };
 thread_local FractalMemo t_fractal;
 
+// The subdivision's lattice points do not depend on the values at them: which octant each level
+// takes follows from the point's lattice coordinates alone. So every seed is found first, their
+// hashes are taken in one loop that the compiler vectorises (with AVX2 where the processor has
+// it), and the values are then combined level by level.
+constexpr int kLevels = 10;                 // sub-cube sides 1000, 500, ..., 1 lattice steps
+constexpr int kSeeds = 8 + 7 * kLevels + 2; // the first cube's corners, 7 a level; padded to 8s
+using SeedArray = std::uint32_t[kSeeds];
+using RandomArray = double[kSeeds];
+
+// QSR_PORTABLE_NOISE builds the plain loop alone (to compare the two, or for a compiler
+// without function targets); both give the same values, lane by lane the same arithmetic.
+void seed_randoms_plain(const SeedArray& s, RandomArray& r) {
+    for (int i = 0; i < kSeeds; ++i)
+        r[i] = seed_random(s[i]);
+}
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+__attribute__((target("avx2"))) void seed_randoms_avx2(const SeedArray& s, RandomArray& r) {
+    for (int i = 0; i < kSeeds; ++i)
+        r[i] = seed_random(s[i]);
+}
+// Set while the program starts (a static initializer: hence __builtin_cpu_init first).
+const bool kHaveAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
+#endif
+inline void seed_randoms(const SeedArray& s, RandomArray& r) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+    if (kHaveAvx2) return seed_randoms_avx2(s, r);
+#endif
+    seed_randoms_plain(s, r);
+}
+
+constexpr std::int64_t kSide = static_cast<std::int64_t>(1.0 / kStep);
+// A level's perturbation scale, the sub-cube's side in units: what stock computes as s*EPSILON.
+constexpr double kScale[kLevels] = {
+    (kSide >> 1) * kStep, (kSide >> 2) * kStep, (kSide >> 3) * kStep,  (kSide >> 4) * kStep,
+    (kSide >> 5) * kStep, (kSide >> 6) * kStep, (kSide >> 7) * kStep,  (kSide >> 8) * kStep,
+    (kSide >> 9) * kStep, (kSide >> 10) * kStep};
+
 double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)[3]) {
-    std::int64_t side = static_cast<std::int64_t>(1.0 / kStep);
     std::int64_t lo[3] = {start[0], start[1], start[2]};
-    auto seed = [](std::int64_t x, std::int64_t y, std::int64_t z) {
-        return 17u * static_cast<std::uint32_t>(x) + 23u * static_cast<std::uint32_t>(y) +
-               29u * static_cast<std::uint32_t>(z);
-    };
     // Corner j has bit i set when it lies on the high side of axis i.
-    std::uint32_t base = seed(lo[0], lo[1], lo[2]);
-    const std::uint32_t s0 = static_cast<std::uint32_t>(side);
+    std::uint32_t base = 17u * static_cast<std::uint32_t>(lo[0]) +
+                         23u * static_cast<std::uint32_t>(lo[1]) +
+                         29u * static_cast<std::uint32_t>(lo[2]);
+    SeedArray seeds;
+    const std::uint32_t s0 = static_cast<std::uint32_t>(kSide);
+    for (int j = 0; j < 8; ++j)
+        seeds[j] = base + ((j & 1) ? 17u * s0 : 0u) + ((j & 2) ? 23u * s0 : 0u) +
+                   ((j & 4) ? 29u * s0 : 0u);
+    int octants[kLevels];
+    std::int64_t l0 = lo[0], l1 = lo[1], l2 = lo[2];
+    const std::int64_t t0 = target[0], t1 = target[1], t2 = target[2];
+    // Unrolled, each level's side and steps are constants.
+#pragma GCC unroll 10
+    for (int level = 0; level < kLevels; ++level) {
+        const std::int64_t side = kSide >> (level + 1);
+        const std::uint32_t h = static_cast<std::uint32_t>(side);
+        const std::uint32_t b0 = t0 > l0 + side, b1 = t1 > l1 + side, b2 = t2 > l2 + side;
+        octants[level] = static_cast<int>(b0 | b1 << 1 | b2 << 2);
+        // The centre's seed, and the steps to the neighbouring lattice points toward the
+        // octant on each axis (negated where the point lies low: m is all ones then).
+        const std::uint32_t centre = base + 69u * h;
+        const std::uint32_t m0 = b0 - 1, m1 = b1 - 1, m2 = b2 - 1;
+        const std::uint32_t d0 = ((17u * h) ^ m0) - m0, d1 = ((23u * h) ^ m1) - m1,
+                            d2 = ((29u * h) ^ m2) - m2;
+        std::uint32_t* at = seeds + 8 + 7 * level;
+        at[0] = centre, at[1] = centre + d0, at[2] = centre + d1, at[3] = centre + d2;
+        at[4] = centre + d1 + d2, at[5] = centre + d0 + d2, at[6] = centre + d0 + d1;
+        l0 += side & -static_cast<std::int64_t>(b0);
+        l1 += side & -static_cast<std::int64_t>(b1);
+        l2 += side & -static_cast<std::int64_t>(b2);
+        base += (17u * h & (0u - b0)) + (23u * h & (0u - b1)) + (29u * h & (0u - b2));
+    }
+    seeds[kSeeds - 2] = seeds[kSeeds - 1] = 0;
+    RandomArray rnd;
+    seed_randoms(seeds, rnd);
     double c[8];
     for (int j = 0; j < 8; ++j)
-        c[j] = seed_random(base + ((j & 1) ? 17u * s0 : 0u) + ((j & 2) ? 23u * s0 : 0u) +
-                           ((j & 4) ? 29u * s0 : 0u));
-    for (;;) {
+        c[j] = rnd[j];
+    for (int level = 0;; ++level) {
         const double mean = corner_mean(c);
-        if ((side >>= 1) == 0) return mean;
-        const double scale = static_cast<double>(side) * kStep;
-        const std::uint32_t h = static_cast<std::uint32_t>(side);
-        const int octant = (target[0] > lo[0] + side) | (target[1] > lo[1] + side) << 1 |
-                           (target[2] > lo[2] + side) << 2;
-        // The centre's seed, and the steps to the neighbouring lattice points toward the
-        // octant on each axis.
-        const std::uint32_t centre = base + 69u * h;
-        const std::uint32_t d0 = (octant & 1) ? 17u * h : 0u - 17u * h;
-        const std::uint32_t d1 = (octant & 2) ? 23u * h : 0u - 23u * h;
-        const std::uint32_t d2 = (octant & 4) ? 29u * h : 0u - 29u * h;
-        const double r[7] = {seed_random(centre),           seed_random(centre + d0),
-                             seed_random(centre + d1),      seed_random(centre + d2),
-                             seed_random(centre + d1 + d2), seed_random(centre + d0 + d2),
-                             seed_random(centre + d0 + d1)};
-        switch (octant) {
+        if (level == kLevels) return mean;
+        const double scale = kScale[level];
+        const double* rl = rnd + 8 + 7 * level;
+        const double r[7] = {rl[0], rl[1], rl[2], rl[3], rl[4], rl[5], rl[6]};
+        switch (octants[level]) {
         case 0: subdivide<0>(c, mean, scale, r); break;
         case 1: subdivide<1>(c, mean, scale, r); break;
         case 2: subdivide<2>(c, mean, scale, r); break;
@@ -279,9 +332,6 @@ double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)
         case 6: subdivide<6>(c, mean, scale, r); break;
         default: subdivide<7>(c, mean, scale, r); break;
         }
-        if (octant & 1) lo[0] += side, base += 17u * h;
-        if (octant & 2) lo[1] += side, base += 23u * h;
-        if (octant & 4) lo[2] += side, base += 29u * h;
     }
 }
 
