@@ -269,8 +269,11 @@ double Evaluator::builtin(int b, const std::uint32_t* k, int nargs, std::uint32_
     return math(static_cast<Builtin>(b), x);
 }
 
-// The built-ins that are functions of their arguments' values alone, at x[0..min_args).
-double Evaluator::math(Builtin b, const double* x) {
+namespace {
+
+// The built-ins that are functions of their arguments' values alone, at x[0..min_args): the
+// library's result, not yet checked.
+double builtin_value(Builtin b, const double* x) {
     double r = 0;
     switch (b) {
     case Builtin::Acos:
@@ -339,18 +342,25 @@ double Evaluator::math(Builtin b, const double* x) {
     default:
         throw Error(ErrorKind::Internal, "math(): not a pure built-in");
     }
+    return r;
+}
+
+} // namespace
+
+double Evaluator::math(Builtin b, const double* x) {
+    const double r = builtin_value(b, x);
     if (std::isfinite(r)) return r; // the name only for the warning
     return checked(r, builtin_info(b).name);
 }
 
-// The code of an entry (Program::Code): a stack of values, each operation on its top.
-double Evaluator::run(std::uint32_t start, std::uint32_t entry) {
-    c_.depth_ = 0;
-    c_.nodes_deep_ = 0;
-    nest(nodes_[entry].loc, nodes_[entry].depth); // bounds what CTree operations open below
+// The code of an entry (Program::Code): a stack of values, each operation on its top. The host
+// warns, computes built-ins, variables and subtrees: the Evaluator, or for code without
+// variables and subtrees (most patterns) the bare Context, with no evaluator to set up.
+template <class Host>
+double run_code(const Program::Code* c, const double* chan_, Host& host) {
     double st[Program::kCodeStack];
     int sp = 0;
-    for (const Program::Code* c = p_.code_.data() + start;; ++c) {
+    for (;; ++c) {
         switch (c->op) {
         case Program::CNum:
             st[sp++] = c->num;
@@ -388,7 +398,7 @@ double Evaluator::run(std::uint32_t start, std::uint32_t entry) {
         case Program::CDiv:
             --sp;
             if (st[sp] == 0.0) {
-                warn("Division by zero");
+                host.warn("Division by zero");
                 st[sp - 1] = 0;
             } else {
                 st[sp - 1] = st[sp - 1] / st[sp];
@@ -398,7 +408,7 @@ double Evaluator::run(std::uint32_t start, std::uint32_t entry) {
             --sp;
             const double r = std::pow(st[sp - 1], st[sp]);
             if (!std::isfinite(r)) {
-                warn("Illegal power");
+                host.warn("Illegal power");
                 st[sp - 1] = 0;
             } else {
                 st[sp - 1] = r;
@@ -422,20 +432,58 @@ double Evaluator::run(std::uint32_t start, std::uint32_t entry) {
             break;
         case Program::CMath: {
             sp -= c->nargs;
-            st[sp] = math(static_cast<Builtin>(c->a), st + sp);
+            st[sp] = host.math(static_cast<Builtin>(c->a), st + sp);
             ++sp;
             break;
         }
         case Program::CVar:
-            st[sp++] = variable(c->a);
+            st[sp++] = host.variable(c->a);
             break;
         case Program::CTree:
-            st[sp++] = node(c->node);
+            st[sp++] = host.node(c->node);
             break;
         case Program::CEnd:
             return st[0];
         }
     }
+}
+
+// The Evaluator as the code's host.
+struct EvalHost {
+    Evaluator& ev;
+    void warn(const std::string& what) { ev.warn(what); }
+    double math(Builtin b, const double* x) { return ev.math(b, x); }
+    double variable(int v) { return ev.variable(v); }
+    double node(std::uint32_t i) { return ev.node(i); }
+};
+
+// The Context alone, for pure code (Program::code_pure_): warnings as the Evaluator gives them.
+struct PureHost {
+    Context& ctx;
+    void warn(const std::string& what) { ctx.warn(what); }
+    double math(Builtin b, const double* x) {
+        const double r = builtin_value(b, x);
+        if (std::isfinite(r)) return r;
+        warn(std::string(builtin_info(b).name) +
+             (std::isnan(r) ? "(): domain error" : "(): range error"));
+        return 0;
+    }
+    double variable(int) { throw Error(ErrorKind::Internal, "pure code read a variable"); }
+    double node(std::uint32_t) { throw Error(ErrorKind::Internal, "pure code held a subtree"); }
+};
+
+double Evaluator::run(std::uint32_t start, std::uint32_t entry) {
+    c_.depth_ = 0;
+    c_.nodes_deep_ = 0;
+    nest(nodes_[entry].loc, nodes_[entry].depth); // bounds what CTree operations open below
+    EvalHost host{*this};
+    return run_code(p_.code_.data() + start, chan_, host);
+}
+
+double run_pure_code(const Program& p, Context& ctx, std::uint32_t start) {
+    if (ctx.chan.size() < p.channels()) ctx.chan.resize(p.channels(), 0.0);
+    PureHost host{ctx};
+    return run_code(p.code_.data() + start, ctx.chan.data(), host);
 }
 
 // rt/func.c's photometric helpers for light source distributions, in terms of the channels.

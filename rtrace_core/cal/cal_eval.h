@@ -21,6 +21,7 @@ class Evaluator {
     double node(std::uint32_t i);
 
   private:
+    friend struct EvalHost;
     // A user function's call: its call site's arguments, evaluated on first use (as stock
     // does), in the caller's activation.
     struct Activation {
@@ -86,5 +87,8 @@ class Evaluator {
     [[noreturn]] void too_deep(std::uint32_t at);
     [[noreturn]] void fail(std::uint32_t at, const std::string& what) const;
 };
+
+// Code without variables or subtrees (Program::code_pure_), run on the Context alone.
+double run_pure_code(const Program& p, Context& ctx, std::uint32_t start);
 
 } // namespace rt::cal

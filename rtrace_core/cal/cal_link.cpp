@@ -64,8 +64,14 @@ class Linker {
             if (per_ray) p_.channel_mask_ = ~0u;
         }
         fuse_operands();
-        for (std::uint32_t e : p_.entry_)
-            p_.entry_code_.push_back(code_of(e));
+        for (std::uint32_t e : p_.entry_) {
+            const std::uint32_t code = code_of(e);
+            p_.entry_code_.push_back(code);
+            bool pure = code != Program::kNoCode;
+            for (std::uint32_t c = code; pure && p_.code_[c].op != Program::CEnd; ++c)
+                pure = p_.code_[c].op != Program::CVar && p_.code_[c].op != Program::CTree;
+            p_.code_pure_.push_back(pure);
+        }
     }
 
   private:
@@ -524,20 +530,22 @@ Program Program::compile(const Unit* global, const std::vector<const Unit*>& fil
 }
 
 namespace {
+// Sums and products of infinities can still make one; never hand on a NaN.
+double not_nan(double r, Context& ctx) {
+    if (r == r) return r;
+    ctx.warn("expression: result is not a number");
+    return 0;
+}
 double entry_value(const Program& p, Evaluator& ev, std::uint32_t code, std::uint32_t node,
                    Context& ctx) {
-    double r = code != Program::kNoCode ? ev.run(code, node) : ev.entry(node);
-    if (r != r) { // cannot happen with the checks above; never hand on a NaN
-        ctx.warn("expression: result is not a number");
-        return 0;
-    }
-    return r;
+    return not_nan(code != Program::kNoCode ? ev.run(code, node) : ev.entry(node), ctx);
 }
 } // namespace
 
 double Program::eval(Context& ctx, std::size_t i) const {
     const Node& n = node_[entry_.at(i)];
     if (n.op == Num) return n.num;
+    if (code_pure_[i]) return not_nan(run_pure_code(*this, ctx, entry_code_[i]), ctx);
     Evaluator ev(*this, ctx);
     return entry_value(*this, ev, entry_code_[i], entry_[i], ctx);
 }
@@ -547,7 +555,9 @@ void Program::eval(Context& ctx, std::size_t first, std::size_t n, double* out) 
     Evaluator ev(*this, ctx);
     for (std::size_t i = first; i < first + n; ++i) {
         const Node& e = node_[entry_[i]];
-        out[i - first] = e.op == Num ? e.num : entry_value(*this, ev, entry_code_[i], entry_[i], ctx);
+        out[i - first] = e.op == Num       ? e.num
+                         : code_pure_[i] ? not_nan(run_pure_code(*this, ctx, entry_code_[i]), ctx)
+                                         : entry_value(*this, ev, entry_code_[i], entry_[i], ctx);
     }
 }
 

@@ -193,6 +193,7 @@ class Program {
   private:
     friend class Evaluator;
     friend class Linker;
+    friend double run_pure_code(const Program& p, Context& ctx, std::uint32_t start);
     std::vector<Node> node_;
     std::vector<std::uint32_t> kid_;
     std::vector<SrcLoc> loc_;
@@ -200,6 +201,7 @@ class Program {
     std::vector<Variable> var_;
     std::vector<std::uint32_t> entry_;
     std::vector<std::uint32_t> entry_code_; // start in code_, or kNoCode
+    std::vector<char> code_pure_;           // entry i's code reads no variable, holds no tree
     std::vector<Code> code_;
     std::vector<double> real_args_;
     std::size_t channels_ = kStandardChannels + 1;

@@ -223,6 +223,13 @@ TEST_CASE("arithmetic on a channel and a number keeps its value and its warnings
     d.chan[kPx] = 0;
     CHECK(q.eval(d, 0) == (2 - 0.0) + (0.0 - 2) * 3 + 5 / (0.0 + 5) + 0.0 / 4 + 0);
     CHECK(d.warning_count == 1); // 1/sin(0)
+    // Infinities from unchecked products still never give a NaN.
+    Program inf = compile("", "Px*1e308*10 - Px*1e308*10");
+    Context e;
+    e.chan[kPx] = 1;
+    CHECK(inf.eval(e, 0) == 0);
+    REQUIRE(e.warnings.size() == 1);
+    CHECK(e.warnings[0] == "expression: result is not a number");
 }
 
 TEST_CASE("a program says which ray channels it reads", "[cal]") {
