@@ -230,6 +230,16 @@ TEST_CASE("arithmetic on a channel and a number keeps its value and its warnings
     CHECK(inf.eval(e, 0) == 0);
     REQUIRE(e.warnings.size() == 1);
     CHECK(e.warnings[0] == "expression: result is not a number");
+    // Right-nested sums hold a value on the stack per level: deeper than the code's stack,
+    // the entry stays a tree; both give the sum.
+    for (int n : {40, 150}) {
+        std::string x = "Px";
+        for (int i = 0; i < n; ++i)
+            x = "Py+(" + x + ")";
+        Context f;
+        f.chan[kPx] = 0.5, f.chan[kPy] = 0.25;
+        CHECK(compile("", x).eval(f, 0) == 0.5 + n * 0.25);
+    }
 }
 
 TEST_CASE("a program says which ray channels it reads", "[cal]") {
