@@ -16,13 +16,17 @@ void Context::warn(const std::string& what) {
     if (warnings.size() < 8) warnings.push_back(what);
 }
 
-Evaluator::Evaluator(const Program& p, Context& c) : p_(p), c_(c) {
-    if (c_.bound_ != &p_ || c_.var_tick_.size() != p_.var_.size()) {
+Evaluator::Evaluator(const Program& p, Context& c)
+    : p_(p), c_(c), nodes_(p.node_.data()), kids_(p.kid_.data()), folding_(c.folding_) {
+    // Programs without variables (most patterns) need no cache, nor rebinding when the
+    // thread's context moves between patterns.
+    if (!p_.var_.empty() && (c_.bound_ != &p_ || c_.var_tick_.size() != p_.var_.size())) {
         c_.bound_ = &p_;
         c_.var_tick_.assign(p_.var_.size(), 0);
         c_.var_value_.assign(p_.var_.size(), 0.0);
     }
     if (c_.chan.size() < p_.channels_) c_.chan.resize(p_.channels_, 0.0);
+    chan_ = c_.chan.data();
 }
 
 void Evaluator::fail(std::uint32_t at, const std::string& what) const {
@@ -30,12 +34,13 @@ void Evaluator::fail(std::uint32_t at, const std::string& what) const {
 }
 
 void Evaluator::warn(const std::string& what) {
-    if (c_.folding_) throw FoldAbort{true};
+    if (folding_) throw FoldAbort{true};
     c_.warn(what);
 }
 
 // Library results that are not numbers (or infinite) are stock's domain and range errors.
 double Evaluator::checked(double r, const char* name) {
+    if (std::isfinite(r)) return r;
     if (std::isnan(r)) {
         warn(std::string(name) + "(): domain error");
         return 0;
@@ -47,40 +52,54 @@ double Evaluator::checked(double r, const char* name) {
     return r;
 }
 
-void Evaluator::enter(const SrcLoc& at, const std::string& name) {
+void Evaluator::enter(const SrcLoc& at, const std::string& name, const char* suffix,
+                      std::uint32_t depth) {
     if (++c_.depth_ > kMaxCallDepth) {
         c_.depth_ = 0;
-        if (c_.folding_) throw FoldAbort{false};
-        throw Error(ErrorKind::User, at.str() + ": " + name + ": recursion deeper than " +
+        if (folding_) throw FoldAbort{false};
+        throw Error(ErrorKind::User, at.str() + ": " + name + suffix + ": recursion deeper than " +
                                          std::to_string(kMaxCallDepth) +
                                          " calls (infinite recursion?)");
+    }
+    c_.nodes_deep_ += depth;
+    if (c_.nodes_deep_ > kMaxNodeDepth) {
+        c_.nodes_deep_ = 0;
+        if (folding_) throw FoldAbort{false};
+        throw Error(ErrorKind::User, at.str() + ": " + name + suffix +
+                                         ": evaluation nested deeper than " +
+                                         std::to_string(kMaxNodeDepth) +
+                                         " levels (infinite recursion?)");
     }
 }
 
 // The nesting of node evaluations is bounded too, so that deep expressions inside deep
-// recursion stay well within a thread's stack.
-double Evaluator::node(std::uint32_t i) {
-    if (++c_.nodes_deep_ > kMaxNodeDepth) {
-        c_.nodes_deep_ = 0;
-        if (c_.folding_) throw FoldAbort{false};
-        fail(p_.node_[i].loc, "evaluation nested deeper than " + std::to_string(kMaxNodeDepth) +
-                                  " levels (infinite recursion?)");
-    }
-    double r = node_value(i);
-    --c_.nodes_deep_;
-    return r;
+// recursion stay well within a thread's stack. It is counted where evaluation enters a body
+// (an entry, a call, a variable, an argument), by that body's static depth, which bounds the
+// nesting inside it: no count per node.
+void Evaluator::too_deep(std::uint32_t at) {
+    c_.nodes_deep_ = 0;
+    if (folding_) throw FoldAbort{false};
+    fail(at, "evaluation nested deeper than " + std::to_string(kMaxNodeDepth) +
+                 " levels (infinite recursion?)");
 }
 
-double Evaluator::node_value(std::uint32_t i) {
-    const Program::Node& n = p_.node_[i];
-    if (c_.folding_ && --c_.budget_ < 0) throw FoldAbort{false};
-    const std::uint32_t* k = p_.kid_.data() + n.kids;
+double Evaluator::entry(std::uint32_t i) {
+    c_.depth_ = 0;
+    c_.nodes_deep_ = 0;
+    nest(nodes_[i].loc, nodes_[i].depth);
+    return node(i);
+}
+
+double Evaluator::node(std::uint32_t i) {
+    const Program::Node& n = nodes_[i];
+    if (folding_ && --c_.budget_ < 0) throw FoldAbort{false};
+    const std::uint32_t* k = kids_ + n.kids;
     switch (n.op) {
     case Program::Num:
         return n.num;
     case Program::Chan:
-        if (c_.folding_) throw FoldAbort{false};
-        return c_.chan[n.a];
+        if (folding_) throw FoldAbort{false};
+        return chan_[n.a];
     case Program::Var:
         return variable(n.a);
     case Program::Param:
@@ -94,23 +113,29 @@ double Evaluator::node_value(std::uint32_t i) {
     case Program::Builtin:
         return builtin(n.a, k, n.nkids, n.loc);
     case Program::Neg:
-        return -node(k[0]);
+        return -val(k[0]);
     case Program::Add:
-        return node(k[0]) + node(k[1]);
+        return val(k[0]) + val(k[1]);
     case Program::Sub:
-        return node(k[0]) - node(k[1]);
+        return val(k[0]) - val(k[1]);
     case Program::Mul:
-        return node(k[0]) * node(k[1]);
+        return val(k[0]) * val(k[1]);
     case Program::Div: {
-        double den = node(k[1]);
+        double den = val(k[1]);
         if (den == 0.0) {
             warn("Division by zero");
             return 0;
         }
-        return node(k[0]) / den;
+        return val(k[0]) / den;
     }
+    case Program::ChanAddNum:
+    case Program::ChanSubNum:
+    case Program::ChanMulNum:
+    case Program::ChanDivNum:
+        if (folding_) throw FoldAbort{false};
+        return val(i);
     case Program::Pow: {
-        double b = node(k[0]), e = node(k[1]);
+        double b = val(k[0]), e = val(k[1]);
         double r = std::pow(b, e);
         if (!std::isfinite(r)) {
             warn("Illegal power");
@@ -125,12 +150,13 @@ double Evaluator::node_value(std::uint32_t i) {
 double Evaluator::variable(int v) {
     if (c_.var_tick_[v] == c_.tick_) return c_.var_value_[v];
     const Program::Variable& var = p_.var_[v];
-    enter(var.loc, var.name);
+    const std::uint32_t depth = nodes_[var.body].depth;
+    enter(var.loc, var.name, "", depth);
     Activation* saved = act_;
     act_ = nullptr; // a variable's definition sees no function's parameters
     double r = node(var.body);
     act_ = saved;
-    leave();
+    leave(depth);
     c_.var_tick_[v] = c_.tick_;
     c_.var_value_[v] = r;
     return r;
@@ -141,7 +167,10 @@ double Evaluator::param(int i) {
     if (i < 16 && (a->have >> i & 1)) return a->val[i];
     if (i >= a->nargs) fail(a->at, a->fn->name + "(): too few arguments");
     act_ = a->caller;
+    const std::uint32_t depth = nodes_[a->args[i]].depth;
+    nest(a->at, depth);
     double r = node(a->args[i]);
+    c_.nodes_deep_ -= depth;
     act_ = a;
     if (i < 16) {
         a->val[i] = r;
@@ -152,7 +181,8 @@ double Evaluator::param(int i) {
 
 double Evaluator::call_user(int fn, const std::uint32_t* args, int nargs, std::uint32_t at) {
     const Program::Function& f = p_.fn_[fn];
-    enter(p_.loc_[at], f.name + "()");
+    const std::uint32_t depth = nodes_[f.body].depth;
+    enter(p_.loc_[at], f.name, "()", depth);
     Activation a;
     a.fn = &f;
     a.args = args;
@@ -162,7 +192,7 @@ double Evaluator::call_user(int fn, const std::uint32_t* args, int nargs, std::u
     act_ = &a;
     double r = node(f.body);
     act_ = a.caller;
-    leave();
+    leave(depth);
     return r;
 }
 
@@ -190,8 +220,7 @@ double Evaluator::call_param(const Program::Node& n) {
 }
 
 double Evaluator::builtin(int b, const std::uint32_t* k, int nargs, std::uint32_t at) {
-    const BuiltinInfo& info = builtin_info(static_cast<Builtin>(b));
-    auto arg = [&](int i) { return node(k[i]); };
+    auto arg = [&](int i) { return val(k[i]); };
     switch (static_cast<Builtin>(b)) {
     case Builtin::If:
         return arg(0) > 0.0 ? arg(1) : arg(2);
@@ -233,83 +262,233 @@ double Evaluator::builtin(int b, const std::uint32_t* k, int nargs, std::uint32_
     default:
         break;
     }
-    double x = arg(0), r = 0;
-    switch (static_cast<Builtin>(b)) {
+    double x[3];
+    const int n = builtin_info(static_cast<Builtin>(b)).min_args; // the pure ones: 1 to 3
+    for (int i = 0; i < n; ++i)
+        x[i] = arg(i);
+    return math(static_cast<Builtin>(b), x);
+}
+
+namespace {
+
+// The built-ins that are functions of their arguments' values alone, at x[0..min_args): the
+// library's result, not yet checked.
+double builtin_value(Builtin b, const double* x) {
+    double r = 0;
+    switch (b) {
     case Builtin::Acos:
-        r = std::acos(x);
+        r = std::acos(x[0]);
         break;
     case Builtin::Asin:
-        r = std::asin(x);
+        r = std::asin(x[0]);
         break;
     case Builtin::Atan:
-        r = std::atan(x);
+        r = std::atan(x[0]);
         break;
     case Builtin::Atan2:
-        r = std::atan2(x, arg(1));
+        r = std::atan2(x[0], x[1]);
         break;
     case Builtin::Ceil:
-        r = std::ceil(x);
+        r = std::ceil(x[0]);
         break;
     case Builtin::Cos:
-        r = std::cos(x);
+        r = std::cos(x[0]);
         break;
     case Builtin::Exp:
-        r = std::exp(x);
+        r = std::exp(x[0]);
         break;
     case Builtin::Floor:
-        r = std::floor(x);
+        r = std::floor(x[0]);
         break;
     case Builtin::Log:
-        r = std::log(x);
+        r = std::log(x[0]);
         break;
     case Builtin::Log10:
-        r = std::log10(x);
+        r = std::log10(x[0]);
         break;
     case Builtin::Rand:
-        r = cal_rand(x);
+        r = cal_rand(x[0]);
         break;
     case Builtin::Sin:
-        r = std::sin(x);
+        r = std::sin(x[0]);
         break;
     case Builtin::Sqrt:
-        r = std::sqrt(x);
+        r = std::sqrt(x[0]);
         break;
     case Builtin::Tan:
-        r = std::tan(x);
+        r = std::tan(x[0]);
         break;
     case Builtin::Erf:
-        r = std::erf(x);
+        r = std::erf(x[0]);
         break;
     case Builtin::Erfc:
-        r = std::erfc(x);
+        r = std::erfc(x[0]);
         break;
-    default: {
-        double y = arg(1), z = arg(2);
-        switch (static_cast<Builtin>(b)) {
-        case Builtin::Noise3:
-            r = perlin_noise(x, y, z);
+    case Builtin::Noise3:
+        r = perlin_noise(x[0], x[1], x[2]);
+        break;
+    case Builtin::Noise3x:
+        r = perlin_noise_slope(x[0], x[1], x[2], 0);
+        break;
+    case Builtin::Noise3y:
+        r = perlin_noise_slope(x[0], x[1], x[2], 1);
+        break;
+    case Builtin::Noise3z:
+        r = perlin_noise_slope(x[0], x[1], x[2], 2);
+        break;
+    case Builtin::Fnoise3:
+        r = fractal_noise(x[0], x[1], x[2]);
+        break;
+    default:
+        throw Error(ErrorKind::Internal, "math(): not a pure built-in");
+    }
+    return r;
+}
+
+} // namespace
+
+double Evaluator::math(Builtin b, const double* x) {
+    const double r = builtin_value(b, x);
+    if (std::isfinite(r)) return r; // the name only for the warning
+    return checked(r, builtin_info(b).name);
+}
+
+// The code of an entry (Program::Code): a stack of values, each operation on its top. The host
+// warns, computes built-ins, variables and subtrees: the Evaluator, or for code without
+// variables and subtrees (most patterns) the bare Context, with no evaluator to set up.
+template <class Host>
+double run_code(const Program::Code* c, const double* chan_, Host& host) {
+    double st[Program::kCodeStack];
+    int sp = 0;
+    for (;; ++c) {
+        switch (c->op) {
+        case Program::CNum:
+            st[sp++] = c->num;
             break;
-        case Builtin::Noise3x:
-            r = perlin_noise_slope(x, y, z, 0);
+        case Program::CChan:
+            st[sp++] = chan_[c->a];
             break;
-        case Builtin::Noise3y:
-            r = perlin_noise_slope(x, y, z, 1);
+        case Program::CChanAddNum:
+            st[sp++] = chan_[c->a] + c->num;
             break;
-        case Builtin::Noise3z:
-            r = perlin_noise_slope(x, y, z, 2);
+        case Program::CChanSubNum:
+            st[sp++] = chan_[c->a] - c->num;
             break;
-        default:
-            r = fractal_noise(x, y, z);
+        case Program::CChanMulNum:
+            st[sp++] = chan_[c->a] * c->num;
+            break;
+        case Program::CChanDivNum:
+            st[sp++] = chan_[c->a] / c->num;
+            break;
+        case Program::CNeg:
+            st[sp - 1] = -st[sp - 1];
+            break;
+        case Program::CAdd:
+            --sp;
+            st[sp - 1] = st[sp - 1] + st[sp];
+            break;
+        case Program::CSub:
+            --sp;
+            st[sp - 1] = st[sp - 1] - st[sp];
+            break;
+        case Program::CMul:
+            --sp;
+            st[sp - 1] = st[sp - 1] * st[sp];
+            break;
+        case Program::CDiv:
+            --sp;
+            if (st[sp] == 0.0) {
+                host.warn("Division by zero");
+                st[sp - 1] = 0;
+            } else {
+                st[sp - 1] = st[sp - 1] / st[sp];
+            }
+            break;
+        case Program::CPow: {
+            --sp;
+            const double r = std::pow(st[sp - 1], st[sp]);
+            if (!std::isfinite(r)) {
+                host.warn("Illegal power");
+                st[sp - 1] = 0;
+            } else {
+                st[sp - 1] = r;
+            }
             break;
         }
+        case Program::CAddNum:
+            st[sp - 1] = st[sp - 1] + c->num;
+            break;
+        case Program::CSubNum:
+            st[sp - 1] = st[sp - 1] - c->num;
+            break;
+        case Program::CNumSub:
+            st[sp - 1] = c->num - st[sp - 1];
+            break;
+        case Program::CMulNum:
+            st[sp - 1] = st[sp - 1] * c->num;
+            break;
+        case Program::CDivNum:
+            st[sp - 1] = st[sp - 1] / c->num;
+            break;
+        case Program::CMath: {
+            sp -= c->nargs;
+            st[sp] = host.math(static_cast<Builtin>(c->a), st + sp);
+            ++sp;
+            break;
+        }
+        case Program::CVar:
+            st[sp++] = host.variable(c->a);
+            break;
+        case Program::CTree:
+            st[sp++] = host.node(c->node);
+            break;
+        case Program::CEnd:
+            return st[0];
+        }
     }
+}
+
+// The Evaluator as the code's host.
+struct EvalHost {
+    Evaluator& ev;
+    void warn(const std::string& what) { ev.warn(what); }
+    double math(Builtin b, const double* x) { return ev.math(b, x); }
+    double variable(int v) { return ev.variable(v); }
+    double node(std::uint32_t i) { return ev.node(i); }
+};
+
+// The Context alone, for pure code (Program::code_pure_): warnings as the Evaluator gives them.
+struct PureHost {
+    Context& ctx;
+    void warn(const std::string& what) { ctx.warn(what); }
+    double math(Builtin b, const double* x) {
+        const double r = builtin_value(b, x);
+        if (std::isfinite(r)) return r;
+        warn(std::string(builtin_info(b).name) +
+             (std::isnan(r) ? "(): domain error" : "(): range error"));
+        return 0;
     }
-    return checked(r, info.name);
+    double variable(int) { throw Error(ErrorKind::Internal, "pure code read a variable"); }
+    double node(std::uint32_t) { throw Error(ErrorKind::Internal, "pure code held a subtree"); }
+};
+
+double Evaluator::run(std::uint32_t start, std::uint32_t entry) {
+    c_.depth_ = 0;
+    c_.nodes_deep_ = 0;
+    nest(nodes_[entry].loc, nodes_[entry].depth); // bounds what CTree operations open below
+    EvalHost host{*this};
+    return run_code(p_.code_.data() + start, chan_, host);
+}
+
+double run_pure_code(const Program& p, Context& ctx, std::uint32_t start) {
+    if (ctx.chan.size() < p.channels()) ctx.chan.resize(p.channels(), 0.0);
+    PureHost host{ctx};
+    return run_code(p.code_.data() + start, ctx.chan.data(), host);
 }
 
 // rt/func.c's photometric helpers for light source distributions, in terms of the channels.
 double Evaluator::source_function(Builtin b, const std::uint32_t* k, std::uint32_t at) {
-    if (c_.folding_) throw FoldAbort{false};
+    if (folding_) throw FoldAbort{false};
     const std::vector<double>& ch = c_.chan;
     constexpr double kPi = 3.14159265358979323846;
     if (b == Builtin::SourceTheta) {

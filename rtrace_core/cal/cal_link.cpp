@@ -5,6 +5,7 @@
 #include "rtrace_core/cal/cal_eval.h"
 #include "rtrace_core/error.h"
 
+#include <algorithm>
 #include <map>
 
 namespace rt::cal {
@@ -43,6 +44,7 @@ class Linker {
             else
                 p_.var_[job.index].body = body;
         }
+        compute_depths();
         var_state_.assign(p_.var_.size(), 0);
         for (std::size_t i = 0; i < p_.var_.size(); ++i)
             fold_variable(static_cast<int>(i), 0);
@@ -50,6 +52,26 @@ class Linker {
             fold(f.body, 0);
         for (std::uint32_t e : p_.entry_)
             fold(e, 0);
+        compute_depths(); // folding only shortens the trees
+        // Every channel a compiled node reads (nodes folded away leave theirs: a superset);
+        // the photometric built-ins read the ray themselves.
+        for (const Program::Node& n : p_.node_) {
+            if (n.op == Program::Chan && n.a <= kStandardChannels) p_.channel_mask_ |= 1u << n.a;
+            bool per_ray = (n.op == Program::Builtin &&
+                            builtin_info(static_cast<Builtin>(n.a)).per_ray) ||
+                           (n.op == Program::FuncRef && n.a < 0 &&
+                            builtin_info(static_cast<Builtin>(-n.a - 1)).per_ray);
+            if (per_ray) p_.channel_mask_ = ~0u;
+        }
+        fuse_operands();
+        for (std::uint32_t e : p_.entry_) {
+            const std::uint32_t code = code_of(e);
+            p_.entry_code_.push_back(code);
+            bool pure = code != Program::kNoCode;
+            for (std::uint32_t c = code; pure && p_.code_[c].op != Program::CEnd; ++c)
+                pure = p_.code_[c].op != Program::CVar && p_.code_[c].op != Program::CTree;
+            p_.code_pure_.push_back(pure);
+        }
     }
 
   private:
@@ -65,6 +87,181 @@ class Linker {
     std::vector<Pending> pending_;
     std::map<const Definition*, int> index_of_;
     std::vector<char> var_state_; // 0 unknown, 1 being folded, 2 done
+
+    // A node's kids are always made before it (and a folded `if` takes a kid's place), so one
+    // pass in index order sees every kid's depth before its parent's.
+    void compute_depths() {
+        for (Program::Node& n : p_.node_) {
+            std::uint32_t d = 0;
+            for (int j = 0; j < n.nkids; ++j)
+                d = std::max(d, p_.node_[p_.kid_[n.kids + j]].depth);
+            n.depth = d + 1;
+        }
+    }
+
+    // The built-ins code may call directly: functions of their arguments' values alone.
+    static bool is_math(Builtin b) {
+        switch (b) {
+        case Builtin::If:
+        case Builtin::Select:
+        case Builtin::Max:
+        case Builtin::Min:
+        case Builtin::Arg:
+        case Builtin::SourceCorr:
+        case Builtin::SourceTheta:
+        case Builtin::SourcePhi:
+            return false;
+        default:
+            return true;
+        }
+    }
+
+    // Emits node i's code; sp: the stack's height before it, top: the highest it reaches.
+    void emit(std::uint32_t i, int sp, int& top) {
+        const Program::Node& n = p_.node_[i];
+        Program::Code c;
+        c.node = i;
+        c.a = n.a;
+        c.num = n.num;
+        auto kids = [&]() {
+            for (int j = 0; j < n.nkids; ++j)
+                emit(p_.kid_[n.kids + j], sp + j, top);
+        };
+        switch (n.op) {
+        case Program::Num:
+            c.op = Program::CNum;
+            break;
+        case Program::Chan:
+            c.op = Program::CChan;
+            break;
+        case Program::ChanAddNum:
+            c.op = Program::CChanAddNum;
+            break;
+        case Program::ChanSubNum:
+            c.op = Program::CChanSubNum;
+            break;
+        case Program::ChanMulNum:
+            c.op = Program::CChanMulNum;
+            break;
+        case Program::ChanDivNum:
+            c.op = Program::CChanDivNum;
+            break;
+        case Program::Var:
+            c.op = Program::CVar;
+            break;
+        case Program::Add:
+        case Program::Sub:
+        case Program::Mul:
+        case Program::Div: {
+            // One operand a number: the other's code, then one operation with the number.
+            const Program::Node& x = p_.node_[p_.kid_[n.kids]];
+            const Program::Node& y = p_.node_[p_.kid_[n.kids + 1]];
+            const bool commutes = n.op == Program::Add || n.op == Program::Mul;
+            std::uint32_t other = 0;
+            bool num_first = false;
+            if (y.op == Program::Num && !(n.op == Program::Div && y.num == 0)) {
+                other = p_.kid_[n.kids];
+                c.num = y.num;
+            } else if (x.op == Program::Num && (commutes || n.op == Program::Sub)) {
+                other = p_.kid_[n.kids + 1];
+                c.num = x.num;
+                num_first = true;
+            } else {
+                kids();
+                c.op = n.op == Program::Add   ? Program::CAdd
+                       : n.op == Program::Sub ? Program::CSub
+                       : n.op == Program::Mul ? Program::CMul
+                                              : Program::CDiv;
+                break;
+            }
+            emit(other, sp, top);
+            c.op = n.op == Program::Add   ? Program::CAddNum
+                   : n.op == Program::Mul ? Program::CMulNum
+                   : n.op == Program::Div ? Program::CDivNum
+                   : num_first            ? Program::CNumSub
+                                          : Program::CSubNum;
+            break;
+        }
+        case Program::Neg:
+        case Program::Pow:
+            kids();
+            c.op = n.op == Program::Neg ? Program::CNeg : Program::CPow;
+            break;
+        case Program::Builtin:
+            if (is_math(static_cast<Builtin>(n.a)) &&
+                n.nkids == builtin_info(static_cast<Builtin>(n.a)).min_args) {
+                kids();
+                c.op = Program::CMath;
+                c.nargs = static_cast<std::uint8_t>(n.nkids);
+                break;
+            }
+            c.op = Program::CTree;
+            break;
+        default:
+            c.op = Program::CTree;
+            break;
+        }
+        top = std::max(top, sp + 1);
+        p_.code_.push_back(c);
+    }
+
+    // An entry's code, or kNoCode for a tree that is a single node or too deep for the stack.
+    std::uint32_t code_of(std::uint32_t e) {
+        if (p_.node_[e].nkids == 0 || p_.node_[e].depth > 200) return Program::kNoCode;
+        const std::size_t start = p_.code_.size();
+        int top = 0;
+        emit(e, 0, top);
+        if (top > Program::kCodeStack) {
+            p_.code_.resize(start);
+            return Program::kNoCode;
+        }
+        Program::Code end;
+        end.op = Program::CEnd;
+        end.node = e;
+        p_.code_.push_back(end);
+        return static_cast<std::uint32_t>(start);
+    }
+
+    // Arithmetic on a channel and a number becomes one node (the kids stay, unreferenced).
+    void fuse_operands() {
+        for (Program::Node& n : p_.node_) {
+            if (n.nkids != 2) continue;
+            const Program::Node& x = p_.node_[p_.kid_[n.kids]];
+            const Program::Node& y = p_.node_[p_.kid_[n.kids + 1]];
+            const bool commutes = n.op == Program::Add || n.op == Program::Mul;
+            const Program::Node* chan = nullptr;
+            const Program::Node* num = nullptr;
+            if (x.op == Program::Chan && y.op == Program::Num)
+                chan = &x, num = &y;
+            else if (commutes && x.op == Program::Num && y.op == Program::Chan)
+                chan = &y, num = &x;
+            if (!chan) continue;
+            Program::Op op;
+            switch (n.op) {
+            case Program::Add:
+                op = Program::ChanAddNum;
+                break;
+            case Program::Sub:
+                op = Program::ChanSubNum;
+                break;
+            case Program::Mul:
+                op = Program::ChanMulNum;
+                break;
+            case Program::Div:
+                if (num->num == 0) continue;
+                op = Program::ChanDivNum;
+                break;
+            default:
+                continue;
+            }
+            const int c = chan->a;
+            const double v = num->num;
+            n.op = op;
+            n.a = c;
+            n.num = v;
+            n.nkids = 0;
+        }
+    }
 
     [[noreturn]] static void fail(const SrcLoc& at, const std::string& what) {
         throw Error(ErrorKind::User, at.str() + ": " + what);
@@ -243,7 +440,7 @@ class Linker {
         fc.budget_ = 100000;
         try {
             Evaluator ev(p_, fc);
-            *out = ev.node(i);
+            *out = ev.entry(i);
             return true;
         } catch (const FoldAbort& a) {
             *bad = a.bad;
@@ -332,18 +529,36 @@ Program Program::compile(const Unit* global, const std::vector<const Unit*>& fil
     return p;
 }
 
+namespace {
+// Sums and products of infinities can still make one; never hand on a NaN.
+double not_nan(double r, Context& ctx) {
+    if (r == r) return r;
+    ctx.warn("expression: result is not a number");
+    return 0;
+}
+double entry_value(const Program& p, Evaluator& ev, std::uint32_t code, std::uint32_t node,
+                   Context& ctx) {
+    return not_nan(code != Program::kNoCode ? ev.run(code, node) : ev.entry(node), ctx);
+}
+} // namespace
+
 double Program::eval(Context& ctx, std::size_t i) const {
     const Node& n = node_[entry_.at(i)];
     if (n.op == Num) return n.num;
-    ctx.depth_ = 0;
-    ctx.nodes_deep_ = 0;
+    if (code_pure_[i]) return not_nan(run_pure_code(*this, ctx, entry_code_[i]), ctx);
     Evaluator ev(*this, ctx);
-    double r = ev.node(entry_[i]);
-    if (r != r) { // cannot happen with the checks above; never hand on a NaN
-        ctx.warn("expression: result is not a number");
-        return 0;
+    return entry_value(*this, ev, entry_code_[i], entry_[i], ctx);
+}
+
+void Program::eval(Context& ctx, std::size_t first, std::size_t n, double* out) const {
+    if (first + n > entry_.size()) throw Error(ErrorKind::Internal, "Program::eval: no such entry");
+    Evaluator ev(*this, ctx);
+    for (std::size_t i = first; i < first + n; ++i) {
+        const Node& e = node_[entry_[i]];
+        out[i - first] = e.op == Num       ? e.num
+                         : code_pure_[i] ? not_nan(run_pure_code(*this, ctx, entry_code_[i]), ctx)
+                                         : entry_value(*this, ev, entry_code_[i], entry_[i], ctx);
     }
-    return r;
 }
 
 bool Program::is_constant(std::size_t i) const {

@@ -25,37 +25,37 @@ constexpr unsigned char kPerm[256] = {
     115, 121, 50,  45,  127, 4,   150, 254, 138, 236, 205, 93,  222, 114, 67,  29,  24,  72,  243,
     141, 128, 195, 78,  66,  215, 61,  156, 180};
 
-int perm(int i) {
+inline int perm(int i) {
     return kPerm[i & 0xff];
 }
 
 // Quintic fade 6t^5 - 15t^4 + 10t^3, in the nesting Perlin gives it.
-double fade(double t) {
+inline double fade(double t) {
     return t * t * t * (t * (t * 6. - 15.) + 10.);
 }
-double mix(double t, double a, double b) {
+inline double mix(double t, double a, double b) {
     return a + t * (b - a);
 }
 
-// Dot product of (x,y,z) with one of the 12 edge directions picked by the low 4 bits.
-double gradient(int hash, double x, double y, double z) {
-    int h = hash & 15;
-    double u = h < 8 ? x : y;
-    double v = h < 4 ? y : (h == 12 || h == 14) ? x : z;
-    return ((h & 1) ? -u : u) + ((h & 2) ? -v : v);
+// Dot product of (x,y,z) with one of the 12 edge directions picked by the low 4 bits: Perlin's
+// u +- v, u and v chosen among x, y, z by the hash. Tabled (which coordinates, which signs) so
+// that no branch depends on the hash; a product by +-1 is exact, signed zeros included, so the
+// values are those of the choices written out.
+struct GradientTerm {
+    unsigned char u, v; // coordinate indices
+    double su, sv;      // signs
+};
+constexpr GradientTerm kGradient[16] = {
+    {0, 1, 1, 1},  {0, 1, -1, 1},  {0, 1, 1, -1},  {0, 1, -1, -1}, {0, 2, 1, 1},  {0, 2, -1, 1},
+    {0, 2, 1, -1}, {0, 2, -1, -1}, {1, 2, 1, 1},   {1, 2, -1, 1},  {1, 2, 1, -1}, {1, 2, -1, -1},
+    {1, 0, 1, 1},  {1, 2, -1, 1},  {1, 0, 1, -1},  {1, 2, -1, -1}};
+inline double gradient(int hash, double x, double y, double z) {
+    const GradientTerm& g = kGradient[hash & 15];
+    const double c[3] = {x, y, z};
+    return g.su * c[g.u] + g.sv * c[g.v];
 }
 
 constexpr double kStep = .0005; // Radiance's noise EPSILON: difference step and fractal unit
-
-// Radiance's lattice hash: an integer polynomial in the seed, mapped to (-1,1]. The arithmetic
-// wraps in 64 bits as stock's `long` does on LP64 machines.
-double lattice_random(std::int64_t x, std::int64_t y, std::int64_t z) {
-    std::uint64_t s = 17u * static_cast<std::uint64_t>(x) + 23u * static_cast<std::uint64_t>(y) +
-                      29u * static_cast<std::uint64_t>(z);
-    s = (s << 13) ^ s;
-    std::uint64_t h = (s * (s * s * 15731u + 789221u) + 1376312589u) & 0x7fffffffu;
-    return 1.0 - static_cast<double>(h) / 1073741824.0;
-}
 
 // Beyond this magnitude (or for NaN) the lattice index would not fit an integer; stock's
 // result there is undefined; ours is 0 for fnoise3, and noise3 uses its period of 256 beyond 1e9.
@@ -67,42 +67,73 @@ double wrap256(double x) {
 
 } // namespace
 
+namespace {
+
+// The unit cube holding a point (its lower corner, before the period of 256 is taken) and the
+// hashes of its corners, in the order the blend takes them.
+struct PerlinCell {
+    int floor[3];
+    int hash[8];
+};
+
+inline int floor_int(double x) {
+    return static_cast<int>(x) - (x < 0);
+}
+
+inline void perlin_cell(int fx, int fy, int fz, PerlinCell& c) {
+    c.floor[0] = fx, c.floor[1] = fy, c.floor[2] = fz;
+    const int ix = fx & 0xff, iy = fy & 0xff, iz = fz & 0xff;
+    const int a = perm(ix) + iy, aa = perm(a) + iz, ab = perm(a + 1) + iz;
+    const int b = perm(ix + 1) + iy, ba = perm(b) + iz, bb = perm(b + 1) + iz;
+    c.hash[0] = perm(aa), c.hash[1] = perm(ba), c.hash[2] = perm(ab), c.hash[3] = perm(bb);
+    c.hash[4] = perm(aa + 1), c.hash[5] = perm(ba + 1), c.hash[6] = perm(ab + 1);
+    c.hash[7] = perm(bb + 1);
+}
+
+// The corners' gradients at the point's place (x, y, z) in the cube, blended by the fades.
+[[gnu::always_inline]] inline double perlin_blend(const int (&h)[8], const double (&p)[3],
+                                                const double (&f)[3]) {
+    const double x = p[0], y = p[1], z = p[2], u = f[0], v = f[1], w = f[2];
+    const double near_z = mix(v, mix(u, gradient(h[0], x, y, z), gradient(h[1], x - 1, y, z)),
+                              mix(u, gradient(h[2], x, y - 1, z), gradient(h[3], x - 1, y - 1, z)));
+    const double far_z =
+        mix(v, mix(u, gradient(h[4], x, y, z - 1), gradient(h[5], x - 1, y, z - 1)),
+            mix(u, gradient(h[6], x, y - 1, z - 1), gradient(h[7], x - 1, y - 1, z - 1)));
+    return mix(w, near_z, far_z);
+}
+
+// Noise at a finite point already within the period's range: its cell, place and fades too.
+[[gnu::always_inline]] inline double perlin_at(double x, double y, double z, PerlinCell& cell,
+                                             double (&place)[3], double (&fades)[3]) {
+    perlin_cell(floor_int(x), floor_int(y), floor_int(z), cell);
+    place[0] = x - cell.floor[0], place[1] = y - cell.floor[1], place[2] = z - cell.floor[2];
+    for (int i = 0; i < 3; ++i)
+        fades[i] = fade(place[i]);
+    return perlin_blend(cell.hash, place, fades);
+}
+
+} // namespace
+
 double perlin_noise(double x, double y, double z) {
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) return 0;
-    x = wrap256(x);
-    y = wrap256(y);
-    z = wrap256(z);
-    // Unit cube holding the point, and the point's place within it.
-    int ix = static_cast<int>(x) - (x < 0), iy = static_cast<int>(y) - (y < 0),
-        iz = static_cast<int>(z) - (z < 0);
-    x -= ix;
-    y -= iy;
-    z -= iz;
-    ix &= 0xff;
-    iy &= 0xff;
-    iz &= 0xff;
-    double u = fade(x), v = fade(y), w = fade(z);
-    // Hashes of the cube's corners.
-    int a = perm(ix) + iy, aa = perm(a) + iz, ab = perm(a + 1) + iz;
-    int b = perm(ix + 1) + iy, ba = perm(b) + iz, bb = perm(b + 1) + iz;
-    double near_z =
-        mix(v, mix(u, gradient(perm(aa), x, y, z), gradient(perm(ba), x - 1, y, z)),
-            mix(u, gradient(perm(ab), x, y - 1, z), gradient(perm(bb), x - 1, y - 1, z)));
-    double far_z =
-        mix(v, mix(u, gradient(perm(aa + 1), x, y, z - 1), gradient(perm(ba + 1), x - 1, y, z - 1)),
-            mix(u, gradient(perm(ab + 1), x, y - 1, z - 1),
-                gradient(perm(bb + 1), x - 1, y - 1, z - 1)));
-    return mix(w, near_z, far_z);
+    PerlinCell cell;
+    double place[3], fades[3];
+    return perlin_at(wrap256(x), wrap256(y), wrap256(z), cell, place, fades);
 }
 
 namespace {
 
 // The last point's noise and slopes, per thread: a texture asks noise3x, noise3y and noise3z at
-// one point, and each slope needs the noise there (stock keeps the same).
+// one point, and each slope needs the noise there (stock keeps the same). The point's cell is
+// kept too: a slope's point, a step back along one axis, almost always lies in the same cube,
+// and then only that axis's place and fade change.
 struct NoiseMemo {
     double x = std::nan(""), y = 0, z = 0;
     double value = 0, slope[3] = {0, 0, 0};
     bool has_value = false, has_slope[3] = {false, false, false};
+    bool direct = false; // the point needed no wrapping: cell, place and fades are its own
+    PerlinCell cell;
+    double place[3], fades[3];
     void at(double px, double py, double pz) {
         if (px == x && py == y && pz == z) return;
         x = px, y = py, z = pz;
@@ -117,73 +148,219 @@ double perlin_noise_slope(double x, double y, double z, int axis) {
     NoiseMemo& m = t_memo;
     m.at(x, y, z);
     if (m.has_slope[axis]) return m.slope[axis];
+    const double p[3] = {x, y, z};
     if (!m.has_value) {
-        m.value = perlin_noise(x, y, z);
+        m.direct = std::isfinite(x) && std::isfinite(y) && std::isfinite(z) &&
+                   wrap256(x) == x && wrap256(y) == y && wrap256(z) == z;
+        m.value = m.direct ? perlin_at(x, y, z, m.cell, m.place, m.fades) : perlin_noise(x, y, z);
         m.has_value = true;
     }
-    const double back = axis == 0   ? perlin_noise(x - kStep, y, z)
-                        : axis == 1 ? perlin_noise(x, y - kStep, z)
-                                    : perlin_noise(x, y, z - kStep);
+    double q[3] = {x, y, z};
+    q[axis] = p[axis] - kStep;
+    double back;
+    if (m.direct && wrap256(q[axis]) == q[axis] && floor_int(q[axis]) == m.cell.floor[axis]) {
+        double place[3] = {m.place[0], m.place[1], m.place[2]};
+        double fades[3] = {m.fades[0], m.fades[1], m.fades[2]};
+        place[axis] = q[axis] - m.cell.floor[axis];
+        fades[axis] = fade(place[axis]);
+        back = perlin_blend(m.cell.hash, place, fades);
+    } else {
+        back = perlin_noise(q[0], q[1], q[2]);
+    }
     m.has_slope[axis] = true;
     return m.slope[axis] = (m.value - back) / kStep;
 }
 
-// The corners of the cube's faces: kFace[i][b], the four corners (ascending, the order stock sums
-// them in) whose bit i is b.
+namespace {
+
+// Radiance's lattice hash of a seed 17x+23y+29z. Only the low 31 bits of stock's 64-bit
+// arithmetic reach the result, and shifts, products and sums carry no high bits down, so
+// 32-bit arithmetic gives the same values. 2^-30 is exact, as stock's division by 2^30 is.
+inline double seed_random(std::uint32_t s) {
+    s ^= s << 13;
+    const std::uint32_t h = (s * (s * s * 15731u + 789221u) + 1376312589u) & 0x7fffffffu;
+    return 1.0 - static_cast<double>(static_cast<std::int32_t>(h)) * 0x1p-30;
+}
+
+// The four corners (ascending, the order stock sums them in) whose bit i is b.
 constexpr int kFace[3][2][4] = {{{0, 2, 4, 6}, {1, 3, 5, 7}},
                                 {{0, 1, 4, 5}, {2, 3, 6, 7}},
                                 {{0, 1, 2, 3}, {4, 5, 6, 7}}};
 
+// The face centre of the sub-cube toward octant O across axis I: the mean of the old cube's
+// four corners on the point's side of the axis (stock adds them to 0.0, which is exact).
+template <int O, int I>
+inline double face(const double (&old)[8], double scale, double r) {
+    constexpr const int* f = kFace[I][(O >> I) & 1];
+    return 0.25 * (((old[f[0]] + old[f[1]]) + old[f[2]]) + old[f[3]]) + scale * r;
+}
+// The midpoint of the sub-cube's edge along axis I from corner O.
+template <int O, int I>
+inline double edge(const double (&old)[8], double scale, double r) {
+    return 0.5 * (old[O & ~(1 << I)] + old[O | 1 << I]) + scale * r;
+}
+
+// One subdivision step toward octant O (bit i set: the point lies on the high side of the
+// cube's centre on axis i): the seven new corners of the sub-cube, corner O kept, each from
+// the old corners. Every sum is in stock's order so that the values agree to the last bit;
+// the octant as a template argument makes every index a constant (written out: -O2 does not
+// unroll), so the corners stay in registers.
+template <int O>
+inline void subdivide(double (&c)[8], double mean, double scale, const double (&r)[7]) {
+    const double old[8] = {c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]};
+    c[~O & 7] = mean + scale * r[0];
+    c[~(O ^ 1) & 7] = face<O, 0>(old, scale, r[1]);
+    c[~(O ^ 2) & 7] = face<O, 1>(old, scale, r[2]);
+    c[~(O ^ 4) & 7] = face<O, 2>(old, scale, r[3]);
+    c[O ^ 1] = edge<O, 0>(old, scale, r[4]);
+    c[O ^ 2] = edge<O, 1>(old, scale, r[5]);
+    c[O ^ 4] = edge<O, 2>(old, scale, r[6]);
+}
+
+// The corner sums start from the lowest corner (stock adds it to 0.0, which is exact, no
+// corner being -0).
+inline double corner_mean(const double (&c)[8]) {
+    return (((((((c[0] + c[1]) + c[2]) + c[3]) + c[4]) + c[5]) + c[6]) + c[7]) * 0.125;
+}
+
+// fnoise3 depends on the point only through its lattice cell (the point's and its unit cube's
+// indices in steps of 1/2000), so a cell met again has the value already computed: shadow rays
+// aimed at a patterned light's fixed sample points (-dj 0) come back to a few cells, and a
+// colorfunc often asks the same point three times. A small direct-mapped memo per thread.
+struct FractalMemo {
+    static constexpr int kSize = 256;
+    struct Entry {
+        std::int64_t key[6];
+        double value;
+        bool valid;
+    };
+    Entry e[kSize];
+};
+thread_local FractalMemo t_fractal;
+
+// The subdivision's lattice points do not depend on the values at them: which octant each level
+// takes follows from the point's lattice coordinates alone. So every seed is found first, their
+// hashes are taken in one loop that the compiler vectorises (with AVX2 where the processor has
+// it), and the values are then combined level by level.
+constexpr int kLevels = 10;                 // sub-cube sides 1000, 500, ..., 1 lattice steps
+constexpr int kSeeds = 8 + 7 * kLevels + 2; // the first cube's corners, 7 a level; padded to 8s
+using SeedArray = std::uint32_t[kSeeds];
+using RandomArray = double[kSeeds];
+
+// QSR_PORTABLE_NOISE builds the plain loop alone (to compare the two, or for a compiler
+// without function targets); both give the same values, lane by lane the same arithmetic.
+void seed_randoms_plain(const SeedArray& s, RandomArray& r) {
+    for (int i = 0; i < kSeeds; ++i)
+        r[i] = seed_random(s[i]);
+}
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+__attribute__((target("avx2"))) void seed_randoms_avx2(const SeedArray& s, RandomArray& r) {
+    for (int i = 0; i < kSeeds; ++i)
+        r[i] = seed_random(s[i]);
+}
+// Set while the program starts (a static initializer: hence __builtin_cpu_init first).
+const bool kHaveAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
+#endif
+inline void seed_randoms(const SeedArray& s, RandomArray& r) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+    if (kHaveAvx2) return seed_randoms_avx2(s, r);
+#endif
+    seed_randoms_plain(s, r);
+}
+
+constexpr std::int64_t kSide = static_cast<std::int64_t>(1.0 / kStep);
+// A level's perturbation scale, the sub-cube's side in units: what stock computes as s*EPSILON.
+constexpr double kScale[kLevels] = {
+    (kSide >> 1) * kStep, (kSide >> 2) * kStep, (kSide >> 3) * kStep,  (kSide >> 4) * kStep,
+    (kSide >> 5) * kStep, (kSide >> 6) * kStep, (kSide >> 7) * kStep,  (kSide >> 8) * kStep,
+    (kSide >> 9) * kStep, (kSide >> 10) * kStep};
+
+double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)[3]) {
+    std::int64_t lo[3] = {start[0], start[1], start[2]};
+    // Corner j has bit i set when it lies on the high side of axis i.
+    std::uint32_t base = 17u * static_cast<std::uint32_t>(lo[0]) +
+                         23u * static_cast<std::uint32_t>(lo[1]) +
+                         29u * static_cast<std::uint32_t>(lo[2]);
+    SeedArray seeds;
+    const std::uint32_t s0 = static_cast<std::uint32_t>(kSide);
+    for (int j = 0; j < 8; ++j)
+        seeds[j] = base + ((j & 1) ? 17u * s0 : 0u) + ((j & 2) ? 23u * s0 : 0u) +
+                   ((j & 4) ? 29u * s0 : 0u);
+    int octants[kLevels];
+    std::int64_t l0 = lo[0], l1 = lo[1], l2 = lo[2];
+    const std::int64_t t0 = target[0], t1 = target[1], t2 = target[2];
+    // Unrolled, each level's side and steps are constants.
+#pragma GCC unroll 10
+    for (int level = 0; level < kLevels; ++level) {
+        const std::int64_t side = kSide >> (level + 1);
+        const std::uint32_t h = static_cast<std::uint32_t>(side);
+        const std::uint32_t b0 = t0 > l0 + side, b1 = t1 > l1 + side, b2 = t2 > l2 + side;
+        octants[level] = static_cast<int>(b0 | b1 << 1 | b2 << 2);
+        // The centre's seed, and the steps to the neighbouring lattice points toward the
+        // octant on each axis (negated where the point lies low: m is all ones then).
+        const std::uint32_t centre = base + 69u * h;
+        const std::uint32_t m0 = b0 - 1, m1 = b1 - 1, m2 = b2 - 1;
+        const std::uint32_t d0 = ((17u * h) ^ m0) - m0, d1 = ((23u * h) ^ m1) - m1,
+                            d2 = ((29u * h) ^ m2) - m2;
+        std::uint32_t* at = seeds + 8 + 7 * level;
+        at[0] = centre, at[1] = centre + d0, at[2] = centre + d1, at[3] = centre + d2;
+        at[4] = centre + d1 + d2, at[5] = centre + d0 + d2, at[6] = centre + d0 + d1;
+        l0 += side & -static_cast<std::int64_t>(b0);
+        l1 += side & -static_cast<std::int64_t>(b1);
+        l2 += side & -static_cast<std::int64_t>(b2);
+        base += (17u * h & (0u - b0)) + (23u * h & (0u - b1)) + (29u * h & (0u - b2));
+    }
+    seeds[kSeeds - 2] = seeds[kSeeds - 1] = 0;
+    RandomArray rnd;
+    seed_randoms(seeds, rnd);
+    double c[8];
+    for (int j = 0; j < 8; ++j)
+        c[j] = rnd[j];
+    for (int level = 0;; ++level) {
+        const double mean = corner_mean(c);
+        if (level == kLevels) return mean;
+        const double scale = kScale[level];
+        const double* rl = rnd + 8 + 7 * level;
+        const double r[7] = {rl[0], rl[1], rl[2], rl[3], rl[4], rl[5], rl[6]};
+        switch (octants[level]) {
+        case 0: subdivide<0>(c, mean, scale, r); break;
+        case 1: subdivide<1>(c, mean, scale, r); break;
+        case 2: subdivide<2>(c, mean, scale, r); break;
+        case 3: subdivide<3>(c, mean, scale, r); break;
+        case 4: subdivide<4>(c, mean, scale, r); break;
+        case 5: subdivide<5>(c, mean, scale, r); break;
+        case 6: subdivide<6>(c, mean, scale, r); break;
+        default: subdivide<7>(c, mean, scale, r); break;
+        }
+    }
+}
+
+} // namespace
+
 double fractal_noise(double x, double y, double z) {
     // Integer lattice in units of kStep; the starting cube is the unit cube holding the point.
     if (!(std::fabs(x) < kHuge && std::fabs(y) < kHuge && std::fabs(z) < kHuge)) return 0;
-    std::int64_t side = static_cast<std::int64_t>(1.0 / kStep);
-    const double p[3] = {x, y, z};
-    std::int64_t target[3], lo[3];
+    const double side = static_cast<double>(static_cast<std::int64_t>(1.0 / kStep));
+    const std::int64_t target[3] = {static_cast<std::int64_t>(side * x),
+                                    static_cast<std::int64_t>(side * y),
+                                    static_cast<std::int64_t>(side * z)};
+    const std::int64_t lo[3] = {static_cast<std::int64_t>(side * std::floor(x)),
+                                static_cast<std::int64_t>(side * std::floor(y)),
+                                static_cast<std::int64_t>(side * std::floor(z))};
+    std::uint64_t hash = 0;
     for (int i = 0; i < 3; ++i) {
-        target[i] = static_cast<std::int64_t>(side * p[i]);
-        lo[i] = static_cast<std::int64_t>(side * std::floor(p[i]));
+        hash = (hash ^ static_cast<std::uint64_t>(target[i])) * 0x9e3779b97f4a7c15u;
+        hash = (hash ^ static_cast<std::uint64_t>(lo[i])) * 0x9e3779b97f4a7c15u;
     }
-    // Corner values, corner j having bit i set when it lies on the high side of axis i.
-    double corner[8];
-    for (int j = 0; j < 8; ++j)
-        corner[j] = lattice_random(lo[0] + ((j & 1) ? side : 0), lo[1] + ((j & 2) ? side : 0),
-                                   lo[2] + ((j & 4) ? side : 0));
-    for (;;) {
-        // The mean in stock's order (ascending), so that the values agree to the last bit.
-        double mean = corner[0];
-        for (int j = 1; j < 8; ++j)
-            mean += corner[j];
-        mean *= 0.125;
-        if ((side >>= 1) == 0) return mean;
-        const double scale = side * kStep;
-        // The centre of the cube, perturbed in proportion to the cube's size.
-        const std::int64_t c[3] = {lo[0] + side, lo[1] + side, lo[2] + side};
-        const int octant = (target[0] > c[0]) | (target[1] > c[1]) << 1 | (target[2] > c[2]) << 2;
-        // The neighbouring lattice coordinate, toward the point's octant, on each axis.
-        const std::int64_t n[3] = {c[0] + ((octant & 1) ? side : -side),
-                                   c[1] + ((octant & 2) ? side : -side),
-                                   c[2] + ((octant & 4) ? side : -side)};
-        // The seven lattice values this step adds do not depend on one another: all first.
-        const double r[7] = {lattice_random(c[0], c[1], c[2]),   lattice_random(n[0], c[1], c[2]),
-                             lattice_random(c[0], n[1], c[2]),   lattice_random(c[0], c[1], n[2]),
-                             lattice_random(c[0], n[1], n[2]),   lattice_random(n[0], c[1], n[2]),
-                             lattice_random(n[0], n[1], c[2])};
-        corner[~octant & 7] = mean + scale * r[0];
-        // Face centres of the sub-cube holding the point: means of the four face corners.
-        for (int i = 0; i < 3; ++i) {
-            const int* f = kFace[i][(octant >> i) & 1];
-            const double sum = corner[f[0]] + corner[f[1]] + corner[f[2]] + corner[f[3]];
-            corner[~(octant ^ 1 << i) & 7] = 0.25 * sum + scale * r[1 + i];
-        }
-        // Edge midpoints: means of the two edge ends.
-        for (int i = 0; i < 3; ++i) {
-            const double ends = corner[octant & ~(1 << i)] + corner[octant | 1 << i];
-            corner[octant ^ 1 << i] = 0.5 * ends + scale * r[4 + i];
-        }
-        for (int i = 0; i < 3; ++i)
-            if (octant >> i & 1) lo[i] += side;
-    }
+    FractalMemo::Entry& e = t_fractal.e[hash >> 56];
+    if (e.valid && e.key[0] == target[0] && e.key[1] == target[1] && e.key[2] == target[2] &&
+        e.key[3] == lo[0] && e.key[4] == lo[1] && e.key[5] == lo[2])
+        return e.value;
+    e.value = fractal_cell(target, lo);
+    e.valid = true;
+    for (int i = 0; i < 3; ++i)
+        e.key[i] = target[i], e.key[3 + i] = lo[i];
+    return e.value;
 }
 
 double cal_rand(double x) {

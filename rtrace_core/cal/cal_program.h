@@ -73,7 +73,7 @@ class Context {
     std::vector<std::uint64_t> var_tick_;
     std::vector<double> var_value_;
     int depth_ = 0;      // calls and variables being evaluated
-    int nodes_deep_ = 0; // nested node evaluations
+    long nodes_deep_ = 0; // nested node evaluations at most (the static depths of what is open)
     // Compile-time folding: channel reads abort, and the work is bounded.
     bool folding_ = false;
     long budget_ = 0;
@@ -96,9 +96,14 @@ class Program {
     std::size_t entries() const { return entry_.size(); }
     // Value of entry i for the channels in ctx. Thread-safe with one Context per thread.
     double eval(Context& ctx, std::size_t i) const;
+    // Entries first..first+n-1 into out (a colour's three, a texture's three), as eval each.
+    void eval(Context& ctx, std::size_t first, std::size_t n, double* out) const;
     // True when entry i folded to a constant (it reads no channel).
     bool is_constant(std::size_t i) const;
     std::size_t channels() const { return channels_; } // size ctx.chan must have
+    // Bit n set: the program may read ray channel n (1..kStandardChannels), so a host fills
+    // only those.
+    std::uint32_t channel_mask() const { return channel_mask_; }
     // How many nodes the compiled entries and definitions hold (for tests of folding).
     std::size_t node_count() const { return node_.size(); }
     std::size_t function_count() const { return fn_.size(); }
@@ -119,7 +124,14 @@ class Program {
         Sub,
         Mul,
         Div,
-        Pow
+        Pow,
+        // A channel and a number, fused after folding (Chan op Num, or Num op Chan for the
+        // commutative two): the commonest operands, read without a call. A number is
+        // never 0 in ChanDivNum (a constant zero divisor is an error at compile time).
+        ChanAddNum,
+        ChanSubNum,
+        ChanMulNum,
+        ChanDivNum
     };
     struct Node {
         Op op = Num;
@@ -127,8 +139,44 @@ class Program {
         std::int32_t a = 0;     // channel, variable, parameter, function or built-in index
         std::uint32_t kids = 0; // first kid's index in kid_
         double num = 0;
-        std::uint32_t loc = 0; // index in loc_
+        std::uint32_t loc = 0;   // index in loc_
+        std::uint32_t depth = 1; // nodes on the longest path down from here (bounds the stack)
     };
+    // An entry as code for a stack machine: what its tree does, in postfix order, without a
+    // call per node. Subtrees that call functions, are lazy (if, select) or read the ray
+    // through built-ins stay trees (CTree); variables keep their per-evaluation cache (CVar).
+    enum CodeOp : std::uint8_t {
+        CNum,
+        CChan,
+        CChanAddNum,
+        CChanSubNum,
+        CChanMulNum,
+        CChanDivNum,
+        CNeg,
+        CAdd,
+        CSub,
+        CMul,
+        CDiv,
+        CPow,
+        CAddNum, // the top and a number (num); a divisor is never 0
+        CSubNum,
+        CNumSub,
+        CMulNum,
+        CDivNum,
+        CMath, // a built-in of its arguments' values alone (a), its arguments on the stack
+        CVar,
+        CTree,
+        CEnd
+    };
+    struct Code {
+        CodeOp op = CEnd;
+        std::uint8_t nargs = 0; // CMath: the built-in's arguments
+        std::int32_t a = 0;     // channel, variable or built-in
+        std::uint32_t node = 0; // the node it comes from (CTree: the subtree)
+        double num = 0;
+    };
+    static constexpr int kCodeStack = 64; // deeper entries stay trees
+    static constexpr std::uint32_t kNoCode = ~0u;
     struct Function {
         std::string name;
         int nparams = 0;
@@ -145,14 +193,19 @@ class Program {
   private:
     friend class Evaluator;
     friend class Linker;
+    friend double run_pure_code(const Program& p, Context& ctx, std::uint32_t start);
     std::vector<Node> node_;
     std::vector<std::uint32_t> kid_;
     std::vector<SrcLoc> loc_;
     std::vector<Function> fn_;
     std::vector<Variable> var_;
     std::vector<std::uint32_t> entry_;
+    std::vector<std::uint32_t> entry_code_; // start in code_, or kNoCode
+    std::vector<char> code_pure_;           // entry i's code reads no variable, holds no tree
+    std::vector<Code> code_;
     std::vector<double> real_args_;
     std::size_t channels_ = kStandardChannels + 1;
+    std::uint32_t channel_mask_ = 0;
 };
 
 } // namespace rt::cal

@@ -202,6 +202,58 @@ TEST_CASE("constant folding", "[cal]") {
     CHECK(error_of("", "sqrt(-1)") == "expr:1:1: bad constant expression");
 }
 
+TEST_CASE("arithmetic on a channel and a number keeps its value and its warnings", "[cal]") {
+    Program p = compile("", "Px/40 + 3*Py - (Pz - 2) + Dx*.5 + (.25 + Dy) - 1/Dz");
+    Context c;
+    c.chan[kPx] = 7.3, c.chan[kPy] = -1.1, c.chan[kPz] = 0.6;
+    c.chan[kDx] = 0.2, c.chan[kDy] = -0.4, c.chan[kDz] = 0.8;
+    CHECK(p.eval(c, 0) == 7.3 / 40 + 3 * -1.1 - (0.6 - 2) + 0.2 * .5 + (.25 + -0.4) - 1 / 0.8);
+    c.new_evaluation();
+    c.chan[kDz] = 0; // 1/Dz: the division by a channel still checks
+    CHECK(p.eval(c, 0) == 7.3 / 40 + 3 * -1.1 - (0.6 - 2) + 0.2 * .5 + (.25 + -0.4) - 0);
+    CHECK(c.warning_count == 1);
+    CHECK(error_of("", "Px/0") == "expr:1:3: divide by zero constant");
+    // A number with any other operand, on either side.
+    Program q = compile("", "(2 - sin(Px)) + (sin(Px) - 2)*3 + 5/(sin(Px)+5) + sin(Px)/4 + 1/sin(Px)");
+    Context d;
+    d.chan[kPx] = 0.7;
+    const double v = std::sin(0.7);
+    CHECK(q.eval(d, 0) == (2 - v) + (v - 2) * 3 + 5 / (v + 5) + v / 4 + 1 / v);
+    d.new_evaluation();
+    d.chan[kPx] = 0;
+    CHECK(q.eval(d, 0) == (2 - 0.0) + (0.0 - 2) * 3 + 5 / (0.0 + 5) + 0.0 / 4 + 0);
+    CHECK(d.warning_count == 1); // 1/sin(0)
+    // Infinities from unchecked products still never give a NaN.
+    Program inf = compile("", "Px*1e308*10 - Px*1e308*10");
+    Context e;
+    e.chan[kPx] = 1;
+    CHECK(inf.eval(e, 0) == 0);
+    REQUIRE(e.warnings.size() == 1);
+    CHECK(e.warnings[0] == "expression: result is not a number");
+    // Right-nested sums hold a value on the stack per level: deeper than the code's stack,
+    // the entry stays a tree; both give the sum.
+    for (int n : {40, 150}) {
+        std::string x = "Px";
+        for (int i = 0; i < n; ++i)
+            x = "Py+(" + x + ")";
+        Context f;
+        f.chan[kPx] = 0.5, f.chan[kPy] = 0.25;
+        CHECK(compile("", x).eval(f, 0) == 0.5 + n * 0.25);
+    }
+}
+
+TEST_CASE("a program says which ray channels it reads", "[cal]") {
+    // Through definitions (rayinit.cal's dot() reads D and N) and $n as well as by name.
+    CHECK(compile("", "fnoise3(Px/40, Py/40, Pz/40)").channel_mask() ==
+          (1u << kPx | 1u << kPy | 1u << kPz));
+    CHECK(compile("f(x) = x*Dz;", "f($10) + Rdot").channel_mask() ==
+          (1u << kDz | 1u << kT | 1u << kRdot));
+    CHECK(compile("", "dot(D, N)").channel_mask() ==
+          (1u << kDx | 1u << kDy | 1u << kDz | 1u << kNx | 1u << kNy | 1u << kNz));
+    CHECK(compile("", "2*PI").channel_mask() == 0);
+    CHECK(compile("", "source_theta(1)").channel_mask() == ~0u); // reads the ray itself
+}
+
 TEST_CASE("undefined names are errors at compile time where referenced", "[cal]") {
     CHECK(error_of("", "E") == "expr:1:1: undefined variable \"E\"");
     CHECK(error_of("x = 1 + nothere;", "x") == "test.cal:1:9: undefined variable \"nothere\"");
