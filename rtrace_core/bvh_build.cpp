@@ -203,6 +203,7 @@ void Bvh::build(const Scene& scene, const TriangleMesh* mesh) {
     scene_ = &scene;
     mesh_ = mesh;
     nodes_.clear();
+    order_.clear();
     prims_.clear();
     poly_.clear();
     BuildData bd;
@@ -257,6 +258,7 @@ void Bvh::build(const Scene& scene, const TriangleMesh* mesh) {
                     pd.u.push_back(v[pd.ax0] - s.verts[0][pd.ax0]);
                     pd.v.push_back(v[pd.ax1] - s.verts[0][pd.ax1]);
                 }
+                polygon_rect(pd);
             }
         }
     }
@@ -264,6 +266,7 @@ void Bvh::build(const Scene& scene, const TriangleMesh* mesh) {
     nodes_.reserve(2 * bd.ids.size());
     bd.build(nodes_, 0, static_cast<int>(bd.ids.size()), spawn_levels());
     prims_ = std::move(bd.ids);
+    make_order();
 }
 
 } // namespace rt

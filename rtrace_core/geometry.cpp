@@ -64,6 +64,9 @@ inline double rel_eps(const Vec3& org, double scale) {
 bool inside_polygon(const PolyData& pd, const Surface& s, const Vec3& p) {
     double px = p[pd.ax0] - s.verts[0][pd.ax0];
     double py = p[pd.ax1] - s.verts[0][pd.ax1];
+    // A rectangle: the crossing test below counts its two edges along v exactly where
+    // rv0 <= py < rv1, and each crossing lies at that edge's own u (the slope term is a zero).
+    if (pd.rect) return py >= pd.rv0 && py < pd.rv1 && ((px < pd.ru0) != (px < pd.ru1));
     bool in = false;
     size_t n = pd.u.size();
     for (size_t i = 0, j = n - 1; i < n; j = i++) {
@@ -77,6 +80,45 @@ bool inside_polygon(const PolyData& pd, const Surface& s, const Vec3& p) {
 }
 
 } // namespace
+
+void polygon_rect(PolyData& pd) {
+    pd.rect = false;
+    const size_t n = pd.u.size();
+    if (n < 3) return;
+    int k = 0;
+    double eu[2] = {0, 0}, lo[2] = {0, 0}, hi[2] = {0, 0};
+    for (size_t i = 0, j = n - 1; i < n; j = i++) {
+        if (!(pd.v[i] != pd.v[j])) continue; // never crossed
+        if (!(pd.u[i] == pd.u[j]) || k == 2) return;
+        eu[k] = pd.u[i];
+        lo[k] = std::min(pd.v[i], pd.v[j]);
+        hi[k] = std::max(pd.v[i], pd.v[j]);
+        ++k;
+    }
+    if (k != 2 || lo[0] != lo[1] || hi[0] != hi[1]) return;
+    pd.rect = true;
+    pd.ru0 = eu[0];
+    pd.ru1 = eu[1];
+    pd.rv0 = lo[0];
+    pd.rv1 = hi[0];
+}
+
+bool Bvh::hit_polygon(int id, const Surface& s, const Vec3& org, const Vec3& dir, double tlo,
+                      double tmax, int skip, Hit& h) const {
+    if (id == skip) return false;
+    const double dn = dot(s.normal, dir);
+    if (dn == 0) return false;
+    const PolyData& pd = poly_[static_cast<size_t>(id)];
+    const double t = dot(s.normal, pd.base - org) / dn;
+    if (!(t > tlo && t < tmax)) return false;
+    const Vec3 p = org + dir * t;
+    if (!inside_polygon(pd, s, p)) return false;
+    h.t = t;
+    h.surf = id;
+    h.point = p;
+    h.normal = s.normal;
+    return true;
+}
 
 bool Bvh::hit_triangle(int id, const Vec3& org, const Vec3& dir, double tmin, double tmax,
                        Hit& h) const {
@@ -125,12 +167,17 @@ bool Bvh::hit_surface(int id, const Vec3& org, const Vec3& dir, double tmin, dou
     const Surface& s = scene_->surfaces[id];
     switch (s.type) {
     case SurfType::Polygon:
+        // A coincident copy of the surface the ray leaves is not hit again (relative epsilon).
+        return hit_polygon(id, s, org, dir,
+                           std::max(tmin, 1e-12 * (std::fabs(org.x) + std::fabs(org.y) +
+                                                   std::fabs(org.z) + 1e-3)),
+                           tmax, skip, h);
     case SurfType::Ring: {
         if (id == skip) return false;
         double dn = dot(s.normal, dir);
         if (dn == 0) return false;
         // Distance from the plane measured from a point on it keeps precision far from the origin.
-        const Vec3& base = s.type == SurfType::Polygon ? poly_[id].base : s.p0;
+        const Vec3& base = s.p0;
         double t = dot(s.normal, base - org) / dn;
         // A coincident copy of the surface the ray leaves is not hit again (relative epsilon).
         if (!(t > std::max(tmin, 1e-12 * (std::fabs(org.x) + std::fabs(org.y) + std::fabs(org.z) +
@@ -138,12 +185,8 @@ bool Bvh::hit_surface(int id, const Vec3& org, const Vec3& dir, double tmin, dou
               t < tmax))
             return false;
         Vec3 p = org + dir * t;
-        if (s.type == SurfType::Polygon) {
-            if (!inside_polygon(poly_[id], s, p)) return false;
-        } else {
-            double r2 = length2(p - s.p0);
-            if (r2 > s.r1 * s.r1 || r2 < s.r0 * s.r0) return false;
-        }
+        double r2 = length2(p - s.p0);
+        if (r2 > s.r1 * s.r1 || r2 < s.r0 * s.r0) return false;
         h.t = t;
         h.surf = id;
         h.point = p;
@@ -255,23 +298,21 @@ bool Bvh::occluded_or_hit(const Vec3& org, const Vec3& dir, double tmax, int ski
 
 namespace {
 
-// The ray for slab tests: per axis its origin, inverse direction and where in a node's six
-// bounds (lo xyz, hi xyz) the one it meets first and the one it leaves by are.
-struct Slabs {
-    double o[3], inv[3];
-    int first[3], last[3];
-};
-
-// Entry distance of the ray into a node's box within (t0, t1), or false when it misses. A 0 x inf
-// (the ray runs in a slab's plane) is a NaN, which the comparisons' order leaves out, as if that
-// slab did not limit the ray.
-inline bool enter_box(const float* b, const Slabs& s, double t0, double t1, double& tnear) {
-    const double ax = (static_cast<double>(b[s.first[0]]) - s.o[0]) * s.inv[0];
-    const double bx = (static_cast<double>(b[s.last[0]]) - s.o[0]) * s.inv[0];
-    const double ay = (static_cast<double>(b[s.first[1]]) - s.o[1]) * s.inv[1];
-    const double by = (static_cast<double>(b[s.last[1]]) - s.o[1]) * s.inv[1];
-    const double az = (static_cast<double>(b[s.first[2]]) - s.o[2]) * s.inv[2];
-    const double bz = (static_cast<double>(b[s.last[2]]) - s.o[2]) * s.inv[2];
+// Entry distance of the ray into a node's box within (t0, t1), or false when it misses; Oct's bit a
+// is set where dir[a] is negative (the ray meets the upper bound first). A 0 x inf (the ray runs in
+// a slab's plane) is a NaN, which the comparisons' order leaves out, as if that slab did not limit
+// the ray.
+template <int Oct>
+inline bool enter_box(const float* b, const double* o, const double* inv, double t0, double t1,
+                      double& tnear) {
+    constexpr int fx = (Oct & 1) ? 3 : 0, fy = (Oct & 2) ? 4 : 1, fz = (Oct & 4) ? 5 : 2;
+    constexpr int lx = 3 - fx, ly = 5 - fy, lz = 7 - fz;
+    const double ax = (static_cast<double>(b[fx]) - o[0]) * inv[0];
+    const double bx = (static_cast<double>(b[lx]) - o[0]) * inv[0];
+    const double ay = (static_cast<double>(b[fy]) - o[1]) * inv[1];
+    const double by = (static_cast<double>(b[ly]) - o[1]) * inv[1];
+    const double az = (static_cast<double>(b[fz]) - o[2]) * inv[2];
+    const double bz = (static_cast<double>(b[lz]) - o[2]) * inv[2];
     t0 = ax > t0 ? ax : t0;
     t1 = bx < t1 ? bx : t1;
     t0 = ay > t0 ? ay : t0;
@@ -282,22 +323,66 @@ inline bool enter_box(const float* b, const Slabs& s, double t0, double t1, doub
     return t0 <= t1;
 }
 
+// Past this many nodes the child order is computed as the traversal goes (24 bytes a node).
+constexpr size_t kOrderMaxNodes = 1 << 18;
+
 } // namespace
+
+void Bvh::make_order() {
+    order_.clear();
+    if (nodes_.empty() || nodes_.size() > kOrderMaxNodes) return;
+    order_.assign(3 * nodes_.size(), 0.0);
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+        const Node& nd = nodes_[i];
+        if (nd.count > 0) continue;
+        const Node& l = nodes_[i + 1];
+        const Node& r = nodes_[static_cast<size_t>(nd.first)];
+        for (int a = 0; a < 3; ++a)
+            order_[3 * i + static_cast<size_t>(a)] =
+                static_cast<double>(l.b[0][a]) + l.b[1][a] - r.b[0][a] - r.b[1][a];
+    }
+}
 
 bool Bvh::traverse(const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
                    double block_lim, const uint8_t* blocks, Hit& hit) const {
+    const int oct = (std::signbit(1.0 / dir.x) ? 1 : 0) | (std::signbit(1.0 / dir.y) ? 2 : 0) |
+                    (std::signbit(1.0 / dir.z) ? 4 : 0);
+    switch (oct) {
+    case 0:
+        return traverse_oct<0>(org, dir, tmin, tmax, skip, block_lim, blocks, hit);
+    case 1:
+        return traverse_oct<1>(org, dir, tmin, tmax, skip, block_lim, blocks, hit);
+    case 2:
+        return traverse_oct<2>(org, dir, tmin, tmax, skip, block_lim, blocks, hit);
+    case 3:
+        return traverse_oct<3>(org, dir, tmin, tmax, skip, block_lim, blocks, hit);
+    case 4:
+        return traverse_oct<4>(org, dir, tmin, tmax, skip, block_lim, blocks, hit);
+    case 5:
+        return traverse_oct<5>(org, dir, tmin, tmax, skip, block_lim, blocks, hit);
+    case 6:
+        return traverse_oct<6>(org, dir, tmin, tmax, skip, block_lim, blocks, hit);
+    default:
+        return traverse_oct<7>(org, dir, tmin, tmax, skip, block_lim, blocks, hit);
+    }
+}
+
+template <int Oct>
+bool Bvh::traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
+                       double block_lim, const uint8_t* blocks, Hit& hit) const {
     if (nodes_.empty()) return false;
     hit.surf = -1;
     double best = tmax > 0 ? tmax : kHuge;
-    Slabs sl{};
-    for (int a = 0; a < 3; ++a) {
-        sl.o[a] = org[a];
-        sl.inv[a] = 1.0 / dir[a];
-        const int nearer = std::signbit(sl.inv[a]) ? 1 : 0;
-        sl.first[a] = 3 * nearer + a;
-        sl.last[a] = 3 * (1 - nearer) + a;
-    }
+    const double o[3] = {org.x, org.y, org.z};
+    const double inv[3] = {1.0 / dir.x, 1.0 / dir.y, 1.0 / dir.z};
     const int nsurf = static_cast<int>(scene_->surfaces.size());
+    const bool plain = mesh_ == nullptr;
+    const Surface* surfs = scene_->surfaces.data();
+    // hit_surface()'s lower limit for a polygon: a coincident copy of the surface the ray leaves
+    // is not hit again (relative epsilon), the same for every polygon the ray meets.
+    const double tlo_flat =
+        std::max(tmin, 1e-12 * (std::fabs(org.x) + std::fabs(org.y) + std::fabs(org.z) + 1e-3));
+    const double* order = order_.empty() ? nullptr : order_.data();
     // Children are tested where their parent is visited and pushed with their entry distance; a
     // node popped once the best hit is nearer than its entry is skipped (what testing its box
     // again would find). The nearer child by centre is visited first.
@@ -308,17 +393,28 @@ bool Bvh::traverse(const Vec3& org, const Vec3& dir, double tmin, double tmax, i
     Item stack[128];
     int sp = 0;
     double t;
-    if (!enter_box(&nodes_[0].b[0][0], sl, tmin, best, t)) return false;
+    if (!enter_box<Oct>(&nodes_[0].b[0][0], o, inv, tmin, best, t)) return false;
     int cur = 0;
+    // A surface's test writes only what a hit sets (an instance's may write more, and is
+    // followed by a fresh one), so one Hit serves the whole traversal.
+    Hit h;
     for (;;) {
         const Node& nd = nodes_[static_cast<size_t>(cur)];
         if (nd.count > 0) {
             for (int i = nd.first; i < nd.first + nd.count; ++i) {
                 const int id = prims_[static_cast<size_t>(i)];
-                Hit h;
-                if (hit_surface(id, org, dir, tmin, tie_limit(hit.surf, id, best), skip, h)) {
+                const double lim = tie_limit(hit.surf, id, best);
+                bool found;
+                if (plain && id < nsurf && surfs[id].type == SurfType::Polygon) {
+                    found = hit_polygon(id, surfs[id], org, dir, tlo_flat, lim, skip, h);
+                } else {
+                    found = hit_surface(id, org, dir, tmin, lim, skip, h);
+                    if (plain && id >= nsurf && !found) h = Hit();
+                }
+                if (found) {
                     best = h.t;
                     hit = h;
+                    if (plain && id >= nsurf) h = Hit();
                     if (blocks && h.t < block_lim && id < nsurf && blocks[id]) return true;
                 }
             }
@@ -327,13 +423,20 @@ bool Bvh::traverse(const Vec3& org, const Vec3& dir, double tmin, double tmax, i
             const Node& l = nodes_[static_cast<size_t>(left)];
             const Node& r = nodes_[static_cast<size_t>(right)];
             double tl, tr;
-            const bool hl = enter_box(&l.b[0][0], sl, tmin, best, tl);
-            const bool hr = enter_box(&r.b[0][0], sl, tmin, best, tr);
+            const bool hl = enter_box<Oct>(&l.b[0][0], o, inv, tmin, best, tl);
+            const bool hr = enter_box<Oct>(&r.b[0][0], o, inv, tmin, best, tr);
             if (hl && hr) {
                 double d = 0;
-                for (int a = 0; a < 3; ++a)
-                    d += (static_cast<double>(l.b[0][a]) + l.b[1][a] - r.b[0][a] - r.b[1][a]) *
-                         dir[a];
+                if (order) {
+                    const double* e = order + 3 * static_cast<size_t>(cur);
+                    for (int a = 0; a < 3; ++a)
+                        d += e[a] * dir[a];
+                } else {
+                    for (int a = 0; a < 3; ++a)
+                        d += (static_cast<double>(l.b[0][a]) + l.b[1][a] - r.b[0][a] -
+                              r.b[1][a]) *
+                             dir[a];
+                }
                 const bool left_first = d < 0;
                 if (sp < 128) stack[sp++] = left_first ? Item{right, tr} : Item{left, tl};
                 cur = left_first ? left : right;

@@ -41,7 +41,14 @@ struct PolyData {
     int ax0 = 0, ax1 = 1;
     Vec3 base; // a point of the polygon's plane near its first vertex (the mean plane, as stock)
     std::vector<double> u, v;
+    // A rectangle in the projection (two edges along v, at u = ru0 and ru1 over the same v range
+    // [rv0, rv1], the others along u): the crossing test reduces to two range tests, with the
+    // same half-open bounds, so the answer is the crossing test's own (polygon_rect()).
+    bool rect = false;
+    double ru0 = 0, ru1 = 0, rv0 = 0, rv1 = 0;
 };
+// Fills pd's rectangle fields from its outline (pd.u, pd.v).
+void polygon_rect(PolyData& pd);
 
 // A mesh's faces, one flat record each instead of a Surface (no allocation per face). The
 // intersection is the polygon's: the face's plane, then the inside test projected along the
@@ -100,6 +107,17 @@ class Bvh {
     struct BuildData; // bvh_build.cpp
     bool traverse(const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
                   double block_lim, const uint8_t* blocks, Hit& hit) const;
+    // The traversal for rays of one octant (bit a set: dir[a] negative), so that which bound of
+    // a box the ray meets first is known when it is compiled.
+    template <int Oct>
+    bool traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
+                      double block_lim, const uint8_t* blocks, Hit& hit) const;
+    // Which child of an inner node a ray visits first follows the sign of
+    // sum_a (left centre - right centre)_a x dir_a; the three differences (in the traversal's own
+    // double arithmetic, so the order is the same) are kept per node here, three per node, when
+    // the tree is small enough that they cost little memory (empty: computed as it goes).
+    std::vector<double> order_;
+    void make_order();
     const Scene* scene_ = nullptr;
     const TriangleMesh* mesh_ = nullptr;
     std::vector<Node> nodes_;
@@ -108,6 +126,9 @@ class Bvh {
     double tie_limit(int best_id, int id, double best) const;
     bool hit_surface(int id, const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
                      Hit& h) const;
+    // hit_surface() for a polygon, the same arithmetic in a small function the traversal inlines.
+    bool hit_polygon(int id, const Surface& s, const Vec3& org, const Vec3& dir, double tmin,
+                     double tmax, int skip, Hit& h) const;
     bool hit_triangle(int id, const Vec3& org, const Vec3& dir, double tmin, double tmax,
                       Hit& h) const;
 };
