@@ -15,6 +15,10 @@ namespace {
 
 constexpr int kBins = 16;
 constexpr int kParallelMin = 8192; // a node with fewer primitives is built on its own thread
+// Trees of up to this many primitives (a scene's surfaces, as a rule; not large meshes) are binned
+// along all three axes: on scenes/room that costs nothing to build and takes 10% of the
+// instructions off a render (fewer nodes visited per ray), for the same pictures.
+constexpr size_t kAllAxesMax = 1 << 16;
 
 double half_area(const Vec3& l, const Vec3& h) {
     Vec3 d = h - l;
@@ -50,6 +54,7 @@ void triangle_bounds(const Vec3& a, const Vec3& b, const Vec3& c, Vec3& lo, Vec3
 
 // The primitives' boxes and centres, and the order the build sorts them into.
 struct Bvh::BuildData {
+    bool all_axes_ = false; // bin along all three axes, not only the longest (small trees)
     std::vector<int> ids;
     std::vector<Vec3> lo, hi, c;
 
@@ -160,11 +165,14 @@ struct Bvh::BuildData {
         }
     }
 
-    // Where [begin, end) splits (ids reordered), -1 for a leaf. Binned along the axis of largest
-    // centroid extent only (Wald 2007): a third of the work of all three, for trees nearly as
-    // good. (All three for nodes of up to 12 primitives made the traced instances.rad 1% cheaper
-    // and a 1M-face mesh's build 26% dearer; fewer bins for small nodes, the build 10% cheaper
-    // and the tracing 13% dearer.)
+    // Where [begin, end) splits (ids reordered), -1 for a leaf. In a large tree binned along the
+    // axis of largest centroid extent only (Wald 2007): a third of the work of all three, for trees
+    // nearly as good there. (All three for nodes of up to 12 primitives made the traced
+    // instances.rad 1% cheaper and a 1M-face mesh's build 26% dearer; fewer bins for small nodes,
+    // the build 10% cheaper and the tracing 13% dearer.) In a small tree (all_axes_) along all
+    // three: the room's walls, shelves and books lie along every axis, and one axis's bins left
+    // half again as many nodes visited per ray. (The SAH's traversal cost, 0.125 of a surface
+    // test, hardly matters there: 0.02 to 0.5 gave the same instructions within 0.01%.)
     int split(int begin, int end, const Vec3& blo, const Vec3& bhi, const Vec3& clo,
               const Vec3& chi) {
         const Vec3 ext = chi - clo;
@@ -174,7 +182,14 @@ struct Bvh::BuildData {
         const int n = end - begin;
         double best_cost = n * half_area(blo, bhi);
         int best_axis = -1, best_split = -1;
-        if (ext[longest] > 0) {
+        if (all_axes_) {
+            for (int a = 0; a < 3; ++a) {
+                if (!(ext[a] > 0)) continue;
+                const double bc = best_cost; // lowered, with best_split, by a better plane
+                try_axis(begin, end, a, blo, bhi, clo[a], kBins / ext[a], best_cost, best_split);
+                if (best_cost < bc) best_axis = a;
+            }
+        } else if (ext[longest] > 0) {
             try_axis(begin, end, longest, blo, bhi, clo[longest], kBins / ext[longest], best_cost,
                      best_split);
             if (best_split >= 0) best_axis = longest;
@@ -264,6 +279,7 @@ void Bvh::build(const Scene& scene, const TriangleMesh* mesh) {
     }
     if (bd.ids.empty()) return;
     nodes_.reserve(2 * bd.ids.size());
+    bd.all_axes_ = bd.ids.size() <= kAllAxesMax;
     bd.build(nodes_, 0, static_cast<int>(bd.ids.size()), spawn_levels());
     prims_ = std::move(bd.ids);
     make_order();
