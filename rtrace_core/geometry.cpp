@@ -395,8 +395,8 @@ bool Bvh::traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tma
     double t;
     if (!enter_box<Oct>(&nodes_[0].b[0][0], o, inv, tmin, best, t)) return false;
     int cur = 0;
-    // A surface's test writes only what a hit sets (an instance's may write more, and is
-    // followed by a fresh one), so one Hit serves the whole traversal.
+    // A surface's test writes only what a hit sets (an instance's may write more: it gets a
+    // Hit of its own), so one Hit serves the whole traversal.
     Hit h;
     for (;;) {
         const Node& nd = nodes_[static_cast<size_t>(cur)];
@@ -404,17 +404,20 @@ bool Bvh::traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tma
             for (int i = nd.first; i < nd.first + nd.count; ++i) {
                 const int id = prims_[static_cast<size_t>(i)];
                 const double lim = tie_limit(hit.surf, id, best);
-                bool found;
-                if (plain && id < nsurf && surfs[id].type == SurfType::Polygon) {
-                    found = hit_polygon(id, surfs[id], org, dir, tlo_flat, lim, skip, h);
-                } else {
-                    found = hit_surface(id, org, dir, tmin, lim, skip, h);
-                    if (plain && id >= nsurf && !found) h = Hit();
+                if (plain && id >= nsurf) { // an instance: its test writes more of a Hit
+                    Hit hi;
+                    if (hit_surface(id, org, dir, tmin, lim, skip, hi)) {
+                        best = hi.t;
+                        hit = hi;
+                    }
+                    continue;
                 }
+                const bool found = plain && surfs[id].type == SurfType::Polygon
+                                       ? hit_polygon(id, surfs[id], org, dir, tlo_flat, lim, skip, h)
+                                       : hit_surface(id, org, dir, tmin, lim, skip, h);
                 if (found) {
                     best = h.t;
                     hit = h;
-                    if (plain && id >= nsurf) h = Hit();
                     if (blocks && h.t < block_lim && id < nsurf && blocks[id]) return true;
                 }
             }
