@@ -1,5 +1,6 @@
-// bvh_build_test.cpp: the BVH built over a mesh's triangles (in parallel above 8192 of them)
-// finds the nearest hit a brute-force test of every triangle finds.
+// bvh_build_test.cpp: the BVH built over a mesh's triangles (in parallel above 8192 of them, along
+// one axis above 65536, with its child order kept per node up to 2^18 nodes) finds the nearest hit
+// a brute-force test of every triangle finds.
 #include "rtrace_core/geometry.h"
 
 #include <catch2/catch.hpp>
@@ -57,13 +58,16 @@ rt::TriangleMesh random_mesh(int n, std::mt19937& g) {
 TEST_CASE("bvh: a mesh's hierarchy (built on threads) finds the nearest triangle") {
     std::mt19937 g(15);
     std::uniform_real_distribution<double> u(0, 1);
-    for (int n : {7, 3000, 20000}) { // one leaf; serial; halves built on two threads
+    // One leaf; serial; halves built on two threads; a tree too large to keep its child order
+    // per node (past 2^18 nodes it is computed as the traversal goes) and binned along one axis.
+    for (int n : {7, 3000, 20000, 300000}) {
         rt::TriangleMesh mesh = random_mesh(n, g);
         rt::Scene scene;
         rt::Bvh bvh;
         bvh.build(scene, &mesh);
+        if (n > 100000) CHECK(bvh.node_count() > (size_t(1) << 18));
         int hits = 0, agree = 0;
-        const int rays = 600;
+        const int rays = n > 100000 ? 150 : 600;
         for (int r = 0; r < rays; ++r) {
             rt::Vec3 o(u(g) * 3 - 1, u(g) * 3 - 1, u(g) * 3 - 1);
             rt::Vec3 target(u(g), u(g), u(g));
