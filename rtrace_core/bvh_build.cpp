@@ -77,7 +77,10 @@ struct Bvh::BuildData {
             out[me].b[1][a] = h;
         }
         const int n = end - begin;
-        int mid = n <= 2 ? -1 : split(begin, end, blo, bhi, clo, chi);
+        // Leaves of two; in a small tree, of one (a box test is cheaper than a surface's, and the
+        // nearer of the two is then found first: scenes/room 64 -ab 1 1.7% fewer instructions;
+        // leaves of three or four cost 5% and 7% more).
+        int mid = n <= (all_axes_ ? 1 : 2) ? -1 : split(begin, end, blo, bhi, clo, chi);
         if (mid < 0) {
             out[me].first = begin;
             out[me].count = n;
