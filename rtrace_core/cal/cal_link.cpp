@@ -117,6 +117,19 @@ class Linker {
     }
 
     // Emits node i's code; sp: the stack's height before it, top: the highest it reaches.
+    // A node whose evaluation can neither warn nor fail: a number or a ray channel (with a number).
+    static bool cannot_warn(const Program::Node& n) {
+        switch (n.op) {
+        case Program::Num:
+        case Program::Chan:
+        case Program::ChanAddNum:
+        case Program::ChanSubNum:
+        case Program::ChanMulNum:
+        case Program::ChanDivNum: return true;
+        default: return false;
+        }
+    }
+
     void emit(std::uint32_t i, int sp, int& top) {
         const Program::Node& n = p_.node_[i];
         Program::Code c;
@@ -166,6 +179,11 @@ class Linker {
                 other = p_.kid_[n.kids + 1];
                 c.num = x.num;
                 num_first = true;
+            } else if (n.op == Program::Div && !cannot_warn(x)) {
+                // Stock evaluates the denominator first and skips the numerator where it is 0, so
+                // the numerator's warnings and errors do not show there: the tree does the same.
+                c.op = Program::CTree;
+                break;
             } else {
                 kids();
                 c.op = n.op == Program::Add   ? Program::CAdd

@@ -120,6 +120,21 @@ TEST_CASE("arguments are evaluated only when used and once per call", "[cal]") {
     CHECK(c.warnings[0] == "Division by zero");
 }
 
+TEST_CASE("a division by zero does not evaluate its numerator, as stock", "[cal]") {
+    // The numerator's own domain error would be a second warning; stock skips it where the
+    // denominator is 0, and so must the compiled code.
+    Program p = compile("d = Dx - 1;", "sqrt(Dx - 2) / d");
+    Context c;
+    c.chan[kDx] = 1;
+    CHECK(p.eval(c, 0) == 0);
+    REQUIRE(c.warning_count == 1);
+    CHECK(c.warnings[0] == "Division by zero");
+    c.chan[kDx] = 6;
+    c.new_evaluation();
+    CHECK(p.eval(c, 0) == Approx(2.0 / 5.0));
+    CHECK(c.warning_count == 1); // (the count runs on)
+}
+
 TEST_CASE("built-ins agree with libm", "[cal]") {
     const double xs[] = {-2.5, -0.7, -0.1, 0, 0.3, 0.99, 1.7, 12.25};
     for (double x : xs) {
