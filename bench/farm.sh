@@ -54,7 +54,7 @@ farm_cpu() { # grid, first-pass divisor, qsrpict options -> "tiles first-pass al
 	: >cpu.log
 	rm -f farm.hdr
 	env QSRPICT="$work/wrap_qsrpict" QSRMERGE="$work/wrap_qsrmerge" /usr/bin/time -o all.time -f "%U %S" \
-		"$bin/qsrfarm" -engine parallel -jobs "$cores" -tiles "$grid" -ambient "$first" -o farm.hdr -- "$@" "${scene:-cornell}.rad" 2>farm.err ||
+		"$bin/qsrfarm" -engine parallel -jobs "$cores" -tiles "$grid" -ambient "$first" ${farm_extra:-} -o farm.hdr -- "$@" "${scene:-cornell}.rad" 2>farm.err ||
 		{ echo "farm.sh: qsrfarm failed: $(tail -n 2 farm.err)" >&2; exit 1; }
 	echo "$(cpu_of '^-pT') $(cpu_of '^qsrpict$') $(awk '{ printf "%.2f", $1 + $2 }' all.time)"
 }
@@ -68,7 +68,10 @@ echo "   all: everything qsrfarm ran (tiles, first pass, parallel, shells, merge
 printf '   %-36s %6s %6s %7s %6s %6s %7s   %s\n' setting one tiles "" first all "" "tiled vs one: mean diff R G B, rrms"
 declare -A one_of
 settings=("1024 -ab 0 -ps 1" "1024 -ab 0" "512 -ab 1" "512 -ab 1 -af a.amb:0" "512 -ab 1 -af a.amb:8"
-	"512 -ab 2" "512 -ab 2 -af a.amb:0" "512 -ab 2 -af a.amb:4" "512 -ab 2 -af a.amb:8" "1536 -ab 1 -af a.amb:8")
+	"512 -ab 1 -af a.amb -exact:8" "512 -ab 2" "512 -ab 2 -af a.amb:0" "512 -ab 2 -af a.amb:4" "512 -ab 2 -af a.amb:8"
+	"512 -ab 2 -af a.amb -exact:8" "1536 -ab 1 -af a.amb:8" "1536 -ab 1 -af a.amb -exact:8")
+# (-exact in a setting goes to qsrfarm: its rounds are counted in "tiles" and "all", and the
+# picture is compared with one process reading a copy of the farm's final ambient file.)
 # OVERHEAD_SETTINGS (one setting per line) replaces the list, e.g. a picture of a minute's CPU.
 [ -z "${OVERHEAD_SETTINGS:-}" ] || mapfile -t settings <<<"$OVERHEAD_SETTINGS"
 for setting in "${settings[@]}"; do
@@ -78,6 +81,12 @@ for setting in "${settings[@]}"; do
 	s=($setting)
 	res=${s[0]}
 	opts=("${s[@]:1}")
+	farm_extra=
+	if [[ " ${opts[*]} " == *" -exact "* ]]; then
+		farm_extra=-exact
+		for k in "${!opts[@]}"; do [ "${opts[k]}" = -exact ] && unset 'opts[k]'; done
+		opts=("${opts[@]}")
+	fi
 	key="$res${opts[*]// /}"
 	if [ -z "${one_of[$key]:-}" ]; then
 		rm -f a.amb
@@ -88,6 +97,14 @@ for setting in "${settings[@]}"; do
 	read -r ct cf ca <<<"$(scene=$overhead_scene farm_cpu 4x4 "$first" -vf $overhead_scene.vf -x "$res" -y "$res" -w- -n 1 "${opts[@]}")"
 	close=$("$bin/pcompare" "one_$key.hdr" farm.hdr | awk '/^mean diff/ { m = $3 " " $4 " " $5 } /^rrms / { r = $2 } END { print m ", " r }')
 	label="$res ${opts[*]}"
+	if [ -n "$farm_extra" ]; then # the claim of -exact: one process with the farm's file, same bytes
+		cp a.amb b.amb
+		"$bin/qsrpict" -vf $overhead_scene.vf -x "$res" -y "$res" -w- -n "$cores" "${opts[@]//a.amb/b.amb}" "$overhead_scene.rad" >exact.hdr
+		body() { sed '1,/^$/d' "$1" | tail -n +2; }
+		if cmp -s <(body exact.hdr) <(body farm.hdr); then same=yes; else same=NO; fi
+		close="$close; one process with the farm's file: same bytes $same ($(grep -c 'every tile again' farm.err) more rounds)"
+		label="$label -exact"
+	fi
 	if [[ $setting == *-af* ]]; then
 		if [ "$first" = 0 ]; then label="$label, no first pass"; else label="$label, first 1/$first"; fi
 	fi

@@ -9,4 +9,5 @@ farm_same parallel 4x4
 farm_kill parallel
 farm_interrupt parallel
 farm_ambient parallel
+farm_exact parallel selective
 exit $fail

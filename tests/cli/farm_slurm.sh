@@ -19,6 +19,7 @@ farm_same slurm 4x4
 farm_kill slurm
 farm_interrupt slurm
 farm_ambient slurm
+farm_exact slurm
 grep -q "^qsrfarm: retrying tiles 1 " kill_slurm.err && ok "slurm: tile 1 resubmitted" || bad "slurm: no retry of tile 1: $(cat kill_slurm.err)"
 slurm_stop
 exit $fail

@@ -108,5 +108,9 @@ expect 1 'qsrfarm: fatal - qsrpict option -pr: qsrfarm gives each task its own t
 	"$f" -engine parallel -o farm.hdr -- -vf cornell.vf -pr 0 0 8 8 cornell.rad
 expect 1 'qsrfarm: fatal - bad engine "pbs" (slurm or parallel)' "$f" -engine pbs -o farm.hdr -- -vf cornell.vf cornell.rad
 expect 1 'qsrfarm: fatal - no output picture (-o picture.hdr)' "$f" -engine parallel -- -vf cornell.vf cornell.rad
+expect 1 'qsrfarm: fatal - -exact needs an ambient file the tiles share (-af file) with -ab 1' \
+	"$f" -engine parallel -exact -o farm.hdr -- -vf cornell.vf -ab 1 cornell.rad
+expect 1 'qsrfarm: fatal - -exact with the quadtree'"'"'s ambient anchors (-Ea 16): a tile chooses its own; give -Ea 0' \
+	"$f" -engine parallel -exact -o farm.hdr -- -vf cornell.vf -ab 1 -af x.amb -E g.pgm cornell.rad
 [ ! -e farm.hdr ] && ! ls farm.hdr.farm-* >/dev/null 2>&1 && ok "qsrfarm: nothing made on bad usage" || bad "qsrfarm left files on bad usage"
 exit $fail

@@ -7,6 +7,9 @@
 #                         it renders; the farm retries it and the picture is still the one render's
 #   farm_ambient ENGINE   -ab 1 with a shared ambient file (first pass, then the tiles) is within the
 #                         cache's noise of one process
+#   farm_exact ENGINE [selective]  the same with -exact (-ab 1 -ps 4 in 4x4 tiles, -ab 2 -ps 1 in
+#                         2x2; with "selective" also the corners mode and the quadtree from -Eg): the
+#                         picture is the bytes one process makes with the farm's ambient file
 #   farm_interrupt ENGINE qsrfarm itself is stopped (SIGTERM) while tiles render: its tasks end
 #                         too, no picture is written and the work folder stays
 . "$(dirname "${BASH_SOURCE[0]}")/qsrpict_test.sh"
@@ -104,4 +107,35 @@ farm_ambient() {
 	fi
 	grep -q "ambient first pass at 8x8 into ab1_$engine.amb" ab1_$engine.err && [ "$(stat -c %s ab1_$engine.amb)" -gt 1000 ] &&
 		ok "$engine: the first pass filled the ambient file" || bad "first pass: $(head -n 2 ab1_$engine.err)"
+}
+
+exact_case() { # ENGINE GRID qsrpict-options...
+	local engine=$1 grid=$2
+	shift 2
+	local o=(-vf cornell.vf -x 64 -y 64 -w- "$@") tag
+	exact_n=$((${exact_n:-0} + 1)) tag="exact_${engine}_$exact_n"
+	if "$farm" -engine "$engine" -tiles "$grid" -exact -o "$tag.hdr" -- "${o[@]}" -af "$tag.amb" cornell.rad 2>"$tag.err"; then
+		cp "$tag.amb" "$tag.one.amb"
+		"$q" "${o[@]}" -af "$tag.one.amb" cornell.rad >"$tag.one.hdr"
+		if cmp -s <(body "$tag.hdr") <(body "$tag.one.hdr") && cmp -s "$tag.amb" "$tag.one.amb" &&
+			grep -q "^qsrfarm: exact: round [23] added no ambient record" "$tag.err"; then
+			ok "$engine: -exact $* in $grid tiles: one process's bytes with the farm's ambient file (rounds after the first: $(grep -c 'every tile again' "$tag.err"))"
+		else
+			bad "$engine: -exact $* in $grid tiles: not one process's bytes with the same file: $(grep exact "$tag.err" | tr '\n' ' ')"
+		fi
+	else
+		bad "$engine: -exact $* in $grid tiles: $(tail -n 2 "$tag.err")"
+	fi
+}
+farm_exact() {
+	# -exact renders the tiles again from the completed file: then one process with that file (which
+	# adds nothing to it) makes the same bytes. At -ps 4 a second round traces pixels the first did
+	# not (the -pt test follows the values) and may take a third.
+	exact_case "$1" 4x4 -ab 1
+	exact_case "$1" 2x2 -ab 2 -ps 1
+	[ "${2:-}" = selective ] || return 0
+	# The selective modes from a traced guide (the first pass renders every pixel, without it); the
+	# quadtree without its anchors (with them qsrfarm refuses -exact: a tile chooses its own).
+	exact_case "$1" 2x2 -ab 1 -Eg 4 -Em corners
+	exact_case "$1" 2x2 -ab 1 -Eg 4 -Em quadtree -Ea 0
 }
