@@ -66,8 +66,6 @@ void check_options(Options& o) {
         usage_error(std::string(kTool) + ": -pr and -pT both give the tile: give one of them");
     if (o.tiled() && external)
         usage_error(std::string(kTool) + ": a tile (-pr, -pT) with -Er or -Ec is not supported yet");
-    if (o.tiled() && selective && o.sel.mode != qsr::Mode::Quadtree && o.sel.mode != qsr::Mode::Corners)
-        usage_error(std::string(kTool) + ": a tile (-pr, -pT) of a selective render needs -Em quadtree or -Em corners");
     if (o.tiled() && selective && o.sel.mode == qsr::Mode::Quadtree && o.sel.refine > 0)
         usage_error(std::string(kTool) + ": -Ed on the quadtree traces the whole picture: not with a tile (-pr, -pT)");
     if (o.tiled() && (!o.sel.quadtree_image.empty() || !o.sel.samples_image.empty() || !o.sel.guide_image.empty()))

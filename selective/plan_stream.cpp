@@ -127,7 +127,12 @@ void PlanStream::set_anchors(int spacing) {
 
 bool PlanStream::inside(const rt::Sample& s) const {
     const rt::TileRect& t = region_;
-    return t.empty() || (s.x >= t.x0 && s.x < t.x1 && s.row >= t.y0 && s.row < t.y1);
+    if (t.empty()) return true;
+    // The adaptive plan fills a pixel from the corners of its cell (at most kStep pixels away,
+    // in the band above for a grid row), so a tile traces the pixels that far round it too: its
+    // pixels are then the whole render's.
+    const int m = plan_.mode == Mode::Adaptive ? kStep : 0;
+    return s.x >= t.x0 - m && s.x < t.x1 + m && s.row >= t.y0 - m && s.row < t.y1 + m;
 }
 
 PlanStream::Slot& PlanStream::slot(size_t u) {

@@ -1,7 +1,8 @@
 #!/bin/bash
 # farm_selective.sh: the selective modes tiled (qsrpict -pT/-pr with -E or -Eg): the quadtree's
 # sparse tiles and the corners mode's tiles, merged by qsrmerge, are byte for byte the one-process
-# picture at -ab 0 (4 and 16 tiles, a guide file and a traced guide); the merged sparse picture
+# picture at -ab 0 (4 and 16 tiles, a guide file and a traced guide), and so are the adaptive
+# plan's and the full mode's; the merged sparse picture
 # counts the whole picture's samples and nconv reconstructs it as it does the one-process one;
 # what cannot be tiled yet is refused with one line, nothing written.
 . "$(dirname "$0")/lib/qsrpict_test.sh"
@@ -28,6 +29,24 @@ tiled qt4 2 2 -E guide.pgm -Em quadtree -Ex 8
 tiled qt16 4 4 -Eg 4 -Em quadtree -Ex 16 -En 2
 tiled co4 2 2 -E guide.pgm -Em corners -Ex 8
 tiled co16 4 4 -Eg 4 -Em corners -Ex 8 -Ed 0.1
+# The adaptive plan fills a pixel from its cell's corners, which a tile traces round its edges too;
+# the full mode is -ps 1's rays.
+tiled ad4 2 2 -E guide.pgm -Em adaptive
+tiled ad16 4 4 -Eg 4 -Em adaptive
+tiled full4 2 2 -E guide.pgm -Em full
+# Rectangles off the adaptive plan's 4-pixel grid (-pr).
+"$q" "${V[@]}" -E guide.pgm -Em adaptive -o adpr.one.hdr cornell.rad
+k=0 parts=()
+for r in "0 0 61 37" "61 0 128 37" "0 37 128 128"; do
+	# shellcheck disable=SC2086
+	"$q" "${V[@]}" -E guide.pgm -Em adaptive -pr $r -o adpr.t$k.hdr cornell.rad || bad "adaptive -pr $r"
+	parts+=(adpr.t$k.hdr) k=$((k + 1))
+done
+if "$m" -o adpr.hdr "${parts[@]}" 2>err.txt && cmp -s <(body adpr.one.hdr) <(body adpr.hdr); then
+	ok "adaptive: 3 uneven -pr rectangles merged are the one render's bytes"
+else
+	bad "adaptive: uneven -pr rectangles differ from the one render ($(cat err.txt))"
+fi
 
 # The sparse merge's header: the whole picture's samples, summed over the tiles.
 one=$(hval qt16.one.hdr SAMPLED_PIXELS) merged=$(hval qt16.hdr SAMPLED_PIXELS)
@@ -80,6 +99,4 @@ expect 1 "qsrpict: fatal - -Ed on the quadtree traces the whole picture: not wit
 expect 1 "qsrpict: fatal - -Eq, -Ep and -Eo picture the whole plan: not with a tile (-pr, -pT)" \
 	"$q" "${V[@]}" -E guide.pgm -Ep samples.pgm -pT 2 2 0 cornell.rad
 [ ! -e samples.pgm ] && ok "no -Ep picture written" || bad "-Ep written for a refused tile"
-expect 1 "qsrpict: fatal - a tile (-pr, -pT) of a selective render needs -Em quadtree or -Em corners" \
-	"$q" "${V[@]}" -Eg 4 -Em adaptive -pT 2 2 0 cornell.rad
 exit $fail

@@ -96,9 +96,6 @@ expect 1 "qsrpict: fatal - option -pT 2 2: tile 4 of 4 (tiles count from 0)" "$q
 expect 1 "qsrpict: fatal - -pT: a 200x2 grid of tiles over a 64x64 picture (at most one tile a pixel)" \
 	"$q" -vf cornell.vf -x 64 -y 64 -pT 200 2 0 cornell.rad
 expect 1 "qsrpict: fatal - -pr and -pT both give the tile: give one of them" "$q" -vf cornell.vf -pr 0 0 1 1 -pT 2 2 0 cornell.rad
-pgm 64 64 0 >guide.pgm
-expect 1 "qsrpict: fatal - a tile (-pr, -pT) of a selective render needs -Em quadtree or -Em corners" \
-	"$q" -vf cornell.vf -x 64 -y 64 -pr 0 0 8 8 -E guide.pgm -Em adaptive cornell.rad
 
 # qsrfarm's own checks, before any task is submitted.
 f="$bin/qsrfarm"
