@@ -2,9 +2,12 @@
 // triangles, and the BVH's traversal (its build: bvh_build.cpp).
 #include "rtrace_core/geometry.h"
 
+#include "rtrace_core/hit_ties.h"
 #include "rtrace_core/instance.h"
+#include "rtrace_core/octree_order.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstring>
 
@@ -274,12 +277,37 @@ bool Bvh::hit_surface(int id, const Vec3& org, const Vec3& dir, double tmin, dou
     return false;
 }
 
-double Bvh::tie_limit(int best_id, int id, double best) const {
-    // Stock tests an instance before the surfaces beside it and keeps the first of equal hits, so
-    // an instance wins a (near) tie with a plain surface, whichever comes first here.
+bool Bvh::tie_prefers(const Hit& x, const Hit& c, const Vec3& org, const Vec3& dir) const {
     const int ns = static_cast<int>(scene_->surfaces.size());
-    if (best_id < 0 || (best_id >= ns) == (id >= ns)) return best;
-    return id >= ns ? best * (1 + 1e-12) : best * (1 - 1e-12);
+    auto info = [&](const Hit& h, int64_t& object) {
+        TieHit th;
+        th.t = h.t;
+        th.front = dot(dir, h.normal) < 0;
+        th.transparent = tie_transparent(hit_material(*scene_, h));
+        if (h.surf < ns) {
+            const Surface& s = scene_->surfaces[static_cast<size_t>(h.surf)];
+            th.rank = s.mat->index;
+            object = s.object;
+        } else {
+            const Instance& in = *scene_->instances[static_cast<size_t>(h.surf - ns)];
+            th.placed = true;
+            th.rank = in.mod ? in.mod->index : LONG_MAX;
+            object = in.object;
+        }
+        return th;
+    };
+    int64_t ox = -1, oc = -1;
+    const TieHit tx = info(x, ox), tc = info(c, oc);
+    const bool after = tie_second_wins(tx, tc);   // stock tests x, then c
+    const bool before = !tie_second_wins(tc, tx); // stock tests c, then x
+    if (after == before) return after;
+    if (scene_->octree && ox >= 0 && oc >= 0) {
+        const int64_t first = scene_->octree->first_tested(org, dir, ox, oc);
+        if (first == ox) return after;
+        if (first == oc) return before;
+    }
+    if (tx.placed != tc.placed && tie_same_distance(x.t, c.t)) return tc.placed;
+    return c.t < x.t;
 }
 
 bool Bvh::intersect(const Vec3& org, const Vec3& dir, double tmax, int skip, Hit& hit) const {
@@ -373,6 +401,12 @@ bool Bvh::traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tma
     if (nodes_.empty()) return false;
     hit.surf = -1;
     double best = tmax > 0 ? tmax : kHuge;
+    // Hits up to kTieWindow past the best are tested too (stock keeps a farther one of a tie
+    // by its rules; tie_prefers()), never past tmax. A mesh's faces keep the strictly nearest,
+    // as stock's mesh test.
+    const double tcap = best;
+    const double window = mesh_ ? 0.0 : kTieWindow;
+    double reach = best;
     const double o[3] = {org.x, org.y, org.z};
     const double inv[3] = {1.0 / dir.x, 1.0 / dir.y, 1.0 / dir.z};
     const int nsurf = static_cast<int>(scene_->surfaces.size());
@@ -393,7 +427,7 @@ bool Bvh::traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tma
     Item stack[128];
     int sp = 0;
     double t;
-    if (!enter_box<Oct>(&nodes_[0].b[0][0], o, inv, tmin, best, t)) return false;
+    if (!enter_box<Oct>(&nodes_[0].b[0][0], o, inv, tmin, reach, t)) return false;
     int cur = 0;
     // A surface's test writes only what a hit sets (an instance's may write more: it gets a
     // Hit of its own), so one Hit serves the whole traversal.
@@ -403,11 +437,13 @@ bool Bvh::traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tma
         if (nd.count > 0) {
             for (int i = nd.first; i < nd.first + nd.count; ++i) {
                 const int id = prims_[static_cast<size_t>(i)];
-                const double lim = tie_limit(hit.surf, id, best);
+                const double lim = reach;
                 if (plain && id >= nsurf) { // an instance: its test writes more of a Hit
                     Hit hi;
-                    if (hit_surface(id, org, dir, tmin, lim, skip, hi)) {
+                    if (hit_surface(id, org, dir, tmin, lim, skip, hi) &&
+                        (hit.surf < 0 || hi.t < best - window || tie_prefers(hit, hi, org, dir))) {
                         best = hi.t;
+                        reach = std::min(best + window, tcap);
                         hit = hi;
                     }
                     continue;
@@ -415,8 +451,10 @@ bool Bvh::traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tma
                 const bool found = plain && surfs[id].type == SurfType::Polygon
                                        ? hit_polygon(id, surfs[id], org, dir, tlo_flat, lim, skip, h)
                                        : hit_surface(id, org, dir, tmin, lim, skip, h);
-                if (found) {
+                if (found &&
+                    (hit.surf < 0 || h.t < best - window || tie_prefers(hit, h, org, dir))) {
                     best = h.t;
+                    reach = std::min(best + window, tcap);
                     hit = h;
                     if (blocks && h.t < block_lim && id < nsurf && blocks[id]) return true;
                 }
@@ -426,8 +464,8 @@ bool Bvh::traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tma
             const Node& l = nodes_[static_cast<size_t>(left)];
             const Node& r = nodes_[static_cast<size_t>(right)];
             double tl, tr;
-            const bool hl = enter_box<Oct>(&l.b[0][0], o, inv, tmin, best, tl);
-            const bool hr = enter_box<Oct>(&r.b[0][0], o, inv, tmin, best, tr);
+            const bool hl = enter_box<Oct>(&l.b[0][0], o, inv, tmin, reach, tl);
+            const bool hr = enter_box<Oct>(&r.b[0][0], o, inv, tmin, reach, tr);
             if (hl && hr) {
                 double d = 0;
                 if (order) {
@@ -454,7 +492,7 @@ bool Bvh::traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tma
         for (;;) {
             if (sp == 0) return hit.surf >= 0;
             const Item it = stack[--sp];
-            if (it.tnear <= best) {
+            if (it.tnear <= reach) {
                 cur = it.node;
                 break;
             }

@@ -233,6 +233,7 @@ void add_instance(Scene& scene, const RawRecord& r, const Material* mod,
     auto in = std::make_shared<Instance>();
     in->name = r.id;
     in->loc = r.loc;
+    in->object = r.object;
     in->mod = mod;
     try {
         in->fwd = transform_from_args({r.sargs.begin() + 1, r.sargs.end()});

@@ -36,6 +36,7 @@ struct InstanceObject {
 struct Instance {
     std::string name;
     SourceLoc loc;
+    int64_t object = -1;           // its object number in the octree read, -1 for none
     const Material* mod = nullptr; // non-void: replaces every material inside, as stock
     Transform fwd, inv;            // object to world and back
     double scale = 1;              // world lengths per object length

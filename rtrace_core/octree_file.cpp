@@ -1,12 +1,13 @@
 // octree_file.cpp: stock's octree format (header, magic number, cube, scene file names, object
 // count, the pre-ordered tree of object sets, then for a frozen octree the object list) read
-// into scene records. The tree itself is not kept: it only says which surfaces are rendered.
+// into scene records, and the tree kept for the order stock tests objects in (octree_order.h).
 #include "rtrace_core/octree_file.h"
 
 #include "rtrace_core/binary_io.h"
 #include "rtrace_core/error.h"
 #include "rtrace_core/xform_math.h"
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <sys/stat.h>
@@ -61,12 +62,13 @@ bool is_octree_file(const std::string& path) {
     return f.gcount() == 10 && std::string(head, 10) == "#?RADIANCE";
 }
 
-void read_octree(const std::string& path, const LexOptions& lex, const RecordSink& sink) {
-    read_octree_data(read_binary_file(path, "octree"), path, lex, sink);
+void read_octree(const std::string& path, const LexOptions& lex, const RecordSink& sink,
+                 OctreeOrder* tree) {
+    read_octree_data(read_binary_file(path, "octree"), path, lex, sink, true, tree);
 }
 
 void read_octree_data(std::string data, const std::string& name, const LexOptions& lex,
-                      const RecordSink& sink, bool scene_files) {
+                      const RecordSink& sink, bool scene_files, OctreeOrder* tree) {
     BinReader in(std::move(data), name, "truncated octree");
     bool radiance = false;
     std::vector<std::string> header = in.header(radiance);
@@ -79,13 +81,16 @@ void read_octree_data(std::string data, const std::string& name, const LexOption
         in.fail("incompatible octree format (magic number " +
                 std::to_string(objsize + kOctreeMagic) + ")");
     const int osz = static_cast<int>(objsize);
-    for (int i = 0; i < 4; ++i)
-        in.str(); // the cube: the scene model computes its own from the surfaces
+    double cube[4]; // origin and size, as stock reads them (atof)
+    for (double& c : cube)
+        c = std::strtod(in.str().c_str(), nullptr);
     std::vector<std::string> files;
     for (std::string f = in.str(); !f.empty(); f = in.str())
         files.push_back(f);
     const int64_t nobjects = in.integer(osz);
-    const std::vector<int64_t> refs = read_octree_tree(in, osz, "octree");
+    OctreeOrder order;
+    order.read(in, osz, Vec3(cube[0], cube[1], cube[2]), cube[3], "octree");
+    const std::vector<int64_t> refs = order.objects();
     std::vector<RawRecord> recs;
     if (files.empty()) {
         recs = read_binary_objects(in, osz);
@@ -111,8 +116,10 @@ void read_octree_data(std::string data, const std::string& name, const LexOption
         if (in_tree[i] && !surface)
             in.fail("modifier \"" + r.id + "\" in the tree: octree stale?");
         if (surface && !in_tree[i] && r.type != "source") continue; // not rendered by stock
+        r.object = static_cast<int64_t>(i);
         sink(std::move(r));
     }
+    if (tree) *tree = std::move(order);
 }
 
 } // namespace rt

@@ -560,6 +560,7 @@ void Builder::add_surface(const RawRecord& r, SurfType t) {
     s.type = t;
     s.name = r.id;
     s.loc = r.loc;
+    s.object = r.object;
     if (r.modifier == "void") fail(r, "surface has no material (modifier void)");
     auto it = mods_.find(r.modifier);
     if (it == mods_.end()) fail(r, "undefined modifier \"" + r.modifier + "\"");
@@ -652,7 +653,11 @@ Scene read_scene(const std::vector<std::string>& files, const SceneReadOptions& 
             std::istringstream line(f + "\n");
             lex_scene(line, f, lo, sink);
         } else if (f != "-" && is_octree_file(f)) {
-            read_octree(f, lo, sink); // an octree made by oconv: the records it holds or names
+            // An octree made by oconv: the records it holds or names, and (as the only input)
+            // its tree, for stock's order of the objects along a ray (ties).
+            auto tree = files.size() == 1 ? std::make_shared<OctreeOrder>() : nullptr;
+            read_octree(f, lo, sink, tree.get());
+            scene.octree = tree;
         } else {
             lex_scene_file(f, lo, sink);
         }

@@ -99,6 +99,7 @@ struct Surface {
     SourceLoc loc;
     const Material* mat = nullptr;
     int index = 0; // position in Scene::surfaces
+    int64_t object = -1; // its object number in the octree read (Scene::octree), -1 for none
 
     // Polygon: vertices (counter-clockwise seen from the front), unit normal, plane offset
     // (dot(normal, p) = offset), area. Ring: normal, centre p0, radii r0 (inner) r1 (outer).
@@ -121,7 +122,8 @@ struct SceneReadOptions {
     bool allow_commands = true; // false: a !command is an error (fuzzing, untrusted input)
 };
 
-struct Instance; // instance.h
+struct Instance;    // instance.h
+class OctreeOrder; // octree_order.h
 
 struct Scene {
     std::vector<std::unique_ptr<Material>> materials;
@@ -136,6 +138,10 @@ struct Scene {
     // Instances of octrees and meshes (instance.h), apart from the surfaces: each is one primitive
     // of the hierarchy, with id surfaces.size() + its index.
     std::vector<std::shared_ptr<const Instance>> instances;
+    // The tree of the octree the scene was read from (one octree, no other file): the order in
+    // which stock tests the objects along a ray, for ties between coincident surfaces. Null for
+    // scene files.
+    std::shared_ptr<const OctreeOrder> octree;
 };
 
 // Reads and resolves scene files ("-" = stdin) in order, as oconv would. Throws rt::Error with

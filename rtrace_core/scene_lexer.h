@@ -1,6 +1,7 @@
 // scene_lexer.h: Radiance scene-language records (modifier type id + three argument lists),
 // comments and !commands.
 #pragma once
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -24,6 +25,8 @@ struct RawRecord {
     std::vector<double> rargs;
     std::vector<std::string> rarg_text;
     SourceLoc loc;
+    // Its object number in the octree it came from (stock's order, for ties); -1 otherwise.
+    int64_t object = -1;
     bool is_alias() const { return type == "alias"; }
 };
 

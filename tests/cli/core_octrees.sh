@@ -48,15 +48,17 @@ if [ -x "$bin/snapshot" ]; then
 fi
 
 # --- instances and meshes against stock rpict (256x256 -ps 1 -pj 0). Two spots in instances.rad
-# have coincident surfaces (inst_d's plate on the floor, inst_e's plate on its box): which one
-# stock shows follows the voxel order of its octree; here the instance wins a tie with the floor.
-# They alone hold the picture's rRMS4 at 0.14 (the rest agrees); the limits leave that margin.
+# have coincident surfaces (inst_d's plate on the floor, inst_e's plate on its box): stock's
+# choice follows its octree's voxel order and its tie rules, which qsrpict follows (docs/octrees.md);
+# before, they alone held the pictures' rRMS4 at 0.14. At -ab 1 the limit is above stock's own
+# noise: stock against itself with -u+ (another random sequence) gives means within 0.08% and
+# rRMS4 0.034.
 cmpstock() { # NAME LIMITS STOCK TEST
 	if out=$("$bin/pcompare" $2 "$3" "$4"); then ok "$1: $(echo "$out" | tail -2 | tr '\n' ' ')"; else bad "$1 ($2): $(echo "$out" | tr '\n' ' ')"; fi
 }
 for ab in 0 1; do
 	(cd "$oct" && "$q" -vf instances.vf -x 256 -y 256 -ps 1 -pj 0 -ab $ab instances.oct) > inst$ab.hdr
-	cmpstock "instances -ab $ab" "-m 0.015 -r 0.16" "$oct/instances_ab${ab}_pj0.hdr" inst$ab.hdr
+	cmpstock "instances -ab $ab" "-m 0.01 -r 0.05" "$oct/instances_ab${ab}_pj0.hdr" inst$ab.hdr
 done
 for m in mesh.oct mesh_frozen.oct mesh.rad; do
 	(cd "$oct" && "$q" -vf mesh.vf -x 256 -y 256 -ps 1 -pj 0 -ab 0 $m) > $m.hdr
