@@ -277,7 +277,11 @@ bool Bvh::hit_surface(int id, const Vec3& org, const Vec3& dir, double tmin, dou
     return false;
 }
 
-bool Bvh::tie_prefers(const Hit& x, const Hit& c, const Vec3& org, const Vec3& dir) const {
+bool Bvh::tie_prefers(const Hit& x, const Hit& c, const Vec3& org, const Vec3& dir,
+                      double tmax) const {
+    if (tmax > 0 && c.t >= tmax) return false;
+    if (x.surf < 0) return true;
+    if (mesh_) return c.t < x.t; // a mesh's faces: stock's mesh test keeps the strictly nearest
     const int ns = static_cast<int>(scene_->surfaces.size());
     auto info = [&](const Hit& h, int64_t& object) {
         TieHit th;
@@ -400,13 +404,11 @@ bool Bvh::traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tma
                        double block_lim, const uint8_t* blocks, Hit& hit) const {
     if (nodes_.empty()) return false;
     hit.surf = -1;
-    double best = tmax > 0 ? tmax : kHuge;
-    // Hits up to kTieWindow past the best are tested too (stock keeps a farther one of a tie
-    // by its rules; tie_prefers()), never past tmax. A mesh's faces keep the strictly nearest,
-    // as stock's mesh test.
-    const double tcap = best;
-    const double window = mesh_ ? 0.0 : kTieWindow;
-    double reach = best;
+    // Hits are tested up to `reach`: kTieWindow past the best one (stock may keep a farther hit
+    // of a tie, by its rules), and one nearer than `accept` wins outright; tie_prefers() decides
+    // the rest (and keeps tmax).
+    double reach = tmax > 0 ? tmax : kHuge;
+    double accept = reach;
     const double o[3] = {org.x, org.y, org.z};
     const double inv[3] = {1.0 / dir.x, 1.0 / dir.y, 1.0 / dir.z};
     const int nsurf = static_cast<int>(scene_->surfaces.size());
@@ -441,21 +443,20 @@ bool Bvh::traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tma
                 if (plain && id >= nsurf) { // an instance: its test writes more of a Hit
                     Hit hi;
                     if (hit_surface(id, org, dir, tmin, lim, skip, hi) &&
-                        (hit.surf < 0 || hi.t < best - window || tie_prefers(hit, hi, org, dir))) {
-                        best = hi.t;
-                        reach = std::min(best + window, tcap);
+                        (hi.t < accept || tie_prefers(hit, hi, org, dir, tmax))) {
                         hit = hi;
+                        accept = hi.t - kTieWindow;
+                        reach = hi.t + kTieWindow;
                     }
                     continue;
                 }
                 const bool found = plain && surfs[id].type == SurfType::Polygon
                                        ? hit_polygon(id, surfs[id], org, dir, tlo_flat, lim, skip, h)
                                        : hit_surface(id, org, dir, tmin, lim, skip, h);
-                if (found &&
-                    (hit.surf < 0 || h.t < best - window || tie_prefers(hit, h, org, dir))) {
-                    best = h.t;
-                    reach = std::min(best + window, tcap);
+                if (found && (h.t < accept || tie_prefers(hit, h, org, dir, tmax))) {
                     hit = h;
+                    accept = h.t - kTieWindow;
+                    reach = h.t + kTieWindow;
                     if (blocks && h.t < block_lim && id < nsurf && blocks[id]) return true;
                 }
             }

@@ -126,8 +126,9 @@ class Bvh {
     // Whether hit c, found after x with |c.t - x.t| within kTieWindow (hit_ties.h), replaces x
     // as stock's tests would decide: by their own rules where the order does not matter, else
     // by which one stock's walk of the octree tests first (Scene::octree), else (scene files)
-    // the nearer, an instance winning a near tie with a plain surface.
-    bool tie_prefers(const Hit& x, const Hit& c, const Vec3& org, const Vec3& dir) const;
+    // the nearer, an instance winning a near tie with a plain surface. Never past tmax (> 0).
+    bool tie_prefers(const Hit& x, const Hit& c, const Vec3& org, const Vec3& dir,
+                     double tmax) const;
     bool hit_surface(int id, const Vec3& org, const Vec3& dir, double tmin, double tmax, int skip,
                      Hit& h) const;
     // hit_surface() for a polygon, the same arithmetic in a small function the traversal inlines.

@@ -102,7 +102,7 @@ TEST_CASE("between coincident faces of one material, the one stock's walk tests 
     CHECK(seen["square"] > 100);
 }
 
-TEST_CASE("an instance's tie with a surface follows the walk; inside it, the front face wins") {
+TEST_CASE("an instance's tie with a surface follows the walk, and inside it the front face wins") {
     // instances.oct: inst_d's plate lies on the floor and loses to it (the floor is tested first),
     // inst_a's wins (the instance is); inst_e's box face wins over its plate, facing the ray.
     rt::Scene scene = rt::read_scene({kOct + "instances.oct"}, {});
