@@ -33,6 +33,9 @@ void OctreeOrder::read(BinReader& in, int objsize, const Vec3& origin, double si
         }
         case 2: {
             if (nodes_.size() > static_cast<size_t>(INT32_MAX) - 8) in.fail("damaged " + what);
+            // Past this depth a voxel's side is below double precision's reach of the cube's;
+            // the limit also bounds the walk's recursion.
+            if (open.size() >= 128) in.fail("damaged " + what + " (more than 128 levels)");
             const size_t first = nodes_.size();
             nodes_[slot] = static_cast<int32_t>(first);
             nodes_.resize(first + 8, -1);

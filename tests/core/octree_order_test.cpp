@@ -2,6 +2,7 @@
 // coincident surfaces it makes, against stock rtrace's (-os) on the same rays.
 #include "rtrace_core/geometry.h"
 #include "rtrace_core/instance.h"
+#include "rtrace_core/octree_file.h"
 #include "rtrace_core/octree_order.h"
 #include "rtrace_core/scene.h"
 
@@ -114,4 +115,14 @@ TEST_CASE("an instance's tie with a surface follows the walk, and inside it the 
     CHECK(seen["floor"] >= 10);
     CHECK(seen["plate"] >= 10);
     CHECK(seen["box.2310"] >= 10);
+}
+
+TEST_CASE("a tree deeper than any real one is a one-line error, not a deep recursion") {
+    std::string d = "#?RADIANCE\noconv x.rad\nFORMAT=Radiance_octree\n\n";
+    d += "\x01\x1c";                              // magic number 284: one-byte object indices
+    d += std::string("0\0" "0\0" "0\0" "1\0", 8); // the cube
+    d += std::string(2, '\0');                    // no scene files; no objects
+    d += std::string(200, '\x02');                // a tree 200 levels deep
+    auto read = [&] { rt::read_octree_data(d, "deep.oct", {}, [](rt::RawRecord&&) {}); };
+    REQUIRE_THROWS_WITH(read(), "deep.oct: damaged octree (more than 128 levels)");
 }
