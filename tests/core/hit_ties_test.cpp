@@ -6,8 +6,8 @@
 
 #include <climits>
 
-using rt::TieHit;
 using rt::tie_second_wins;
+using rt::TieHit;
 
 namespace {
 TieHit surface(double t, long rank, bool front = true, bool transparent = false) {

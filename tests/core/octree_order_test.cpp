@@ -87,7 +87,7 @@ TEST_CASE("the octree's tree is kept, and walked in stock's voxel order") {
     CHECK(t.first_tested({1.55, 1.55, 5}, {0, 0, -1}, 1, 2) == 2);
     const rt::Vec3 graze = rt::normalized(rt::Vec3(1.55 + 6, 0, -0.5));
     CHECK(t.first_tested({-6, 1.55, 0.5}, graze, 1, 2) == 1);
-    CHECK(t.first_tested({-6, 1.55, 0.5}, graze, 2, 7) == 2); // only one of them on the way
+    CHECK(t.first_tested({-6, 1.55, 0.5}, graze, 2, 7) == 2);       // only one of them on the way
     CHECK(t.first_tested({-6, 1.55, 0.5}, {-1, 0, 0}, 1, 2) == -1); // away from the cube
     CHECK(t.first_tested({9, 9, 9}, {0, 0, 1}, 1, 2) == -1);
 }
@@ -119,10 +119,10 @@ TEST_CASE("an instance's tie with a surface follows the walk, and inside it the 
 
 TEST_CASE("a tree deeper than any real one is a one-line error, not a deep recursion") {
     std::string d = "#?RADIANCE\noconv x.rad\nFORMAT=Radiance_octree\n\n";
-    d += "\x01\x1c";                              // magic number 284: one-byte object indices
-    d += std::string("0\0" "0\0" "0\0" "1\0", 8); // the cube
-    d += std::string(2, '\0');                    // no scene files; no objects
-    d += std::string(200, '\x02');                // a tree 200 levels deep
+    d += "\x01\x1c"; // magic number 284: one-byte object indices
+    d += std::string{'0', '\0', '0', '\0', '0', '\0', '1', '\0'}; // the cube
+    d += std::string(2, '\0');                                    // no scene files; no objects
+    d += std::string(200, '\x02');                                // a tree 200 levels deep
     auto read = [&] { rt::read_octree_data(d, "deep.oct", {}, [](rt::RawRecord&&) {}); };
     REQUIRE_THROWS_WITH(read(), "deep.oct: damaged octree (more than 128 levels)");
 }
