@@ -126,3 +126,18 @@ TEST_CASE("a tree deeper than any real one is a one-line error, not a deep recur
     auto read = [&] { rt::read_octree_data(d, "deep.oct", {}, [](rt::RawRecord&&) {}); };
     REQUIRE_THROWS_WITH(read(), "deep.oct: damaged octree (more than 128 levels)");
 }
+
+TEST_CASE("ties that stock's rules decide alone, from an octree or from scene files") {
+    // rules.oct: oconv -f rules.rad; glass under red, a face over its reversed twin, blue over an
+    // earlier green, a later blue 5e-7 behind a green (it wins), two coincident spheres.
+    const auto rays = stock_hits("rules_hits.txt");
+    REQUIRE(rays.size() == 80);
+    for (const char* f : {"rules.oct", "rules.rad"}) {
+        INFO(f);
+        rt::Scene scene = rt::read_scene({kOct + f}, {});
+        std::map<std::string, int> seen;
+        CHECK(mismatches(scene, rays, seen) == 0);
+        CHECK(seen["d_far"] == 16);
+        CHECK(seen["b_front"] == 16);
+    }
+}
