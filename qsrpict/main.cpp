@@ -17,7 +17,6 @@
 #include "rtrace_core/scene.h"
 #include "rtrace_core/tool_main.h"
 #include "selective/external.h"
-#include "selective/plan_pictures.h"
 #include "selective/sparse_ambient.h"
 #include "selective/stage.h"
 #include "selective/trace_guide.h"
@@ -139,7 +138,7 @@ int run(int argc, char** argv) {
     const rt::TileRect tile = tile_rect(o, size); // -pr, -pT: the picture written is this tile
     const bool external = o.external(); // another renderer traces (-Er, -Ec): no scene is read
     std::unique_ptr<qsr::Stage> stage;  // the selective stage: reads the guide
-    if (o.selective() && o.sel.trace_step == 0) stage = std::make_unique<qsr::Stage>(o.sel, xres, yres, external);
+    if (o.selective() && o.sel.trace_step == 0) stage = std::make_unique<qsr::Stage>(o.sel, xres, yres);
 
     const rt::Scene scene = read_scenes(o);
     rt::Renderer ren(scene, o.render);
@@ -152,7 +151,7 @@ int run(int argc, char** argv) {
     if (stage) stage->configure(fo);
     rt::FrameRenderer frame(ren, o.pic.view, fo);
     const Stopwatch plan_time;
-    if (stage) stage->make_plan(frame, o.pic.pj, fo.seed); // reads the whole guide
+    if (stage) stage->make_plan(frame, o.pic.pj, fo.seed, o.command_line); // reads the whole guide
     if (stage && o.sel.trace_step == 0 && stage->guide_nonfinite()) warn(o, {guide_nonfinite_warning(o, *stage)});
     qsr::Plan* const plan = stage ? &stage->plan() : nullptr;
     const bool corners = stage && stage->corners();
@@ -169,10 +168,12 @@ int run(int argc, char** argv) {
         times.refine_cpu = refine_time.cpu();
     }
     if (!o.rays_out.empty()) { // the rays instead of a picture
-        write_rays(o, *plan);
+        write_rays(o, stage->units());
+        stage->write_pictures(o.command_line);
         return 0;
     }
-    const std::vector<float> colours = o.colours_in.empty() ? std::vector<float>() : read_colours(o, *plan);
+    std::unique_ptr<ColoursIn> colours; // -Ec: read as the picture is written
+    if (!o.colours_in.empty()) colours = std::make_unique<ColoursIn>(o, plan->samples);
 
     rt::PictureHeader header = picture_header(o, recovery.head(), size.pa, plan, anchored);
     if (!tile.empty()) header.lines.push_back(rt::tile_header_line(tile, xres, yres));
@@ -184,7 +185,7 @@ int run(int argc, char** argv) {
     rt::PictureWriter writer(out.stream(), header, tile.empty() ? xres : tile.width(), out_rows);
     const int first_row = recovery.copy_rows(writer); // the rows done, as they were
     out.stream().flush();
-    if (plan && !corners) qsr::write_plan_pictures(o.sel, *plan, o.command_line);
+    if (plan && !corners) stage->write_pictures(o.command_line);
 
     catch_signals();
     times.render_begun();
@@ -197,8 +198,8 @@ int run(int argc, char** argv) {
         writer.write_row(rgb, sampled);
         out.stream().flush();
     };
-    if (!o.colours_in.empty())
-        qsr::emit_plan_colours(*plan, colours, first_row, emit);
+    if (colours)
+        colours->emit(stage->units(), first_row, emit);
     else if (stage)
         stage->render(frame, fo.threads, first_row, emit, &g_stop, amb.hook);
     else
@@ -212,7 +213,7 @@ int run(int argc, char** argv) {
     out.commit();
     if (corners) { // what was traced is known now
         stage->finish(frame);
-        qsr::write_plan_pictures(o.sel, *plan, o.command_line);
+        stage->write_pictures(o.command_line);
     }
     times.render_ended();
     const std::string text = plan ? render_stats(o, ren, *plan, times.wall, times.guide_primary) : "";

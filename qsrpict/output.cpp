@@ -4,7 +4,6 @@
 #include "rtrace_core/error.h"
 #include "rtrace_core/view.h"
 #include "selective/external.h"
-#include "selective/plan_pictures.h"
 
 #include <cstdio>
 #include <fcntl.h>
@@ -107,28 +106,46 @@ int Recovery::copy_rows(rt::PictureWriter& writer) {
     return reader_->rows_read();
 }
 
-void write_rays(const Options& o, const qsr::Plan& plan) {
+void write_rays(const Options& o, qsr::UnitSource& units) {
     std::ofstream rf;
     if (o.rays_out != "-") open_new_file(rf, o.rays_out, "cannot create \"" + o.rays_out + "\"");
     std::ostream& ro = o.rays_out == "-" ? std::cout : rf;
-    qsr::write_plan_rays(ro, plan, o.pic.view);
+    qsr::write_plan_rays(ro, units, o.pic.view);
     ro.flush();
     if (!ro) throw rt::system_error(std::string(kTool) + ": cannot write rays to \"" + o.rays_out + "\"");
-    qsr::write_plan_pictures(o.sel, plan, o.command_line);
     if (o.report_interval > 0)
-        std::fprintf(stderr, "%s: %s plan from %s: %llu rays written%s\n", kTool, qsr::mode_name(plan.mode),
-                     o.sel.guide_name().c_str(), static_cast<unsigned long long>(plan.samples),
+        std::fprintf(stderr, "%s: %s plan from %s: %llu rays written%s\n", kTool, qsr::mode_name(units.plan().mode),
+                     o.sel.guide_name().c_str(), static_cast<unsigned long long>(units.plan().samples),
                      qsr::rays_need_limit(o.pic.view) ? " (aft clipping: trace them with rtrace -ld)" : "");
 }
 
-std::vector<float> read_colours(const Options& o, const qsr::Plan& plan) {
-    std::ifstream cf;
-    if (o.colours_in != "-") {
-        cf.open(o.colours_in);
-        if (!cf) throw rt::system_error(std::string(kTool) + ": cannot open colours \"" + o.colours_in + "\"");
+ColoursIn::ColoursIn(const Options& o, uint64_t samples)
+    : name_(o.colours_in == "-" ? "<stdin>" : o.colours_in) {
+    if (o.colours_in == "-") {
+        reader_ = std::make_unique<qsr::ColourReader>(std::cin, name_, samples);
+        return;
     }
-    return qsr::read_plan_colours(o.colours_in == "-" ? std::cin : cf, o.colours_in == "-" ? "<stdin>" : o.colours_in,
-                                  plan.samples);
+    auto open = [&] {
+        file_.close();
+        file_.clear();
+        file_.open(o.colours_in);
+        if (!file_) throw rt::system_error(std::string(kTool) + ": cannot open colours \"" + o.colours_in + "\"");
+    };
+    open();
+    { // every line checked, none kept
+        qsr::ColourReader check(file_, name_, samples);
+        float rgb[3];
+        for (uint64_t k = 0; k < samples; ++k) check.next(rgb);
+        check.finish();
+    }
+    open();
+    reader_ = std::make_unique<qsr::ColourReader>(file_, name_, samples);
+}
+
+void ColoursIn::emit(qsr::UnitSource& units, int first_row,
+                     const std::function<void(int, const float*, const uint8_t*)>& emit) {
+    qsr::emit_unit_colours(units, [&](float* rgb) { reader_->next(rgb); }, first_row, emit);
+    reader_->finish();
 }
 
 } // namespace qsrpict

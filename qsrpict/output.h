@@ -5,9 +5,11 @@
 #pragma once
 #include "qsrpict/options.h"
 #include "rtrace_core/picture.h"
+#include "selective/external.h"
 #include "selective/plan.h"
 
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -64,12 +66,24 @@ class Recovery {
     rt::Picture head_;
 };
 
-// -Er: writes the plan's rays (to standard output for -), and the plan's pictures as a render
-// would.
-void write_rays(const Options& o, const qsr::Plan& plan);
+// -Er: writes the plan's rays (to standard output for -) unit by unit as the plan is made.
+void write_rays(const Options& o, qsr::UnitSource& units);
 
-// -Ec: reads one colour per plan sample (from standard input for -), all checked before any
-// output is made.
-std::vector<float> read_colours(const Options& o, const qsr::Plan& plan);
+// -Ec: one colour per plan sample (from standard input for -), read as the picture is written. A
+// file is read through once first, so that its errors stop the render before any output is
+// made; standard input is read once, and an error there ends the render where it is met (an -o
+// picture is then removed).
+class ColoursIn {
+  public:
+    ColoursIn(const Options& o, uint64_t samples);
+    // Emits the picture's rows from first_row, as Stage::render would (external.h).
+    void emit(qsr::UnitSource& units, int first_row,
+              const std::function<void(int row, const float* rgb, const uint8_t* sampled)>& emit);
+
+  private:
+    std::string name_;
+    std::ifstream file_;
+    std::unique_ptr<qsr::ColourReader> reader_;
+};
 
 } // namespace qsrpict

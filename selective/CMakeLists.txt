@@ -8,6 +8,7 @@ add_library(qsr_selective STATIC
   guide.cpp
   plan.cpp
   plan_header.cpp
+  plan_picture_rows.cpp
   plan_pictures.cpp
   plan_render.cpp
   plan_stream.cpp

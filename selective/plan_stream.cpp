@@ -3,6 +3,7 @@
 #include "selective/plan_stream.h"
 
 #include "rtrace_core/error.h"
+#include "selective/plan_picture_rows.h"
 
 #include <algorithm>
 
@@ -79,8 +80,8 @@ constexpr int kStep = 4;
 } // namespace
 
 PlanStream::PlanStream(rt::GuideRows& guide, const SelectiveOptions& o, double pj, uint64_t frame_seed,
-                       const rt::TileRect& region)
-    : guide_(guide), o_(o), pj_(pj), seed_(frame_seed), region_(region) {
+                       const rt::TileRect& region, PlanPictureRows* pictures)
+    : guide_(guide), o_(o), pj_(pj), seed_(frame_seed), region_(region), pictures_(pictures) {
     const int H = guide.height();
     plan_.mode = o.mode;
     plan_.width = guide.width(), plan_.height = H;
@@ -108,6 +109,8 @@ PlanStream::PlanStream(rt::GuideRows& guide, const SelectiveOptions& o, double p
         release_below(u + 1);
     }
     counting_ = false;
+    if (pictures_) pictures_->commit();
+    pictures_ = nullptr;
     plan_.samples = counted_;
 }
 
@@ -209,11 +212,12 @@ void PlanStream::plan_block() {
     if (wanted || counting_) {
         const rt::Guide band = guide_.band(r0, r1);
         const std::vector<rt::Leaf> leaves = wanted ? rt::quadtree_leaves(band, r0, H, o_.qt) : std::vector<rt::Leaf>();
-        if (counting_ && region_.empty()) {
+        if (count_only()) {
             counted_ += leaves.size(); // a sample a leaf
         } else {
             for (const rt::Leaf& leaf : leaves) {
                 const rt::Sample s = rt::leaf_sample(leaf, H, pj_, seed_);
+                if (pictures_) pictures_->leaf(leaf), pictures_->traced(s.x, s.row);
                 if (!inside(s)) continue;
                 Slot& sl = slot(static_cast<size_t>(s.row / kUnitRows));
                 sl.unit.samples.push_back(s);
@@ -242,6 +246,7 @@ void PlanStream::plan_block() {
         sl.leaf = std::move(leaf);
     }
     planned_rows_ = r1;
+    if (pictures_) pictures_->written_below(r1);
     if (anchors_ > 0)
         while (next_anchor_row_ * anchors_ < H && std::min(H, (next_anchor_row_ + 1) * anchors_) <= planned_rows_)
             choose_band_anchors(next_anchor_row_++);
@@ -310,7 +315,12 @@ void PlanStream::make_adaptive_unit(size_t u) {
         return at;
     };
     // Counting the whole picture's samples, the traced pixels are all there is to know.
-    const bool count_only = counting_ && region_.empty();
+    const bool count_only = this->count_only();
+    if (pictures_) // this band's blocks, drawn once (their bottom row is the next unit's first)
+        for (rt::GridCell c : cur.cells) {
+            c.ra += g, c.rb += g;
+            pictures_->cell(c);
+        }
     if (!count_only) pu.owner.assign(static_cast<size_t>(pu.row1 - pu.row0) * W, -1);
     for (int r = pu.row0; r < pu.row1; ++r)
         for (int x = 0; x < W; ++x) {
@@ -336,11 +346,13 @@ void PlanStream::make_adaptive_unit(size_t u) {
             if (traced) {
                 const rt::Sample s = rt::pixel_sample(x, r, H, pj_, seed_);
                 if (inside(s)) pu.samples.push_back(s);
+                if (pictures_) pictures_->traced(x, r);
             } else {
                 pu.owner[static_cast<size_t>(r - pu.row0) * W + x] = own;
             }
         }
     bands_.erase(bands_.begin(), bands_.lower_bound(u)); // the next unit needs this band alone
+    if (pictures_) pictures_->written_below(pu.row1);
     finish_unit(sl);
 }
 
@@ -348,6 +360,7 @@ void PlanStream::make_full_unit(size_t u) {
     const int W = plan_.width, H = plan_.height;
     Slot& sl = slot(u);
     PlanUnit& pu = sl.unit;
+    if (pictures_) pictures_->written_below(pu.row1); // every pixel traced
     if (counting_) {
         guide_.band(pu.row0, pu.row1); // read, for its errors and non-finite pixels
         if (region_.empty()) {

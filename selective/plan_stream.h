@@ -14,6 +14,8 @@
 
 namespace qsr {
 
+class PlanPictureRows;
+
 // One work unit of a plan: what is traced and written for picture rows [row0, row1).
 struct PlanUnit {
     int row0 = 0, row1 = 0;
@@ -77,11 +79,12 @@ class WholeUnits : public UnitSource {
 // next), and the anchors (-Ea) a choice within each band of -Ea rows. A tile (-pr, -pT) keeps
 // the samples in it, as crop_plan does. The constructor makes every unit once to count the
 // samples (the header's SAMPLED_PIXELS=, before a row is traced) and reads every row of the
-// guide, so that a damaged guide stops the render before it starts.
+// guide, so that a damaged guide stops the render before it starts. With `pictures` the plan's
+// pictures (-Eq, -Ep) are drawn and written row by row in that pass (plan_picture_rows.h).
 class PlanStream : public UnitSource {
   public:
     PlanStream(rt::GuideRows& guide, const SelectiveOptions& o, double pj, uint64_t frame_seed,
-               const rt::TileRect& region);
+               const rt::TileRect& region, PlanPictureRows* pictures = nullptr);
     const Plan& plan() const override { return plan_; }
     size_t units() const override { return units_; }
     int unit_row(size_t u) const override;
@@ -111,6 +114,8 @@ class PlanStream : public UnitSource {
     // The counting pass: every guide row read; without a tile the samples are counted, not made.
     bool counting_ = false;
     uint64_t counted_ = 0;
+    PlanPictureRows* pictures_ = nullptr; // drawn in the counting pass
+    bool count_only() const { return counting_ && region_.empty() && !pictures_; }
     std::mutex mu_;
     std::map<size_t, std::unique_ptr<Slot>> slots_;
     size_t most_held_ = 0;

@@ -2,6 +2,7 @@
 #include "selective/stage.h"
 
 #include "rtrace_core/error.h"
+#include "selective/plan_pictures.h"
 #include "selective/refine.h"
 #include "selective/sparse_ambient.h"
 
@@ -35,7 +36,7 @@ bool Stage::pictures() const { return !o_.quadtree_image.empty() || !o_.samples_
 bool Stage::whole_plan(bool whole) const {
     // The corners mode plans as it traces, whatever it is asked (and keeps what it traced for
     // the pictures).
-    return !corners() && (whole || o_.refine > 0 || pictures());
+    return !corners() && (whole || o_.refine > 0 || (pictures() && !PlanPictureRows::streams(o_)));
 }
 
 void Stage::check_size(int w, int h, int xres, int yres) const {
@@ -48,7 +49,7 @@ void Stage::configure(rt::FrameOptions& fo) {
     if (corners_) corners_->configure(fo);
 }
 
-void Stage::make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed) {
+void Stage::make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed, const std::string& software) {
     pj_ = pj;
     seed_ = frame_seed;
     if (corners_) { // nothing to plan before: every row of the guide read, for its errors
@@ -60,7 +61,9 @@ void Stage::make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed) 
         return;
     }
     if (rows_) {
-        stream_ = std::make_unique<PlanStream>(*rows_, o_, pj, frame_seed, frame.region());
+        std::unique_ptr<PlanPictureRows> pics;
+        if (pictures()) pics = std::make_unique<PlanPictureRows>(o_, rows_->width(), rows_->height(), software);
+        stream_ = std::make_unique<PlanStream>(*rows_, o_, pj, frame_seed, frame.region(), pics.get());
         plan_ = stream_->plan();
         return;
     }
@@ -68,6 +71,16 @@ void Stage::make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed) 
     // A tile (-pr, -pT) traces the samples in it (the corners mode's frame keeps to the tile
     // itself).
     if (!frame.region().empty()) crop_plan(plan_, frame.region());
+}
+
+UnitSource& Stage::units() {
+    if (stream_) return *stream_;
+    if (!whole_units_) whole_units_ = std::make_unique<WholeUnits>(plan_);
+    return *whole_units_;
+}
+
+void Stage::write_pictures(const std::string& software) {
+    if (!stream_) write_plan_pictures(o_, plan_, software);
 }
 
 bool Stage::anchored(const rt::RenderOptions& ro, bool traced_here) const {

@@ -5,6 +5,7 @@
 #include "rtrace_core/frame.h"
 #include "selective/corners.h"
 #include "selective/plan.h"
+#include "selective/plan_picture_rows.h"
 #include "selective/plan_render.h"
 #include "selective/plan_stream.h"
 
@@ -21,8 +22,8 @@ class Stage {
     // Opens the guide, which must have the picture's size, pixel for pixel (no resampling behind
     // the user's back): a user error naming it otherwise. The plan is made unit by unit as it is
     // traced, from the guide's rows around each unit (plan_stream.h), unless something needs the
-    // whole plan at once: -Ed on the quadtree, -Eq, -Ep, or `whole` (-Er, -Ec: all the rays out
-    // before the colours come back).
+    // whole plan at once: -Ed on the quadtree, -Eq or -Ep in a format written through OpenImageIO,
+    // or `whole` (the caller's).
     Stage(const SelectiveOptions& o, int xres, int yres, bool whole = false);
     // A guide made by the caller (the traced guide, -Eg: trace_guide.h), checked the same way.
     Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres, bool whole = false);
@@ -39,7 +40,14 @@ class Stage {
     void configure(rt::FrameOptions& fo);
     // Makes the plan, its samples placed with -pj and the frame's seed; the corners mode records
     // what `frame` traces instead.
-    void make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed);
+    // The plan's pictures (-Eq, -Ep), where they are written row by row, are written as it is
+    // made here, recording `software`.
+    void make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed, const std::string& software = "");
+    // The plan's units, as render_units and the rays for another renderer (-Er, -Ec) take them.
+    UnitSource& units();
+    // Writes the plan's pictures (-Eq, -Ep) unless they were written as the plan was made; the
+    // corners mode's once its render is done (finish).
+    void write_pictures(const std::string& software);
     // Whether the plan's samples share the ambient cache through anchors (sparse_ambient.h):
     // a quadtree plan traced here, with -Ea above 0 and a cache to share.
     bool anchored(const rt::RenderOptions& ro, bool traced_here) const;
@@ -64,6 +72,7 @@ class Stage {
     rt::Guide guide_;                     // a guide held whole, for a whole plan
     std::unique_ptr<rt::GuideRows> rows_; // a guide read by bands, for the plan made as traced
     std::unique_ptr<PlanStream> stream_;
+    std::unique_ptr<WholeUnits> whole_units_;
     Plan plan_; // whole, or the stream's mode, size and count
     std::unique_ptr<CornersFill> corners_;
     void check_size(int w, int h, int xres, int yres) const;

@@ -1,0 +1,85 @@
+// plan_picture_rows_test.cpp: the plan's pictures (-Eq, -Ep) written row by row as a plan is made
+// from a guide read in bands (qsr::PlanPictureRows in qsr::PlanStream) are, byte for byte, the
+// files write_plan_pictures writes from the plan made whole, in every format qsr writes itself.
+#include "selective/plan_picture_rows.h"
+#include "selective/plan_pictures.h"
+#include "selective/plan_stream.h"
+#include "test_guides.h"
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <random>
+
+using qsr_test::constant_guide;
+using qsr_test::temp_path;
+
+namespace {
+
+// Lines, a post and specks: leaves of every size, blocks split to every depth.
+rt::Guide test_guide(int w, int h, uint32_t seed) {
+    rt::Guide g = constant_guide(w, h, 0);
+    std::mt19937 gen(seed);
+    std::uniform_real_distribution<float> u(0, 1);
+    for (int r = 0; r < h; ++r)
+        for (int x = 0; x < w; ++x) {
+            const bool line = (x * 5 + r * 3) % 37 == 0 || (r > h / 3 && r < h / 2 && x == w / 3);
+            g.v[static_cast<size_t>(r) * w + x] = line || u(gen) < 0.01f ? 0.7f : 0.0f;
+        }
+    return g;
+}
+
+std::string bytes_of(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+} // namespace
+
+TEST_CASE("a plan's pictures written as it is made are those of the plan made whole", "[plan_pictures]") {
+    struct Size {
+        int w, h;
+    };
+    for (const Size& sz : {Size{37, 29}, Size{64, 64}, Size{33, 17}, Size{5, 1}, Size{1, 9}, Size{19, 70}})
+        for (qsr::Mode mode : {qsr::Mode::Quadtree, qsr::Mode::Adaptive, qsr::Mode::Full})
+            for (int max_leaf : {8, 16})
+                for (const char* ext : {".pgm", ".pfm", ".hdr"}) {
+                    INFO(sz.w << "x" << sz.h << " " << qsr::mode_name(mode) << " -Ex " << max_leaf << " " << ext);
+                    const rt::Guide g = test_guide(sz.w, sz.h, static_cast<uint32_t>(sz.w * 31 + sz.h));
+                    qsr::SelectiveOptions o;
+                    o.mode = mode;
+                    o.qt.max_leaf = max_leaf;
+                    o.quadtree_image = temp_path(std::string("whole_tree") + ext);
+                    o.samples_image = temp_path(std::string("whole_samples") + ext);
+                    qsr::write_plan_pictures(o, qsr::make_plan(g, o, 0.67, 3), "made whole");
+                    qsr::SelectiveOptions s = o;
+                    s.quadtree_image = temp_path(std::string("rows_tree") + ext);
+                    s.samples_image = temp_path(std::string("rows_samples") + ext);
+                    REQUIRE(qsr::PlanPictureRows::streams(s));
+                    {
+                        rt::GuideRows rows(g);
+                        qsr::PlanPictureRows pictures(s, sz.w, sz.h, "made whole");
+                        qsr::PlanStream stream(rows, s, 0.67, 3, rt::TileRect(), &pictures);
+                    }
+                    const std::string tree = bytes_of(s.quadtree_image), samples = bytes_of(s.samples_image);
+                    REQUIRE(tree.size() > 10);
+                    CHECK(tree == bytes_of(o.quadtree_image));
+                    CHECK(samples == bytes_of(o.samples_image));
+                    for (const std::string& f : {o.quadtree_image, o.samples_image, s.quadtree_image, s.samples_image})
+                        std::remove(f.c_str());
+                }
+}
+
+TEST_CASE("only qsr's own formats and the planned modes are written row by row", "[plan_pictures]") {
+    qsr::SelectiveOptions o;
+    REQUIRE_FALSE(qsr::PlanPictureRows::streams(o)); // no pictures asked for
+    o.samples_image = "s.PGM";
+    REQUIRE(qsr::PlanPictureRows::streams(o));
+    o.quadtree_image = "q.png"; // OpenImageIO takes the picture whole
+    REQUIRE_FALSE(qsr::PlanPictureRows::streams(o));
+    o.quadtree_image = "q.hdr";
+    o.mode = qsr::Mode::Corners; // pictured from what its frame traced
+    REQUIRE_FALSE(qsr::PlanPictureRows::streams(o));
+}
