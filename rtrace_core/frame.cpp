@@ -53,7 +53,8 @@ Color FrameRenderer::pixel(int x, int y) const {
 // traced this band's first grid row already: `top` holds what it traced there (null: nothing, the
 // first band); the pixels this chunk traces on its last grid row go to `bottom` for the band below.
 void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int xend, const EdgeRow* top,
-                                 EdgeRow* bottom, std::vector<float>& out) const {
+                                 EdgeRow* bottom, std::vector<float>& out, uint8_t* traced,
+                                 std::vector<GridCell>* cells_out) const {
     const int H = fo_.yres;
     const int W = xend - x0 + 1, nrows = rlast - r0 + 1;
     std::vector<float> buf(static_cast<size_t>(3) * W * nrows, 0.0f);
@@ -76,7 +77,7 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
         // band takes this band's last row (EdgeRow).
         if (r <= r1 && x < x1) {
             ++n;
-            if (record_) record_->traced[static_cast<size_t>(r) * fo_.xres + x] = 1; // a pixel of this chunk's alone
+            if (traced) traced[static_cast<size_t>(r - r0) * fo_.xres + x] = 1; // a pixel of this chunk's alone
         }
     };
     std::vector<GridCell> cells;
@@ -87,7 +88,7 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
             st(x, r0) = 2;
             if (x < x1) {
                 ++n;
-                if (record_) record_->traced[static_cast<size_t>(r0) * fo_.xres + x] = 1;
+                if (traced) traced[x] = 1;
             }
         }
     const int step = std::max(1, fo_.ps);
@@ -138,7 +139,7 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
                 }
                 return;
             }
-            if (record_) cells.push_back(GridCell{xa, ra, xb, rb});
+            if (cells_out) cells.push_back(GridCell{xa, ra, xb, rb});
             // Bilinear interpolation of every pixel of the cell not traced.
             for (int r = ra; r <= rb; ++r) {
                 double v = rb > ra ? static_cast<double>(r - ra) / (rb - ra) : 0.0;
@@ -163,9 +164,9 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
             bottom->traced[x] = st(x, rlast) == 2;
             if (bottom->traced[x]) std::copy(at(x, rlast), at(x, rlast) + 3, &bottom->rgb[3 * static_cast<size_t>(x)]);
         }
-    if (record_ && !cells.empty()) {
+    if (cells_out && !cells.empty()) {
         std::lock_guard<std::mutex> lk(record_mu_);
-        record_->cells.insert(record_->cells.end(), cells.begin(), cells.end());
+        cells_out->insert(cells_out->end(), cells.begin(), cells.end());
     }
     const int w = x1 - x0;
     out.resize(static_cast<size_t>(3) * w * (r1 - r0 + 1));
@@ -362,11 +363,13 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
     // (b-1, k-1..k+1) are done, so the columns of the row above it reads are all there.)
     std::map<int, std::vector<float>> bands;
     std::map<int, EdgeRow> edges;
+    // With a record, each band's traced flags and cells, until the band is written.
+    struct BandRecord {
+        std::vector<uint8_t> traced;
+        std::vector<GridCell> cells;
+    };
+    std::map<int, BandRecord> recs;
     std::mutex mu;
-    if (record_) {
-        record_->traced.assign(static_cast<size_t>(W) * H, 0);
-        record_->cells.clear();
-    }
     warm_up(fo_.threads);
     run_chunks(
         nb, per_wave, fo_.threads,
@@ -389,7 +392,14 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
                     bottom->traced.assign(static_cast<size_t>(W), 0);
                 }
             }
-            render_chunk(r0, r1, rlast, x0, x1, xend, top, bottom, out);
+            BandRecord* rec = nullptr;
+            if (record_) {
+                std::lock_guard<std::mutex> lk(mu);
+                rec = &recs[b];
+                if (rec->traced.empty()) rec->traced.assign(static_cast<size_t>(W) * (r1 - r0 + 1), 0);
+            }
+            render_chunk(r0, r1, rlast, x0, x1, xend, top, bottom, out, rec ? rec->traced.data() : nullptr,
+                         rec ? &rec->cells : nullptr);
             if (!small_sources_.empty()) small_sources_.draw(r0, r1, x0, x1, out.data());
             float* band;
             {
@@ -418,6 +428,15 @@ void FrameRenderer::render(int first_row, const std::function<void(int, const fl
             for (int r = std::max({r0, first_row, reg.y0}); r <= std::min(r1, reg.y1 - 1); ++r) {
                 emit(r, &band[3 * (static_cast<size_t>(r - r0) * W + reg.x0)]);
                 rows_done_.fetch_add(1);
+            }
+            if (record_) {
+                BandRecord rec;
+                {
+                    std::lock_guard<std::mutex> lk(mu);
+                    rec = std::move(recs[b]);
+                    recs.erase(b);
+                }
+                if (record_->band && !rec.traced.empty()) record_->band(r0, r1, rec.traced, rec.cells);
             }
         },
         stop);

@@ -51,11 +51,12 @@ struct GridCell {
     int xa = 0, ra = 0, xb = 0, rb = 0;
 };
 
-// What a guided -ps render traced (FrameRenderer::record): the traced pixels and the cells
-// interpolated from their corners.
+// What a guided -ps render traced (FrameRenderer::record), handed out band by band as the band's
+// rows are emitted, so that nothing of it is kept for the whole picture: the traced flags of rows
+// r0..r1 (xres a row, 1 where a ray was traced) and the cells of the band's chunks interpolated
+// from their corners (closed ranges, down to the next band's first row).
 struct FrameRecord {
-    std::vector<uint8_t> traced; // xres * yres, 1 where a ray was traced
-    std::vector<GridCell> cells;
+    std::function<void(int r0, int r1, const std::vector<uint8_t>& traced, const std::vector<GridCell>& cells)> band;
 };
 
 // Pixels across a work chunk (run_chunks): fixed, so that the chunks, and what the ambient
@@ -88,7 +89,7 @@ class FrameRenderer {
     // Pixels traced so far, each counted once (-ps interpolates the rest; a chunk traces its
     // right grid column again, as the next chunk does, and keeps only its own).
     uint64_t pixels_traced() const { return traced_.load(); }
-    // Keeps what render() traces and interpolates in *rec (null: not kept); call before render().
+    // Hands what render() traces and interpolates to *rec (null: not kept); call before render().
     void record(FrameRecord* rec) { record_ = rec; }
     double progress() const {
         return static_cast<double>(rows_done_.load()) / (fo_.region.empty() ? fo_.yres : fo_.region.height());
@@ -139,9 +140,10 @@ class FrameRenderer {
     };
     // Traces rows r0..r1 (rlast: the band's lower grid row) and columns [x0, x1) with the -ps
     // plan; xend is the chunk's right grid column (x1 - 1 or x1). top: the band above's last
-    // row (null for the first band), bottom: this band's. out: rows r0..r1, x0..x1-1.
+    // row (null for the first band), bottom: this band's. out: rows r0..r1, x0..x1-1. With a
+    // record: traced (rows r0..r1, xres each) flags the pixels traced, and cells gets the cells.
     void render_chunk(int r0, int r1, int rlast, int x0, int x1, int xend, const EdgeRow* top, EdgeRow* bottom,
-                      std::vector<float>& out) const;
+                      std::vector<float>& out, uint8_t* traced = nullptr, std::vector<GridCell>* cells = nullptr) const;
 };
 
 } // namespace rt

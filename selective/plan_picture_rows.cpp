@@ -84,7 +84,7 @@ void PictureRowsFile::commit() {
 // ---------------------------------------------------------------------------------------------
 
 bool PlanPictureRows::streams(const SelectiveOptions& o) {
-    if (o.mode == Mode::Corners || (o.quadtree_image.empty() && o.samples_image.empty())) return false;
+    if (o.quadtree_image.empty() && o.samples_image.empty()) return false;
     for (const std::string& f : {o.quadtree_image, o.samples_image})
         if (!f.empty() && !PictureRowsFile::streams(f)) return false;
     return true;
@@ -123,7 +123,7 @@ void PlanPictureRows::cell(const rt::GridCell& c) {
 
 void PlanPictureRows::traced(int x, int row) {
     if (samples_) at(sample_rows_, row)[x] = 1;
-    if (tree_ && mode_ == Mode::Adaptive) at(tree_rows_, row)[x] = 1; // the traced pixels, as the blocks'
+    if (tree_ && (mode_ == Mode::Adaptive || mode_ == Mode::Corners)) at(tree_rows_, row)[x] = 1; // as the blocks'
 }
 
 void PlanPictureRows::written_below(int row) {

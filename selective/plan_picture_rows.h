@@ -44,18 +44,17 @@ class PictureRowsFile {
     std::vector<unsigned char> bytes_;
 };
 
-// The plan's pictures as PlanStream makes the plan: leaves (quadtree), cells and traced pixels
-// (adaptive) or every pixel (full) drawn into the rows they touch, and the rows above a given one
-// written out. Pictures of the whole plan (quadtree_picture, samples_picture) pixel for pixel.
+// The plan's pictures as PlanStream makes the plan (or, in the corners mode, as the frame traces
+// it: CornersFill): leaves (quadtree), cells and traced pixels (adaptive, corners) or every pixel
+// (full) drawn into the rows they touch, and the rows above a given one written out. Pictures of the whole plan (quadtree_picture, samples_picture) pixel for pixel.
 class PlanPictureRows {
   public:
-    // Whether the options' pictures (-Eq, -Ep: at least one) can all be written row by row for a
-    // plan of this mode (the corners mode pictures what its frame traced: CornersFill).
+    // Whether the options' pictures (-Eq, -Ep: at least one) can all be written row by row.
     static bool streams(const SelectiveOptions& o);
     PlanPictureRows(const SelectiveOptions& o, int width, int height, const std::string& software);
     // Quadtree: a leaf's top and left sides (the picture's border is drawn as rows go out).
     void leaf(const rt::Leaf& l);
-    // A cell filled in from its corners (adaptive): its outline, closed ranges.
+    // A cell filled in from its corners (adaptive, corners): its outline, closed ranges.
     void cell(const rt::GridCell& c);
     // A traced pixel (a sample of the plan).
     void traced(int x, int row);

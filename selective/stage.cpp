@@ -53,7 +53,9 @@ void Stage::make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed, 
     pj_ = pj;
     seed_ = frame_seed;
     if (corners_) { // nothing to plan before: every row of the guide read, for its errors
-        corners_->attach(frame);
+        if (pictures() && PlanPictureRows::streams(o_))
+            pictures_ = std::make_unique<PlanPictureRows>(o_, rows_->width(), rows_->height(), software);
+        corners_->attach(frame, pictures_.get());
         rows_->scan();
         plan_ = Plan();
         plan_.mode = o_.mode;
@@ -80,7 +82,7 @@ UnitSource& Stage::units() {
 }
 
 void Stage::write_pictures(const std::string& software) {
-    if (!stream_) write_plan_pictures(o_, plan_, software);
+    if (!stream_ && !pictures_) write_plan_pictures(o_, plan_, software);
 }
 
 bool Stage::anchored(const rt::RenderOptions& ro, bool traced_here) const {
@@ -128,6 +130,7 @@ double Stage::rows_done(const rt::FrameRenderer& frame) const {
 
 void Stage::finish(const rt::FrameRenderer& frame) {
     if (corners_) corners_->fill(plan_, frame);
+    if (pictures_) pictures_->commit();
 }
 
 } // namespace qsr

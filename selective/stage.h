@@ -64,7 +64,8 @@ class Stage {
                 const std::atomic<bool>* stop, SampleHook* hook);
     // The picture's rows done so far (read from another thread while render() runs).
     double rows_done(const rt::FrameRenderer& frame) const;
-    // After render(): the corners mode's plan becomes what was traced.
+    // After render(): the corners mode's plan becomes what was traced (its pictures, written as it
+    // traced, are put in place).
     void finish(const rt::FrameRenderer& frame);
 
   private:
@@ -73,6 +74,7 @@ class Stage {
     std::unique_ptr<rt::GuideRows> rows_; // a guide read by bands, for the plan made as traced
     std::unique_ptr<PlanStream> stream_;
     std::unique_ptr<WholeUnits> whole_units_;
+    std::unique_ptr<PlanPictureRows> pictures_; // the corners mode's, drawn as its frame traces
     Plan plan_; // whole, or the stream's mode, size and count
     std::unique_ptr<CornersFill> corners_;
     void check_size(int w, int h, int xres, int yres) const;

@@ -3,7 +3,8 @@
 # pictures (-Eq, -Ep) are written row by row as the plan is made, the rays for another renderer
 # (-Er) unit by unit, and their colours (-Ec) read back as the picture is written, for a picture
 # 2000 x 19200 pixels under an address-space limit the test sets itself (ulimit -v 300 MB), where
-# the plan made whole took 345-660 MB (before 2026-12-22). The guide is a pattern of 128 rows
+# the plan made whole took 345-660 MB (before 2026-12-22); and the corners mode's -Eq/-Ep, which
+# kept a flag a pixel, are written as its frame traces. The guide is a pattern of 128 rows
 # repeated: with -pj 0 (samples at the leaves' centres) every output is the small picture's, row
 # for row, repeated (the quadtree's border, and the grid row the adaptive plan's bands share,
 # taken from a picture of two repeats); the small pictures and rays are those of the plan made
@@ -79,18 +80,28 @@ check_tall() { # mode h small-prefix
 	local mode=$1 h=$2 s=$3
 	local rays
 	rays=$(limited $h -Em $mode -Er - -Eq t${h}q.pgm -Ep t${h}p.pgm 2> tall.err | wc -l)
-	local q="" p=""
-	q=$(python3 rows.py t${h}q.pgm ${s}q.pgm $N $mode 2>&1 | tail -n 1) &&
-		p=$(python3 rows.py t${h}p.pgm ${s}p.pgm $N $mode 2>&1 | tail -n 1)
-	if [ "$rays" -gt 0 ] && [ "$p" = "$rays" ] && [ -n "$q" ] && [ "$q" -eq "$q" ] 2> /dev/null; then
+	local tq="" tp=""
+	tq=$(python3 rows.py t${h}q.pgm ${s}q.pgm $N $mode 2>&1 | tail -n 1) &&
+		tp=$(python3 rows.py t${h}p.pgm ${s}p.pgm $N $mode 2>&1 | tail -n 1)
+	if [ "$rays" -gt 0 ] && [ "$tp" = "$rays" ] && [ -n "$tq" ] && [ "$tq" -eq "$tq" ] 2> /dev/null; then
 		ok "$mode $W x $h: $rays rays and -Eq/-Ep written as planned under $limit KB, the small pictures' rows"
 	else
-		bad "$mode $W x $h: $rays rays ($(tail -n 1 tall.err)); -Eq: $q; -Ep: $p"
+		bad "$mode $W x $h: $rays rays ($(tail -n 1 tall.err)); -Eq: $tq; -Ep: $tp"
 	fi
 	rm -f t${h}q.pgm t${h}p.pgm
 }
 check_tall quadtree $H s256
 check_tall adaptive $((H + 1)) a257
+# The corners mode pictures what its frame traces, band by band as the rows are written: its grid
+# rows every -Ex rows, the band's last shared with the next as the adaptive plan's.
+sel 257 -Em corners -Eq c257q.pgm -Ep c257p.pgm > /dev/null || bad "small corners"
+limited $((H + 1)) -Em corners -Eq t${H}q.pgm -Ep t${H}p.pgm > /dev/null 2> tall.err
+rc=$? cq=$(python3 rows.py t${H}q.pgm c257q.pgm $N adaptive 2>&1 | tail -n 1)
+cp=$(python3 rows.py t${H}p.pgm c257p.pgm $N adaptive 2>&1 | tail -n 1)
+[ $rc -eq 0 ] && [ "$cp" -gt 0 ] 2> /dev/null && [ "$cq" -gt "$cp" ] 2> /dev/null &&
+	ok "corners $W x $((H + 1)): -Eq/-Ep ($cp pixels traced) written as traced under $limit KB, the small pictures' rows" ||
+	bad "corners $W x $((H + 1)): rc $rc ($(tail -n 1 tall.err)); -Eq: $cq; -Ep: $cp"
+rm -f t${H}q.pgm t${H}p.pgm
 
 # -Ec: the k-th colour (k mod S, S the samples of one repeat) lands where the small picture's k-th
 # does, so the tall picture's scanlines are the small one's repeated.

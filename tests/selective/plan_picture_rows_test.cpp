@@ -72,7 +72,7 @@ TEST_CASE("a plan's pictures written as it is made are those of the plan made wh
                 }
 }
 
-TEST_CASE("only qsr's own formats and the planned modes are written row by row", "[plan_pictures]") {
+TEST_CASE("only qsr's own formats are written row by row", "[plan_pictures]") {
     qsr::SelectiveOptions o;
     REQUIRE_FALSE(qsr::PlanPictureRows::streams(o)); // no pictures asked for
     o.samples_image = "s.PGM";
@@ -80,6 +80,6 @@ TEST_CASE("only qsr's own formats and the planned modes are written row by row",
     o.quadtree_image = "q.png"; // OpenImageIO takes the picture whole
     REQUIRE_FALSE(qsr::PlanPictureRows::streams(o));
     o.quadtree_image = "q.hdr";
-    o.mode = qsr::Mode::Corners; // pictured from what its frame traced
-    REQUIRE_FALSE(qsr::PlanPictureRows::streams(o));
+    o.mode = qsr::Mode::Corners; // pictured from what its frame traces, band by band
+    REQUIRE(qsr::PlanPictureRows::streams(o));
 }

@@ -68,7 +68,7 @@ TEST_CASE("the corners mode: rpict's -ps plan split where the guide has edges", 
     qsr::SelectiveOptions o;
     o.guide = guide_file("corners.pgm", 33, 17);
     o.mode = qsr::Mode::Corners;
-    o.samples_image = "samples.pgm"; // the plan pictures need what was traced: kept
+    o.samples_image = "samples.png"; // a plan picture written through OpenImageIO: what was traced kept
     qsr_test::Setup s(33, 17);
     qsr::Stage stage(o, 33, 17);
     REQUIRE(stage.corners());
@@ -97,6 +97,24 @@ TEST_CASE("the corners mode: rpict's -ps plan split where the guide has edges", 
     for (int r = 0; r < 17; ++r) REQUIRE(p.sampled[static_cast<size_t>(r) * 33 + 10] == 1);
     REQUIRE(p.sampled[static_cast<size_t>(4) * 33 + 20] == 0);
     REQUIRE_FALSE(p.adaptive.cells.empty());
+    // A plan picture qsr writes itself is written as the rows are (plan_picture_rows.h), the
+    // same flags, and none is kept.
+    o.samples_image = qsr_test::temp_path("corners_samples.pgm");
+    {
+        qsr::Stage rows_stage(o, 33, 17);
+        qsr_test::Setup v(33, 17);
+        rows_stage.configure(v.fo);
+        rt::FrameRenderer rows_frame(*v.ren, v.view, v.fo);
+        rows_stage.make_plan(rows_frame, 0.67, 0, "test");
+        rows_stage.render(rows_frame, 2, 0, [](int, const float*, const uint8_t*) {}, nullptr, nullptr);
+        rows_stage.finish(rows_frame);
+        REQUIRE(rows_stage.plan().samples == p.samples);
+        REQUIRE(rows_stage.plan().sampled.empty());
+        const rt::Guide written = rt::read_guide(o.samples_image);
+        REQUIRE(written.v.size() == p.sampled.size());
+        for (size_t i = 0; i < p.sampled.size(); ++i) REQUIRE(written.v[i] == static_cast<float>(p.sampled[i]));
+        std::remove(o.samples_image.c_str());
+    }
     // Without plan pictures only the count is kept (no flag per pixel of the picture), and the
     // guide is held a few bands at a time.
     o.samples_image.clear();
