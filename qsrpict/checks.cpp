@@ -75,6 +75,17 @@ void check_options(Options& o) {
     if (o.tiled() && !o.recover.empty())
         usage_error(std::string(kTool) + ": recovering a tile (-r, -ro with -pr or -pT) is not supported yet; "
                                          "render the tile again");
+    // Each picture its own file: the plan's pictures are written as the plan is made, before the
+    // picture, and none replaces another.
+    const std::pair<const char*, std::string> outputs[] = {{"-o", o.output},
+                                                           {"-Eq", o.sel.quadtree_image},
+                                                           {"-Ep", o.sel.samples_image},
+                                                           {"-Eo", o.sel.guide_image}};
+    for (size_t i = 0; i < 4; ++i)
+        for (size_t j = i + 1; j < 4; ++j)
+            if (!outputs[i].second.empty() && outputs[i].second == outputs[j].second)
+                usage_error(std::string(kTool) + ": " + outputs[i].first + " and " + outputs[j].first + " both write \"" +
+                            outputs[i].second + "\": give each its own file");
     for (const std::string& f : {o.sel.quadtree_image, o.sel.samples_image, o.sel.guide_image}) {
         if (f.empty()) continue;
         if (file_exists(f))

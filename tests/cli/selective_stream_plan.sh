@@ -123,4 +123,7 @@ head -n -1 c$H.txt | limited $H -Ec - -o cut.hdr 2> cut.err
 rc=$?
 [ $rc -eq 1 ] && [ ! -e cut.hdr ] && grep -q "<stdin>:$((S * N)): the colours end after $((S * N - 1)) of the plan's $((S * N)) rays" cut.err &&
 	ok "-Ec - a colour short: $(cat cut.err)" || bad "-Ec - short: rc $rc, $(cat cut.err)"
+# The plan's pictures are written before the picture: two outputs on one name are refused first.
+expect 1 "qsrpict: fatal - -Eq and -Ep both write \"same.pgm\": give each its own file" sel 128 -Eq same.pgm -Ep same.pgm
+[ ! -e same.pgm ] || bad "same.pgm was written"
 exit $fail
