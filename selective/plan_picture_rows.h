@@ -1,8 +1,8 @@
 // plan_picture_rows.h: a plan's pictures (-Eq, -Ep) written row by row, top down, as the plan is
 // made (PlanStream), in the memory of the rows in flight: the same bytes as write_plan_pictures.
 #pragma once
-#include "selective/plan.h"
 #include "rtrace_core/output_file.h"
+#include "selective/plan.h"
 
 #include <cstdint>
 #include <fstream>
@@ -46,7 +46,8 @@ class PictureRowsFile {
 
 // The plan's pictures as PlanStream makes the plan (or, in the corners mode, as the frame traces
 // it: CornersFill): leaves (quadtree), cells and traced pixels (adaptive, corners) or every pixel
-// (full) drawn into the rows they touch, and the rows above a given one written out. Pictures of the whole plan (quadtree_picture, samples_picture) pixel for pixel.
+// (full) drawn into the rows they touch, and the rows above a given one written out. Pictures of
+// the whole plan (quadtree_picture, samples_picture) pixel for pixel.
 class PlanPictureRows {
   public:
     // Whether the options' pictures (-Eq, -Ep: at least one) can all be written row by row.

@@ -38,16 +38,20 @@ std::string bytes_of(const std::string& path) {
 
 } // namespace
 
-TEST_CASE("a plan's pictures written as it is made are those of the plan made whole", "[plan_pictures]") {
+TEST_CASE("a plan's pictures written as it is made are those of the plan made whole",
+          "[plan_pictures]") {
     struct Size {
         int w, h;
     };
-    for (const Size& sz : {Size{37, 29}, Size{64, 64}, Size{33, 17}, Size{5, 1}, Size{1, 9}, Size{19, 70}})
+    for (const Size& sz :
+         {Size{37, 29}, Size{64, 64}, Size{33, 17}, Size{5, 1}, Size{1, 9}, Size{19, 70}})
         for (qsr::Mode mode : {qsr::Mode::Quadtree, qsr::Mode::Adaptive, qsr::Mode::Full})
             for (int max_leaf : {8, 16})
                 for (const char* ext : {".pgm", ".pfm", ".hdr"}) {
-                    INFO(sz.w << "x" << sz.h << " " << qsr::mode_name(mode) << " -Ex " << max_leaf << " " << ext);
-                    const rt::Guide g = test_guide(sz.w, sz.h, static_cast<uint32_t>(sz.w * 31 + sz.h));
+                    INFO(sz.w << "x" << sz.h << " " << qsr::mode_name(mode) << " -Ex " << max_leaf
+                              << " " << ext);
+                    const rt::Guide g =
+                        test_guide(sz.w, sz.h, static_cast<uint32_t>(sz.w * 31 + sz.h));
                     qsr::SelectiveOptions o;
                     o.mode = mode;
                     o.qt.max_leaf = max_leaf;
@@ -63,11 +67,13 @@ TEST_CASE("a plan's pictures written as it is made are those of the plan made wh
                         qsr::PlanPictureRows pictures(s, sz.w, sz.h, "made whole");
                         qsr::PlanStream stream(rows, s, 0.67, 3, rt::TileRect(), &pictures);
                     }
-                    const std::string tree = bytes_of(s.quadtree_image), samples = bytes_of(s.samples_image);
+                    const std::string tree = bytes_of(s.quadtree_image),
+                                      samples = bytes_of(s.samples_image);
                     REQUIRE(tree.size() > 10);
                     CHECK(tree == bytes_of(o.quadtree_image));
                     CHECK(samples == bytes_of(o.samples_image));
-                    for (const std::string& f : {o.quadtree_image, o.samples_image, s.quadtree_image, s.samples_image})
+                    for (const std::string& f :
+                         {o.quadtree_image, o.samples_image, s.quadtree_image, s.samples_image})
                         std::remove(f.c_str());
                 }
 }
