@@ -87,8 +87,14 @@ Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_
     return p;
 }
 
+bool tile_traces(Mode mode, const rt::TileRect& t, const rt::Sample& s) {
+    if (t.empty()) return true;
+    const int m = mode == Mode::Adaptive ? 4 : 0; // the adaptive plan's step (adaptive_plan.cpp)
+    return s.x >= t.x0 - m && s.x < t.x1 + m && s.row >= t.y0 - m && s.row < t.y1 + m;
+}
+
 void crop_plan(Plan& p, const rt::TileRect& t) {
-    auto inside = [&t](const rt::Sample& s) { return s.x >= t.x0 && s.x < t.x1 && s.row >= t.y0 && s.row < t.y1; };
+    auto inside = [&](const rt::Sample& s) { return tile_traces(p.mode, t, s); };
     p.samples = p.first_samples = 0;
     for (size_t u = 0; u < p.unit_samples.size(); ++u) {
         std::vector<rt::Sample>& ss = p.unit_samples[u];

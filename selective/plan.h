@@ -75,6 +75,11 @@ Plan make_plan(const rt::Guide& g, const SelectiveOptions& o, double pj, uint64_
 // one process. The first-pass marks, the sampled map and the count follow.
 void crop_plan(Plan& p, const rt::TileRect& t);
 
+// Whether a tile traces sample s: the samples in the tile, and for the adaptive plan those within
+// its 4-pixel grid step of it too, as an interpolated pixel takes its cell's corners from there
+// (for a grid row, from the band above), so that the tile's pixels are the whole render's.
+bool tile_traces(Mode mode, const rt::TileRect& t, const rt::Sample& s);
+
 // Rows per work unit of the quadtree (and of refine_plan's passes): units are split into chunks
 // of rt::kChunkWidth columns, the ambient cache's unit of sharing (FrameRenderer::run_chunks).
 constexpr int kUnitRows = 8;

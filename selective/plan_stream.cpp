@@ -128,15 +128,7 @@ void PlanStream::set_anchors(int spacing) {
     anchors_ = plan_.mode == Mode::Quadtree ? std::max(0, spacing) : 0;
 }
 
-bool PlanStream::inside(const rt::Sample& s) const {
-    const rt::TileRect& t = region_;
-    if (t.empty()) return true;
-    // The adaptive plan fills a pixel from the corners of its cell (at most kStep pixels away,
-    // in the band above for a grid row), so a tile traces the pixels that far round it too: its
-    // pixels are then the whole render's.
-    const int m = plan_.mode == Mode::Adaptive ? kStep : 0;
-    return s.x >= t.x0 - m && s.x < t.x1 + m && s.row >= t.y0 - m && s.row < t.y1 + m;
-}
+bool PlanStream::inside(const rt::Sample& s) const { return tile_traces(plan_.mode, region_, s); }
 
 PlanStream::Slot& PlanStream::slot(size_t u) {
     std::unique_ptr<Slot>& s = slots_[u];
