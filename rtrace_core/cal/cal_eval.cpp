@@ -486,6 +486,61 @@ double run_pure_code(const Program& p, Context& ctx, std::uint32_t start) {
     return run_code(p.code_.data() + start, ctx.chan.data(), host);
 }
 
+double run_shape(const Program& p, Context& ctx, const Program::Shape& s) {
+    if (ctx.chan.size() < p.channels()) ctx.chan.resize(p.channels(), 0.0);
+    const double* chan = ctx.chan.data();
+    double x[3];
+    for (int i = 0; i < s.nargs; ++i) {
+        const Program::Code& c = s.arg[i];
+        switch (c.op) {
+        case Program::CChan:
+            x[i] = chan[c.a];
+            break;
+        case Program::CChanAddNum:
+            x[i] = chan[c.a] + c.num;
+            break;
+        case Program::CChanSubNum:
+            x[i] = chan[c.a] - c.num;
+            break;
+        case Program::CChanMulNum:
+            x[i] = chan[c.a] * c.num;
+            break;
+        case Program::CChanDivNum:
+            x[i] = chan[c.a] / c.num;
+            break;
+        default: // CNum
+            x[i] = c.num;
+            break;
+        }
+    }
+    PureHost host{ctx};
+    double r = host.math(static_cast<Builtin>(s.fn), x);
+    for (int i = 0; i < s.nposts; ++i) {
+        const Program::Code& c = s.post[i];
+        switch (c.op) {
+        case Program::CNeg:
+            r = -r;
+            break;
+        case Program::CAddNum:
+            r = r + c.num;
+            break;
+        case Program::CSubNum:
+            r = r - c.num;
+            break;
+        case Program::CNumSub:
+            r = c.num - r;
+            break;
+        case Program::CMulNum:
+            r = r * c.num;
+            break;
+        default: // CDivNum, never by 0
+            r = r / c.num;
+            break;
+        }
+    }
+    return r;
+}
+
 // rt/func.c's photometric helpers for light source distributions, in terms of the channels.
 double Evaluator::source_function(Builtin b, const std::uint32_t* k, std::uint32_t at) {
     if (folding_) throw FoldAbort{false};

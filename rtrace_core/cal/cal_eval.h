@@ -90,5 +90,7 @@ class Evaluator {
 
 // Code without variables or subtrees (Program::code_pure_), run on the Context alone.
 double run_pure_code(const Program& p, Context& ctx, std::uint32_t start);
+// A pure entry of Program::Shape's form, its value as run_pure_code gives it.
+double run_shape(const Program& p, Context& ctx, const Program::Shape& s);
 
 } // namespace rt::cal

@@ -71,6 +71,7 @@ class Linker {
             for (std::uint32_t c = code; pure && p_.code_[c].op != Program::CEnd; ++c)
                 pure = p_.code_[c].op != Program::CVar && p_.code_[c].op != Program::CTree;
             p_.code_pure_.push_back(pure);
+            p_.shape_.push_back(pure ? shape_of(code) : Program::Shape());
         }
     }
 
@@ -238,6 +239,37 @@ class Linker {
         end.node = e;
         p_.code_.push_back(end);
         return static_cast<std::uint32_t>(start);
+    }
+
+    // Pure code of Program::Shape's form: operands, one built-in of them, arithmetic with
+    // numbers, the end.
+    Program::Shape shape_of(std::uint32_t start) const {
+        Program::Shape s;
+        const Program::Code* c = p_.code_.data() + start;
+        int n = 0;
+        for (; n < 3; ++n, ++c) {
+            const Program::CodeOp op = c->op;
+            if (op != Program::CNum && op != Program::CChan && op != Program::CChanAddNum &&
+                op != Program::CChanSubNum && op != Program::CChanMulNum &&
+                op != Program::CChanDivNum)
+                break;
+            s.arg[n] = *c;
+        }
+        if (c->op != Program::CMath || c->nargs != n) return Program::Shape();
+        s.fn = c->a;
+        ++c;
+        int m = 0;
+        for (; m < 4 && c->op != Program::CEnd; ++m, ++c) {
+            const Program::CodeOp op = c->op;
+            if (op != Program::CNeg && op != Program::CAddNum && op != Program::CSubNum &&
+                op != Program::CNumSub && op != Program::CMulNum && op != Program::CDivNum)
+                return Program::Shape();
+            s.post[m] = *c;
+        }
+        if (c->op != Program::CEnd) return Program::Shape();
+        s.nargs = static_cast<std::int8_t>(n);
+        s.nposts = static_cast<std::uint8_t>(m);
+        return s;
     }
 
     // Arithmetic on a channel and a number becomes one node (the kids stay, unreferenced).
@@ -563,6 +595,7 @@ double entry_value(const Program& p, Evaluator& ev, std::uint32_t code, std::uin
 double Program::eval(Context& ctx, std::size_t i) const {
     const Node& n = node_[entry_.at(i)];
     if (n.op == Num) return n.num;
+    if (shape_[i].nargs >= 0) return not_nan(run_shape(*this, ctx, shape_[i]), ctx);
     if (code_pure_[i]) return not_nan(run_pure_code(*this, ctx, entry_code_[i]), ctx);
     Evaluator ev(*this, ctx);
     return entry_value(*this, ev, entry_code_[i], entry_[i], ctx);
@@ -573,7 +606,8 @@ void Program::eval(Context& ctx, std::size_t first, std::size_t n, double* out) 
     Evaluator ev(*this, ctx);
     for (std::size_t i = first; i < first + n; ++i) {
         const Node& e = node_[entry_[i]];
-        out[i - first] = e.op == Num       ? e.num
+        out[i - first] = e.op == Num                ? e.num
+                         : shape_[i].nargs >= 0 ? not_nan(run_shape(*this, ctx, shape_[i]), ctx)
                          : code_pure_[i] ? not_nan(run_pure_code(*this, ctx, entry_code_[i]), ctx)
                                          : entry_value(*this, ev, entry_code_[i], entry_[i], ctx);
     }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace rt::cal {
 
@@ -123,52 +124,129 @@ double perlin_noise(double x, double y, double z) {
 
 namespace {
 
-// The last point's noise and slopes, per thread: a texture asks noise3x, noise3y and noise3z at
-// one point, and each slope needs the noise there (stock keeps the same). The point's cell is
-// kept too: a slope's point, a step back along one axis, almost always lies in the same cube,
-// and then only that axis's place and fade change.
+// Four points' noise in one cube, lane by lane the arithmetic of perlin_blend (a product by
+// +-1 exact, no fused operations), as a vector of four: the point and its three steps back.
+typedef double Lanes __attribute__((vector_size(32)));
+// The helpers below are always inlined: no call passes a vector, so GCC's note that such a
+// call's ABI depends on AVX does not apply (GCC gives it at the end of the file, hence for the
+// whole file).
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+[[gnu::always_inline]] inline Lanes gradient4(int hash, const Lanes (&c)[3]) {
+    const GradientTerm& g = kGradient[hash & 15];
+    return g.su * c[g.u] + g.sv * c[g.v];
+}
+[[gnu::always_inline]] inline Lanes mix4(Lanes t, Lanes a, Lanes b) {
+    return a + t * (b - a);
+}
+[[gnu::always_inline]] inline void blend4(const int (&h)[8], const Lanes (&p)[3],
+                                          const Lanes (&f)[3], Lanes& out) {
+    const Lanes x = p[0], y = p[1], z = p[2], x1 = x - 1, y1 = y - 1, z1 = z - 1;
+    const Lanes c0[3] = {x, y, z}, c1[3] = {x1, y, z}, c2[3] = {x, y1, z}, c3[3] = {x1, y1, z};
+    const Lanes c4[3] = {x, y, z1}, c5[3] = {x1, y, z1}, c6[3] = {x, y1, z1};
+    const Lanes c7[3] = {x1, y1, z1};
+    const Lanes near_z = mix4(f[1], mix4(f[0], gradient4(h[0], c0), gradient4(h[1], c1)),
+                              mix4(f[0], gradient4(h[2], c2), gradient4(h[3], c3)));
+    const Lanes far_z = mix4(f[1], mix4(f[0], gradient4(h[4], c4), gradient4(h[5], c5)),
+                             mix4(f[0], gradient4(h[6], c6), gradient4(h[7], c7)));
+    out = mix4(f[2], near_z, far_z);
+}
+// Plain arrays across the calls (a vector there would change the ABI with the target).
+using LaneArray = double[3][4];
+[[gnu::always_inline]] inline void blend4_arrays(const int (&h)[8], const LaneArray& p,
+                                                 const LaneArray& f, double (&out)[4]) {
+    Lanes lp[3], lf[3];
+    for (int i = 0; i < 3; ++i) {
+        std::memcpy(&lp[i], p[i], sizeof(Lanes));
+        std::memcpy(&lf[i], f[i], sizeof(Lanes));
+    }
+    Lanes v;
+    blend4(h, lp, lf, v);
+    std::memcpy(out, &v, sizeof v);
+}
+[[gnu::noinline]] void blend4_plain(const int (&h)[8], const LaneArray& p, const LaneArray& f,
+                                    double (&out)[4]) {
+    blend4_arrays(h, p, f, out);
+}
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+__attribute__((target("avx2"), noinline)) void blend4_avx2(const int (&h)[8], const LaneArray& p,
+                                                           const LaneArray& f, double (&out)[4]) {
+    blend4_arrays(h, p, f, out);
+}
+const bool kBlendAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
+#endif
+
+// The last point's slopes, per thread: a texture asks noise3x, noise3y and noise3z at one
+// point (stock keeps the point's noise for the same reason). All three are computed at the
+// first: each is the difference of the noise at the point and a step back along its axis,
+// points that almost always lie in the point's cube, so the four values share its hashes and
+// are blended together, one lane each.
 struct NoiseMemo {
     double x = std::nan(""), y = 0, z = 0;
-    double value = 0, slope[3] = {0, 0, 0};
-    bool has_value = false, has_slope[3] = {false, false, false};
-    bool direct = false; // the point needed no wrapping: cell, place and fades are its own
-    PerlinCell cell;
-    double place[3], fades[3];
-    void at(double px, double py, double pz) {
-        if (px == x && py == y && pz == z) return;
-        x = px, y = py, z = pz;
-        has_value = has_slope[0] = has_slope[1] = has_slope[2] = false;
-    }
+    double slope[3] = {0, 0, 0};
 };
 thread_local NoiseMemo t_memo;
+
+void compute_slopes(NoiseMemo& m) {
+    const double p[3] = {m.x, m.y, m.z};
+    const bool direct = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) &&
+                        wrap256(p[0]) == p[0] && wrap256(p[1]) == p[1] && wrap256(p[2]) == p[2];
+    if (!direct) { // beyond the period's plain range (or not finite): each point on its own
+        const double value = perlin_noise(p[0], p[1], p[2]);
+        for (int axis = 0; axis < 3; ++axis) {
+            double q[3] = {p[0], p[1], p[2]};
+            q[axis] -= kStep;
+            m.slope[axis] = (value - perlin_noise(q[0], q[1], q[2])) / kStep;
+        }
+        return;
+    }
+    PerlinCell cell;
+    perlin_cell(floor_int(p[0]), floor_int(p[1]), floor_int(p[2]), cell);
+    double place[3], back[3], fades[3], back_fades[3];
+    bool inside[3]; // the step back stays in the cube (and in the plain range)
+    for (int i = 0; i < 3; ++i) {
+        place[i] = p[i] - cell.floor[i];
+        fades[i] = fade(place[i]);
+        const double q = p[i] - kStep;
+        inside[i] = wrap256(q) == q && floor_int(q) == cell.floor[i];
+        back[i] = q - cell.floor[i];
+        back_fades[i] = fade(back[i]);
+    }
+    // Lane 0 the point, lane 1 + i its step back along axis i.
+    LaneArray lp, lf;
+    for (int i = 0; i < 3; ++i) {
+        for (int l = 0; l < 4; ++l)
+            lp[i][l] = place[i], lf[i][l] = fades[i];
+        lp[i][1 + i] = back[i];
+        lf[i][1 + i] = back_fades[i];
+    }
+    double v[4];
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+    if (kBlendAvx2)
+        blend4_avx2(cell.hash, lp, lf, v);
+    else
+#endif
+        blend4_plain(cell.hash, lp, lf, v);
+    for (int axis = 0; axis < 3; ++axis) {
+        double b = v[1 + axis];
+        if (!inside[axis]) {
+            double q[3] = {p[0], p[1], p[2]};
+            q[axis] -= kStep;
+            b = perlin_noise(q[0], q[1], q[2]);
+        }
+        m.slope[axis] = (v[0] - b) / kStep;
+    }
+}
 
 } // namespace
 
 double perlin_noise_slope(double x, double y, double z, int axis) {
     NoiseMemo& m = t_memo;
-    m.at(x, y, z);
-    if (m.has_slope[axis]) return m.slope[axis];
-    const double p[3] = {x, y, z};
-    if (!m.has_value) {
-        m.direct = std::isfinite(x) && std::isfinite(y) && std::isfinite(z) &&
-                   wrap256(x) == x && wrap256(y) == y && wrap256(z) == z;
-        m.value = m.direct ? perlin_at(x, y, z, m.cell, m.place, m.fades) : perlin_noise(x, y, z);
-        m.has_value = true;
+    if (!(x == m.x && y == m.y && z == m.z)) {
+        m.x = x, m.y = y, m.z = z;
+        compute_slopes(m);
     }
-    double q[3] = {x, y, z};
-    q[axis] = p[axis] - kStep;
-    double back;
-    if (m.direct && wrap256(q[axis]) == q[axis] && floor_int(q[axis]) == m.cell.floor[axis]) {
-        double place[3] = {m.place[0], m.place[1], m.place[2]};
-        double fades[3] = {m.fades[0], m.fades[1], m.fades[2]};
-        place[axis] = q[axis] - m.cell.floor[axis];
-        fades[axis] = fade(place[axis]);
-        back = perlin_blend(m.cell.hash, place, fades);
-    } else {
-        back = perlin_noise(q[0], q[1], q[2]);
-    }
-    m.has_slope[axis] = true;
-    return m.slope[axis] = (m.value - back) / kStep;
+    return m.slope[axis];
 }
 
 namespace {
@@ -275,40 +353,63 @@ constexpr double kScale[kLevels] = {
     (kSide >> 5) * kStep, (kSide >> 6) * kStep, (kSide >> 7) * kStep,  (kSide >> 8) * kStep,
     (kSide >> 9) * kStep, (kSide >> 10) * kStep};
 
+// A level's seeds toward each octant, less the base seed (its cube's lowest corner's): the
+// centre, the steps to the neighbouring lattice points toward the octant on each axis
+// (negated where the point lies low), and what the base gains when the octant is taken.
+struct LevelSeeds {
+    std::uint32_t seed[8][8]; // [octant][point]; point 7 pads the row to 8
+    std::uint32_t step[8];    // [octant]
+};
+constexpr LevelSeeds level_seeds(int level) {
+    LevelSeeds t{};
+    const std::uint32_t h = static_cast<std::uint32_t>(kSide >> (level + 1));
+    for (int o = 0; o < 8; ++o) {
+        const std::uint32_t b0 = o & 1, b1 = o >> 1 & 1, b2 = o >> 2 & 1;
+        const std::uint32_t centre = 69u * h;
+        const std::uint32_t d0 = b0 ? 17u * h : 0u - 17u * h, d1 = b1 ? 23u * h : 0u - 23u * h,
+                            d2 = b2 ? 29u * h : 0u - 29u * h;
+        const std::uint32_t at[8] = {centre,           centre + d0,      centre + d1,
+                                     centre + d2,      centre + d1 + d2, centre + d0 + d2,
+                                     centre + d0 + d1, 0u};
+        for (int j = 0; j < 8; ++j)
+            t.seed[o][j] = at[j];
+        t.step[o] = (b0 ? 17u * h : 0u) + (b1 ? 23u * h : 0u) + (b2 ? 29u * h : 0u);
+    }
+    return t;
+}
+constexpr LevelSeeds kLevelSeeds[kLevels] = {level_seeds(0), level_seeds(1), level_seeds(2),
+                                             level_seeds(3), level_seeds(4), level_seeds(5),
+                                             level_seeds(6), level_seeds(7), level_seeds(8),
+                                             level_seeds(9)};
+
 double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)[3]) {
-    std::int64_t lo[3] = {start[0], start[1], start[2]};
     // Corner j has bit i set when it lies on the high side of axis i.
-    std::uint32_t base = 17u * static_cast<std::uint32_t>(lo[0]) +
-                         23u * static_cast<std::uint32_t>(lo[1]) +
-                         29u * static_cast<std::uint32_t>(lo[2]);
+    std::uint32_t base = 17u * static_cast<std::uint32_t>(start[0]) +
+                         23u * static_cast<std::uint32_t>(start[1]) +
+                         29u * static_cast<std::uint32_t>(start[2]);
     SeedArray seeds;
     const std::uint32_t s0 = static_cast<std::uint32_t>(kSide);
     for (int j = 0; j < 8; ++j)
         seeds[j] = base + ((j & 1) ? 17u * s0 : 0u) + ((j & 2) ? 23u * s0 : 0u) +
                    ((j & 4) ? 29u * s0 : 0u);
     int octants[kLevels];
-    std::int64_t l0 = lo[0], l1 = lo[1], l2 = lo[2];
-    const std::int64_t t0 = target[0], t1 = target[1], t2 = target[2];
-    // Unrolled, each level's side and steps are constants.
+    // The point's place in the current cube, from its lowest corner.
+    std::int64_t r0 = target[0] - start[0], r1 = target[1] - start[1], r2 = target[2] - start[2];
+    // Unrolled, each level's side and table are constants.
 #pragma GCC unroll 10
     for (int level = 0; level < kLevels; ++level) {
         const std::int64_t side = kSide >> (level + 1);
-        const std::uint32_t h = static_cast<std::uint32_t>(side);
-        const std::uint32_t b0 = t0 > l0 + side, b1 = t1 > l1 + side, b2 = t2 > l2 + side;
-        octants[level] = static_cast<int>(b0 | b1 << 1 | b2 << 2);
-        // The centre's seed, and the steps to the neighbouring lattice points toward the
-        // octant on each axis (negated where the point lies low: m is all ones then).
-        const std::uint32_t centre = base + 69u * h;
-        const std::uint32_t m0 = b0 - 1, m1 = b1 - 1, m2 = b2 - 1;
-        const std::uint32_t d0 = ((17u * h) ^ m0) - m0, d1 = ((23u * h) ^ m1) - m1,
-                            d2 = ((29u * h) ^ m2) - m2;
-        std::uint32_t* at = seeds + 8 + 7 * level;
-        at[0] = centre, at[1] = centre + d0, at[2] = centre + d1, at[3] = centre + d2;
-        at[4] = centre + d1 + d2, at[5] = centre + d0 + d2, at[6] = centre + d0 + d1;
-        l0 += side & -static_cast<std::int64_t>(b0);
-        l1 += side & -static_cast<std::int64_t>(b1);
-        l2 += side & -static_cast<std::int64_t>(b2);
-        base += (17u * h & (0u - b0)) + (23u * h & (0u - b1)) + (29u * h & (0u - b2));
+        const bool b0 = r0 > side, b1 = r1 > side, b2 = r2 > side;
+        const int o = b0 | b1 << 1 | b2 << 2;
+        octants[level] = o;
+        const LevelSeeds& t = kLevelSeeds[level];
+        std::uint32_t* at = seeds + 8 + 7 * level; // the 8th, padding, is the next level's first
+        for (int j = 0; j < 8; ++j)
+            at[j] = base + t.seed[o][j];
+        r0 -= side & -static_cast<std::int64_t>(b0);
+        r1 -= side & -static_cast<std::int64_t>(b1);
+        r2 -= side & -static_cast<std::int64_t>(b2);
+        base += t.step[o];
     }
     seeds[kSeeds - 2] = seeds[kSeeds - 1] = 0;
     RandomArray rnd;

@@ -176,6 +176,16 @@ class Program {
         double num = 0;
     };
     static constexpr int kCodeStack = 64; // deeper entries stay trees
+    // A pure entry of the commonest shape, a*f(x/c, y/c, z/c) + b: a built-in of numbers and
+    // channels (each perhaps with a number), then arithmetic with numbers. It runs without the
+    // stack machine's dispatch per operation, the same operations in the same order.
+    struct Shape {
+        std::int8_t nargs = -1; // -1: the entry is not of the shape
+        std::uint8_t nposts = 0;
+        std::int32_t fn = 0; // the built-in
+        Code arg[3];         // CNum, CChan or CChan..Num
+        Code post[4];        // CNeg or C..Num
+    };
     static constexpr std::uint32_t kNoCode = ~0u;
     struct Function {
         std::string name;
@@ -194,6 +204,7 @@ class Program {
     friend class Evaluator;
     friend class Linker;
     friend double run_pure_code(const Program& p, Context& ctx, std::uint32_t start);
+    friend double run_shape(const Program& p, Context& ctx, const Shape& s);
     std::vector<Node> node_;
     std::vector<std::uint32_t> kid_;
     std::vector<SrcLoc> loc_;
@@ -202,6 +213,7 @@ class Program {
     std::vector<std::uint32_t> entry_;
     std::vector<std::uint32_t> entry_code_; // start in code_, or kNoCode
     std::vector<char> code_pure_;           // entry i's code reads no variable, holds no tree
+    std::vector<Shape> shape_;              // entry i's shape (nargs -1 where it has none)
     std::vector<Code> code_;
     std::vector<double> real_args_;
     std::size_t channels_ = kStandardChannels + 1;
