@@ -23,6 +23,24 @@ cal::Context& thread_context() {
     return ctx;
 }
 
+// One hit's chain being evaluated: a number for it in the thread's context (Context::hit), so
+// that the chain's patterns share the channels one of them filled; the caller's number again
+// after (a chain inside another's evaluation).
+class HitScope {
+  public:
+    HitScope() : ctx_(thread_context()), saved_(ctx_.hit) {
+        thread_local std::uint64_t hits = 0;
+        ctx_.hit = ++hits;
+    }
+    ~HitScope() { ctx_.hit = saved_; }
+    HitScope(const HitScope&) = delete;
+    HitScope& operator=(const HitScope&) = delete;
+
+  private:
+    cal::Context& ctx_;
+    std::uint64_t saved_;
+};
+
 // A texture's displacement (entries first..first+2, pattern space) added to pert in world space
 // (through the object's frame inside instances), divided by the transforms' scale as stock does.
 void add_perturbation(const PatternModifier& m, cal::Context& ctx, std::size_t first,
@@ -282,6 +300,7 @@ double PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
 double PatternSet::coefficient(const PatternModifier& mix, const PatternHit& hit,
                                const ObjectFrame* frame) const {
     Color c(1, 1, 1);
+    HitScope scope;
     const double coef = apply(mix, hit, frame, c, nullptr);
     return coef > 1 ? 1 : coef > 0 ? coef : 0;
 }
@@ -290,7 +309,10 @@ Color PatternSet::color(const PatternModifier* chain, const PatternHit& hit, Vec
                         const ObjectFrame* frame) const {
     Color c(1, 1, 1);
     Vec3 p;
-    if (chain) apply(*chain, hit, frame, c, pert ? &p : nullptr);
+    if (chain) {
+        HitScope scope;
+        apply(*chain, hit, frame, c, pert ? &p : nullptr);
+    }
     if (pert) *pert = p;
     return c;
 }

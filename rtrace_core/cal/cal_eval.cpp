@@ -541,6 +541,138 @@ double run_shape(const Program& p, Context& ctx, const Program::Shape& s) {
     return r;
 }
 
+namespace {
+
+// The code made for the commonest shapes: the operand form (one for all arguments), the count
+// and the arithmetic after are constants, so nothing is dispatched per operation.
+template <Builtin B>
+double math_of(const double* x) {
+    if constexpr (B == Builtin::Fnoise3) return fractal_noise(x[0], x[1], x[2]);
+    if constexpr (B == Builtin::Noise3) return perlin_noise(x[0], x[1], x[2]);
+    if constexpr (B == Builtin::Noise3x) return perlin_noise_slope(x[0], x[1], x[2], 0);
+    if constexpr (B == Builtin::Noise3y) return perlin_noise_slope(x[0], x[1], x[2], 1);
+    if constexpr (B == Builtin::Noise3z) return perlin_noise_slope(x[0], x[1], x[2], 2);
+    return builtin_value(B, x);
+}
+
+template <Program::CodeOp Op>
+inline double operand(const Program::Code& c, const double* chan) {
+    if constexpr (Op == Program::CChan) return chan[c.a];
+    if constexpr (Op == Program::CChanDivNum) return chan[c.a] / c.num;
+    if constexpr (Op == Program::CChanMulNum) return chan[c.a] * c.num;
+    if constexpr (Op == Program::CChanAddNum) return chan[c.a] + c.num;
+    return chan[c.a] - c.num; // CChanSubNum
+}
+
+enum class Posts { None, Mul, MulAdd, Add };
+
+template <int N, Program::CodeOp Op, Posts P>
+double run_shape_as(const Program& p, const Program::Shape& s, Context& ctx) {
+    if (ctx.chan.size() < p.channels()) ctx.chan.resize(p.channels(), 0.0);
+    const double* chan = ctx.chan.data();
+    double x[3];
+    for (int i = 0; i < N; ++i)
+        x[i] = operand<Op>(s.arg[i], chan);
+    double r = s.math(x);
+    if (!std::isfinite(r)) {
+        PureHost host{ctx};
+        r = host.math(static_cast<Builtin>(s.fn), x); // the warning, and 0
+    }
+    if constexpr (P == Posts::Mul || P == Posts::MulAdd) r = r * s.post[0].num;
+    if constexpr (P == Posts::MulAdd) r = r + s.post[1].num;
+    if constexpr (P == Posts::Add) r = r + s.post[0].num;
+    return entry_result(r, ctx);
+}
+
+double run_shape_any(const Program& p, const Program::Shape& s, Context& ctx) {
+    return entry_result(run_shape(p, ctx, s), ctx);
+}
+
+using ShapeRun = double (*)(const Program&, const Program::Shape&, Context&);
+
+template <int N, Program::CodeOp Op>
+ShapeRun runner_for_posts(const Program::Shape& s) {
+    const auto post = [&](int i) { return s.post[i].op; };
+    if (s.nposts == 0) return run_shape_as<N, Op, Posts::None>;
+    if (s.nposts == 1 && post(0) == Program::CMulNum) return run_shape_as<N, Op, Posts::Mul>;
+    if (s.nposts == 1 && post(0) == Program::CAddNum) return run_shape_as<N, Op, Posts::Add>;
+    if (s.nposts == 2 && post(0) == Program::CMulNum && post(1) == Program::CAddNum)
+        return run_shape_as<N, Op, Posts::MulAdd>;
+    return run_shape_any;
+}
+
+template <int N>
+ShapeRun runner_for_operands(const Program::Shape& s) {
+    const Program::CodeOp op = s.arg[0].op;
+    for (int i = 1; i < N; ++i)
+        if (s.arg[i].op != op) return run_shape_any;
+    switch (op) {
+    case Program::CChan:
+        return runner_for_posts<N, Program::CChan>(s);
+    case Program::CChanAddNum:
+        return runner_for_posts<N, Program::CChanAddNum>(s);
+    case Program::CChanSubNum:
+        return runner_for_posts<N, Program::CChanSubNum>(s);
+    case Program::CChanMulNum:
+        return runner_for_posts<N, Program::CChanMulNum>(s);
+    case Program::CChanDivNum:
+        return runner_for_posts<N, Program::CChanDivNum>(s);
+    default:
+        return run_shape_any;
+    }
+}
+
+} // namespace
+
+void shape_runner(Program::Shape& s) {
+    s.run = nullptr;
+    s.math = nullptr;
+    switch (static_cast<Builtin>(s.fn)) {
+#define QSR_MATH(b)                                                                              \
+    case Builtin::b:                                                                             \
+        s.math = math_of<Builtin::b>;                                                            \
+        break;
+        QSR_MATH(Acos)
+        QSR_MATH(Asin)
+        QSR_MATH(Atan)
+        QSR_MATH(Atan2)
+        QSR_MATH(Ceil)
+        QSR_MATH(Cos)
+        QSR_MATH(Exp)
+        QSR_MATH(Floor)
+        QSR_MATH(Log)
+        QSR_MATH(Log10)
+        QSR_MATH(Rand)
+        QSR_MATH(Sin)
+        QSR_MATH(Sqrt)
+        QSR_MATH(Tan)
+        QSR_MATH(Erf)
+        QSR_MATH(Erfc)
+        QSR_MATH(Noise3)
+        QSR_MATH(Noise3x)
+        QSR_MATH(Noise3y)
+        QSR_MATH(Noise3z)
+        QSR_MATH(Fnoise3)
+#undef QSR_MATH
+    default:
+        return; // not a built-in of its arguments alone
+    }
+    switch (s.nargs) {
+    case 1:
+        s.run = runner_for_operands<1>(s);
+        break;
+    case 2:
+        s.run = runner_for_operands<2>(s);
+        break;
+    case 3:
+        s.run = runner_for_operands<3>(s);
+        break;
+    default:
+        s.run = run_shape_any;
+        break;
+    }
+}
+
 // rt/func.c's photometric helpers for light source distributions, in terms of the channels.
 double Evaluator::source_function(Builtin b, const std::uint32_t* k, std::uint32_t at) {
     if (folding_) throw FoldAbort{false};

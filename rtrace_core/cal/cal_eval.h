@@ -92,5 +92,15 @@ class Evaluator {
 double run_pure_code(const Program& p, Context& ctx, std::uint32_t start);
 // A pure entry of Program::Shape's form, its value as run_pure_code gives it.
 double run_shape(const Program& p, Context& ctx, const Program::Shape& s);
+// Sets s.run and s.math for a shape (left null where no code is made for its forms).
+void shape_runner(Program::Shape& s);
+
+// An entry's value as the host gets it: never a NaN (sums and products of infinities can still
+// make one).
+inline double entry_result(double r, Context& ctx) {
+    if (r == r) return r;
+    ctx.warn("expression: result is not a number");
+    return 0;
+}
 
 } // namespace rt::cal

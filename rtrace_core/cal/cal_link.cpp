@@ -269,6 +269,7 @@ class Linker {
         if (c->op != Program::CEnd) return Program::Shape();
         s.nargs = static_cast<std::int8_t>(n);
         s.nposts = static_cast<std::uint8_t>(m);
+        shape_runner(s);
         return s;
     }
 
@@ -580,11 +581,8 @@ Program Program::compile(const Unit* global, const std::vector<const Unit*>& fil
 }
 
 namespace {
-// Sums and products of infinities can still make one; never hand on a NaN.
 double not_nan(double r, Context& ctx) {
-    if (r == r) return r;
-    ctx.warn("expression: result is not a number");
-    return 0;
+    return entry_result(r, ctx);
 }
 double entry_value(const Program& p, Evaluator& ev, std::uint32_t code, std::uint32_t node,
                    Context& ctx) {
@@ -592,7 +590,7 @@ double entry_value(const Program& p, Evaluator& ev, std::uint32_t code, std::uin
 }
 } // namespace
 
-double Program::eval(Context& ctx, std::size_t i) const {
+double Program::eval_entry(Context& ctx, std::size_t i) const {
     const Node& n = node_[entry_.at(i)];
     if (n.op == Num) return n.num;
     if (shape_[i].nargs >= 0) return not_nan(run_shape(*this, ctx, shape_[i]), ctx);
@@ -603,8 +601,14 @@ double Program::eval(Context& ctx, std::size_t i) const {
 
 void Program::eval(Context& ctx, std::size_t first, std::size_t n, double* out) const {
     if (first + n > entry_.size()) throw Error(ErrorKind::Internal, "Program::eval: no such entry");
+    std::size_t fast = first;
+    while (fast < first + n && shape_[fast].run) {
+        out[fast - first] = shape_[fast].run(*this, shape_[fast], ctx);
+        ++fast;
+    }
+    if (fast == first + n) return;
     Evaluator ev(*this, ctx);
-    for (std::size_t i = first; i < first + n; ++i) {
+    for (std::size_t i = fast; i < first + n; ++i) {
         const Node& e = node_[entry_[i]];
         out[i - first] = e.op == Num                ? e.num
                          : shape_[i].nargs >= 0 ? not_nan(run_shape(*this, ctx, shape_[i]), ctx)

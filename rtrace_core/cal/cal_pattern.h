@@ -53,7 +53,8 @@ class Pattern {
 
   private:
     Program program_;
-    Transform inverse_; // world (or object) to pattern space
+    Transform inverse_;     // world (or object) to pattern space
+    bool identity_ = false; // inverse_ is the identity
 };
 
 } // namespace rt::cal

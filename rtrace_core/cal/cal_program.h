@@ -58,6 +58,10 @@ class Context {
     std::vector<double> chan = std::vector<double>(kStandardChannels + 1, 0.0);
     // Starts a new evaluation (a new ray): cached variable values are forgotten.
     void new_evaluation() { ++tick_; }
+    // The host's number for the hit now being evaluated (0: none). Patterns of one chain see
+    // the same hit: where the channels were filled for this number without a transform, a
+    // second pattern without one finds them filled (Pattern::set_ray).
+    std::uint64_t hit = 0;
     // Warnings in stock's words ("log(): domain error"), the first few kept; the offending
     // operation gave 0, as in stock.
     std::uint64_t warning_count = 0;
@@ -65,10 +69,14 @@ class Context {
     void warn(const std::string& what);
 
   private:
+    double eval_entry(Context& ctx, std::size_t i) const;
     friend class Evaluator;
     friend class Linker;
     friend class Program;
+    friend class Pattern;
     const Program* bound_ = nullptr;
+    std::uint64_t filled_hit_ = 0;  // the hit whose untransformed channels chan holds (0: none)
+    std::uint32_t filled_mask_ = 0; // which of them
     std::uint64_t tick_ = 1, bound_tick_ = 0;
     std::vector<std::uint64_t> var_tick_;
     std::vector<double> var_value_;
@@ -95,7 +103,10 @@ class Program {
 
     std::size_t entries() const { return entry_.size(); }
     // Value of entry i for the channels in ctx. Thread-safe with one Context per thread.
-    double eval(Context& ctx, std::size_t i) const;
+    double eval(Context& ctx, std::size_t i) const {
+        if (i < shape_.size() && shape_[i].run) return shape_[i].run(*this, shape_[i], ctx);
+        return eval_entry(ctx, i);
+    }
     // Entries first..first+n-1 into out (a colour's three, a texture's three), as eval each.
     void eval(Context& ctx, std::size_t first, std::size_t n, double* out) const;
     // True when entry i folded to a constant (it reads no channel).
@@ -185,6 +196,10 @@ class Program {
         std::int32_t fn = 0; // the built-in
         Code arg[3];         // CNum, CChan or CChan..Num
         Code post[4];        // CNeg or C..Num
+        // The entry's value (not a NaN), by code made for its operand and operation forms
+        // (shape_runner); null: by the general code.
+        double (*run)(const Program&, const Shape&, Context&) = nullptr;
+        double (*math)(const double*) = nullptr; // the built-in of its arguments
     };
     static constexpr std::uint32_t kNoCode = ~0u;
     struct Function {
@@ -201,6 +216,7 @@ class Program {
     };
 
   private:
+    double eval_entry(Context& ctx, std::size_t i) const;
     friend class Evaluator;
     friend class Linker;
     friend double run_pure_code(const Program& p, Context& ctx, std::uint32_t start);
