@@ -112,6 +112,12 @@ const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier
                  m->kind == PatternModifier::Kind::TexData;
     for (const PatternModifier* p : {next, m->fore, m->back})
         m->texture = m->texture || (p && p->texture);
+    using Kind = PatternModifier::Kind;
+    if ((m->kind == Kind::BrightFunc || m->kind == Kind::ColorFunc || m->kind == Kind::TexFunc) &&
+        (!next || !next->flat.empty())) {
+        if (next) m->flat = next->flat;
+        m->flat.push_back(m.get());
+    }
     mods_.push_back(std::move(m));
     return mods_.back().get();
 }
@@ -305,13 +311,52 @@ double PatternSet::coefficient(const PatternModifier& mix, const PatternHit& hit
     return coef > 1 ? 1 : coef > 0 ? coef : 0;
 }
 
+// evaluate()'s recursion through a chain of brightfunc, colorfunc and texfunc modifiers, as a
+// loop: the same evaluations in the same order, the same warnings, errors named as apply()
+// names them (by each modifier from the one that failed outward).
+void PatternSet::evaluate_flat(const PatternModifier& chain, const PatternHit& hit, Color& c,
+                               Vec3* pert) const {
+    using Kind = PatternModifier::Kind;
+    cal::Context& ctx = thread_context();
+    std::size_t k = 0;
+    try {
+        for (; k < chain.flat.size(); ++k) {
+            const PatternModifier& m = *chain.flat[k];
+            if (!pert && m.kind == Kind::TexFunc) continue;
+            const std::uint64_t before = ctx.warning_count;
+            m.pattern.set_ray(ctx, hit);
+            if (m.kind == Kind::BrightFunc) {
+                c = c * m.pattern.eval(ctx, 0);
+            } else if (m.kind == Kind::ColorFunc) {
+                double v[3];
+                m.pattern.eval(ctx, 0, 3, v);
+                c = Color(c[0] * v[0], c[1] * v[1], c[2] * v[2]);
+            } else {
+                add_perturbation(m, ctx, 0, nullptr, *pert);
+            }
+            if (ctx.warning_count != before) note_warnings(m, ctx, before);
+        }
+    } catch (const Error& e) {
+        std::string what = e.what();
+        for (; k < chain.flat.size(); ++k) {
+            const PatternModifier& m = *chain.flat[k];
+            const std::string where = m.loc.str() + ": " + m.type + " \"" + m.name + "\": ";
+            if (what.compare(0, where.size(), where) != 0) what = where + what;
+        }
+        throw Error(e.kind(), what);
+    }
+}
+
 Color PatternSet::color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert,
                         const ObjectFrame* frame) const {
     Color c(1, 1, 1);
     Vec3 p;
     if (chain) {
         HitScope scope;
-        apply(*chain, hit, frame, c, pert ? &p : nullptr);
+        if (!frame && !chain->flat.empty())
+            evaluate_flat(*chain, hit, c, pert ? &p : nullptr);
+        else
+            apply(*chain, hit, frame, c, pert ? &p : nullptr);
     }
     if (pert) *pert = p;
     return c;

@@ -53,6 +53,9 @@ struct PatternModifier {
     Color fore_color, back_color;            // brighttext, colortext: on and off the glyphs
     const PatternModifier* fore = nullptr;   // mixtures: the two chains (null for void)
     const PatternModifier* back = nullptr;
+    // The chain from here, innermost first, where each of it is a brightfunc, colorfunc or
+    // texfunc (empty otherwise): evaluated in one loop (PatternSet::color).
+    std::vector<const PatternModifier*> flat;
 };
 
 // What a pattern sees of a hit, world space.
@@ -109,6 +112,8 @@ class PatternSet {
     void mix(const PatternModifier& m, double coef, const PatternHit& hit,
              const ObjectFrame* frame, Color& c, Vec3* pert) const;
     void note_warnings(const PatternModifier& m, cal::Context& ctx, std::uint64_t before) const;
+    void evaluate_flat(const PatternModifier& chain, const PatternHit& hit, Color& c,
+                       Vec3* pert) const;
     int arity(const std::string& file, const std::string& fn); // parameters of a function
     // The readers of each family (pattern_mods.cpp, pattern_text.cpp, pattern_pict.cpp).
     void read_function(PatternModifier& m, const RawRecord& r, std::size_t first);

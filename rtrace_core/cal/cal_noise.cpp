@@ -438,16 +438,24 @@ double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)
 
 } // namespace
 
+// floor(x) for |x| < 2^53 (every double there that is not an integer lies between two that
+// are exact), without the library's call; floor(-0) gives +0, the same lattice index.
+inline double floor_small(double x) {
+    const double t = static_cast<double>(static_cast<std::int64_t>(x));
+    return t > x ? t - 1.0 : t;
+}
+
 double fractal_noise(double x, double y, double z) {
     // Integer lattice in units of kStep; the starting cube is the unit cube holding the point.
     if (!(std::fabs(x) < kHuge && std::fabs(y) < kHuge && std::fabs(z) < kHuge)) return 0;
+    static_assert(kHuge < 0x1p53, "floor_small's range");
     const double side = static_cast<double>(static_cast<std::int64_t>(1.0 / kStep));
     const std::int64_t target[3] = {static_cast<std::int64_t>(side * x),
                                     static_cast<std::int64_t>(side * y),
                                     static_cast<std::int64_t>(side * z)};
-    const std::int64_t lo[3] = {static_cast<std::int64_t>(side * std::floor(x)),
-                                static_cast<std::int64_t>(side * std::floor(y)),
-                                static_cast<std::int64_t>(side * std::floor(z))};
+    const std::int64_t lo[3] = {static_cast<std::int64_t>(side * floor_small(x)),
+                                static_cast<std::int64_t>(side * floor_small(y)),
+                                static_cast<std::int64_t>(side * floor_small(z))};
     std::uint64_t hash = 0;
     for (int i = 0; i < 3; ++i) {
         hash = (hash ^ static_cast<std::uint64_t>(target[i])) * 0x9e3779b97f4a7c15u;
