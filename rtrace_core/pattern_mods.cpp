@@ -28,7 +28,7 @@ cal::Context& thread_context() {
 // after (a chain inside another's evaluation).
 class HitScope {
   public:
-    HitScope() : ctx_(thread_context()), saved_(ctx_.hit) {
+    explicit HitScope(cal::Context& ctx = thread_context()) : ctx_(ctx), saved_(ctx_.hit) {
         thread_local std::uint64_t hits = 0;
         ctx_.hit = ++hits;
     }
@@ -48,7 +48,8 @@ void add_perturbation(const PatternModifier& m, cal::Context& ctx, std::size_t f
     double v[3];
     m.pattern.eval(ctx, first, 3, v);
     Vec3 d(v[0], v[1], v[2]);
-    d = m.to_world.vector(d) / std::fabs(m.to_world.sca);
+    d = m.world_identity ? cal::identity_vector(d) / 1.0
+                         : m.to_world.vector(d) / std::fabs(m.to_world.sca);
     if (frame) d = frame->to_world.vector(d) / std::fabs(frame->to_world.sca);
     pert += d;
 }
@@ -199,6 +200,7 @@ void PatternSet::read_function(PatternModifier& m, const RawRecord& r, std::size
     }
     m.pattern = cal::Pattern::compile(files_, spec);
     m.to_world = cal::inverse_transform(m.pattern.to_pattern());
+    m.world_identity = cal::is_identity(m.to_world);
     if (pict) {
         m.data = picture(s[first + nfuncs]);
         return;
@@ -314,10 +316,13 @@ double PatternSet::coefficient(const PatternModifier& mix, const PatternHit& hit
 // evaluate()'s recursion through a chain of brightfunc, colorfunc and texfunc modifiers, as a
 // loop: the same evaluations in the same order, the same warnings, errors named as apply()
 // names them (by each modifier from the one that failed outward).
-void PatternSet::evaluate_flat(const PatternModifier& chain, const PatternHit& hit, Color& c,
-                               Vec3* pert) const {
+Color PatternSet::color_flat(const PatternModifier& chain, const PatternHit& hit,
+                            Vec3* pert) const {
     using Kind = PatternModifier::Kind;
     cal::Context& ctx = thread_context();
+    HitScope scope(ctx);
+    Color c(1, 1, 1);
+    if (pert) *pert = Vec3();
     std::size_t k = 0;
     try {
         for (; k < chain.flat.size(); ++k) {
@@ -336,6 +341,7 @@ void PatternSet::evaluate_flat(const PatternModifier& chain, const PatternHit& h
             }
             if (ctx.warning_count != before) note_warnings(m, ctx, before);
         }
+        return c;
     } catch (const Error& e) {
         std::string what = e.what();
         for (; k < chain.flat.size(); ++k) {
@@ -352,11 +358,9 @@ Color PatternSet::color(const PatternModifier* chain, const PatternHit& hit, Vec
     Color c(1, 1, 1);
     Vec3 p;
     if (chain) {
+        if (!frame && !chain->flat.empty()) return color_flat(*chain, hit, pert);
         HitScope scope;
-        if (!frame && !chain->flat.empty())
-            evaluate_flat(*chain, hit, c, pert ? &p : nullptr);
-        else
-            apply(*chain, hit, frame, c, pert ? &p : nullptr);
+        apply(*chain, hit, frame, c, pert ? &p : nullptr);
     }
     if (pert) *pert = p;
     return c;
@@ -397,6 +401,8 @@ Color pattern_color(const Scene& scene, const Material& m, const Ray& r, Vec3* p
     const InstanceFrame* f = r.hit.frame;
     const Scene& owner = f ? *f->scene : scene;
     if (!m.pattern || !owner.patterns) return Color(1, 1, 1);
+    if (!f && !m.pattern->flat.empty())
+        return owner.patterns->color_flat(*m.pattern, pattern_hit(r), pert);
     return owner.patterns->color(m.pattern, pattern_hit(r), pert, f ? &f->xf : nullptr);
 }
 

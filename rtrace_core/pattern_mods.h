@@ -56,6 +56,7 @@ struct PatternModifier {
     // The chain from here, innermost first, where each of it is a brightfunc, colorfunc or
     // texfunc (empty otherwise): evaluated in one loop (PatternSet::color).
     std::vector<const PatternModifier*> flat;
+    bool world_identity = false; // to_world is the identity (cal::is_identity)
 };
 
 // What a pattern sees of a hit, world space.
@@ -84,6 +85,8 @@ class PatternSet {
     // With `frame`, the hit is inside instances and the patterns work in the object's frame.
     Color color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert = nullptr,
                 const ObjectFrame* frame = nullptr) const;
+    // color() for a chain with a flat form (PatternModifier::flat), outside instances.
+    Color color_flat(const PatternModifier& chain, const PatternHit& hit, Vec3* pert) const;
     // A mixture's coefficient at a hit (bounded to 0..1), its own sides left out: what weighs
     // the two materials of a mixture of materials.
     double coefficient(const PatternModifier& mix, const PatternHit& hit,
@@ -112,8 +115,6 @@ class PatternSet {
     void mix(const PatternModifier& m, double coef, const PatternHit& hit,
              const ObjectFrame* frame, Color& c, Vec3* pert) const;
     void note_warnings(const PatternModifier& m, cal::Context& ctx, std::uint64_t before) const;
-    void evaluate_flat(const PatternModifier& chain, const PatternHit& hit, Color& c,
-                       Vec3* pert) const;
     int arity(const std::string& file, const std::string& fn); // parameters of a function
     // The readers of each family (pattern_mods.cpp, pattern_text.cpp, pattern_pict.cpp).
     void read_function(PatternModifier& m, const RawRecord& r, std::size_t first);

@@ -25,6 +25,15 @@ Transform inverse_transform(const Transform& t) {
     return inv;
 }
 
+bool is_identity(const Transform& t) {
+    const Transform unit;
+    bool same = t.sca == 1.0;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            same = same && t.m[i][j] == unit.m[i][j] && !std::signbit(t.m[i][j]);
+    return same;
+}
+
 Pattern Pattern::compile(CalFiles& files, const Spec& spec) {
     Pattern p;
     std::shared_ptr<const Unit> global = files.global();
@@ -39,59 +48,59 @@ Pattern Pattern::compile(CalFiles& files, const Spec& spec) {
     if (file) units.push_back(file.get());
     p.program_ = Program::compile(global.get(), units, entries, opt);
     p.inverse_ = inverse_transform(transform_from_args(spec.xform));
-    // The identity to the sign of its zeros (a -0 would change the signs of products).
-    const Transform unit;
-    p.identity_ = p.inverse_.sca == 1.0;
-    for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j)
-            p.identity_ = p.identity_ && p.inverse_.m[i][j] == unit.m[i][j] &&
-                          !std::signbit(p.inverse_.m[i][j]);
+    p.identity_ = is_identity(p.inverse_);
     return p;
 }
 
 // Only the channel groups the program reads are computed (the others keep older values, which
 // it never reads): most patterns read the point alone.
-void Pattern::set_ray(Context& ctx, const RayState& r, const Transform* world_to_object) const {
+namespace {
+bool reads_any(std::uint32_t used, int from, int to) {
+    return (used >> from & ((2u << (to - from)) - 1)) != 0;
+}
+} // namespace
+
+// Without a transform: the ray's own values, as set_ray_transformed would give them for the
+// identity, operation for operation (the products by 0 and sums with 0 decide the signs of
+// zeros), without the transform's calls.
+void Pattern::set_ray_untransformed(Context& ctx, const RayState& r) const {
     std::vector<double>& c = ctx.chan;
     if (c.size() < program_.channels()) c.resize(program_.channels(), 0.0);
     const std::uint32_t used = program_.channel_mask();
-    auto any = [&](int from, int to) { return (used >> from & ((2u << (to - from)) - 1)) != 0; };
-    if (identity_ && !world_to_object) {
-        if (ctx.hit != 0 && ctx.filled_hit_ == ctx.hit && (used & ~ctx.filled_mask_) == 0) {
-            ctx.new_evaluation();
-            return;
-        }
-        // What Transform::vector and point give for the identity, operation for operation (the
-        // products by 0 and sums with 0 decide the signs of zeros), without the calls.
-        auto vec = [](const Vec3& v, double* out) {
-            out[0] = (v.x * 1.0 + v.y * 0.0) + v.z * 0.0;
-            out[1] = (v.x * 0.0 + v.y * 1.0) + v.z * 0.0;
-            out[2] = (v.x * 0.0 + v.y * 0.0) + v.z * 1.0;
-        };
-        if (any(kDx, kDz)) vec(r.dir, &c[kDx]);
-        if (any(kNx, kNz)) vec(r.normal, &c[kNx]);
-        if (any(kPx, kPz)) {
-            vec(r.point, &c[kPx]);
-            c[kPx] += 0.0, c[kPy] += 0.0, c[kPz] += 0.0;
-        }
-        c[kT] = r.dist * 1.0;
-        c[kRdot] = std::max(-1.0, std::min(1.0, r.rdot));
-        c[kS] = 1.0;
-        if (any(kTx, kKz))
-            for (int j = 0; j < 3; ++j) {
-                c[kTx + j] = 0.0;
-                c[kIx + j] = j == 0 ? 1.0 : 0.0;
-                c[kJx + j] = j == 1 ? 1.0 : 0.0;
-                c[kKx + j] = j == 2 ? 1.0 : 0.0;
-            }
-        c[kTs] = r.shadow_dist * 1.0;
-        c[kLu] = r.u;
-        c[kLv] = r.v;
-        ctx.filled_mask_ = ctx.filled_hit_ == ctx.hit ? ctx.filled_mask_ | used : used;
-        ctx.filled_hit_ = ctx.hit;
-        ctx.new_evaluation();
-        return;
+    auto vec = [](const Vec3& v, double* out) {
+        const Vec3 w = identity_vector(v);
+        out[0] = w.x, out[1] = w.y, out[2] = w.z;
+    };
+    if (reads_any(used, kDx, kDz)) vec(r.dir, &c[kDx]);
+    if (reads_any(used, kNx, kNz)) vec(r.normal, &c[kNx]);
+    if (reads_any(used, kPx, kPz)) {
+        vec(r.point, &c[kPx]);
+        c[kPx] += 0.0, c[kPy] += 0.0, c[kPz] += 0.0;
     }
+    c[kT] = r.dist * 1.0;
+    c[kRdot] = std::max(-1.0, std::min(1.0, r.rdot));
+    c[kS] = 1.0;
+    if (reads_any(used, kTx, kKz))
+        for (int j = 0; j < 3; ++j) {
+            c[kTx + j] = 0.0;
+            c[kIx + j] = j == 0 ? 1.0 : 0.0;
+            c[kJx + j] = j == 1 ? 1.0 : 0.0;
+            c[kKx + j] = j == 2 ? 1.0 : 0.0;
+        }
+    c[kTs] = r.shadow_dist * 1.0;
+    c[kLu] = r.u;
+    c[kLv] = r.v;
+    ctx.filled_mask_ = ctx.filled_hit_ == ctx.hit ? ctx.filled_mask_ | used : used;
+    ctx.filled_hit_ = ctx.hit;
+    ctx.new_evaluation();
+}
+
+void Pattern::set_ray_transformed(Context& ctx, const RayState& r,
+                                  const Transform* world_to_object) const {
+    std::vector<double>& c = ctx.chan;
+    if (c.size() < program_.channels()) c.resize(program_.channels(), 0.0);
+    const std::uint32_t used = program_.channel_mask();
+    auto any = [&](int from, int to) { return reads_any(used, from, to); };
     ctx.filled_hit_ = 0;
     Transform framed;
     if (world_to_object) framed = world_to_object->then(inverse_);

@@ -25,6 +25,14 @@ struct RayState {
 
 // The inverse of a similarity transform (stock's invxf result for the same options).
 Transform inverse_transform(const Transform& t);
+// t is the identity to the signs of its zeros (a -0 would change the signs of products), so
+// applying it changes no value but the signs of zeros, as identity_vector gives them.
+bool is_identity(const Transform& t);
+// What t.vector(v) gives for the identity t, operation for operation, without the call.
+inline Vec3 identity_vector(const Vec3& v) {
+    return {(v.x * 1.0 + v.y * 0.0) + v.z * 0.0, (v.x * 0.0 + v.y * 1.0) + v.z * 0.0,
+            (v.x * 0.0 + v.y * 0.0) + v.z * 1.0};
+}
 
 class Pattern {
   public:
@@ -42,7 +50,13 @@ class Pattern {
     // Fills ctx from a ray and starts a new evaluation. world_to_object is the inverse of the
     // object's instance transform, when the object sits in an instance (stock's r->rox).
     void set_ray(Context& ctx, const RayState& ray,
-                 const Transform* world_to_object = nullptr) const;
+                 const Transform* world_to_object = nullptr) const {
+        if (identity_ && !world_to_object) {
+            if (!ctx.reuse_channels(program_.channel_mask())) set_ray_untransformed(ctx, ray);
+            return;
+        }
+        set_ray_transformed(ctx, ray, world_to_object);
+    }
     // Entry i's value for the ray last set in ctx.
     double eval(Context& ctx, std::size_t i) const { return program_.eval(ctx, i); }
     void eval(Context& ctx, std::size_t first, std::size_t n, double* out) const {
@@ -52,6 +66,9 @@ class Pattern {
     const Transform& to_pattern() const { return inverse_; }
 
   private:
+    void set_ray_untransformed(Context& ctx, const RayState& ray) const;
+    void set_ray_transformed(Context& ctx, const RayState& ray,
+                             const Transform* world_to_object) const;
     Program program_;
     Transform inverse_;     // world (or object) to pattern space
     bool identity_ = false; // inverse_ is the identity

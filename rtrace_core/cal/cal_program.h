@@ -62,6 +62,13 @@ class Context {
     // the same hit: where the channels were filled for this number without a transform, a
     // second pattern without one finds them filled (Pattern::set_ray).
     std::uint64_t hit = 0;
+    // Starts a new evaluation where the channels `mask` reads were filled, untransformed, for
+    // this hit; false where they must be filled.
+    bool reuse_channels(std::uint32_t mask) {
+        if (hit == 0 || filled_hit_ != hit || (mask & ~filled_mask_) != 0) return false;
+        ++tick_;
+        return true;
+    }
     // Warnings in stock's words ("log(): domain error"), the first few kept; the offending
     // operation gave 0, as in stock.
     std::uint64_t warning_count = 0;
