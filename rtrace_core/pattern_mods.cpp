@@ -118,6 +118,8 @@ const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier
         (!next || !next->flat.empty())) {
         if (next) m->flat = next->flat;
         m->flat.push_back(m.get());
+        m->flat_reads_t = (next && next->flat_reads_t) ||
+                          (m->pattern.program().channel_mask() >> cal::kT & 1) != 0;
     }
     mods_.push_back(std::move(m));
     return mods_.back().get();
@@ -379,15 +381,15 @@ double PatternSet::apply(const PatternModifier& m, const PatternHit& hit, const 
 
 namespace {
 
-// What a pattern sees of a ray's hit.
-PatternHit pattern_hit(const Ray& r) {
+// What a pattern sees of a ray's hit; without `dist`, T is left 0 (no pattern reads it).
+PatternHit pattern_hit(const Ray& r, bool dist = true) {
     PatternHit h;
     h.dir = r.dir;
     h.normal = r.hit.normal;
     h.point = r.hit.point;
     h.rdot = -dot(r.dir, r.hit.normal);
     h.shadow_dist = r.t < kHuge ? r.t : 0;
-    h.dist = r.primary_dist();
+    if (dist) h.dist = r.primary_dist();
     h.u = r.hit.u;
     h.v = r.hit.v;
     return h;
@@ -402,7 +404,8 @@ Color pattern_color(const Scene& scene, const Material& m, const Ray& r, Vec3* p
     const Scene& owner = f ? *f->scene : scene;
     if (!m.pattern || !owner.patterns) return Color(1, 1, 1);
     if (!f && !m.pattern->flat.empty())
-        return owner.patterns->color_flat(*m.pattern, pattern_hit(r), pert);
+        return owner.patterns->color_flat(*m.pattern, pattern_hit(r, m.pattern->flat_reads_t),
+                                          pert);
     return owner.patterns->color(m.pattern, pattern_hit(r), pert, f ? &f->xf : nullptr);
 }
 

@@ -268,14 +268,14 @@ constexpr int kFace[3][2][4] = {{{0, 2, 4, 6}, {1, 3, 5, 7}},
 // The face centre of the sub-cube toward octant O across axis I: the mean of the old cube's
 // four corners on the point's side of the axis (stock adds them to 0.0, which is exact).
 template <int O, int I>
-inline double face(const double (&old)[8], double scale, double r) {
+inline double face(const double (&old)[8], double sr) {
     constexpr const int* f = kFace[I][(O >> I) & 1];
-    return 0.25 * (((old[f[0]] + old[f[1]]) + old[f[2]]) + old[f[3]]) + scale * r;
+    return 0.25 * (((old[f[0]] + old[f[1]]) + old[f[2]]) + old[f[3]]) + sr;
 }
 // The midpoint of the sub-cube's edge along axis I from corner O.
 template <int O, int I>
-inline double edge(const double (&old)[8], double scale, double r) {
-    return 0.5 * (old[O & ~(1 << I)] + old[O | 1 << I]) + scale * r;
+inline double edge(const double (&old)[8], double sr) {
+    return 0.5 * (old[O & ~(1 << I)] + old[O | 1 << I]) + sr;
 }
 
 // One subdivision step toward octant O (bit i set: the point lies on the high side of the
@@ -284,15 +284,15 @@ inline double edge(const double (&old)[8], double scale, double r) {
 // the octant as a template argument makes every index a constant (written out: -O2 does not
 // unroll), so the corners stay in registers.
 template <int O>
-inline void subdivide(double (&c)[8], double mean, double scale, const double (&r)[7]) {
+inline void subdivide(double (&c)[8], double mean, const double (&sr)[7]) {
     const double old[8] = {c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]};
-    c[~O & 7] = mean + scale * r[0];
-    c[~(O ^ 1) & 7] = face<O, 0>(old, scale, r[1]);
-    c[~(O ^ 2) & 7] = face<O, 1>(old, scale, r[2]);
-    c[~(O ^ 4) & 7] = face<O, 2>(old, scale, r[3]);
-    c[O ^ 1] = edge<O, 0>(old, scale, r[4]);
-    c[O ^ 2] = edge<O, 1>(old, scale, r[5]);
-    c[O ^ 4] = edge<O, 2>(old, scale, r[6]);
+    c[~O & 7] = mean + sr[0];
+    c[~(O ^ 1) & 7] = face<O, 0>(old, sr[1]);
+    c[~(O ^ 2) & 7] = face<O, 1>(old, sr[2]);
+    c[~(O ^ 4) & 7] = face<O, 2>(old, sr[3]);
+    c[O ^ 1] = edge<O, 0>(old, sr[4]);
+    c[O ^ 2] = edge<O, 1>(old, sr[5]);
+    c[O ^ 4] = edge<O, 2>(old, sr[6]);
 }
 
 // The corner sums start from the lowest corner (stock adds it to 0.0, which is exact, no
@@ -325,16 +325,36 @@ constexpr int kSeeds = 8 + 7 * kLevels + 2; // the first cube's corners, 7 a lev
 using SeedArray = std::uint32_t[kSeeds];
 using RandomArray = double[kSeeds];
 
+constexpr std::int64_t kSide = static_cast<std::int64_t>(1.0 / kStep);
+// A level's perturbation scale, the sub-cube's side in units: what stock computes as s*EPSILON.
+constexpr double kScale[kLevels] = {
+    (kSide >> 1) * kStep, (kSide >> 2) * kStep, (kSide >> 3) * kStep,  (kSide >> 4) * kStep,
+    (kSide >> 5) * kStep, (kSide >> 6) * kStep, (kSide >> 7) * kStep,  (kSide >> 8) * kStep,
+    (kSide >> 9) * kStep, (kSide >> 10) * kStep};
+// What each seed's random number is multiplied by where it is used: 1 for the first cube's
+// corners, its level's scale for the perturbations. The products are taken with the hashes, in
+// the vectorised loop; a product is the same wherever it is taken.
+struct SeedScales {
+    double s[kSeeds];
+};
+constexpr SeedScales seed_scales() {
+    SeedScales t{};
+    for (int i = 0; i < kSeeds; ++i)
+        t.s[i] = i >= 8 && i < 8 + 7 * kLevels ? kScale[(i - 8) / 7] : 1.0;
+    return t;
+}
+constexpr SeedScales kSeedScale = seed_scales();
+
 // QSR_PORTABLE_NOISE builds the plain loop alone (to compare the two, or for a compiler
 // without function targets); both give the same values, lane by lane the same arithmetic.
 void seed_randoms_plain(const SeedArray& s, RandomArray& r) {
     for (int i = 0; i < kSeeds; ++i)
-        r[i] = seed_random(s[i]);
+        r[i] = kSeedScale.s[i] * seed_random(s[i]);
 }
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
 __attribute__((target("avx2"))) void seed_randoms_avx2(const SeedArray& s, RandomArray& r) {
     for (int i = 0; i < kSeeds; ++i)
-        r[i] = seed_random(s[i]);
+        r[i] = kSeedScale.s[i] * seed_random(s[i]);
 }
 // Set while the program starts (a static initializer: hence __builtin_cpu_init first).
 const bool kHaveAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
@@ -346,12 +366,6 @@ inline void seed_randoms(const SeedArray& s, RandomArray& r) {
     seed_randoms_plain(s, r);
 }
 
-constexpr std::int64_t kSide = static_cast<std::int64_t>(1.0 / kStep);
-// A level's perturbation scale, the sub-cube's side in units: what stock computes as s*EPSILON.
-constexpr double kScale[kLevels] = {
-    (kSide >> 1) * kStep, (kSide >> 2) * kStep, (kSide >> 3) * kStep,  (kSide >> 4) * kStep,
-    (kSide >> 5) * kStep, (kSide >> 6) * kStep, (kSide >> 7) * kStep,  (kSide >> 8) * kStep,
-    (kSide >> 9) * kStep, (kSide >> 10) * kStep};
 
 // A level's seeds toward each octant, less the base seed (its cube's lowest corner's): the
 // centre, the steps to the neighbouring lattice points toward the octant on each axis
@@ -420,23 +434,20 @@ double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)
     for (int level = 0;; ++level) {
         const double mean = corner_mean(c);
         if (level == kLevels) return mean;
-        const double scale = kScale[level];
-        const double* rl = rnd + 8 + 7 * level;
+        const double* rl = rnd + 8 + 7 * level; // already scaled
         const double r[7] = {rl[0], rl[1], rl[2], rl[3], rl[4], rl[5], rl[6]};
         switch (octants[level]) {
-        case 0: subdivide<0>(c, mean, scale, r); break;
-        case 1: subdivide<1>(c, mean, scale, r); break;
-        case 2: subdivide<2>(c, mean, scale, r); break;
-        case 3: subdivide<3>(c, mean, scale, r); break;
-        case 4: subdivide<4>(c, mean, scale, r); break;
-        case 5: subdivide<5>(c, mean, scale, r); break;
-        case 6: subdivide<6>(c, mean, scale, r); break;
-        default: subdivide<7>(c, mean, scale, r); break;
+        case 0: subdivide<0>(c, mean, r); break;
+        case 1: subdivide<1>(c, mean, r); break;
+        case 2: subdivide<2>(c, mean, r); break;
+        case 3: subdivide<3>(c, mean, r); break;
+        case 4: subdivide<4>(c, mean, r); break;
+        case 5: subdivide<5>(c, mean, r); break;
+        case 6: subdivide<6>(c, mean, r); break;
+        default: subdivide<7>(c, mean, r); break;
         }
     }
 }
-
-} // namespace
 
 // floor(x) for |x| < 2^53 (every double there that is not an integer lies between two that
 // are exact), without the library's call; floor(-0) gives +0, the same lattice index.
@@ -444,6 +455,18 @@ inline double floor_small(double x) {
     const double t = static_cast<double>(static_cast<std::int64_t>(x));
     return t > x ? t - 1.0 : t;
 }
+
+// A cell not in the memo (apart, so that finding one there saves no registers).
+[[gnu::noinline]] double fractal_miss(FractalMemo::Entry& e, const std::int64_t (&target)[3],
+                                      const std::int64_t (&lo)[3]) {
+    e.value = fractal_cell(target, lo);
+    e.valid = true;
+    for (int i = 0; i < 3; ++i)
+        e.key[i] = target[i], e.key[3 + i] = lo[i];
+    return e.value;
+}
+
+} // namespace
 
 double fractal_noise(double x, double y, double z) {
     // Integer lattice in units of kStep; the starting cube is the unit cube holding the point.
@@ -465,11 +488,7 @@ double fractal_noise(double x, double y, double z) {
     if (e.valid && e.key[0] == target[0] && e.key[1] == target[1] && e.key[2] == target[2] &&
         e.key[3] == lo[0] && e.key[4] == lo[1] && e.key[5] == lo[2])
         return e.value;
-    e.value = fractal_cell(target, lo);
-    e.valid = true;
-    for (int i = 0; i < 3; ++i)
-        e.key[i] = target[i], e.key[3 + i] = lo[i];
-    return e.value;
+    return fractal_miss(e, target, lo);
 }
 
 double cal_rand(double x) {
