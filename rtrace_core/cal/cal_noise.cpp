@@ -153,25 +153,26 @@ typedef double Lanes __attribute__((vector_size(32)));
 }
 // Plain arrays across the calls (a vector there would change the ABI with the target).
 using LaneArray = double[3][4];
+// The fades too, lane by lane fade()'s operations.
 [[gnu::always_inline]] inline void blend4_arrays(const int (&h)[8], const LaneArray& p,
-                                                 const LaneArray& f, double (&out)[4]) {
+                                                 double (&out)[4]) {
     Lanes lp[3], lf[3];
     for (int i = 0; i < 3; ++i) {
         std::memcpy(&lp[i], p[i], sizeof(Lanes));
-        std::memcpy(&lf[i], f[i], sizeof(Lanes));
+        const Lanes t = lp[i];
+        lf[i] = t * t * t * (t * (t * 6. - 15.) + 10.);
     }
     Lanes v;
     blend4(h, lp, lf, v);
     std::memcpy(out, &v, sizeof v);
 }
-[[gnu::noinline]] void blend4_plain(const int (&h)[8], const LaneArray& p, const LaneArray& f,
-                                    double (&out)[4]) {
-    blend4_arrays(h, p, f, out);
+[[gnu::noinline]] void blend4_plain(const int (&h)[8], const LaneArray& p, double (&out)[4]) {
+    blend4_arrays(h, p, out);
 }
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
 __attribute__((target("avx2"), noinline)) void blend4_avx2(const int (&h)[8], const LaneArray& p,
-                                                           const LaneArray& f, double (&out)[4]) {
-    blend4_arrays(h, p, f, out);
+                                                           double (&out)[4]) {
+    blend4_arrays(h, p, out);
 }
 const bool kBlendAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
 #endif
@@ -189,9 +190,10 @@ thread_local NoiseMemo t_memo;
 
 void compute_slopes(NoiseMemo& m) {
     const double p[3] = {m.x, m.y, m.z};
-    const bool direct = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) &&
-                        wrap256(p[0]) == p[0] && wrap256(p[1]) == p[1] && wrap256(p[2]) == p[2];
-    if (!direct) { // beyond the period's plain range (or not finite): each point on its own
+    // Within the period's plain range (wrap256 keeps the point; false for NaN).
+    const bool direct =
+        std::fabs(p[0]) < 1e9 && std::fabs(p[1]) < 1e9 && std::fabs(p[2]) < 1e9;
+    if (!direct) { // beyond it (or not finite): each point on its own
         const double value = perlin_noise(p[0], p[1], p[2]);
         for (int axis = 0; axis < 3; ++axis) {
             double q[3] = {p[0], p[1], p[2]};
@@ -202,31 +204,24 @@ void compute_slopes(NoiseMemo& m) {
     }
     PerlinCell cell;
     perlin_cell(floor_int(p[0]), floor_int(p[1]), floor_int(p[2]), cell);
-    double place[3], back[3], fades[3], back_fades[3];
+    // Lane 0 the point's place in the cube, lane 1 + i its step back along axis i.
+    LaneArray lp;
     bool inside[3]; // the step back stays in the cube (and in the plain range)
     for (int i = 0; i < 3; ++i) {
-        place[i] = p[i] - cell.floor[i];
-        fades[i] = fade(place[i]);
+        const double place = p[i] - cell.floor[i];
         const double q = p[i] - kStep;
-        inside[i] = wrap256(q) == q && floor_int(q) == cell.floor[i];
-        back[i] = q - cell.floor[i];
-        back_fades[i] = fade(back[i]);
-    }
-    // Lane 0 the point, lane 1 + i its step back along axis i.
-    LaneArray lp, lf;
-    for (int i = 0; i < 3; ++i) {
+        inside[i] = std::fabs(q) < 1e9 && floor_int(q) == cell.floor[i];
         for (int l = 0; l < 4; ++l)
-            lp[i][l] = place[i], lf[i][l] = fades[i];
-        lp[i][1 + i] = back[i];
-        lf[i][1 + i] = back_fades[i];
+            lp[i][l] = place;
+        lp[i][1 + i] = q - cell.floor[i];
     }
     double v[4];
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
     if (kBlendAvx2)
-        blend4_avx2(cell.hash, lp, lf, v);
+        blend4_avx2(cell.hash, lp, v);
     else
 #endif
-        blend4_plain(cell.hash, lp, lf, v);
+        blend4_plain(cell.hash, lp, v);
     for (int axis = 0; axis < 3; ++axis) {
         double b = v[1 + axis];
         if (!inside[axis]) {
@@ -284,7 +279,7 @@ inline double edge(const double (&old)[8], double sr) {
 // the octant as a template argument makes every index a constant (written out: -O2 does not
 // unroll), so the corners stay in registers.
 template <int O>
-inline void subdivide(double (&c)[8], double mean, const double (&sr)[7]) {
+inline void subdivide(double (&c)[8], double mean, const double* sr) {
     const double old[8] = {c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]};
     c[~O & 7] = mean + sr[0];
     c[~(O ^ 1) & 7] = face<O, 0>(old, sr[1]);
@@ -434,8 +429,7 @@ double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)
     for (int level = 0;; ++level) {
         const double mean = corner_mean(c);
         if (level == kLevels) return mean;
-        const double* rl = rnd + 8 + 7 * level; // already scaled
-        const double r[7] = {rl[0], rl[1], rl[2], rl[3], rl[4], rl[5], rl[6]};
+        const double* r = rnd + 8 + 7 * level; // already scaled
         switch (octants[level]) {
         case 0: subdivide<0>(c, mean, r); break;
         case 1: subdivide<1>(c, mean, r); break;
