@@ -118,8 +118,7 @@ const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier
         (!next || !next->flat.empty())) {
         if (next) m->flat = next->flat;
         m->flat.push_back(m.get());
-        m->flat_reads_t = (next && next->flat_reads_t) ||
-                          (m->pattern.program().channel_mask() >> cal::kT & 1) != 0;
+        m->flat_mask = (next ? next->flat_mask : 0u) | m->pattern.program().channel_mask();
     }
     mods_.push_back(std::move(m));
     return mods_.back().get();
@@ -381,17 +380,19 @@ double PatternSet::apply(const PatternModifier& m, const PatternHit& hit, const 
 
 namespace {
 
-// What a pattern sees of a ray's hit; without `dist`, T is left 0 (no pattern reads it).
-PatternHit pattern_hit(const Ray& r, bool dist = true) {
+// What a pattern sees of a ray's hit: the values of the channels in `reads` (Program's channel
+// mask; the others are left 0, no pattern reading them).
+PatternHit pattern_hit(const Ray& r, std::uint32_t reads = ~0u) {
+    auto read = [&](int channel) { return (reads >> channel & 1) != 0; };
     PatternHit h;
     h.dir = r.dir;
     h.normal = r.hit.normal;
     h.point = r.hit.point;
-    h.rdot = -dot(r.dir, r.hit.normal);
-    h.shadow_dist = r.t < kHuge ? r.t : 0;
-    if (dist) h.dist = r.primary_dist();
-    h.u = r.hit.u;
-    h.v = r.hit.v;
+    if (read(cal::kRdot)) h.rdot = -dot(r.dir, r.hit.normal);
+    if (read(cal::kTs)) h.shadow_dist = r.t < kHuge ? r.t : 0;
+    if (read(cal::kT)) h.dist = r.primary_dist();
+    if (read(cal::kLu)) h.u = r.hit.u;
+    if (read(cal::kLv)) h.v = r.hit.v;
     return h;
 }
 
@@ -404,8 +405,7 @@ Color pattern_color(const Scene& scene, const Material& m, const Ray& r, Vec3* p
     const Scene& owner = f ? *f->scene : scene;
     if (!m.pattern || !owner.patterns) return Color(1, 1, 1);
     if (!f && !m.pattern->flat.empty())
-        return owner.patterns->color_flat(*m.pattern, pattern_hit(r, m.pattern->flat_reads_t),
-                                          pert);
+        return owner.patterns->color_flat(*m.pattern, pattern_hit(r, m.pattern->flat_mask), pert);
     return owner.patterns->color(m.pattern, pattern_hit(r), pert, f ? &f->xf : nullptr);
 }
 

@@ -56,7 +56,7 @@ struct PatternModifier {
     // The chain from here, innermost first, where each of it is a brightfunc, colorfunc or
     // texfunc (empty otherwise): evaluated in one loop (PatternSet::color).
     std::vector<const PatternModifier*> flat;
-    bool flat_reads_t = false;   // a pattern of flat reads T (the distance along the ray path)
+    std::uint32_t flat_mask = 0; // the ray channels the patterns of flat read (Program's mask)
     bool world_identity = false; // to_world is the identity (cal::is_identity)
 };
 

@@ -77,9 +77,10 @@ void Pattern::set_ray_untransformed(Context& ctx, const RayState& r) const {
         vec(r.point, &c[kPx]);
         c[kPx] += 0.0, c[kPy] += 0.0, c[kPz] += 0.0;
     }
-    c[kT] = r.dist * 1.0;
-    c[kRdot] = std::max(-1.0, std::min(1.0, r.rdot));
-    c[kS] = 1.0;
+    // One channel each, written where read (the mask is usually the point's alone).
+    if (used >> kT & 1) c[kT] = r.dist * 1.0;
+    if (used >> kRdot & 1) c[kRdot] = std::max(-1.0, std::min(1.0, r.rdot));
+    if (used >> kS & 1) c[kS] = 1.0;
     if (reads_any(used, kTx, kKz))
         for (int j = 0; j < 3; ++j) {
             c[kTx + j] = 0.0;
@@ -87,9 +88,9 @@ void Pattern::set_ray_untransformed(Context& ctx, const RayState& r) const {
             c[kJx + j] = j == 1 ? 1.0 : 0.0;
             c[kKx + j] = j == 2 ? 1.0 : 0.0;
         }
-    c[kTs] = r.shadow_dist * 1.0;
-    c[kLu] = r.u;
-    c[kLv] = r.v;
+    if (used >> kTs & 1) c[kTs] = r.shadow_dist * 1.0;
+    if (used >> kLu & 1) c[kLu] = r.u;
+    if (used >> kLv & 1) c[kLv] = r.v;
     ctx.filled_mask_ = ctx.filled_hit_ == ctx.hit ? ctx.filled_mask_ | used : used;
     ctx.filled_hit_ = ctx.hit;
     ctx.new_evaluation();
