@@ -599,7 +599,7 @@ double Program::eval_entry(Context& ctx, std::size_t i) const {
     return entry_value(*this, ev, entry_code_[i], entry_[i], ctx);
 }
 
-void Program::eval(Context& ctx, std::size_t first, std::size_t n, double* out) const {
+void Program::eval_entries(Context& ctx, std::size_t first, std::size_t n, double* out) const {
     if (first + n > entry_.size()) throw Error(ErrorKind::Internal, "Program::eval: no such entry");
     std::size_t fast = first;
     while (fast < first + n && shape_[fast].run) {

@@ -473,11 +473,15 @@ double fractal_noise(double x, double y, double z) {
     const std::int64_t lo[3] = {static_cast<std::int64_t>(side * floor_small(x)),
                                 static_cast<std::int64_t>(side * floor_small(y)),
                                 static_cast<std::int64_t>(side * floor_small(z))};
-    std::uint64_t hash = 0;
-    for (int i = 0; i < 3; ++i) {
-        hash = (hash ^ static_cast<std::uint64_t>(target[i])) * 0x9e3779b97f4a7c15u;
-        hash = (hash ^ static_cast<std::uint64_t>(lo[i])) * 0x9e3779b97f4a7c15u;
-    }
+    // The memo's slot: the top byte of a multiplicative hash of the six indices.
+    constexpr std::uint64_t kMul = 0x9e3779b97f4a7c15u;
+    const std::uint64_t hash =
+        static_cast<std::uint64_t>(target[0]) * (kMul * kMul * kMul) +
+        static_cast<std::uint64_t>(target[1]) * (kMul * kMul) +
+        static_cast<std::uint64_t>(target[2]) * kMul +
+        (static_cast<std::uint64_t>(lo[0]) ^ static_cast<std::uint64_t>(lo[1]) << 21 ^
+         static_cast<std::uint64_t>(lo[2]) << 42) *
+            (kMul * kMul * kMul * kMul);
     FractalMemo::Entry& e = t_fractal.e[hash >> 56];
     if (e.valid && e.key[0] == target[0] && e.key[1] == target[1] && e.key[2] == target[2] &&
         e.key[3] == lo[0] && e.key[4] == lo[1] && e.key[5] == lo[2])

@@ -77,6 +77,7 @@ class Context {
 
   private:
     double eval_entry(Context& ctx, std::size_t i) const;
+    void eval_entries(Context& ctx, std::size_t first, std::size_t n, double* out) const;
     friend class Evaluator;
     friend class Linker;
     friend class Program;
@@ -115,7 +116,12 @@ class Program {
         return eval_entry(ctx, i);
     }
     // Entries first..first+n-1 into out (a colour's three, a texture's three), as eval each.
-    void eval(Context& ctx, std::size_t first, std::size_t n, double* out) const;
+    void eval(Context& ctx, std::size_t first, std::size_t n, double* out) const {
+        std::size_t i = first;
+        for (; i < first + n && i < shape_.size() && shape_[i].run; ++i)
+            out[i - first] = shape_[i].run(*this, shape_[i], ctx);
+        if (i < first + n) eval_entries(ctx, i, first + n - i, out + (i - first));
+    }
     // True when entry i folded to a constant (it reads no channel).
     bool is_constant(std::size_t i) const;
     std::size_t channels() const { return channels_; } // size ctx.chan must have
@@ -224,6 +230,7 @@ class Program {
 
   private:
     double eval_entry(Context& ctx, std::size_t i) const;
+    void eval_entries(Context& ctx, std::size_t first, std::size_t n, double* out) const;
     friend class Evaluator;
     friend class Linker;
     friend double run_pure_code(const Program& p, Context& ctx, std::uint32_t start);
