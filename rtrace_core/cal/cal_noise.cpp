@@ -354,12 +354,6 @@ __attribute__((target("avx2"))) void seed_randoms_avx2(const SeedArray& s, Rando
 // Set while the program starts (a static initializer: hence __builtin_cpu_init first).
 const bool kHaveAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
 #endif
-inline void seed_randoms(const SeedArray& s, RandomArray& r) {
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
-    if (kHaveAvx2) return seed_randoms_avx2(s, r);
-#endif
-    seed_randoms_plain(s, r);
-}
 
 
 // A level's seeds toward each octant, less the base seed (its cube's lowest corner's): the
@@ -391,7 +385,11 @@ constexpr LevelSeeds kLevelSeeds[kLevels] = {level_seeds(0), level_seeds(1), lev
                                              level_seeds(6), level_seeds(7), level_seeds(8),
                                              level_seeds(9)};
 
-double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)[3]) {
+// The cell's value; Avx2: built for AVX2, whose three-operand instructions spare the copies
+// between registers (the same operations, no fused ones: AVX2 does not bring FMA).
+template <bool Avx2>
+[[gnu::always_inline]] inline double fractal_cell_as(const std::int64_t (&target)[3],
+                                                     const std::int64_t (&start)[3]) {
     // Corner j has bit i set when it lies on the high side of axis i.
     std::uint32_t base = 17u * static_cast<std::uint32_t>(start[0]) +
                          23u * static_cast<std::uint32_t>(start[1]) +
@@ -422,7 +420,12 @@ double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)
     }
     seeds[kSeeds - 2] = seeds[kSeeds - 1] = 0;
     RandomArray rnd;
-    seed_randoms(seeds, rnd);
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+    if constexpr (Avx2)
+        seed_randoms_avx2(seeds, rnd);
+    else
+#endif
+        seed_randoms_plain(seeds, rnd);
     double c[8];
     for (int j = 0; j < 8; ++j)
         c[j] = rnd[j];
@@ -451,6 +454,22 @@ inline double floor_small(double x) {
 }
 
 // A cell not in the memo (apart, so that finding one there saves no registers).
+double fractal_cell_plain(const std::int64_t (&target)[3], const std::int64_t (&start)[3]) {
+    return fractal_cell_as<false>(target, start);
+}
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+__attribute__((target("avx2"))) double fractal_cell_avx2(const std::int64_t (&target)[3],
+                                                         const std::int64_t (&start)[3]) {
+    return fractal_cell_as<true>(target, start);
+}
+#endif
+double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)[3]) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+    if (kHaveAvx2) return fractal_cell_avx2(target, start);
+#endif
+    return fractal_cell_plain(target, start);
+}
+
 [[gnu::noinline]] double fractal_miss(FractalMemo::Entry& e, const std::int64_t (&target)[3],
                                       const std::int64_t (&lo)[3]) {
     e.value = fractal_cell(target, lo);
