@@ -170,10 +170,6 @@ using LaneArray = double[3][4];
     blend4_arrays(h, p, out);
 }
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
-__attribute__((target("avx2"), noinline)) void blend4_avx2(const int (&h)[8], const LaneArray& p,
-                                                           double (&out)[4]) {
-    blend4_arrays(h, p, out);
-}
 const bool kBlendAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
 #endif
 
@@ -188,7 +184,9 @@ struct NoiseMemo {
 };
 thread_local NoiseMemo t_memo;
 
-void compute_slopes(NoiseMemo& m) {
+// Avx2: built for AVX2 (as fractal_cell_as), with the blend inline.
+template <bool Avx2>
+[[gnu::always_inline]] inline void compute_slopes_as(NoiseMemo& m) {
     const double p[3] = {m.x, m.y, m.z};
     // Within the period's plain range (wrap256 keeps the point; false for NaN).
     const bool direct =
@@ -216,11 +214,9 @@ void compute_slopes(NoiseMemo& m) {
         lp[i][1 + i] = q - cell.floor[i];
     }
     double v[4];
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
-    if (kBlendAvx2)
-        blend4_avx2(cell.hash, lp, v);
+    if constexpr (Avx2)
+        blend4_arrays(cell.hash, lp, v);
     else
-#endif
         blend4_plain(cell.hash, lp, v);
     for (int axis = 0; axis < 3; ++axis) {
         double b = v[1 + axis];
@@ -231,6 +227,21 @@ void compute_slopes(NoiseMemo& m) {
         }
         m.slope[axis] = (v[0] - b) / kStep;
     }
+}
+
+void compute_slopes_plain(NoiseMemo& m) {
+    compute_slopes_as<false>(m);
+}
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+__attribute__((target("avx2"))) void compute_slopes_avx2(NoiseMemo& m) {
+    compute_slopes_as<true>(m);
+}
+#endif
+void compute_slopes(NoiseMemo& m) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+    if (kBlendAvx2) return compute_slopes_avx2(m);
+#endif
+    compute_slopes_plain(m);
 }
 
 } // namespace
