@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+#include <immintrin.h>
+#endif
 
 namespace rt::cal {
 
@@ -396,11 +399,28 @@ constexpr LevelSeeds kLevelSeeds[kLevels] = {level_seeds(0), level_seeds(1), lev
                                              level_seeds(6), level_seeds(7), level_seeds(8),
                                              level_seeds(9)};
 
-// The cell's value; Avx2: built for AVX2, whose three-operand instructions spare the copies
-// between registers (the same operations, no fused ones: AVX2 does not bring FMA).
+// Which octant each level takes (bit i: the high side of axis i), from the point's place in the
+// starting cube: on each axis alone, the place less the sub-cube's side where it lies beyond it.
+inline void octants_plain(const std::int64_t (&target)[3], const std::int64_t (&start)[3],
+                          int (&octants)[kLevels]) {
+    std::int64_t r0 = target[0] - start[0], r1 = target[1] - start[1], r2 = target[2] - start[2];
+#pragma GCC unroll 10
+    for (int level = 0; level < kLevels; ++level) {
+        const std::int64_t side = kSide >> (level + 1);
+        const bool b0 = r0 > side, b1 = r1 > side, b2 = r2 > side;
+        octants[level] = static_cast<int>(b0) + 2 * static_cast<int>(b1) + 4 * static_cast<int>(b2);
+        r0 = b0 ? r0 - side : r0;
+        r1 = b1 ? r1 - side : r1;
+        r2 = b2 ? r2 - side : r2;
+    }
+}
+
+// The cell's value from its octants; Avx2: built for AVX2, whose three-operand instructions
+// spare the copies between registers (the same operations, no fused ones: AVX2 does not bring
+// FMA).
 template <bool Avx2>
-[[gnu::always_inline]] inline double fractal_cell_as(const std::int64_t (&target)[3],
-                                                     const std::int64_t (&start)[3]) {
+[[gnu::always_inline]] inline double fractal_cell_as(const std::int64_t (&start)[3],
+                                                     const int (&octants)[kLevels]) {
     // Corner j has bit i set when it lies on the high side of axis i.
     std::uint32_t base = 17u * static_cast<std::uint32_t>(start[0]) +
                          23u * static_cast<std::uint32_t>(start[1]) +
@@ -410,23 +430,14 @@ template <bool Avx2>
     for (int j = 0; j < 8; ++j)
         seeds[j] = base + ((j & 1) ? 17u * s0 : 0u) + ((j & 2) ? 23u * s0 : 0u) +
                    ((j & 4) ? 29u * s0 : 0u);
-    int octants[kLevels];
-    // The point's place in the current cube, from its lowest corner.
-    std::int64_t r0 = target[0] - start[0], r1 = target[1] - start[1], r2 = target[2] - start[2];
-    // Unrolled, each level's side and table are constants.
+    // Unrolled, each level's table is a constant.
 #pragma GCC unroll 10
     for (int level = 0; level < kLevels; ++level) {
-        const std::int64_t side = kSide >> (level + 1);
-        const bool b0 = r0 > side, b1 = r1 > side, b2 = r2 > side;
-        const int o = b0 | b1 << 1 | b2 << 2;
-        octants[level] = o;
+        const int o = octants[level];
         const LevelSeeds& t = kLevelSeeds[level];
         std::uint32_t* at = seeds + 8 + 7 * level; // the 8th, padding, is the next level's first
         for (int j = 0; j < 8; ++j)
             at[j] = base + t.seed[o][j];
-        r0 -= side & -static_cast<std::int64_t>(b0);
-        r1 -= side & -static_cast<std::int64_t>(b1);
-        r2 -= side & -static_cast<std::int64_t>(b2);
         base += t.step[o];
     }
     seeds[kSeeds - 2] = seeds[kSeeds - 1] = 0;
@@ -466,12 +477,26 @@ inline double floor_small(double x) {
 
 // A cell not in the memo (apart, so that finding one there saves no registers).
 double fractal_cell_plain(const std::int64_t (&target)[3], const std::int64_t (&start)[3]) {
-    return fractal_cell_as<false>(target, start);
+    int octants[kLevels];
+    octants_plain(target, start, octants);
+    return fractal_cell_as<false>(start, octants);
 }
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+// The octants with the three axes in the lanes of a vector: a compare, its sign bits (the
+// octant), and the conditional subtraction, per level.
 __attribute__((target("avx2"))) double fractal_cell_avx2(const std::int64_t (&target)[3],
                                                          const std::int64_t (&start)[3]) {
-    return fractal_cell_as<true>(target, start);
+    int octants[kLevels];
+    __m256i r = _mm256_set_epi64x(0, target[2] - start[2], target[1] - start[1],
+                                  target[0] - start[0]);
+#pragma GCC unroll 10
+    for (int level = 0; level < kLevels; ++level) {
+        const __m256i side = _mm256_set1_epi64x(kSide >> (level + 1));
+        const __m256i beyond = _mm256_cmpgt_epi64(r, side);
+        octants[level] = _mm256_movemask_pd(_mm256_castsi256_pd(beyond)); // lane 3: 0, not beyond
+        r = _mm256_sub_epi64(r, _mm256_and_si256(beyond, side));
+    }
+    return fractal_cell_as<true>(start, octants);
 }
 #endif
 double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)[3]) {
