@@ -139,7 +139,7 @@ typedef double Lanes __attribute__((vector_size(32)));
     const GradientTerm& g = kGradient[hash & 15];
     return g.su * c[g.u] + g.sv * c[g.v];
 }
-[[gnu::always_inline]] inline Lanes mix4(Lanes t, Lanes a, Lanes b) {
+[[gnu::always_inline]] inline Lanes mix4(const Lanes& t, const Lanes& a, const Lanes& b) {
     return a + t * (b - a);
 }
 [[gnu::always_inline]] inline void blend4(const int (&h)[8], const Lanes (&p)[3],
