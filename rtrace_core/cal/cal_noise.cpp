@@ -517,7 +517,13 @@ double fractal_cell(const std::int64_t (&target)[3], const std::int64_t (&start)
 
 } // namespace
 
-double fractal_noise(double x, double y, double z) {
+namespace {
+
+// fractal_noise's lookup; Avx2: built for AVX2 (three-operand forms, and floor one instruction
+// there: SSE4.1's rounding).
+template <bool Avx2>
+[[gnu::always_inline]] inline double fractal_lookup(double x, double y, double z) {
+    const auto floor_of = [](double v) { return Avx2 ? std::floor(v) : floor_small(v); };
     // Integer lattice in units of kStep; the starting cube is the unit cube holding the point.
     if (!(std::fabs(x) < kHuge && std::fabs(y) < kHuge && std::fabs(z) < kHuge)) return 0;
     static_assert(kHuge < 0x1p53, "floor_small's range");
@@ -525,9 +531,9 @@ double fractal_noise(double x, double y, double z) {
     const std::int64_t target[3] = {static_cast<std::int64_t>(side * x),
                                     static_cast<std::int64_t>(side * y),
                                     static_cast<std::int64_t>(side * z)};
-    const std::int64_t lo[3] = {static_cast<std::int64_t>(side * floor_small(x)),
-                                static_cast<std::int64_t>(side * floor_small(y)),
-                                static_cast<std::int64_t>(side * floor_small(z))};
+    const std::int64_t lo[3] = {static_cast<std::int64_t>(side * floor_of(x)),
+                                static_cast<std::int64_t>(side * floor_of(y)),
+                                static_cast<std::int64_t>(side * floor_of(z))};
     // The memo's slot: the top byte of a multiplicative hash of the six indices.
     constexpr std::uint64_t kMul = 0x9e3779b97f4a7c15u;
     const std::uint64_t hash =
@@ -542,6 +548,24 @@ double fractal_noise(double x, double y, double z) {
         e.key[3] == lo[0] && e.key[4] == lo[1] && e.key[5] == lo[2])
         return e.value;
     return fractal_miss(e, target, lo);
+}
+
+double fractal_noise_plain(double x, double y, double z) {
+    return fractal_lookup<false>(x, y, z);
+}
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+__attribute__((target("avx2"))) double fractal_noise_avx2(double x, double y, double z) {
+    return fractal_lookup<true>(x, y, z);
+}
+#endif
+
+} // namespace
+
+double fractal_noise(double x, double y, double z) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+    if (kHaveAvx2) return fractal_noise_avx2(x, y, z);
+#endif
+    return fractal_noise_plain(x, y, z);
 }
 
 double cal_rand(double x) {
