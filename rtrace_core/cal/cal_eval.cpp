@@ -8,6 +8,7 @@
 #include "rtrace_core/error.h"
 
 #include <cmath>
+#include <type_traits>
 
 namespace rt::cal {
 
@@ -584,25 +585,53 @@ double run_shape_as(const Program& p, const Program::Shape& s, Context& ctx) {
     return entry_result(r, ctx);
 }
 
+template <int N, Program::CodeOp Op>
+void shape_args(const Program::Shape& s, const double* chan, double* x) {
+    for (int i = 0; i < N; ++i)
+        x[i] = operand<Op>(s.arg[i], chan);
+}
+
+template <Posts P>
+double shape_finish(const Program::Shape& s, Context& ctx, const double* x) {
+    double r = s.math(x);
+    if (!std::isfinite(r)) {
+        PureHost host{ctx};
+        r = host.math(static_cast<Builtin>(s.fn), x); // the warning, and 0
+    }
+    if constexpr (P == Posts::Mul || P == Posts::MulAdd) r = r * s.post[0].num;
+    if constexpr (P == Posts::MulAdd) r = r + s.post[1].num;
+    if constexpr (P == Posts::Add) r = r + s.post[0].num;
+    return entry_result(r, ctx);
+}
+
 double run_shape_any(const Program& p, const Program::Shape& s, Context& ctx) {
     return entry_result(run_shape(p, ctx, s), ctx);
 }
 
 using ShapeRun = double (*)(const Program&, const Program::Shape&, Context&);
 
+// Sets the shape's run (and its two steps) for its arithmetic after the built-in.
 template <int N, Program::CodeOp Op>
-ShapeRun runner_for_posts(const Program::Shape& s) {
+ShapeRun runner_for_posts(Program::Shape& s) {
     const auto post = [&](int i) { return s.post[i].op; };
-    if (s.nposts == 0) return run_shape_as<N, Op, Posts::None>;
-    if (s.nposts == 1 && post(0) == Program::CMulNum) return run_shape_as<N, Op, Posts::Mul>;
-    if (s.nposts == 1 && post(0) == Program::CAddNum) return run_shape_as<N, Op, Posts::Add>;
+    auto as = [&](auto posts) -> ShapeRun {
+        constexpr Posts P = decltype(posts)::value;
+        s.args = shape_args<N, Op>;
+        s.finish = shape_finish<P>;
+        return run_shape_as<N, Op, P>;
+    };
+    if (s.nposts == 0) return as(std::integral_constant<Posts, Posts::None>());
+    if (s.nposts == 1 && post(0) == Program::CMulNum)
+        return as(std::integral_constant<Posts, Posts::Mul>());
+    if (s.nposts == 1 && post(0) == Program::CAddNum)
+        return as(std::integral_constant<Posts, Posts::Add>());
     if (s.nposts == 2 && post(0) == Program::CMulNum && post(1) == Program::CAddNum)
-        return run_shape_as<N, Op, Posts::MulAdd>;
+        return as(std::integral_constant<Posts, Posts::MulAdd>());
     return run_shape_any;
 }
 
 template <int N>
-ShapeRun runner_for_operands(const Program::Shape& s) {
+ShapeRun runner_for_operands(Program::Shape& s) {
     const Program::CodeOp op = s.arg[0].op;
     for (int i = 1; i < N; ++i)
         if (s.arg[i].op != op) return run_shape_any;
@@ -627,6 +656,8 @@ ShapeRun runner_for_operands(const Program::Shape& s) {
 void shape_runner(Program::Shape& s) {
     s.run = nullptr;
     s.math = nullptr;
+    s.args = nullptr;
+    s.finish = nullptr;
     switch (static_cast<Builtin>(s.fn)) {
 #define QSR_MATH(b)                                                                              \
     case Builtin::b:                                                                             \

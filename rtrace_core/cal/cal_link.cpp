@@ -6,6 +6,7 @@
 #include "rtrace_core/error.h"
 
 #include <algorithm>
+#include <cstring>
 #include <map>
 
 namespace rt::cal {
@@ -72,6 +73,15 @@ class Linker {
                 pure = p_.code_[c].op != Program::CVar && p_.code_[c].op != Program::CTree;
             p_.code_pure_.push_back(pure);
             p_.shape_.push_back(pure ? shape_of(code) : Program::Shape());
+        }
+        for (std::size_t i = 1; i < p_.shape_.size(); ++i) {
+            Program::Shape& s = p_.shape_[i];
+            const Program::Shape& before = p_.shape_[i - 1];
+            bool same = s.finish && before.finish && s.nargs == before.nargs;
+            for (int j = 0; same && j < s.nargs; ++j)
+                same = s.arg[j].op == before.arg[j].op && s.arg[j].a == before.arg[j].a &&
+                       std::memcmp(&s.arg[j].num, &before.arg[j].num, sizeof(double)) == 0;
+            s.same_args = same;
         }
     }
 

@@ -118,8 +118,17 @@ class Program {
     // Entries first..first+n-1 into out (a colour's three, a texture's three), as eval each.
     void eval(Context& ctx, std::size_t first, std::size_t n, double* out) const {
         std::size_t i = first;
-        for (; i < first + n && i < shape_.size() && shape_[i].run; ++i)
-            out[i - first] = shape_[i].run(*this, shape_[i], ctx);
+        if (ctx.chan.size() < channels_) ctx.chan.resize(channels_, 0.0);
+        double x[3];
+        for (; i < first + n && i < shape_.size() && shape_[i].run; ++i) {
+            const Shape& s = shape_[i];
+            if (!s.finish) {
+                out[i - first] = s.run(*this, s, ctx);
+                continue;
+            }
+            if (i == first || !s.same_args) s.args(s, ctx.chan.data(), x);
+            out[i - first] = s.finish(s, ctx, x);
+        }
         if (i < first + n) eval_entries(ctx, i, first + n - i, out + (i - first));
     }
     // True when entry i folded to a constant (it reads no channel).
@@ -213,6 +222,12 @@ class Program {
         // (shape_runner); null: by the general code.
         double (*run)(const Program&, const Shape&, Context&) = nullptr;
         double (*math)(const double*) = nullptr; // the built-in of its arguments
+        // run in two steps where made (null otherwise): the arguments from the channels, then
+        // the value from them; same_args: the arguments are the previous entry's, so a colour's
+        // or texture's three of one point (noise3x/y/z(Px/20, Py/20, Pz/20)) take them once.
+        void (*args)(const Shape&, const double* chan, double* x) = nullptr;
+        double (*finish)(const Shape&, Context&, const double* x) = nullptr;
+        bool same_args = false;
     };
     static constexpr std::uint32_t kNoCode = ~0u;
     struct Function {
