@@ -463,7 +463,9 @@ template <bool Avx2>
         case 4: subdivide<4>(c, mean, r); break;
         case 5: subdivide<5>(c, mean, r); break;
         case 6: subdivide<6>(c, mean, r); break;
-        default: subdivide<7>(c, mean, r); break;
+        case 7: subdivide<7>(c, mean, r); break;
+        default: __builtin_unreachable(); // octants are 0..7: no range test before the jump
+
         }
     }
 }
