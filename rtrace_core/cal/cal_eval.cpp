@@ -547,13 +547,13 @@ namespace {
 // The code made for the commonest shapes: the operand form (one for all arguments), the count
 // and the arithmetic after are constants, so nothing is dispatched per operation.
 template <Builtin B>
-double math_of(const double* x) {
+double math_of(const double* x, int) {
     if constexpr (B == Builtin::Fnoise3) return fractal_noise(x[0], x[1], x[2]);
     if constexpr (B == Builtin::Noise3) return perlin_noise(x[0], x[1], x[2]);
-    if constexpr (B == Builtin::Noise3x) return perlin_noise_slope(x[0], x[1], x[2], 0);
-    if constexpr (B == Builtin::Noise3y) return perlin_noise_slope(x[0], x[1], x[2], 1);
-    if constexpr (B == Builtin::Noise3z) return perlin_noise_slope(x[0], x[1], x[2], 2);
     return builtin_value(B, x);
+}
+double slope_of(const double* x, int axis) {
+    return perlin_noise_slope(x[0], x[1], x[2], axis);
 }
 
 template <Program::CodeOp Op>
@@ -574,7 +574,7 @@ double run_shape_as(const Program& p, const Program::Shape& s, Context& ctx) {
     double x[3];
     for (int i = 0; i < N; ++i)
         x[i] = operand<Op>(s.arg[i], chan);
-    double r = s.math(x);
+    double r = s.math(x, s.math_arg);
     if (!std::isfinite(r)) {
         PureHost host{ctx};
         r = host.math(static_cast<Builtin>(s.fn), x); // the warning, and 0
@@ -593,7 +593,7 @@ void shape_args(const Program::Shape& s, const double* chan, double* x) {
 
 template <Posts P>
 double shape_finish(const Program::Shape& s, Context& ctx, const double* x) {
-    double r = s.math(x);
+    double r = s.math(x, s.math_arg);
     if (!std::isfinite(r)) {
         PureHost host{ctx};
         r = host.math(static_cast<Builtin>(s.fn), x); // the warning, and 0
@@ -680,9 +680,12 @@ void shape_runner(Program::Shape& s) {
         QSR_MATH(Erf)
         QSR_MATH(Erfc)
         QSR_MATH(Noise3)
-        QSR_MATH(Noise3x)
-        QSR_MATH(Noise3y)
-        QSR_MATH(Noise3z)
+    case Builtin::Noise3x:
+    case Builtin::Noise3y:
+    case Builtin::Noise3z:
+        s.math = slope_of;
+        s.math_arg = s.fn - static_cast<int>(Builtin::Noise3x);
+        break;
         QSR_MATH(Fnoise3)
 #undef QSR_MATH
     default:

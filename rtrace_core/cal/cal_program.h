@@ -221,7 +221,10 @@ class Program {
         // The entry's value (not a NaN), by code made for its operand and operation forms
         // (shape_runner); null: by the general code.
         double (*run)(const Program&, const Shape&, Context&) = nullptr;
-        double (*math)(const double*) = nullptr; // the built-in of its arguments
+        // The built-in of its arguments, and what it is told besides (noise3x/y/z: one
+        // function, the axis told: calls by turns of one function are foreseen, of three not).
+        double (*math)(const double*, int) = nullptr;
+        int math_arg = 0;
         // run in two steps where made (null otherwise): the arguments from the channels, then
         // the value from them; same_args: the arguments are the previous entry's, so a colour's
         // or texture's three of one point (noise3x/y/z(Px/20, Py/20, Pz/20)) take them once.
