@@ -23,6 +23,24 @@ cal::Context& thread_context() {
     return ctx;
 }
 
+// One hit's chain being evaluated: a number for it in the thread's context (Context::hit), so
+// that the chain's patterns share the channels one of them filled; the caller's number again
+// after (a chain inside another's evaluation).
+class HitScope {
+  public:
+    explicit HitScope(cal::Context& ctx = thread_context()) : ctx_(ctx), saved_(ctx_.hit) {
+        thread_local std::uint64_t hits = 0;
+        ctx_.hit = ++hits;
+    }
+    ~HitScope() { ctx_.hit = saved_; }
+    HitScope(const HitScope&) = delete;
+    HitScope& operator=(const HitScope&) = delete;
+
+  private:
+    cal::Context& ctx_;
+    std::uint64_t saved_;
+};
+
 // A texture's displacement (entries first..first+2, pattern space) added to pert in world space
 // (through the object's frame inside instances), divided by the transforms' scale as stock does.
 void add_perturbation(const PatternModifier& m, cal::Context& ctx, std::size_t first,
@@ -30,7 +48,8 @@ void add_perturbation(const PatternModifier& m, cal::Context& ctx, std::size_t f
     double v[3];
     m.pattern.eval(ctx, first, 3, v);
     Vec3 d(v[0], v[1], v[2]);
-    d = m.to_world.vector(d) / std::fabs(m.to_world.sca);
+    d = m.world_identity ? cal::identity_vector(d) / 1.0
+                         : m.to_world.vector(d) / std::fabs(m.to_world.sca);
     if (frame) d = frame->to_world.vector(d) / std::fabs(frame->to_world.sca);
     pert += d;
 }
@@ -94,6 +113,13 @@ const PatternModifier* PatternSet::add(const RawRecord& r, const PatternModifier
                  m->kind == PatternModifier::Kind::TexData;
     for (const PatternModifier* p : {next, m->fore, m->back})
         m->texture = m->texture || (p && p->texture);
+    using Kind = PatternModifier::Kind;
+    if ((m->kind == Kind::BrightFunc || m->kind == Kind::ColorFunc || m->kind == Kind::TexFunc) &&
+        (!next || !next->flat.empty())) {
+        if (next) m->flat = next->flat;
+        m->flat.push_back(m.get());
+        m->flat_mask = (next ? next->flat_mask : 0u) | m->pattern.program().channel_mask();
+    }
     mods_.push_back(std::move(m));
     return mods_.back().get();
 }
@@ -175,6 +201,7 @@ void PatternSet::read_function(PatternModifier& m, const RawRecord& r, std::size
     }
     m.pattern = cal::Pattern::compile(files_, spec);
     m.to_world = cal::inverse_transform(m.pattern.to_pattern());
+    m.world_identity = cal::is_identity(m.to_world);
     if (pict) {
         m.data = picture(s[first + nfuncs]);
         return;
@@ -282,15 +309,60 @@ double PatternSet::evaluate(const PatternModifier& m, const PatternHit& hit,
 double PatternSet::coefficient(const PatternModifier& mix, const PatternHit& hit,
                                const ObjectFrame* frame) const {
     Color c(1, 1, 1);
+    HitScope scope;
     const double coef = apply(mix, hit, frame, c, nullptr);
     return coef > 1 ? 1 : coef > 0 ? coef : 0;
+}
+
+// evaluate()'s recursion through a chain of brightfunc, colorfunc and texfunc modifiers, as a
+// loop: the same evaluations in the same order, the same warnings, errors named as apply()
+// names them (by each modifier from the one that failed outward).
+Color PatternSet::color_flat(const PatternModifier& chain, const PatternHit& hit,
+                            Vec3* pert) const {
+    using Kind = PatternModifier::Kind;
+    cal::Context& ctx = thread_context();
+    HitScope scope(ctx);
+    Color c(1, 1, 1);
+    if (pert) *pert = Vec3();
+    std::size_t k = 0;
+    try {
+        for (; k < chain.flat.size(); ++k) {
+            const PatternModifier& m = *chain.flat[k];
+            if (!pert && m.kind == Kind::TexFunc) continue;
+            const std::uint64_t before = ctx.warning_count;
+            m.pattern.set_ray(ctx, hit);
+            if (m.kind == Kind::BrightFunc) {
+                c = c * m.pattern.eval(ctx, 0);
+            } else if (m.kind == Kind::ColorFunc) {
+                double v[3];
+                m.pattern.eval(ctx, 0, 3, v);
+                c = Color(c[0] * v[0], c[1] * v[1], c[2] * v[2]);
+            } else {
+                add_perturbation(m, ctx, 0, nullptr, *pert);
+            }
+            if (ctx.warning_count != before) note_warnings(m, ctx, before);
+        }
+        return c;
+    } catch (const Error& e) {
+        std::string what = e.what();
+        for (; k < chain.flat.size(); ++k) {
+            const PatternModifier& m = *chain.flat[k];
+            const std::string where = m.loc.str() + ": " + m.type + " \"" + m.name + "\": ";
+            if (what.compare(0, where.size(), where) != 0) what = where + what;
+        }
+        throw Error(e.kind(), what);
+    }
 }
 
 Color PatternSet::color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert,
                         const ObjectFrame* frame) const {
     Color c(1, 1, 1);
     Vec3 p;
-    if (chain) apply(*chain, hit, frame, c, pert ? &p : nullptr);
+    if (chain) {
+        if (!frame && !chain->flat.empty()) return color_flat(*chain, hit, pert);
+        HitScope scope;
+        apply(*chain, hit, frame, c, pert ? &p : nullptr);
+    }
     if (pert) *pert = p;
     return c;
 }
@@ -308,17 +380,19 @@ double PatternSet::apply(const PatternModifier& m, const PatternHit& hit, const 
 
 namespace {
 
-// What a pattern sees of a ray's hit.
-PatternHit pattern_hit(const Ray& r) {
+// What a pattern sees of a ray's hit: the values of the channels in `reads` (Program's channel
+// mask; the others are left 0, no pattern reading them).
+PatternHit pattern_hit(const Ray& r, std::uint32_t reads = ~0u) {
+    auto read = [&](int channel) { return (reads >> channel & 1) != 0; };
     PatternHit h;
     h.dir = r.dir;
     h.normal = r.hit.normal;
     h.point = r.hit.point;
-    h.rdot = -dot(r.dir, r.hit.normal);
-    h.shadow_dist = r.t < kHuge ? r.t : 0;
-    h.dist = r.primary_dist();
-    h.u = r.hit.u;
-    h.v = r.hit.v;
+    if (read(cal::kRdot)) h.rdot = -dot(r.dir, r.hit.normal);
+    if (read(cal::kTs)) h.shadow_dist = r.t < kHuge ? r.t : 0;
+    if (read(cal::kT)) h.dist = r.primary_dist();
+    if (read(cal::kLu)) h.u = r.hit.u;
+    if (read(cal::kLv)) h.v = r.hit.v;
     return h;
 }
 
@@ -330,6 +404,8 @@ Color pattern_color(const Scene& scene, const Material& m, const Ray& r, Vec3* p
     const InstanceFrame* f = r.hit.frame;
     const Scene& owner = f ? *f->scene : scene;
     if (!m.pattern || !owner.patterns) return Color(1, 1, 1);
+    if (!f && !m.pattern->flat.empty())
+        return owner.patterns->color_flat(*m.pattern, pattern_hit(r, m.pattern->flat_mask), pert);
     return owner.patterns->color(m.pattern, pattern_hit(r), pert, f ? &f->xf : nullptr);
 }
 

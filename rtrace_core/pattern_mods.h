@@ -53,6 +53,11 @@ struct PatternModifier {
     Color fore_color, back_color;            // brighttext, colortext: on and off the glyphs
     const PatternModifier* fore = nullptr;   // mixtures: the two chains (null for void)
     const PatternModifier* back = nullptr;
+    // The chain from here, innermost first, where each of it is a brightfunc, colorfunc or
+    // texfunc (empty otherwise): evaluated in one loop (PatternSet::color).
+    std::vector<const PatternModifier*> flat;
+    std::uint32_t flat_mask = 0; // the ray channels the patterns of flat read (Program's mask)
+    bool world_identity = false; // to_world is the identity (cal::is_identity)
 };
 
 // What a pattern sees of a hit, world space.
@@ -81,6 +86,8 @@ class PatternSet {
     // With `frame`, the hit is inside instances and the patterns work in the object's frame.
     Color color(const PatternModifier* chain, const PatternHit& hit, Vec3* pert = nullptr,
                 const ObjectFrame* frame = nullptr) const;
+    // color() for a chain with a flat form (PatternModifier::flat), outside instances.
+    Color color_flat(const PatternModifier& chain, const PatternHit& hit, Vec3* pert) const;
     // A mixture's coefficient at a hit (bounded to 0..1), its own sides left out: what weighs
     // the two materials of a mixture of materials.
     double coefficient(const PatternModifier& mix, const PatternHit& hit,

@@ -6,6 +6,7 @@
 #include "rtrace_core/error.h"
 
 #include <algorithm>
+#include <cstring>
 #include <map>
 
 namespace rt::cal {
@@ -71,6 +72,16 @@ class Linker {
             for (std::uint32_t c = code; pure && p_.code_[c].op != Program::CEnd; ++c)
                 pure = p_.code_[c].op != Program::CVar && p_.code_[c].op != Program::CTree;
             p_.code_pure_.push_back(pure);
+            p_.shape_.push_back(pure ? shape_of(code) : Program::Shape());
+        }
+        for (std::size_t i = 1; i < p_.shape_.size(); ++i) {
+            Program::Shape& s = p_.shape_[i];
+            const Program::Shape& before = p_.shape_[i - 1];
+            bool same = s.finish && before.finish && s.nargs == before.nargs;
+            for (int j = 0; same && j < s.nargs; ++j)
+                same = s.arg[j].op == before.arg[j].op && s.arg[j].a == before.arg[j].a &&
+                       std::memcmp(&s.arg[j].num, &before.arg[j].num, sizeof(double)) == 0;
+            s.same_args = same;
         }
     }
 
@@ -238,6 +249,38 @@ class Linker {
         end.node = e;
         p_.code_.push_back(end);
         return static_cast<std::uint32_t>(start);
+    }
+
+    // Pure code of Program::Shape's form: operands, one built-in of them, arithmetic with
+    // numbers, the end.
+    Program::Shape shape_of(std::uint32_t start) const {
+        Program::Shape s;
+        const Program::Code* c = p_.code_.data() + start;
+        int n = 0;
+        for (; n < 3; ++n, ++c) {
+            const Program::CodeOp op = c->op;
+            if (op != Program::CNum && op != Program::CChan && op != Program::CChanAddNum &&
+                op != Program::CChanSubNum && op != Program::CChanMulNum &&
+                op != Program::CChanDivNum)
+                break;
+            s.arg[n] = *c;
+        }
+        if (c->op != Program::CMath || c->nargs != n) return Program::Shape();
+        s.fn = c->a;
+        ++c;
+        int m = 0;
+        for (; m < 4 && c->op != Program::CEnd; ++m, ++c) {
+            const Program::CodeOp op = c->op;
+            if (op != Program::CNeg && op != Program::CAddNum && op != Program::CSubNum &&
+                op != Program::CNumSub && op != Program::CMulNum && op != Program::CDivNum)
+                return Program::Shape();
+            s.post[m] = *c;
+        }
+        if (c->op != Program::CEnd) return Program::Shape();
+        s.nargs = static_cast<std::int8_t>(n);
+        s.nposts = static_cast<std::uint8_t>(m);
+        shape_runner(s);
+        return s;
     }
 
     // Arithmetic on a channel and a number becomes one node (the kids stay, unreferenced).
@@ -548,11 +591,8 @@ Program Program::compile(const Unit* global, const std::vector<const Unit*>& fil
 }
 
 namespace {
-// Sums and products of infinities can still make one; never hand on a NaN.
 double not_nan(double r, Context& ctx) {
-    if (r == r) return r;
-    ctx.warn("expression: result is not a number");
-    return 0;
+    return entry_result(r, ctx);
 }
 double entry_value(const Program& p, Evaluator& ev, std::uint32_t code, std::uint32_t node,
                    Context& ctx) {
@@ -560,20 +600,28 @@ double entry_value(const Program& p, Evaluator& ev, std::uint32_t code, std::uin
 }
 } // namespace
 
-double Program::eval(Context& ctx, std::size_t i) const {
+double Program::eval_entry(Context& ctx, std::size_t i) const {
     const Node& n = node_[entry_.at(i)];
     if (n.op == Num) return n.num;
+    if (shape_[i].nargs >= 0) return not_nan(run_shape(*this, ctx, shape_[i]), ctx);
     if (code_pure_[i]) return not_nan(run_pure_code(*this, ctx, entry_code_[i]), ctx);
     Evaluator ev(*this, ctx);
     return entry_value(*this, ev, entry_code_[i], entry_[i], ctx);
 }
 
-void Program::eval(Context& ctx, std::size_t first, std::size_t n, double* out) const {
+void Program::eval_entries(Context& ctx, std::size_t first, std::size_t n, double* out) const {
     if (first + n > entry_.size()) throw Error(ErrorKind::Internal, "Program::eval: no such entry");
+    std::size_t fast = first;
+    while (fast < first + n && shape_[fast].run) {
+        out[fast - first] = shape_[fast].run(*this, shape_[fast], ctx);
+        ++fast;
+    }
+    if (fast == first + n) return;
     Evaluator ev(*this, ctx);
-    for (std::size_t i = first; i < first + n; ++i) {
+    for (std::size_t i = fast; i < first + n; ++i) {
         const Node& e = node_[entry_[i]];
-        out[i - first] = e.op == Num       ? e.num
+        out[i - first] = e.op == Num                ? e.num
+                         : shape_[i].nargs >= 0 ? not_nan(run_shape(*this, ctx, shape_[i]), ctx)
                          : code_pure_[i] ? not_nan(run_pure_code(*this, ctx, entry_code_[i]), ctx)
                                          : entry_value(*this, ev, entry_code_[i], entry_[i], ctx);
     }

@@ -25,6 +25,15 @@ Transform inverse_transform(const Transform& t) {
     return inv;
 }
 
+bool is_identity(const Transform& t) {
+    const Transform unit;
+    bool same = t.sca == 1.0;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            same = same && t.m[i][j] == unit.m[i][j] && !std::signbit(t.m[i][j]);
+    return same;
+}
+
 Pattern Pattern::compile(CalFiles& files, const Spec& spec) {
     Pattern p;
     std::shared_ptr<const Unit> global = files.global();
@@ -39,20 +48,65 @@ Pattern Pattern::compile(CalFiles& files, const Spec& spec) {
     if (file) units.push_back(file.get());
     p.program_ = Program::compile(global.get(), units, entries, opt);
     p.inverse_ = inverse_transform(transform_from_args(spec.xform));
+    p.identity_ = is_identity(p.inverse_);
     return p;
 }
 
 // Only the channel groups the program reads are computed (the others keep older values, which
 // it never reads): most patterns read the point alone.
-void Pattern::set_ray(Context& ctx, const RayState& r, const Transform* world_to_object) const {
+namespace {
+bool reads_any(std::uint32_t used, int from, int to) {
+    return (used >> from & ((2u << (to - from)) - 1)) != 0;
+}
+} // namespace
+
+// Without a transform: the ray's own values, as set_ray_transformed would give them for the
+// identity, operation for operation (the products by 0 and sums with 0 decide the signs of
+// zeros), without the transform's calls.
+void Pattern::set_ray_untransformed(Context& ctx, const RayState& r) const {
+    std::vector<double>& c = ctx.chan;
+    if (c.size() < program_.channels()) c.resize(program_.channels(), 0.0);
+    const std::uint32_t used = program_.channel_mask();
+    auto vec = [](const Vec3& v, double* out) {
+        const Vec3 w = identity_vector(v);
+        out[0] = w.x, out[1] = w.y, out[2] = w.z;
+    };
+    if (reads_any(used, kDx, kDz)) vec(r.dir, &c[kDx]);
+    if (reads_any(used, kNx, kNz)) vec(r.normal, &c[kNx]);
+    if (reads_any(used, kPx, kPz)) {
+        vec(r.point, &c[kPx]);
+        c[kPx] += 0.0, c[kPy] += 0.0, c[kPz] += 0.0;
+    }
+    // One channel each, written where read (the mask is usually the point's alone).
+    if (used >> kT & 1) c[kT] = r.dist * 1.0;
+    if (used >> kRdot & 1) c[kRdot] = std::max(-1.0, std::min(1.0, r.rdot));
+    if (used >> kS & 1) c[kS] = 1.0;
+    if (reads_any(used, kTx, kKz))
+        for (int j = 0; j < 3; ++j) {
+            c[kTx + j] = 0.0;
+            c[kIx + j] = j == 0 ? 1.0 : 0.0;
+            c[kJx + j] = j == 1 ? 1.0 : 0.0;
+            c[kKx + j] = j == 2 ? 1.0 : 0.0;
+        }
+    if (used >> kTs & 1) c[kTs] = r.shadow_dist * 1.0;
+    if (used >> kLu & 1) c[kLu] = r.u;
+    if (used >> kLv & 1) c[kLv] = r.v;
+    ctx.filled_mask_ = ctx.filled_hit_ == ctx.hit ? ctx.filled_mask_ | used : used;
+    ctx.filled_hit_ = ctx.hit;
+    ctx.new_evaluation();
+}
+
+void Pattern::set_ray_transformed(Context& ctx, const RayState& r,
+                                  const Transform* world_to_object) const {
+    std::vector<double>& c = ctx.chan;
+    if (c.size() < program_.channels()) c.resize(program_.channels(), 0.0);
+    const std::uint32_t used = program_.channel_mask();
+    auto any = [&](int from, int to) { return reads_any(used, from, to); };
+    ctx.filled_hit_ = 0;
     Transform framed;
     if (world_to_object) framed = world_to_object->then(inverse_);
     const Transform& xf = world_to_object ? framed : inverse_;
     const double sca = std::fabs(xf.sca);
-    std::vector<double>& c = ctx.chan;
-    if (c.size() < program_.channels()) c.resize(program_.channels(), 0.0);
-    const std::uint32_t used = program_.channel_mask();
-    auto any = [&](int from, int to) { return (used >> from & ((2u << (to - from)) - 1)) != 0; };
     if (any(kDx, kDz)) {
         const Vec3 d = xf.vector(r.dir) / sca;
         c[kDx] = d.x, c[kDy] = d.y, c[kDz] = d.z;

@@ -58,6 +58,17 @@ class Context {
     std::vector<double> chan = std::vector<double>(kStandardChannels + 1, 0.0);
     // Starts a new evaluation (a new ray): cached variable values are forgotten.
     void new_evaluation() { ++tick_; }
+    // The host's number for the hit now being evaluated (0: none). Patterns of one chain see
+    // the same hit: where the channels were filled for this number without a transform, a
+    // second pattern without one finds them filled (Pattern::set_ray).
+    std::uint64_t hit = 0;
+    // Starts a new evaluation where the channels `mask` reads were filled, untransformed, for
+    // this hit; false where they must be filled.
+    bool reuse_channels(std::uint32_t mask) {
+        if (hit == 0 || filled_hit_ != hit || (mask & ~filled_mask_) != 0) return false;
+        ++tick_;
+        return true;
+    }
     // Warnings in stock's words ("log(): domain error"), the first few kept; the offending
     // operation gave 0, as in stock.
     std::uint64_t warning_count = 0;
@@ -65,10 +76,15 @@ class Context {
     void warn(const std::string& what);
 
   private:
+    double eval_entry(Context& ctx, std::size_t i) const;
+    void eval_entries(Context& ctx, std::size_t first, std::size_t n, double* out) const;
     friend class Evaluator;
     friend class Linker;
     friend class Program;
+    friend class Pattern;
     const Program* bound_ = nullptr;
+    std::uint64_t filled_hit_ = 0;  // the hit whose untransformed channels chan holds (0: none)
+    std::uint32_t filled_mask_ = 0; // which of them
     std::uint64_t tick_ = 1, bound_tick_ = 0;
     std::vector<std::uint64_t> var_tick_;
     std::vector<double> var_value_;
@@ -95,9 +111,26 @@ class Program {
 
     std::size_t entries() const { return entry_.size(); }
     // Value of entry i for the channels in ctx. Thread-safe with one Context per thread.
-    double eval(Context& ctx, std::size_t i) const;
+    double eval(Context& ctx, std::size_t i) const {
+        if (i < shape_.size() && shape_[i].run) return shape_[i].run(*this, shape_[i], ctx);
+        return eval_entry(ctx, i);
+    }
     // Entries first..first+n-1 into out (a colour's three, a texture's three), as eval each.
-    void eval(Context& ctx, std::size_t first, std::size_t n, double* out) const;
+    void eval(Context& ctx, std::size_t first, std::size_t n, double* out) const {
+        std::size_t i = first;
+        if (ctx.chan.size() < channels_) ctx.chan.resize(channels_, 0.0);
+        double x[3];
+        for (; i < first + n && i < shape_.size() && shape_[i].run; ++i) {
+            const Shape& s = shape_[i];
+            if (!s.finish) {
+                out[i - first] = s.run(*this, s, ctx);
+                continue;
+            }
+            if (i == first || !s.same_args) s.args(s, ctx.chan.data(), x);
+            out[i - first] = s.finish(s, ctx, x);
+        }
+        if (i < first + n) eval_entries(ctx, i, first + n - i, out + (i - first));
+    }
     // True when entry i folded to a constant (it reads no channel).
     bool is_constant(std::size_t i) const;
     std::size_t channels() const { return channels_; } // size ctx.chan must have
@@ -176,6 +209,29 @@ class Program {
         double num = 0;
     };
     static constexpr int kCodeStack = 64; // deeper entries stay trees
+    // A pure entry of the commonest shape, a*f(x/c, y/c, z/c) + b: a built-in of numbers and
+    // channels (each perhaps with a number), then arithmetic with numbers. It runs without the
+    // stack machine's dispatch per operation, the same operations in the same order.
+    struct Shape {
+        std::int8_t nargs = -1; // -1: the entry is not of the shape
+        std::uint8_t nposts = 0;
+        std::int32_t fn = 0; // the built-in
+        Code arg[3];         // CNum, CChan or CChan..Num
+        Code post[4];        // CNeg or C..Num
+        // The entry's value (not a NaN), by code made for its operand and operation forms
+        // (shape_runner); null: by the general code.
+        double (*run)(const Program&, const Shape&, Context&) = nullptr;
+        // The built-in of its arguments, and what it is told besides (noise3x/y/z: one
+        // function, the axis told: calls by turns of one function are foreseen, of three not).
+        double (*math)(const double*, int) = nullptr;
+        int math_arg = 0;
+        // run in two steps where made (null otherwise): the arguments from the channels, then
+        // the value from them; same_args: the arguments are the previous entry's, so a colour's
+        // or texture's three of one point (noise3x/y/z(Px/20, Py/20, Pz/20)) take them once.
+        void (*args)(const Shape&, const double* chan, double* x) = nullptr;
+        double (*finish)(const Shape&, Context&, const double* x) = nullptr;
+        bool same_args = false;
+    };
     static constexpr std::uint32_t kNoCode = ~0u;
     struct Function {
         std::string name;
@@ -191,9 +247,12 @@ class Program {
     };
 
   private:
+    double eval_entry(Context& ctx, std::size_t i) const;
+    void eval_entries(Context& ctx, std::size_t first, std::size_t n, double* out) const;
     friend class Evaluator;
     friend class Linker;
     friend double run_pure_code(const Program& p, Context& ctx, std::uint32_t start);
+    friend double run_shape(const Program& p, Context& ctx, const Shape& s);
     std::vector<Node> node_;
     std::vector<std::uint32_t> kid_;
     std::vector<SrcLoc> loc_;
@@ -202,6 +261,7 @@ class Program {
     std::vector<std::uint32_t> entry_;
     std::vector<std::uint32_t> entry_code_; // start in code_, or kNoCode
     std::vector<char> code_pure_;           // entry i's code reads no variable, holds no tree
+    std::vector<Shape> shape_;              // entry i's shape (nargs -1 where it has none)
     std::vector<Code> code_;
     std::vector<double> real_args_;
     std::size_t channels_ = kStandardChannels + 1;
