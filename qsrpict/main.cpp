@@ -106,15 +106,14 @@ std::unique_ptr<qsr::Stage> traced_stage(const Options& o, rt::Renderer& ren, co
     to.step = o.sel.trace_step;
     to.threads = fo.threads;
     to.seed = fo.seed;
-    qsr::GuideGrid grid;
-    rt::Guide g = qsr::trace_guide(ren, o.pic.view, fo.xres, fo.yres, to, &grid);
+    qsr::TracedGuide g = qsr::trace_guide_rows(ren, o.pic.view, fo.xres, fo.yres, to);
     times.guide_s = sw.seconds();
     times.guide_cpu = sw.cpu();
-    times.guide_rays = grid.rays;
-    times.guide_primary = grid.primary;
-    if (!o.sel.guide_image.empty())
-        rt::write_image_file(o.sel.guide_image, g.width, g.height, 1, g.v, o.command_line);
-    return std::make_unique<qsr::Stage>(o.sel, std::move(g), fo.xres, fo.yres, o.external());
+    times.guide_rays = g.rays;
+    times.guide_primary = g.primary;
+    if (!o.sel.guide_image.empty()) rt::write_image_rows(o.sel.guide_image, *g.rows, o.command_line);
+    return std::make_unique<qsr::Stage>(o.sel, std::make_unique<rt::GuideRows>(std::move(g.rows)), fo.xres,
+                                        fo.yres, o.external());
 }
 
 // An interrupted render: the rows written stay, to be recovered (a whole picture's, with -r/-ro).

@@ -8,6 +8,7 @@
 #include "rtrace_core/output_file.h"
 #include "rtrace_core/picture.h"
 #include "rtrace_core/scene_lexer.h"
+#include "rtrace_core/spill_file.h"
 
 #include <algorithm>
 #include <cmath>
@@ -321,6 +322,10 @@ ImageRows::ImageRows(const std::string& path, const std::string& what) : path_(p
     counted_.assign(static_cast<size_t>(height_), false);
 }
 
+ImageRows::ImageRows(std::unique_ptr<SpillFile> plane, int width, int height, size_t nonfinite)
+    : kind_(Kind::Spill), path_("a temporary file"), width_(width), height_(height), nonfinite_(nonfinite),
+      spill_(std::move(plane)) {}
+
 ImageRows::~ImageRows() = default;
 
 void ImageRows::open_radiance() {
@@ -353,6 +358,11 @@ void ImageRows::open_radiance() {
 
 void ImageRows::read(int r0, int r1, float* out) {
     if (r0 < 0 || r1 > height_ || r0 > r1) throw Error(ErrorKind::Internal, path_ + ": rows out of range");
+    if (kind_ == Kind::Spill) {
+        spill_->read(static_cast<uint64_t>(r0) * width_ * sizeof(float), out,
+                     static_cast<size_t>(r1 - r0) * width_ * sizeof(float));
+        return;
+    }
     if (kind_ == Kind::Memory) {
         std::copy(plane_.v.begin() + static_cast<std::ptrdiff_t>(r0) * width_,
                   plane_.v.begin() + static_cast<std::ptrdiff_t>(r1) * width_, out);
@@ -413,6 +423,68 @@ void ImageRows::read_row(int r, float* out) {
         if (count) nonfinite_ += !finite;
         out[x] = v;
     }
+}
+
+void write_image_rows(const std::string& path, ImageRows& rows, const std::string& software) {
+    const int w = rows.width(), h = rows.height();
+    const Native kind = native_writer(path);
+    if (kind == Native::None || w <= 0 || h <= 0) { // gathered whole
+        std::vector<float> v(static_cast<size_t>(w) * std::max(0, h));
+        if (h > 0) rows.read(0, h, v.data());
+        write_image_file(path, w, h, 1, v, software);
+        return;
+    }
+    if (file_exists(path)) throw Error(ErrorKind::User, path + ": exists (never overwritten)");
+    // write_native's arithmetic, a band at a time.
+    constexpr int kBand = 64;
+    std::vector<float> band(static_cast<size_t>(w) * kBand);
+    OutputFile file(path);
+    {
+        std::ofstream out(file.temp_path(), std::ios::binary);
+        if (kind == Native::Radiance) {
+            PictureHeader head;
+            if (!software.empty()) head.lines.push_back(software);
+            PictureWriter pw(out, head, w, h);
+            std::vector<float> rgb(3 * static_cast<size_t>(w));
+            for (int r0 = 0; r0 < h; r0 += kBand) {
+                const int r1 = std::min(h, r0 + kBand);
+                rows.read(r0, r1, band.data());
+                for (int r = r0; r < r1; ++r) {
+                    for (int x = 0; x < w; ++x)
+                        rgb[3 * x] = rgb[3 * x + 1] = rgb[3 * x + 2] = std::max(0.0f, clean(band[static_cast<size_t>(r - r0) * w + x]));
+                    pw.write_row(rgb.data());
+                }
+            }
+        } else if (kind == Native::Pfm) { // the bottom row first
+            out << "Pf\n" << w << " " << h << "\n-1\n";
+            for (int r1 = h; r1 > 0; r1 -= kBand) {
+                const int r0 = std::max(0, r1 - kBand);
+                rows.read(r0, r1, band.data());
+                for (int r = r1 - 1; r >= r0; --r)
+                    out.write(reinterpret_cast<const char*>(&band[static_cast<size_t>(r - r0) * w]),
+                              static_cast<std::streamsize>(w) * 4);
+            }
+        } else {
+            out << "P5\n";
+            if (!software.empty()) out << "# " << software << "\n";
+            out << w << " " << h << "\n255\n";
+            std::vector<unsigned char> line(static_cast<size_t>(w));
+            for (int r0 = 0; r0 < h; r0 += kBand) {
+                const int r1 = std::min(h, r0 + kBand);
+                rows.read(r0, r1, band.data());
+                for (int r = r0; r < r1; ++r) {
+                    for (int x = 0; x < w; ++x) {
+                        const float f = std::min(1.0f, std::max(0.0f, clean(band[static_cast<size_t>(r - r0) * w + x])));
+                        line[x] = static_cast<unsigned char>(std::lround(f * 255) & 255);
+                    }
+                    out.write(reinterpret_cast<const char*>(line.data()), static_cast<std::streamsize>(w));
+                }
+            }
+        }
+        out.flush();
+        if (!out) throw system_error(path + ": cannot write image");
+    }
+    file.commit(false);
 }
 
 void write_oiio_image(const std::string& path, int width, int height, int channels,

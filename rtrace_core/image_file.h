@@ -28,6 +28,7 @@ struct ImagePlane {
 ImagePlane read_image_plane(const std::string& path, const std::string& what = "image");
 
 class PictureReader;
+class SpillFile;
 
 // A picture's plane read a band of rows at a time, so that a guide far larger than memory can
 // drive a render: Radiance pictures in the usual orientation ("-Y h +X w") are read on scanline by
@@ -37,6 +38,9 @@ class PictureReader;
 class ImageRows {
   public:
     ImageRows(const std::string& path, const std::string& what = "image");
+    // A plane made elsewhere (a traced guide, a picture turned once), width floats a row in row
+    // order in an unlinked temporary file, read in bands.
+    ImageRows(std::unique_ptr<SpillFile> plane, int width, int height, size_t nonfinite = 0);
     ~ImageRows();
     ImageRows(const ImageRows&) = delete;
     ImageRows& operator=(const ImageRows&) = delete;
@@ -52,7 +56,7 @@ class ImageRows {
     size_t nonfinite() const { return nonfinite_; }
 
   private:
-    enum class Kind { Memory, Radiance, Pnm };
+    enum class Kind { Memory, Radiance, Pnm, Spill };
     Kind kind_ = Kind::Memory;
     std::string path_, what_;
     int width_ = 0, height_ = 0;
@@ -71,6 +75,7 @@ class ImageRows {
     std::unique_ptr<PictureReader> pic_;
     int next_ = 0, last_ = -1; // the next row it gives; the row in rgb_
     std::vector<float> rgb_;
+    std::unique_ptr<SpillFile> spill_; // Spill
     void open_radiance();
     void read_row(int r, float* out);
 };
@@ -100,6 +105,12 @@ struct ImageWriteOptions {
 void write_image_file(const std::string& path, int width, int height, int channels,
                       const std::vector<float>& data, const std::string& software,
                       const ImageWriteOptions& options = {});
+
+// Writes a plane of one value a pixel, read from `rows` a band at a time, as write_image_file
+// writes it (the same bytes): Radiance pictures, PGM/PPM and PFM as the bands come, so that
+// memory holds a band whatever the height; a format written through OpenImageIO is gathered
+// whole first.
+void write_image_rows(const std::string& path, ImageRows& rows, const std::string& software);
 
 // sRGB's transfer function (IEC 61966-2-1), linear to display value.
 inline float srgb_encode(float c) {

@@ -2,6 +2,7 @@
 # ambient anchors, refinement, the corners fill), linked by qsrpict and the tests.
 add_library(qsr_selective STATIC
   adaptive_plan.cpp
+  anchor_store.cpp
   corners.cpp
   edge_count.cpp
   external.cpp

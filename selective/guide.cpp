@@ -19,6 +19,10 @@ GuideRows::GuideRows(const std::string& path) : rows_(std::make_unique<ImageRows
     width_ = rows_->width(), height_ = rows_->height();
 }
 
+GuideRows::GuideRows(std::unique_ptr<ImageRows> rows) : rows_(std::move(rows)) {
+    width_ = rows_->width(), height_ = rows_->height();
+}
+
 GuideRows::GuideRows(Guide whole) : whole_(std::move(whole)) { width_ = whole_.width, height_ = whole_.height; }
 
 Guide GuideRows::band(int r0, int r1) {

@@ -25,11 +25,12 @@ Guide read_guide(const std::string& path);
 
 // A guide handed out a band of rows at a time, so that a plan can be made band by band in the
 // memory of a few bands: read from its file as the bands are asked for (ImageRows: the values
-// read_guide reads, pixel for pixel), or held whole (a guide made in memory: -Eg).
+// read_guide reads, pixel for pixel), from a temporary file (the traced guide, -Eg) or held whole.
 class GuideRows {
   public:
     explicit GuideRows(const std::string& path);
     explicit GuideRows(Guide whole);
+    explicit GuideRows(std::unique_ptr<ImageRows> rows); // a plane made elsewhere (-Eg)
     int width() const { return width_; }
     int height() const { return height_; }
     // Rows [r0, r1) as a guide of their own (its row 0 is row r0).

@@ -4,9 +4,11 @@
 #include "selective/plan_render.h"
 
 #include "selective/plan_stream.h"
+#include "rtrace_core/spill_file.h"
 
 #include <algorithm>
 #include <map>
+#include <memory>
 #include <mutex>
 
 namespace qsr {
@@ -97,42 +99,51 @@ void render_units(const rt::FrameRenderer& frame, UnitSource& src, int threads, 
             trace_sample(frame, ss[i], false, hook, rows.row(ss[i].row) + 3 * static_cast<size_t>(ss[i].x));
         }
     };
-    // The first pass's colours by unit, 3 floats per first sample in the unit's order, until the
-    // unit is written: the anchors are a sparse subset, and a row apiece for them would hold the
-    // whole picture by the end of the pass. (Each first sample's place among them, while its
-    // unit is traced.)
-    std::vector<std::vector<float>> first_rgb(src.has_first() ? nu - u0 : 0);
-    std::vector<std::vector<uint32_t>> first_rank(first_rgb.size());
+    // The first pass's colours by unit, 3 floats per first sample in the unit's order: in memory
+    // while the unit is traced, then in a temporary file until the unit is written (in the same
+    // order), since the anchors of the whole picture are traced before its first row is out.
+    // (Each first sample's place among them, while its unit is traced.)
+    struct FirstColours {
+        std::vector<float> rgb;
+        std::vector<uint32_t> rank;
+    };
+    std::map<size_t, FirstColours> first_rgb; // by wave
+    std::unique_ptr<rt::SpillFile> first_file;
+    if (src.has_first()) first_file = std::make_unique<rt::SpillFile>("first pass's colours");
+    uint64_t first_read = 0; // where the next unit's colours start in it
     std::mutex first_mu;
     auto first_chunk = [&](int w, int k) {
         const PlanUnit& pu = src.unit(u0 + static_cast<size_t>(w));
         if (pu.first.empty()) return;
-        const size_t wu = static_cast<size_t>(w);
-        const std::vector<uint32_t>* rank;
+        FirstColours* fc;
         {
             std::lock_guard<std::mutex> lk(first_mu);
-            std::vector<uint32_t>& rk = first_rank[wu];
-            if (rk.empty()) {
-                rk.resize(pu.samples.size());
+            fc = &first_rgb[static_cast<size_t>(w)]; // a map's nodes stay put
+            if (fc->rank.empty()) {
+                fc->rank.resize(pu.samples.size());
                 uint32_t n = 0;
-                for (size_t i = 0; i < rk.size(); ++i) rk[i] = n, n += pu.first[i];
-                first_rgb[wu].assign(3 * static_cast<size_t>(n), 0.0f);
+                for (size_t i = 0; i < fc->rank.size(); ++i) fc->rank[i] = n, n += pu.first[i];
+                fc->rgb.assign(3 * static_cast<size_t>(n), 0.0f);
             }
-            rank = &rk;
         }
         const auto& ss = pu.samples;
         for (size_t i = 0; i < ss.size(); ++i)
             if (pu.first[i] && ss[i].x / rt::kChunkWidth == k)
-                trace_sample(frame, ss[i], true, hook, &first_rgb[wu][3 * static_cast<size_t>((*rank)[i])]);
+                trace_sample(frame, ss[i], true, hook, &fc->rgb[3 * static_cast<size_t>(fc->rank[i])]);
     };
     frame.warm_up(threads); // -ab 2 and up: secondary bounces' records first (frame.h)
     if (src.has_first()) { // the first pass: every unit's first samples, before any row is out
         src.begin_pass(u0);
         frame.run_chunks(waves, per_wave, threads, first_chunk,
                          [&](int w) {
-                             src.release_below(u0 + static_cast<size_t>(w) + 1);
+                             const size_t u = u0 + static_cast<size_t>(w);
+                             if (hook) hook->rows_done(true, u + 1 < nu ? src.unit_row(u + 1) : H);
+                             src.release_below(u + 1);
                              std::lock_guard<std::mutex> lk(first_mu);
-                             std::vector<uint32_t>().swap(first_rank[static_cast<size_t>(w)]);
+                             if (auto it = first_rgb.find(static_cast<size_t>(w)); it != first_rgb.end()) {
+                                 first_file->append(it->second.rgb.data(), it->second.rgb.size() * sizeof(float));
+                                 first_rgb.erase(it);
+                             }
                          },
                          stop);
     }
@@ -140,8 +151,10 @@ void render_units(const rt::FrameRenderer& frame, UnitSource& src, int threads, 
     auto row_at = [&](int r) -> const float* { return rows.row(r); };
     auto emit_unit = [&](size_t u) {
         const PlanUnit& pu = src.unit(u);
-        if (!first_rgb.empty() && !pu.first.empty()) { // the first pass's samples join their rows
-            std::vector<float>& c = first_rgb[u - u0];
+        if (first_file && !pu.first.empty()) { // the first pass's samples join their rows
+            std::vector<float> c(3 * static_cast<size_t>(std::count(pu.first.begin(), pu.first.end(), 1)));
+            first_file->read(first_read, c.data(), c.size() * sizeof(float));
+            first_read += c.size() * sizeof(float);
             size_t n = 0;
             for (size_t i = 0; i < pu.samples.size(); ++i)
                 if (pu.first[i]) {
@@ -149,7 +162,6 @@ void render_units(const rt::FrameRenderer& frame, UnitSource& src, int threads, 
                     std::copy(&c[3 * n], &c[3 * n + 3], rows.row(s.row) + 3 * static_cast<size_t>(s.x));
                     ++n;
                 }
-            std::vector<float>().swap(c);
         }
         for (int r = std::max(pu.row0, first_row); r < pu.row1; ++r) {
             float* row = rows.row(r);
@@ -172,6 +184,7 @@ void render_units(const rt::FrameRenderer& frame, UnitSource& src, int threads, 
                      [&](int w) {
                          ++done;
                          const size_t u = u0 + static_cast<size_t>(w);
+                         if (hook) hook->rows_done(false, u + 1 < nu ? src.unit_row(u + 1) : H);
                          if (!plan.needs_next()) {
                              emit_unit(u);
                              src.release_below(u + 1);

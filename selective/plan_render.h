@@ -17,6 +17,9 @@ class SampleHook {
     virtual ~SampleHook() = default;
     virtual void begin(const rt::Sample& s, bool first_pass) = 0;
     virtual void end() = 0;
+    // Every sample of the pass (the first, or the rest) above picture row `row` is traced; the
+    // pass's samples to come lie at or below it. Called in increasing order from one thread.
+    virtual void rows_done(bool first_pass, int row) { (void)first_pass, (void)row; }
 };
 
 // Rows emitted so far, for a progress report read from another thread.

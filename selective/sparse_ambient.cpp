@@ -21,10 +21,8 @@ thread_local Current t_current;
 SparseAmbient::SparseAmbient(const rt::Renderer& r, std::unique_ptr<rt::Ambient> inner, int width,
                              int height, int spacing)
     : rt::Ambient(r), inner_(std::move(inner)), cache_(dynamic_cast<rt::IrradianceCache*>(inner_.get())),
-      w_(width), h_(height), spacing_(std::max(1, spacing)) {
-    cw_ = (w_ + spacing_ - 1) / spacing_;
-    ch_ = (h_ + spacing_ - 1) / spacing_;
-    cells_.resize(static_cast<size_t>(cw_) * ch_);
+      w_(width), h_(height), spacing_(std::max(1, spacing)), cw_((w_ + spacing_ - 1) / spacing_),
+      ch_((h_ + spacing_ - 1) / spacing_), store_(cw_, ch_) {
     // -ae/-ai as the cache applies them: such surfaces get -av, never an anchor's value.
     const rt::RenderOptions& o = r.options();
     excluded_.assign(r.scene().materials.size(), 0);
@@ -43,6 +41,15 @@ SparseAmbient::SparseAmbient(const rt::Renderer& r, std::unique_ptr<rt::Ambient>
 
 void SparseAmbient::begin(const rt::Sample& s, bool first) { t_current = Current{s.x, s.row, first}; }
 void SparseAmbient::end() { t_current = Current{}; }
+
+void SparseAmbient::rows_done(bool first_pass, int row) {
+    // The first pass: cell rows wholly above `row` hold all their anchors. Later: samples below
+    // `row` read the cell rows from the one above theirs on.
+    if (first_pass)
+        store_.commit_below(row >= h_ ? ch_ : row / spacing_);
+    else
+        store_.release_below(row / spacing_ - 1);
+}
 
 bool SparseAmbient::primary_hit(const rt::Ray& r) const {
     if (r.parent || r.amb_level != 0 || t_current.x < 0 || !cache_) return false;
@@ -81,15 +88,17 @@ SparseAmbient::Anchors SparseAmbient::gather(const rt::Vec3& p, const rt::Vec3& 
                                              int cy) const {
     Anchors a;
     a.at = p;
-    for (int y = std::max(0, cy - 1); y <= std::min(ch_ - 1, cy + 1); ++y)
+    const int y0 = std::max(0, cy - 1), y1 = std::min(ch_ - 1, cy + 1);
+    const AnchorStore::Row* rows[3];
+    for (int y = y0; y <= y1; ++y) rows[y - y0] = &store_.row(y);
+    for (int y = y0; y <= y1 && a.count < kMaxAnchors; ++y)
         for (int x = std::max(0, cx - 1); x <= std::min(cw_ - 1, cx + 1); ++x)
-            for (uint32_t k = 0, c = static_cast<uint32_t>(y) * cw_ + x; k < cells_[c].n; ++k) {
-                const Value& v = k == 0 ? cells_[c].first : more_.at(c)[k - 1];
+            for (int k = 0, n = rows[y - y0]->count(x); k < n && a.count < kMaxAnchors; ++k) {
+                const AnchorValue& v = rows[y - y0]->at(x)[k];
                 if (v.surf != surf || rt::dot(v.n, normal) < cos_max_) continue;
                 const rt::Vec3 d = v.p - p;
                 const double d2 = rt::dot(d, d);
                 if (d2 > max_dist_ * max_dist_) continue;
-                if (a.count == kMaxAnchors) break;
                 a.d[a.count] = d;
                 a.v[a.count] = v.v;
                 a.w[a.count] = 1.0 / (d2 + 1e-12 * max_dist_ * max_dist_);
@@ -137,18 +146,10 @@ rt::Color SparseAmbient::multambient(rt::Ray& r, const rt::Vec3& normal, const r
     if (!primary_hit(r)) return inner_->multambient(r, normal, coef);
     const int cx = t_current.x / spacing_, cy = t_current.row / spacing_;
     if (t_current.first) {
-        // An anchor: the cache's own value, kept for the samples around it. Only this thread
-        // writes this cell, and no one reads it before the first pass has ended.
+        // An anchor: the cache's own value, kept for the samples around it (no one reads its
+        // cell before the first pass has ended).
         const rt::Color v = inner_->multambient(r, normal, rt::Color(1, 1, 1));
-        Cell& cell = cells_[static_cast<size_t>(cy) * cw_ + cx];
-        const Value val{r.hit.point, normal, r.hit.surf, v};
-        if (cell.n == 0) {
-            cell.first = val;
-        } else { // a second value (a primary ray shaded twice): rare, kept aside
-            std::lock_guard<std::mutex> lk(more_mu_);
-            more_[static_cast<uint32_t>(cy) * cw_ + cx].push_back(val);
-        }
-        ++cell.n;
+        store_.add(cx, cy, AnchorValue{r.hit.point, normal, r.hit.surf, v});
         n_anchor_.fetch_add(1, std::memory_order_relaxed);
         return coef * v;
     }

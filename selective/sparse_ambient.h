@@ -3,6 +3,7 @@
 // value where a record reaches them, else interpolate the anchors around them on the same surface,
 // and only where neither exists make a record of their own.
 #pragma once
+#include "selective/anchor_store.h"
 #include "selective/plan.h"
 #include "selective/plan_render.h"
 #include "selective/timed_ambient.h"
@@ -10,8 +11,6 @@
 
 #include <atomic>
 #include <memory>
-#include <mutex>
-#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -32,29 +31,18 @@ class SparseAmbient : public rt::Ambient, public SampleHook {
 
     void begin(const rt::Sample& s, bool first) override;
     void end() override;
+    void rows_done(bool first_pass, int row) override;
 
     // Whether these options have a cache to share (-ab > 0 with -aa > 0).
     static bool applies(const rt::RenderOptions& o) { return o.ab > 0 && o.aa > 0; }
 
   private:
-    struct Value {
-        rt::Vec3 p, n;
-        int surf = -1;
-        rt::Color v; // irradiance / pi, before the material's coefficient
-    };
     std::unique_ptr<rt::Ambient> inner_;
     rt::IrradianceCache* cache_; // inner_, when it is the cache (else null: no sharing)
     int w_, h_, spacing_, cw_, ch_;
-    // Anchor values by spacing x spacing cell, kept from the first pass to the end: a cell's
-    // first value in place (one anchor a cell, and one value an anchor but where a primary ray
-    // is shaded twice), any more aside, so that the picture holds about 88 bytes a cell.
-    struct Cell {
-        Value first;
-        uint32_t n = 0; // values: first, then more_[cell]
-    };
-    std::vector<Cell> cells_;
-    std::mutex more_mu_;
-    std::unordered_map<uint32_t, std::vector<Value>> more_;
+    // Anchor values by spacing x spacing cell, from the first pass to the end: in memory while
+    // their rows are traced, else in the store's temporary file (anchor_store.h).
+    mutable AnchorStore store_; // read by gather(): rows loaded as they are asked for
     std::vector<uint8_t> excluded_;         // by material index: -ae/-ai
     double cos_max_ = 0, max_dist_ = 0;
     std::atomic<uint64_t> n_anchor_{0}, n_exact_{0}, n_interp_{0}, n_own_{0};

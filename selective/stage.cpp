@@ -30,6 +30,18 @@ Stage::Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres, boo
     if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_, pictures());
 }
 
+Stage::Stage(const SelectiveOptions& o, std::unique_ptr<rt::GuideRows> rows, int xres, int yres, bool whole)
+    : o_(o) {
+    check_size(rows->width(), rows->height(), xres, yres);
+    if (whole_plan(whole)) {
+        guide_ = rows->band(0, rows->height());
+        guide_.nonfinite = rows->nonfinite();
+    } else {
+        rows_ = std::move(rows);
+    }
+    if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_, pictures());
+}
+
 bool Stage::pictures() const { return !o_.quadtree_image.empty() || !o_.samples_image.empty(); }
 
 bool Stage::whole_plan(bool whole) const {

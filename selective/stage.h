@@ -26,6 +26,8 @@ class Stage {
     Stage(const SelectiveOptions& o, int xres, int yres, bool whole = false);
     // A guide made by the caller (the traced guide, -Eg: trace_guide.h), checked the same way.
     Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres, bool whole = false);
+    // The same, read in bands (the traced guide from its temporary file: trace_guide_rows).
+    Stage(const SelectiveOptions& o, std::unique_ptr<rt::GuideRows> rows, int xres, int yres, bool whole = false);
 
     const SelectiveOptions& options() const { return o_; }
     // Guide values that were NaN or infinite, read as 0 (no edge): the tool warns of them. Known

@@ -6,6 +6,8 @@
 #include "rtrace_core/rng.h"
 #include "rtrace_core/threads.h"
 
+#include "rtrace_core/spill_file.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -205,6 +207,43 @@ float cell_strength(const GuideGrid& g, size_t i, size_t j, size_t i1, size_t j1
     return e < o.min_step ? 0.0f : static_cast<float>(std::min(e, 1.0));
 }
 
+// The last picture row of cell row j's pixels: the next cell row's first but one, or the last.
+int cell_row_end(const GuideGrid& g, size_t j) {
+    const size_t ny = g.ys.size(), j1 = std::min(j + 1, ny - 1);
+    return j1 + 1 == ny ? g.ys[j1] : g.ys[j1] - 1;
+}
+
+} // namespace
+
+namespace {
+
+// c: a tenth of the mean luminance (sum over count grid points), as snapshot's ln(L + c): steps
+// count relative to the light where the picture is bright, and the fall of light toward black is
+// no edge.
+double dark_lift(double sum, size_t count) { return std::max(0.1 * sum / static_cast<double>(count), 1e-30); }
+
+// The cells of grid row j (a single grid line, in a picture one pixel wide or high, makes cells
+// of that line alone) into band: the picture's rows from g.ys[j] to the next cell row's, width
+// floats a row, zero where nothing is marked. g holds grid rows j - 1 .. j + 2 at least.
+void cell_row(const GuideGrid& g, size_t j, double c, const TraceGuideOptions& o, float* band) {
+    const size_t nx = g.xs.size(), ny = g.ys.size();
+    const size_t j1 = std::min(j + 1, ny - 1);
+    for (size_t i = 0; i + 1 < std::max<size_t>(nx, 2); ++i) {
+        const size_t i1 = std::min(i + 1, nx - 1);
+        const float e = cell_strength(g, i, j, i1, j1, c, o);
+        if (e <= 0) continue;
+        // The cell's pixels up to its right and lower corners, which are the next cells'
+        // (but for the last column and row): a mark reaches no cell beside it, which a
+        // plan that splits every cell holding an edge, its corners included, would split.
+        const int x1 = i1 + 1 == nx ? g.xs[i1] : g.xs[i1] - 1, r1 = cell_row_end(g, j);
+        for (int r = g.ys[j]; r <= r1; ++r) {
+            float* row = &band[static_cast<size_t>(r - g.ys[j]) * g.width];
+            for (int x = g.xs[i]; x <= x1; ++x)
+                row[x] = std::max(row[x], e);
+        }
+    }
+}
+
 } // namespace
 
 rt::Guide guide_from_grid(const GuideGrid& g, const TraceGuideOptions& o) {
@@ -212,32 +251,12 @@ rt::Guide guide_from_grid(const GuideGrid& g, const TraceGuideOptions& o) {
     out.width = g.width, out.height = g.height;
     out.v.assign(static_cast<size_t>(g.width) * g.height, 0.0f);
     if (g.s.empty()) return out;
-    // c: a tenth of the mean luminance, as snapshot's ln(L + c): steps count relative to the
-    // light where the picture is bright, and the fall of light toward black is no edge.
     double sum = 0;
     for (const GuideSample& s : g.s)
         sum += luminance(s.rgb);
-    const double c = std::max(0.1 * sum / static_cast<double>(g.s.size()), 1e-30);
-    const size_t nx = g.xs.size(), ny = g.ys.size();
-    // A single grid line (a picture one pixel wide or high) makes cells of that line alone.
-    for (size_t j = 0; j + 1 < std::max<size_t>(ny, 2); ++j) {
-        const size_t j1 = std::min(j + 1, ny - 1);
-        for (size_t i = 0; i + 1 < std::max<size_t>(nx, 2); ++i) {
-            const size_t i1 = std::min(i + 1, nx - 1);
-            const float e = cell_strength(g, i, j, i1, j1, c, o);
-            if (e <= 0) continue;
-            // The cell's pixels up to its right and lower corners, which are the next cells'
-            // (but for the last column and row): a mark reaches no cell beside it, which a
-            // plan that splits every cell holding an edge, its corners included, would split.
-            const int x1 = i1 + 1 == nx ? g.xs[i1] : g.xs[i1] - 1,
-                      r1 = j1 + 1 == ny ? g.ys[j1] : g.ys[j1] - 1;
-            for (int r = g.ys[j]; r <= r1; ++r) {
-                float* row = &out.v[static_cast<size_t>(r) * g.width];
-                for (int x = g.xs[i]; x <= x1; ++x)
-                    row[x] = std::max(row[x], e);
-            }
-        }
-    }
+    const double c = dark_lift(sum, g.s.size());
+    for (size_t j = 0; j + 1 < std::max<size_t>(g.ys.size(), 2); ++j)
+        cell_row(g, j, c, o, &out.v[static_cast<size_t>(g.ys[j]) * g.width]);
     return out;
 }
 
@@ -255,6 +274,110 @@ rt::Guide trace_guide(rt::Renderer& ren, const rt::View& view, int xres, int yre
     rt::Guide guide = guide_from_grid(g, o);
     if (grid_out) *grid_out = std::move(g);
     return guide;
+}
+
+} // namespace qsr
+
+namespace qsr {
+namespace {
+
+// What guide_from_grid reads of a grid point, as it is kept on file (the ray itself is not).
+struct PackedSample {
+    double point[3], normal[3], seen_normal[3], t;
+    int32_t surf, mat, seen_surf, seen_mat;
+    float rgb[3];
+    uint8_t traced;
+};
+
+PackedSample pack(const GuideSample& s) {
+    PackedSample p{};
+    for (int k = 0; k < 3; ++k) {
+        p.point[k] = s.point[k], p.normal[k] = s.normal[k], p.seen_normal[k] = s.seen_normal[k];
+        p.rgb[k] = s.rgb[k];
+    }
+    p.t = s.t;
+    p.surf = s.surf, p.mat = s.mat, p.seen_surf = s.seen_surf, p.seen_mat = s.seen_mat;
+    p.traced = s.traced;
+    return p;
+}
+
+GuideSample unpack(const PackedSample& p) {
+    GuideSample s;
+    for (int k = 0; k < 3; ++k) {
+        s.point[k] = p.point[k], s.normal[k] = p.normal[k], s.seen_normal[k] = p.seen_normal[k];
+        s.rgb[k] = p.rgb[k];
+    }
+    s.t = p.t;
+    s.surf = p.surf, s.mat = p.mat, s.seen_surf = p.seen_surf, s.seen_mat = p.seen_mat;
+    s.traced = p.traced != 0;
+    return s;
+}
+
+} // namespace
+
+TracedGuide trace_guide_rows(rt::Renderer& ren, const rt::View& view, int xres, int yres,
+                             const TraceGuideOptions& o) {
+    const bool swap = ren.options().ab > 0; // as trace_guide
+    if (swap) ren.set_ambient(std::make_unique<rt::Ambient>(ren));
+    GuideGrid g; // the grid's lines, and a window of its rows
+    g.width = xres, g.height = yres;
+    g.xs = grid_lines(xres, o.step);
+    g.ys = grid_lines(yres, o.step);
+    const size_t nx = g.xs.size(), ny = g.ys.size();
+    const uint64_t rays0 = ren.stats().rays.load(), primary0 = ren.stats().primary_rays.load();
+    // The grid, a band of grid rows at a time on the threads, kept in row order; the luminance
+    // summed in guide_from_grid's order.
+    rt::SpillFile grid("traced guide's grid");
+    double sum = 0;
+    const int threads = std::max(1, o.threads);
+    const size_t band = std::max<size_t>(16, 4 * static_cast<size_t>(threads));
+    std::vector<GuideSample> traced;
+    std::vector<PackedSample> packed;
+    for (size_t j0 = 0; j0 < ny; j0 += band) {
+        const size_t j1 = std::min(ny, j0 + band);
+        traced.assign((j1 - j0) * nx, GuideSample());
+        std::atomic<size_t> next{j0};
+        rt::run_threads(threads, [&] {
+            for (size_t j; (j = next.fetch_add(1)) < j1;)
+                for (size_t i = 0; i < nx; ++i)
+                    traced[(j - j0) * nx + i] = trace_point(ren, view, xres, yres, g.xs[i], g.ys[j], o);
+        });
+        packed.resize(traced.size());
+        for (size_t k = 0; k < traced.size(); ++k) {
+            sum += luminance(traced[k].rgb);
+            packed[k] = pack(traced[k]);
+        }
+        grid.append(packed.data(), packed.size() * sizeof(PackedSample));
+    }
+    std::vector<GuideSample>().swap(traced);
+    TracedGuide out;
+    out.rays = ren.stats().rays.load() - rays0;
+    out.primary = ren.stats().primary_rays.load() - primary0;
+    if (swap) {
+        ren.set_ambient(nullptr); // the cache's file closed before it is opened again
+        ren.set_ambient(rt::make_ambient(ren));
+    }
+    // The guide's rows, cell row by cell row, each from the grid rows around it.
+    auto plane = std::make_unique<rt::SpillFile>("traced guide");
+    std::vector<float> rows;
+    const size_t nrow = nx * sizeof(PackedSample);
+    for (size_t j = 0; nx > 0 && j + 1 < std::max<size_t>(ny, 2); ++j) {
+        const size_t lo = j > 0 ? j - 1 : 0, hi = std::min(ny, j + 3);
+        packed.resize((hi - lo) * nx);
+        grid.read(lo * nrow, packed.data(), packed.size() * sizeof(PackedSample));
+        g.row0 = lo;
+        g.s.resize(packed.size());
+        for (size_t k = 0; k < packed.size(); ++k) g.s[k] = unpack(packed[k]);
+        rows.assign(static_cast<size_t>(cell_row_end(g, j) - g.ys[j] + 1) * xres, 0.0f);
+        cell_row(g, j, dark_lift(sum, nx * ny), o, rows.data());
+        plane->append(rows.data(), rows.size() * sizeof(float));
+    }
+    if (nx == 0 || ny == 0) { // an empty picture: nothing to mark
+        rows.assign(static_cast<size_t>(xres) * std::max(0, yres), 0.0f);
+        plane->append(rows.data(), rows.size() * sizeof(float));
+    }
+    out.rows = std::make_unique<rt::ImageRows>(std::move(plane), xres, yres);
+    return out;
 }
 
 } // namespace qsr

@@ -8,6 +8,7 @@
 #include "selective/guide.h"
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace qsr {
@@ -42,8 +43,9 @@ struct GuideSample {
 struct GuideGrid {
     int width = 0, height = 0;
     std::vector<int> xs, ys;
-    std::vector<GuideSample> s; // xs.size() * ys.size(), row by row
-    const GuideSample& at(size_t i, size_t j) const { return s[j * xs.size() + i]; }
+    std::vector<GuideSample> s; // xs.size() * ys.size(), row by row (from grid row row0 on)
+    size_t row0 = 0;            // the first grid row in s (a window of the grid: trace_guide_rows)
+    const GuideSample& at(size_t i, size_t j) const { return s[(j - row0) * xs.size() + i]; }
     uint64_t rays = 0, primary = 0; // the rays the grid took (the renderer's counters moved so)
 };
 
@@ -83,5 +85,17 @@ rt::Guide guide_from_grid(const GuideGrid& g, const TraceGuideOptions& o);
 // rays it took (the renderer's own counters count them too).
 rt::Guide trace_guide(rt::Renderer& ren, const rt::View& view, int xres, int yres,
                       const TraceGuideOptions& o, GuideGrid* grid_out = nullptr);
+
+// The traced guide as a render uses it, in the memory of a few bands whatever the picture's
+// height: the grid traced a band of grid rows at a time into an unlinked temporary file (112 bytes
+// a grid point), the grid's mean luminance summed as it goes, then the guide's rows made from a
+// window of four grid rows into another (4 bytes a pixel), read back in bands. The values are
+// trace_guide's, bit for bit; the ambient calculation is set aside as there.
+struct TracedGuide {
+    std::unique_ptr<rt::ImageRows> rows;
+    uint64_t rays = 0, primary = 0; // as GuideGrid's
+};
+TracedGuide trace_guide_rows(rt::Renderer& ren, const rt::View& view, int xres, int yres,
+                             const TraceGuideOptions& o);
 
 } // namespace qsr

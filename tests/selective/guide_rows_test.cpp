@@ -2,6 +2,7 @@
 // values read_guide reads, pixel for pixel, in every format, whatever order the bands come in.
 #include "rtrace_core/error.h"
 #include "rtrace_core/picture.h"
+#include "rtrace_core/spill_file.h"
 #include "selective/guide.h"
 #include "test_guides.h"
 
@@ -13,6 +14,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -187,4 +191,38 @@ TEST_CASE("guides read in bands may be larger than memory", "[guide]") {
     REQUIRE(last.v[40000 + 7] == 1.0f);
     REQUIRE(std::count(last.v.begin(), last.v.end(), 0.0f) == 2 * 40000 - 1);
     std::remove(path.c_str());
+}
+
+TEST_CASE("a plane in a temporary file reads in bands and writes as write_image_file writes it",
+          "[guide]") {
+    std::mt19937 gen(11);
+    std::uniform_real_distribution<float> u(-0.2f, 1.3f);
+    std::vector<float> v(static_cast<size_t>(kW) * 300);
+    for (auto& x : v) x = u(gen);
+    v[17] = NAN;
+    auto spilled = [&] {
+        auto f = std::make_unique<rt::SpillFile>("test plane");
+        f->append(v.data(), v.size() * sizeof(float));
+        return std::make_unique<rt::ImageRows>(std::move(f), kW, 300);
+    };
+    rt::GuideRows g(spilled());
+    REQUIRE(g.height() == 300);
+    const rt::Guide b = g.band(100, 164);
+    REQUIRE(same_bits(b.v, std::vector<float>(v.begin() + 100 * kW, v.begin() + 164 * kW)));
+    for (const char* name : {"w.hdr", "w.pgm", "w.ppm", "w.pfm", "w.png"}) {
+        INFO(name);
+        const std::string a = temp_path(std::string("a") + name), c = temp_path(std::string("c") + name);
+        std::remove(a.c_str()), std::remove(c.c_str());
+        rt::write_image_file(a, kW, 300, 1, v, "guide_rows_test");
+        auto rows = spilled();
+        rt::write_image_rows(c, *rows, "guide_rows_test");
+        auto bytes = [](const std::string& p) {
+            std::ifstream in(p, std::ios::binary);
+            return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        };
+        REQUIRE(bytes(a).size() > 1000);
+        REQUIRE(bytes(a) == bytes(c));
+        REQUIRE_THROWS_WITH(rt::write_image_rows(c, *rows, "x"), c + ": exists (never overwritten)");
+        std::remove(a.c_str()), std::remove(c.c_str());
+    }
 }

@@ -9,8 +9,11 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -341,4 +344,32 @@ TEST_CASE("the traced guide is the same for any thread count, and -ab 1 gives th
     const rt::Guide gab = qsr::trace_guide(*s1.ren, s1.view, 61, 45, o);
     REQUIRE(differing(g1, gab) == 0);
     REQUIRE(s1.ren->ambient().records() == 0); // the cache put back, untouched
+}
+
+TEST_CASE("the traced guide made in bands through a temporary file is trace_guide's, bit for bit",
+          "[trace_guide]") {
+    // The light's breaks need the whole grid's mean luminance and the grid rows beside each cell
+    // row: a picture tall enough for several bands of grid rows, odd sizes, every step.
+    rt::RenderOptions ro;
+    for (auto [w, h] : {std::pair<int, int>{61, 301}, {1, 40}, {40, 1}, {7, 9}}) {
+        qsr_test::Setup s(w, h, ro);
+        for (int step : {1, 3, 4}) {
+            for (int threads : {1, 3}) {
+                INFO(w << "x" << h << " step " << step << " threads " << threads);
+                qsr::TraceGuideOptions o;
+                o.step = step;
+                o.threads = threads;
+                qsr::GuideGrid grid;
+                const rt::Guide whole = qsr::trace_guide(*s.ren, s.view, w, h, o, &grid);
+                qsr::TracedGuide t = qsr::trace_guide_rows(*s.ren, s.view, w, h, o);
+                REQUIRE(t.rows->width() == w);
+                REQUIRE(t.rows->height() == h);
+                REQUIRE(t.primary == grid.primary);
+                REQUIRE(t.rays == grid.rays);
+                std::vector<float> v(static_cast<size_t>(w) * h);
+                t.rows->read(0, h, v.data());
+                REQUIRE(std::memcmp(v.data(), whole.v.data(), v.size() * sizeof(float)) == 0);
+            }
+        }
+    }
 }
