@@ -284,12 +284,18 @@ ImageRows::ImageRows(const std::string& path, const std::string& what) : path_(p
     if (!file_exists(path)) throw system_error(path + ": cannot open " + what);
     if (is_radiance(path)) {
         open_radiance();
+        if (kind_ == Kind::Memory) turn_radiance();
     } else {
         in_.open(path, std::ios::binary);
         PnmHead h;
         // Read in bands, a guide may be larger than memory: its size is checked against the
         // file's instead (below).
-        if (in_ && read_pnm_head(in_, path, h, 1e15) && h.kind != '2' && h.kind != '3') {
+        const bool pnm = in_ && read_pnm_head(in_, path, h, 1e15);
+        if (pnm && (h.kind == '2' || h.kind == '3')) {
+            read_ascii(h.width, h.height, h.channels, h.maxval);
+        } else if (!pnm) {
+            read_oiio();
+        } else {
             channels_ = h.channels;
             pfm_ = h.pfm;
             little_ = h.scale < 0;
@@ -311,6 +317,7 @@ ImageRows::ImageRows(const std::string& path, const std::string& what) : path_(p
             }
         }
     }
+    if (kind_ == Kind::Spill) return;
     if (kind_ == Kind::Memory) { // every other picture, read whole (or refused with its error)
         in_.close();
         pic_.reset();
@@ -320,6 +327,129 @@ ImageRows::ImageRows(const std::string& path, const std::string& what) : path_(p
         return;
     }
     counted_.assign(static_cast<size_t>(height_), false);
+}
+
+// ASCII PGM/PPM: read once, as read_pnm reads them, into a plane of floats on file.
+void ImageRows::read_ascii(long w, long h, int channels, long maxval) {
+    auto bad = [&](const std::string& why) { return Error(ErrorKind::User, path_ + ": bad PNM file (" + why + ")"); };
+    const double inv = 1.0 / maxval;
+    auto spill = std::make_unique<SpillFile>(what_ + "'s rows");
+    std::vector<float> row(static_cast<size_t>(w));
+    std::string word;
+    for (long r = 0; r < h; ++r) {
+        for (long x = 0; x < w; ++x) {
+            float v = -INFINITY;
+            for (int c = 0; c < channels; ++c) {
+                if (!pnm_word(in_, word)) throw bad("truncated");
+                const long u = std::strtol(word.c_str(), nullptr, 10);
+                v = std::max(v, static_cast<float>(std::min(u, maxval) * inv));
+            }
+            row[static_cast<size_t>(x)] = v;
+        }
+        spill->append(row.data(), row.size() * sizeof(float));
+    }
+    in_.close();
+    kind_ = Kind::Spill;
+    width_ = static_cast<int>(w), height_ = static_cast<int>(h);
+    spill_ = std::move(spill);
+}
+
+// A Radiance picture in another orientation (its scanlines columns, or bottom up, or right to
+// left): turned once into a plane of floats on file, in row order, as read_picture places it.
+void ImageRows::turn_radiance() {
+    std::ifstream in;
+    open_picture_file(in, path_);
+    std::unique_ptr<PictureReader> pic;
+    try {
+        pic = std::make_unique<PictureReader>(in, path_, true);
+    } catch (const Error&) {
+        return; // a damaged header: read_picture's to judge
+    }
+    const int W = pic->width(), H = pic->height();
+    const double npix = static_cast<double>(W) * H;
+    struct stat st;
+    const std::streamoff at = in.tellg();
+    const double data = ::stat(path_.c_str(), &st) == 0 && at >= 0 ? static_cast<double>(st.st_size - at) : 0.0;
+    if (npix > static_cast<double>(1LL << 31) || 12.0 * npix > 200.0 * data + 64.0 * (1 << 20)) return;
+    const PictureReader::Order o = pic->order();
+    const int n = pic->scans(), len = pic->scan_length();
+    auto spill = std::make_unique<SpillFile>(what_ + "'s rows");
+    // Scanlines across (rows) go straight to their row; scanlines down (columns) are gathered a
+    // block of columns at a time, some 4 million values, and written row by row.
+    const int block = o.y_major ? 1 : std::max(1, std::min(n, static_cast<int>((1 << 22) / std::max(1, len))));
+    std::vector<float> rgb(3 * static_cast<size_t>(len)), out(static_cast<size_t>(block) * len);
+    for (int s0 = 0; s0 < n; s0 += block) {
+        const int s1 = std::min(n, s0 + block);
+        for (int s = s0; s < s1; ++s) {
+            if (!pic->read_row(rgb.data()))
+                throw user_error(path_ + ": truncated picture: " + std::to_string(s) + " of " + std::to_string(n) + " scanlines");
+            for (int i = 0; i < len; ++i) {
+                const float v = clean(std::max({rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]}));
+                if (o.y_major) { // a row: x from the left
+                    out[static_cast<size_t>(o.minor_dec ? W - 1 - i : i)] = v;
+                } else { // a column: its rows from the top, the block's columns left to right
+                    const int x = o.major_dec ? W - 1 - s : s, row = o.minor_dec ? i : H - 1 - i;
+                    const int x0 = o.major_dec ? W - s1 : s0;
+                    out[static_cast<size_t>(row) * (s1 - s0) + (x - x0)] = v;
+                }
+            }
+            if (o.y_major) {
+                const int row = o.major_dec ? s : H - 1 - s;
+                spill->write(static_cast<uint64_t>(row) * W * sizeof(float), out.data(), static_cast<size_t>(W) * sizeof(float));
+            }
+        }
+        if (!o.y_major) {
+            const int x0 = o.major_dec ? W - s1 : s0, k = s1 - s0;
+            for (int row = 0; row < H; ++row)
+                spill->write((static_cast<uint64_t>(row) * W + x0) * sizeof(float), &out[static_cast<size_t>(row) * k],
+                             static_cast<size_t>(k) * sizeof(float));
+        }
+    }
+    kind_ = Kind::Spill;
+    width_ = W, height_ = H;
+    spill_ = std::move(spill);
+}
+
+// Any other format OpenImageIO reads: a band of rows at a time (a tiled file's row of tiles) into a
+// plane of floats on file, each pixel as read_image_plane takes it. A file OpenImageIO cannot read
+// so is read whole (or refused with its error).
+void ImageRows::read_oiio() {
+    in_.close();
+    OiioRows rows;
+    OiioImage info;
+    std::string why;
+    if (!rows.open(path_, info, why)) return;
+    std::vector<bool> colour(static_cast<size_t>(info.channels), true);
+    for (int c : {info.alpha, info.z})
+        if (c >= 0 && c < info.channels) colour[static_cast<size_t>(c)] = false;
+    if (std::none_of(colour.begin(), colour.end(), [](bool b) { return b; })) colour.assign(colour.size(), true);
+    const int W = info.width, H = info.height, nch = info.channels, band = rows.band();
+    auto spill = std::make_unique<SpillFile>(what_ + "'s rows");
+    std::vector<float> data(static_cast<size_t>(band) * W * nch), v(static_cast<size_t>(band) * W);
+    size_t nonfinite = 0;
+    for (int y0 = 0; y0 < H; y0 += band) {
+        const int y1 = std::min(H, y0 + band);
+        if (!rows.read(y0, y1, data.data(), why))
+            throw Error(ErrorKind::User, path_ + ": cannot read " + what_ + (!why.empty() ? " (" + why + ")" : ""));
+        const size_t npx = static_cast<size_t>(y1 - y0) * W;
+        for (size_t i = 0; i < npx; ++i) {
+            float m = -INFINITY;
+            bool finite = true;
+            for (int c = 0; c < nch; ++c)
+                if (colour[static_cast<size_t>(c)]) {
+                    const float x = data[i * nch + c];
+                    finite = finite && std::isfinite(x);
+                    m = std::max(m, std::isfinite(x) ? x : 0.0f);
+                }
+            nonfinite += !finite;
+            v[i] = m;
+        }
+        spill->append(v.data(), npx * sizeof(float));
+    }
+    kind_ = Kind::Spill;
+    width_ = W, height_ = H;
+    nonfinite_ = nonfinite;
+    spill_ = std::move(spill);
 }
 
 ImageRows::ImageRows(std::unique_ptr<SpillFile> plane, int width, int height, size_t nonfinite)

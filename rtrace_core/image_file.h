@@ -77,6 +77,9 @@ class ImageRows {
     std::vector<float> rgb_;
     std::unique_ptr<SpillFile> spill_; // Spill
     void open_radiance();
+    void turn_radiance();
+    void read_ascii(long w, long h, int channels, long maxval);
+    void read_oiio();
     void read_row(int r, float* out);
 };
 

@@ -19,6 +19,9 @@ struct OiioModule {
     decltype(&qsr_oiio_write) write = nullptr;
     decltype(&qsr_oiio_push_pull) push_pull = nullptr;
     decltype(&qsr_oiio_yee) yee = nullptr;
+    decltype(&qsr_oiio_open_rows) open_rows = nullptr;
+    decltype(&qsr_oiio_read_rows) read_rows = nullptr;
+    decltype(&qsr_oiio_close_rows) close_rows = nullptr;
     std::string error;
 };
 
@@ -45,8 +48,11 @@ const OiioModule& loaded() {
         bind(h, m.write, "qsr_oiio_write");
         bind(h, m.push_pull, "qsr_oiio_push_pull");
         bind(h, m.yee, "qsr_oiio_yee");
+        bind(h, m.open_rows, "qsr_oiio_open_rows");
+        bind(h, m.read_rows, "qsr_oiio_read_rows");
+        bind(h, m.close_rows, "qsr_oiio_close_rows");
         if (!abi || abi() != QSR_OIIO_ABI || !m.read || !m.free || !m.writable || !m.write ||
-            !m.push_pull || !m.yee) {
+            !m.push_pull || !m.yee || !m.open_rows || !m.read_rows || !m.close_rows) {
             m = OiioModule{};
             m.error = "OpenImageIO module is of another version";
         }
@@ -76,6 +82,32 @@ bool read_oiio_image(const std::string& path, OiioImage& out, std::string& why) 
     out.channel_names.assign(q.channel_names, q.channel_names + q.nchannels);
     m.free(&q);
     return true;
+}
+
+bool OiioRows::open(const std::string& path, OiioImage& out, std::string& why) {
+    const OiioModule& m = module_for(path);
+    QsrImage q{};
+    char err[512] = "";
+    if (m.open_rows(path.c_str(), &q, &band_, &rows_, err, sizeof err) != 0) {
+        why = err;
+        return false;
+    }
+    out.width = q.width, out.height = q.height, out.channels = q.nchannels;
+    out.alpha = q.alpha, out.z = q.z, out.is_float = q.is_float != 0;
+    out.channel_names.assign(q.channel_names, q.channel_names + q.nchannels);
+    m.free(&q);
+    return true;
+}
+
+OiioRows::~OiioRows() {
+    if (rows_) loaded().close_rows(rows_);
+}
+
+bool OiioRows::read(int y0, int y1, float* out, std::string& why) {
+    char err[512] = "";
+    if (loaded().read_rows(rows_, y0, y1, out, err, sizeof err) == 0) return true;
+    why = err;
+    return false;
 }
 
 bool oiio_writable(const std::string& path, std::string& why) {

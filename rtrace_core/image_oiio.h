@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+struct QsrImageRows; // the qsr_oiio module's (oiio/oiio_module.h)
+
 namespace rt {
 
 // An image as OpenImageIO reads it: every channel as floats.
@@ -23,6 +25,23 @@ struct OiioImage {
 
 // Reads any format OpenImageIO reads; false with OpenImageIO's reason in `why` if it cannot.
 bool read_oiio_image(const std::string& path, OiioImage& out, std::string& why);
+// An image OpenImageIO reads, a band of rows at a time (its channels as OiioImage's, no data).
+class OiioRows {
+  public:
+    // False with OpenImageIO's reason in `why` if it cannot be read so (read it whole instead).
+    bool open(const std::string& path, OiioImage& info, std::string& why);
+    ~OiioRows();
+    // The rows to read at a time: a tiled file's tile height, else 1.
+    int band() const { return band_; }
+    // Rows [y0, y1) (y0 a multiple of band(), y1 too or the height), every channel, into out;
+    // false with the reason in why.
+    bool read(int y0, int y1, float* out, std::string& why);
+
+  private:
+    ::QsrImageRows* rows_ = nullptr;
+    int band_ = 1;
+};
+
 // Whether OpenImageIO has a writer for this file name (else false, with why).
 bool oiio_writable(const std::string& path, std::string& why);
 // Writes `path` in the format its name asks for (Auto: float where the format has floats, else 8

@@ -439,25 +439,29 @@ Picture read_picture(std::istream& in, const std::string& name, bool allow_trunc
     return pic;
 }
 
-PictureReader::PictureReader(std::istream& in, const std::string& name) : in_(in), name_(name) {
+PictureReader::PictureReader(std::istream& in, const std::string& name) : PictureReader(in, name, false) {}
+
+PictureReader::PictureReader(std::istream& in, const std::string& name, bool any_order) : in_(in), name_(name) {
     Picture head;
     const Resolution res = read_head(in, name, head);
-    if (!res.y_major || !res.major_dec || res.minor_dec)
+    if (!any_order && (!res.y_major || !res.major_dec || res.minor_dec))
         throw user_error(name + ": scanlines not in the order qsrpict writes (-Y " +
                          std::to_string(head.height) + " +X " + std::to_string(head.width) + ")");
+    order_ = Order{res.y_major, res.major_dec, res.minor_dec};
     header_ = std::move(head.header);
     width_ = head.width;
     height_ = head.height;
     sparse_ = header_.is_sparse();
     // The most bytes one scanline can take: new-style RLE, a count byte per 128 literal bytes in
     // each of the four planes; old-style, four bytes a pixel.
-    max_scan_ = 4 + 4 * (static_cast<size_t>(width_) + width_ / 128 + 2);
-    scan_.resize(4 * static_cast<size_t>(width_));
+    const size_t n = static_cast<size_t>(scan_length());
+    max_scan_ = 4 + 4 * (n + n / 128 + 2);
+    scan_.resize(4 * n);
 }
 
 bool PictureReader::read_row(float* rgb, uint8_t* sampled) {
     if (!read_row_rgbe(scan_.data())) return false;
-    for (int x = 0; x < width_; ++x) {
+    for (int x = 0, n = scan_length(); x < n; ++x) {
         const uint8_t* p = &scan_[4 * static_cast<size_t>(x)];
         const bool none = sparse_ && (p[0] | p[1] | p[2] | p[3]) == 0;
         if (sampled) sampled[x] = !none;
@@ -467,7 +471,7 @@ bool PictureReader::read_row(float* rgb, uint8_t* sampled) {
 }
 
 bool PictureReader::read_row_rgbe(uint8_t* rgbe) {
-    if (rows_ >= height_) return false;
+    if (rows_ >= scans()) return false;
     // Enough bytes in the buffer for any scanline, unless the file ends first.
     if (buf_.size() - pos_ < max_scan_ && !eof_) {
         buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(pos_));
@@ -482,7 +486,7 @@ bool PictureReader::read_row_rgbe(uint8_t* rgbe) {
         }
     }
     Bytes bytes{buf_.data() + pos_, buf_.data() + buf_.size()};
-    const ScanResult r = read_scan(bytes, rgbe, width_);
+    const ScanResult r = read_scan(bytes, rgbe, scan_length());
     if (r == ScanResult::Corrupt)
         throw user_error(name_ + ": bad run-length data in scanline " + std::to_string(rows_));
     if (r == ScanResult::Eof) return false; // truncated: the rows so far are what there is

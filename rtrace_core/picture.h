@@ -60,10 +60,20 @@ void open_picture_file(std::ifstream& in, const std::string& path);
 class PictureReader {
   public:
     PictureReader(std::istream& in, const std::string& name);
+    // How the scanlines of a picture in any orientation run (any_order below): along X (y_major)
+    // or Y, top row or right column first (major_dec), right to left or bottom up (minor_dec).
+    struct Order {
+        bool y_major = true, major_dec = true, minor_dec = false;
+    };
+    // Any orientation taken: its scanlines are `scans()` of `scan_length()` pixels, as stored.
+    PictureReader(std::istream& in, const std::string& name, bool any_order);
     const PictureHeader& header() const { return header_; }
     int width() const { return width_; }
     int height() const { return height_; }
-    // The next row into rgb (3 * width floats) and, if not null, sampled (width flags: 0 for "no
+    const Order& order() const { return order_; }
+    int scans() const { return order_.y_major ? height_ : width_; }
+    int scan_length() const { return order_.y_major ? width_ : height_; }
+    // The next row (scanline: 3 * scan_length() floats) into rgb (3 * width floats) and, if not null, sampled (width flags: 0 for "no
     // sample" in a sparse picture, else 1); false at the end or where the file stops (truncated).
     bool read_row(float* rgb, uint8_t* sampled = nullptr);
     // The next row as it is stored, 4 RGBE bytes a pixel (for a lossless copy); false as read_row.
@@ -75,6 +85,7 @@ class PictureReader {
     std::string name_;
     PictureHeader header_;
     int width_ = 0, height_ = 0, rows_ = 0;
+    Order order_;
     bool sparse_ = false, eof_ = false;
     size_t max_scan_ = 0, pos_ = 0;
     std::vector<uint8_t> buf_, scan_;

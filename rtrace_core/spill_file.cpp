@@ -3,6 +3,7 @@
 
 #include "rtrace_core/error.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <fcntl.h>
@@ -27,6 +28,11 @@ SpillFile::~SpillFile() {
 
 uint64_t SpillFile::append(const void* data, size_t n) {
     const uint64_t at = size_;
+    write(at, data, n);
+    return at;
+}
+
+void SpillFile::write(uint64_t at, const void* data, size_t n) {
     const char* p = static_cast<const char*>(data);
     for (size_t done = 0; done < n;) {
         const ssize_t k = ::pwrite(fd_, p + done, n - done, static_cast<off_t>(at + done));
@@ -34,8 +40,7 @@ uint64_t SpillFile::append(const void* data, size_t n) {
         if (k <= 0) throw system_error("cannot write the " + what_ + " to a temporary file");
         done += static_cast<size_t>(k);
     }
-    size_ += n;
-    return at;
+    size_ = std::max(size_, at + n);
 }
 
 void SpillFile::read(uint64_t at, void* data, size_t n) const {

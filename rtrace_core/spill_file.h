@@ -19,6 +19,9 @@ class SpillFile {
     SpillFile& operator=(const SpillFile&) = delete;
     // Appends n bytes; returns where they start. Not to be called from two threads at once.
     uint64_t append(const void* data, size_t n);
+    // Writes n bytes at offset `at` (a plane filled out of order), the file growing as needed.
+    // Not to be called from two threads at once, nor with append.
+    void write(uint64_t at, const void* data, size_t n);
     // Reads n bytes from offset `at` (all of them written before). Thread safe.
     void read(uint64_t at, void* data, size_t n) const;
     // Bytes appended so far.

@@ -5,7 +5,9 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <memory>
 #include <cstring>
 #include <string>
 
@@ -25,6 +27,23 @@ extern "C" {
 
 int qsr_oiio_abi(void) { return QSR_OIIO_ABI; }
 
+// What qsr_oiio_read and qsr_oiio_open_rows tell of an image besides its pixels.
+int describe(const OIIO::ImageSpec& spec, QsrImage* out, char* err, size_t errlen) {
+    out->width = spec.width, out->height = spec.height, out->nchannels = spec.nchannels;
+    out->alpha = spec.alpha_channel, out->z = spec.z_channel;
+    const OIIO::TypeDesc::BASETYPE b = static_cast<OIIO::TypeDesc::BASETYPE>(spec.format.basetype);
+    out->is_float = b == OIIO::TypeDesc::FLOAT || b == OIIO::TypeDesc::HALF || b == OIIO::TypeDesc::DOUBLE;
+    out->channel_names = static_cast<char**>(std::calloc(spec.nchannels, sizeof(char*)));
+    if (!out->channel_names) return fail(err, errlen, "out of memory");
+    for (int c = 0; c < spec.nchannels; ++c)
+        out->channel_names[c] = strdup(c < static_cast<int>(spec.channelnames.size()) ? spec.channelnames[c].c_str() : "");
+    for (int c = 0; c < spec.nchannels && c < static_cast<int>(spec.channelnames.size()); ++c) {
+        if (spec.channelnames[c] == "A" && out->alpha < 0) out->alpha = c;
+        if (spec.channelnames[c] == "Z" && out->z < 0) out->z = c;
+    }
+    return 0;
+}
+
 int qsr_oiio_read(const char* path, QsrImage* out, char* err, size_t errlen) {
     auto in = OIIO::ImageInput::open(path);
     if (!in) return fail(err, errlen, OIIO::geterror());
@@ -37,25 +56,46 @@ int qsr_oiio_read(const char* path, QsrImage* out, char* err, size_t errlen) {
         std::free(data);
         return fail(err, errlen, in->geterror());
     }
-    out->width = spec.width, out->height = spec.height, out->nchannels = spec.nchannels;
-    out->alpha = spec.alpha_channel, out->z = spec.z_channel;
-    const OIIO::TypeDesc::BASETYPE b = static_cast<OIIO::TypeDesc::BASETYPE>(spec.format.basetype);
-    out->is_float = b == OIIO::TypeDesc::FLOAT || b == OIIO::TypeDesc::HALF || b == OIIO::TypeDesc::DOUBLE;
-    out->channel_names = static_cast<char**>(std::calloc(spec.nchannels, sizeof(char*)));
-    if (!out->channel_names) {
+    if (describe(spec, out, err, errlen) != 0) {
         std::free(data);
-        return fail(err, errlen, "out of memory");
-    }
-    for (int c = 0; c < spec.nchannels; ++c)
-        out->channel_names[c] = strdup(c < static_cast<int>(spec.channelnames.size()) ? spec.channelnames[c].c_str() : "");
-    for (int c = 0; c < spec.nchannels && c < static_cast<int>(spec.channelnames.size()); ++c) {
-        if (spec.channelnames[c] == "A" && out->alpha < 0) out->alpha = c;
-        if (spec.channelnames[c] == "Z" && out->z < 0) out->z = c;
+        return -1;
     }
     out->data = data;
     in->close();
     return 0;
 }
+
+struct QsrImageRows {
+    std::unique_ptr<OIIO::ImageInput> in;
+};
+
+int qsr_oiio_open_rows(const char* path, QsrImage* info, int* band, QsrImageRows** rows, char* err,
+                       size_t errlen) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) return fail(err, errlen, OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) return fail(err, errlen, "no pixels");
+    if (spec.deep || spec.depth > 1) return fail(err, errlen, "a deep or volume image");
+    if (describe(spec, info, err, errlen) != 0) return -1;
+    info->data = nullptr;
+    *band = spec.tile_width > 0 ? std::max(1, spec.tile_height) : 1;
+    *rows = new QsrImageRows{std::move(in)};
+    return 0;
+}
+
+int qsr_oiio_read_rows(QsrImageRows* rows, int y0, int y1, float* data, char* err, size_t errlen) {
+    OIIO::ImageInput& in = *rows->in;
+    const OIIO::ImageSpec& spec = in.spec();
+    const bool ok = spec.tile_width > 0
+                        ? in.read_tiles(0, 0, spec.x, spec.x + spec.width, spec.y + y0, spec.y + y1, spec.z,
+                                        spec.z + std::max(1, spec.depth), 0, spec.nchannels,
+                                        OIIO::TypeDesc::FLOAT, data)
+                        : in.read_scanlines(0, 0, spec.y + y0, spec.y + y1, spec.z, 0, spec.nchannels,
+                                            OIIO::TypeDesc::FLOAT, data);
+    return ok ? 0 : fail(err, errlen, in.geterror());
+}
+
+void qsr_oiio_close_rows(QsrImageRows* rows) { delete rows; }
 
 void qsr_oiio_free(QsrImage* img) {
     if (!img) return;

@@ -9,7 +9,7 @@
 extern "C" {
 #endif
 
-#define QSR_OIIO_ABI 3
+#define QSR_OIIO_ABI 4
 
 typedef struct QsrImage {
     int width, height, nchannels;
@@ -38,6 +38,19 @@ void qsr_oiio_free(QsrImage* img);
 int qsr_oiio_writable(const char* path, char* err, size_t errlen);
 int qsr_oiio_write(const char* path, int width, int height, int nchannels, const float* data, int type,
                    int alpha, const QsrImageMeta* meta, char* err, size_t errlen);
+/* An image open for reading a band of rows at a time (a guide larger than memory). */
+typedef struct QsrImageRows QsrImageRows;
+/* Opens path as qsr_oiio_read would read it: *info gets its size, channels, alpha, z and is_float
+   (data NULL; channel_names as qsr_oiio_read's, freed with qsr_oiio_free), *band the rows to read
+   at a time (a tiled file's tile height, else 1). Fails for what it cannot read in bands (a deep
+   or volume image), which qsr_oiio_read may still read whole. */
+int qsr_oiio_open_rows(const char* path, QsrImage* info, int* band, QsrImageRows** rows, char* err,
+                       size_t errlen);
+/* Rows [y0, y1) of every channel as floats into data (width * nchannels floats a row, row 0 at the
+   top); y0 a multiple of the band, y1 too or the height. */
+int qsr_oiio_read_rows(QsrImageRows* rows, int y0, int y1, float* data, char* err, size_t errlen);
+void qsr_oiio_close_rows(QsrImageRows* rows);
+
 /* ImageBufAlgo::fillholes_pushpull: rgba (4 floats per pixel, alpha 1 at samples, 0 at holes)
    filled in, as 3 floats per pixel into rgb. */
 int qsr_oiio_push_pull(int width, int height, const float* rgba, int threads, float* rgb, char* err,

@@ -82,7 +82,10 @@ TEST_CASE("guides read in bands: every format, any order of bands", "[guide]") {
                           Case{"grey.pfm", odd, 1, rt::PixelType::Float, true},
                           Case{"rgb.pfm", rgb, 3, rt::PixelType::Float, true},
                           Case{"rgb.hdr", rgb, 3, rt::PixelType::Auto, true},
-                          Case{"grey.png", grey, 1, rt::PixelType::UInt8, false}}) {
+                          Case{"grey.png", grey, 1, rt::PixelType::UInt8, true},
+                          Case{"rgb16.png", rgb, 3, rt::PixelType::UInt16, true},
+                          Case{"rgb.exr", rgb, 3, rt::PixelType::Float, true},
+                          Case{"odd.tif", odd, 1, rt::PixelType::Float, true}}) {
         INFO(c.name);
         const std::string path = temp_path(c.name);
         std::remove(path.c_str());
@@ -90,38 +93,57 @@ TEST_CASE("guides read in bands: every format, any order of bands", "[guide]") {
         wo.type = c.type;
         rt::write_image_file(path, kW, kH, c.channels, c.data, "guide_rows_test", wo);
         const rt::Guide whole = rt::read_guide(path);
-        if (std::string(c.name) == "grey.pfm") REQUIRE(whole.nonfinite == 3);
+        if (std::string(c.name) == "grey.pfm" || std::string(c.name) == "odd.tif") REQUIRE(whole.nonfinite == 3);
         REQUIRE(rt::ImageRows(path, "guide").banded() == c.banded);
         check_bands(path, whole);
         std::remove(path.c_str());
     }
-    // ASCII PGM and a Radiance picture stored bottom up: read whole, handed out in bands alike.
-    {
-        const std::string path = temp_path("ascii.pgm");
+    // ASCII PGM/PPM and Radiance pictures in every orientation: read once into a temporary file,
+    // handed out in bands alike.
+    for (int channels : {1, 3}) {
+        const std::string path = temp_path("ascii.pnm");
         FILE* f = std::fopen(path.c_str(), "w");
-        std::fprintf(f, "P2\n%d %d\n255\n", kW, kH);
-        for (float v : grey) std::fprintf(f, "%d\n", static_cast<int>(v * 255));
+        std::fprintf(f, "P%d\n# a comment\n%d %d\n1000\n", channels == 1 ? 2 : 3, kW, kH);
+        for (size_t i = 0; i < grey.size(); ++i)
+            for (int c = 0; c < channels; ++c)
+                std::fprintf(f, "%d%c", static_cast<int>((channels == 1 ? grey[i] : rgb[3 * i + c]) * 1100), c + 1 == channels ? '\n' : ' ');
         std::fclose(f);
-        REQUIRE_FALSE(rt::ImageRows(path).banded());
+        REQUIRE(rt::ImageRows(path).banded());
         check_bands(path, rt::read_guide(path));
         std::remove(path.c_str());
     }
-    {
-        const std::string path = temp_path("bottom_up.hdr");
+    const std::string usual = temp_path("usual.hdr");
+    for (const char* res : {"-Y %d +X %d", "+Y %d +X %d", "-Y %d -X %d", "+Y %d -X %d", "+X %2$d -Y %1$d", "-X %2$d +Y %1$d",
+                            "+X %2$d +Y %1$d", "-X %2$d -Y %1$d"}) {
+        INFO(res);
+        const std::string path = temp_path("turned.hdr"), r(res);
         FILE* f = std::fopen(path.c_str(), "wb");
-        std::fprintf(f, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n+Y %d +X %d\n", kH, kW);
-        for (int r = kH - 1; r >= 0; --r)
-            for (int x = 0; x < kW; ++x) {
+        std::fprintf(f, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n");
+        std::fprintf(f, (r + "\n").c_str(), kH, kW);
+        const bool y_major = r[1] == 'Y', major_dec = r[0] == '-';
+        const bool minor_dec = r[r.find(' ', 3) + 1] == '-';
+        const int n = y_major ? kH : kW, len = y_major ? kW : kH;
+        for (int sc = 0; sc < n; ++sc)
+            for (int i = 0; i < len; ++i) {
+                int x, row;
+                if (y_major)
+                    row = major_dec ? sc : kH - 1 - sc, x = minor_dec ? kW - 1 - i : i;
+                else
+                    x = major_dec ? kW - 1 - sc : sc, row = minor_dec ? i : kH - 1 - i;
                 uint8_t e[4];
-                const float px[3] = {grey[static_cast<size_t>(r) * kW + x], 0.5f, 0.0f};
+                const float px[3] = {grey[static_cast<size_t>(row) * kW + x], 0.5f * (x % 3), 0.0f};
                 rt::rgb_to_rgbe(px, e);
                 std::fwrite(e, 1, 4, f);
             }
         std::fclose(f);
-        REQUIRE_FALSE(rt::ImageRows(path).banded());
-        check_bands(path, rt::read_guide(path));
+        REQUIRE(rt::ImageRows(path).banded());
+        const rt::Guide whole = rt::read_guide(path);
+        if (r == "-Y %d +X %d") std::rename(path.c_str(), usual.c_str());
+        REQUIRE(same_bits(whole.v, rt::read_guide(usual).v)); // one picture, however stored
+        check_bands(r == "-Y %d +X %d" ? usual : path, whole);
         std::remove(path.c_str());
     }
+    std::remove(usual.c_str());
 }
 
 TEST_CASE("guides read in bands: a damaged file is refused as read_guide refuses it", "[guide]") {
@@ -138,8 +160,11 @@ TEST_CASE("guides read in bands: a damaged file is refused as read_guide refuses
         rt::GuideRows g(p);
         g.scan();
     };
-    // A binary PGM short of its last rows, a PFM with a bad scale, a truncated Radiance picture.
-    const std::string pgm = temp_path("short.pgm"), pfm = temp_path("scale.pfm"), hdr = temp_path("short.hdr");
+    // A binary PGM short of its last rows, a PFM with a bad scale, a truncated Radiance picture,
+    // an ASCII PGM short of a value, a picture of columns short of its last, a PNG cut short.
+    const std::string pgm = temp_path("short.pgm"), pfm = temp_path("scale.pfm"), hdr = temp_path("short.hdr"),
+                      ascii = temp_path("short_ascii.pgm"), cols = temp_path("short_cols.hdr"),
+                      png = temp_path("short.png");
     {
         FILE* f = std::fopen(pgm.c_str(), "wb");
         std::fprintf(f, "P5\n10 10\n255\n");
@@ -160,8 +185,23 @@ TEST_CASE("guides read in bands: a damaged file is refused as read_guide refuses
         f = std::fopen(hdr.c_str(), "wb");
         std::fwrite(bytes.data(), 1, n * 2 / 3, f);
         std::fclose(f);
+        f = std::fopen(ascii.c_str(), "w");
+        std::fprintf(f, "P2\n3 2\n255\n1 2 3\n4 5\n");
+        std::fclose(f);
+        f = std::fopen(cols.c_str(), "wb");
+        std::fprintf(f, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n+X 5 -Y 3\n");
+        for (int i = 0; i < 3 * 4; ++i) std::fwrite("\x80\x80\x80\x81", 1, 4, f);
+        std::fclose(f);
+        std::remove(png.c_str());
+        rt::write_image_file(png, 300, 200, 1, std::vector<float>(300 * 200, 0.5f), "guide_rows_test");
+        f = std::fopen(png.c_str(), "rb");
+        const size_t m = std::fread(bytes.data(), 1, bytes.size(), f);
+        std::fclose(f);
+        f = std::fopen(png.c_str(), "wb");
+        std::fwrite(bytes.data(), 1, m / 2, f);
+        std::fclose(f);
     }
-    for (const std::string& path : {pgm, pfm, hdr, temp_path("missing.pgm")}) {
+    for (const std::string& path : {pgm, pfm, hdr, ascii, cols, png, temp_path("missing.pgm")}) {
         INFO(path);
         const std::string want = message(path, whole);
         REQUIRE(want != "no error");
