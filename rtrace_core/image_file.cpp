@@ -305,9 +305,11 @@ ImageRows::ImageRows(const std::string& path, const std::string& what) : path_(p
             width_ = static_cast<int>(h.width), height_ = static_cast<int>(h.height);
             struct stat st;
             const double need = static_cast<double>(data_) + static_cast<double>(bytes_) * channels_ * width_ * height_;
-            // A short file is refused as read_pnm refuses it (read whole, below).
-            if (data_ >= 0 && ::stat(path.c_str(), &st) == 0 && static_cast<double>(st.st_size) >= need)
-                kind_ = Kind::Pnm;
+            // A short file is refused as read_pnm refuses it, at once (not read whole first).
+            if (data_ < 0 || ::stat(path.c_str(), &st) != 0) throw system_error(path + ": cannot read " + what);
+            if (static_cast<double>(st.st_size) < need)
+                throw Error(ErrorKind::User, path + ": bad " + (pfm_ ? "PFM" : "PNM") + " file (truncated)");
+            kind_ = Kind::Pnm;
             // Every integer's value, computed as read_pnm computes it.
             if (!pfm_) {
                 const double inv = 1.0 / maxval_;

@@ -31,7 +31,7 @@ class OiioRows {
     // False with OpenImageIO's reason in `why` if it cannot be read so (read it whole instead).
     bool open(const std::string& path, OiioImage& info, std::string& why);
     ~OiioRows();
-    // The rows to read at a time: a tiled file's tile height, else 1.
+    // The rows to read at a time (about 64; a tiled file's rows of tiles).
     int band() const { return band_; }
     // Rows [y0, y1) (y0 a multiple of band(), y1 too or the height), every channel, into out;
     // false with the reason in why.

@@ -78,7 +78,10 @@ int qsr_oiio_open_rows(const char* path, QsrImage* info, int* band, QsrImageRows
     if (spec.deep || spec.depth > 1) return fail(err, errlen, "a deep or volume image");
     if (describe(spec, info, err, errlen) != 0) return -1;
     info->data = nullptr;
-    *band = spec.tile_width > 0 ? std::max(1, spec.tile_height) : 1;
+    // Some 64 rows at a time: a compressed file's blocks (EXR's 16 or 32 scanlines) are decoded
+    // once, a tiled file's in whole rows of tiles.
+    const int tile = std::max(1, spec.tile_height);
+    *band = spec.tile_width > 0 ? tile * std::max(1, 64 / tile) : 64;
     *rows = new QsrImageRows{std::move(in)};
     return 0;
 }

@@ -42,8 +42,8 @@ int qsr_oiio_write(const char* path, int width, int height, int nchannels, const
 typedef struct QsrImageRows QsrImageRows;
 /* Opens path as qsr_oiio_read would read it: *info gets its size, channels, alpha, z and is_float
    (data NULL; channel_names as qsr_oiio_read's, freed with qsr_oiio_free), *band the rows to read
-   at a time (a tiled file's tile height, else 1). Fails for what it cannot read in bands (a deep
-   or volume image), which qsr_oiio_read may still read whole. */
+   at a time (about 64: a whole number of a tiled file's rows of tiles). Fails for what it cannot
+   read in bands (a deep or volume image), which qsr_oiio_read may still read whole. */
 int qsr_oiio_open_rows(const char* path, QsrImage* info, int* band, QsrImageRows** rows, char* err,
                        size_t errlen);
 /* Rows [y0, y1) of every channel as floats into data (width * nchannels floats a row, row 0 at the
