@@ -18,7 +18,8 @@ SpillFile::SpillFile(const std::string& what) : what_(what) {
     std::vector<char> name(path.begin(), path.end());
     name.push_back('\0');
     fd_ = ::mkstemp(name.data());
-    if (fd_ < 0) throw system_error("cannot make a temporary file for the " + what_ + " in " + folder);
+    if (fd_ < 0)
+        throw system_error("cannot make a temporary file for the " + what_ + " in " + folder);
     ::unlink(name.data()); // gone from the folder at once: freed when closed, however we end
 }
 
@@ -44,7 +45,8 @@ void SpillFile::write(uint64_t at, const void* data, size_t n) {
 }
 
 void SpillFile::read(uint64_t at, void* data, size_t n) const {
-    if (at + n > size_) throw Error(ErrorKind::Internal, "the " + what_ + ": read past the temporary file's end");
+    if (at + n > size_)
+        throw Error(ErrorKind::Internal, "the " + what_ + ": read past the temporary file's end");
     char* p = static_cast<char*>(data);
     for (size_t done = 0; done < n;) {
         const ssize_t k = ::pread(fd_, p + done, n - done, static_cast<off_t>(at + done));

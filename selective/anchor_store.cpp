@@ -12,7 +12,8 @@ namespace qsr {
 
 void AnchorStore::add(int cx, int cy, const AnchorValue& v) {
     std::lock_guard<std::mutex> lk(mu_);
-    if (cy < committed_) throw rt::Error(rt::ErrorKind::Internal, "an anchor's value added to a committed row");
+    if (cy < committed_)
+        throw rt::Error(rt::ErrorKind::Internal, "an anchor's value added to a committed row");
     live_[cy].push_back(Added{static_cast<uint32_t>(cx), v});
 }
 
@@ -22,13 +23,16 @@ void AnchorStore::commit_below(int cy) {
     if (at_.empty()) at_.push_back(0);
     for (; committed_ < cy; ++committed_) {
         std::vector<Added> a;
-        if (auto it = live_.find(committed_); it != live_.end()) a = std::move(it->second), live_.erase(it);
+        if (auto it = live_.find(committed_); it != live_.end())
+            a = std::move(it->second), live_.erase(it);
         // One thread adds a cell's values, in its order; rows fill from several at once.
-        std::stable_sort(a.begin(), a.end(), [](const Added& p, const Added& q) { return p.x < q.x; });
+        std::stable_sort(a.begin(), a.end(),
+                         [](const Added& p, const Added& q) { return p.x < q.x; });
         const uint32_t n = static_cast<uint32_t>(a.size());
         std::vector<uint32_t> xs(n);
         std::vector<AnchorValue> vs(n);
-        for (uint32_t i = 0; i < n; ++i) xs[i] = a[i].x, vs[i] = a[i].v;
+        for (uint32_t i = 0; i < n; ++i)
+            xs[i] = a[i].x, vs[i] = a[i].v;
         spill_.append(&n, sizeof n);
         spill_.append(xs.data(), xs.size() * sizeof(uint32_t));
         spill_.append(vs.data(), vs.size() * sizeof(AnchorValue));
@@ -52,8 +56,10 @@ const AnchorStore::Row& AnchorStore::row(int cy) {
     r->v.resize(n);
     spill_.read(at + n * sizeof(uint32_t), r->v.data(), n * sizeof(AnchorValue));
     r->start.assign(static_cast<size_t>(cw_) + 1, 0);
-    for (uint32_t x : xs) ++r->start[x + 1];
-    for (int x = 0; x < cw_; ++x) r->start[x + 1] += r->start[x];
+    for (uint32_t x : xs)
+        ++r->start[x + 1];
+    for (int x = 0; x < cw_; ++x)
+        r->start[x + 1] += r->start[x];
     return *r;
 }
 

@@ -33,7 +33,9 @@ class AnchorStore {
     struct Row {
         std::vector<AnchorValue> v;
         std::vector<uint32_t> start; // cw + 1 (empty: no values in the row)
-        int count(int x) const { return start.empty() ? 0 : static_cast<int>(start[x + 1] - start[x]); }
+        int count(int x) const {
+            return start.empty() ? 0 : static_cast<int>(start[x + 1] - start[x]);
+        }
         const AnchorValue* at(int x) const { return v.data() + start[x]; }
     };
 
@@ -60,9 +62,9 @@ class AnchorStore {
     int cw_, ch_;
     rt::SpillFile spill_;
     mutable std::mutex mu_;
-    std::map<int, std::vector<Added>> live_;  // rows being filled
-    int committed_ = 0;                       // rows below this are in the file
-    std::vector<uint64_t> at_;                // where each committed row starts (committed_ + 1)
+    std::map<int, std::vector<Added>> live_;   // rows being filled
+    int committed_ = 0;                        // rows below this are in the file
+    std::vector<uint64_t> at_;                 // where each committed row starts (committed_ + 1)
     std::map<int, std::unique_ptr<Row>> read_; // rows read back
     Row empty_;
 };

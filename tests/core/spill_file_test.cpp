@@ -19,7 +19,8 @@ namespace {
 size_t entries(const std::string& dir) {
     size_t n = 0;
     if (DIR* d = opendir(dir.c_str())) {
-        while (dirent* e = readdir(d)) n += std::string(e->d_name) != "." && std::string(e->d_name) != "..";
+        while (dirent* e = readdir(d))
+            n += std::string(e->d_name) != "." && std::string(e->d_name) != "..";
         closedir(d);
     }
     return n;
@@ -40,7 +41,8 @@ TEST_CASE("a spill file gives back what was appended, from any thread, and leave
         std::vector<uint64_t> at;
         for (int b = 0; b < 100; ++b) {
             std::vector<int> v(static_cast<size_t>(b) * 37 + 1);
-            for (size_t i = 0; i < v.size(); ++i) v[i] = b * 100000 + static_cast<int>(i);
+            for (size_t i = 0; i < v.size(); ++i)
+                v[i] = b * 100000 + static_cast<int>(i);
             at.push_back(f.append(v.data(), v.size() * sizeof(int)));
         }
         REQUIRE(f.size() == at.back() + (99 * 37 + 1) * sizeof(int));
@@ -51,15 +53,20 @@ TEST_CASE("a spill file gives back what was appended, from any thread, and leave
                 for (int b = 99 - t; b >= 0; b -= 4) {
                     std::vector<int> v(static_cast<size_t>(b) * 37 + 1);
                     f.read(at[static_cast<size_t>(b)], v.data(), v.size() * sizeof(int));
-                    for (size_t i = 0; i < v.size(); ++i) bad[t] += v[i] != b * 100000 + static_cast<int>(i);
+                    for (size_t i = 0; i < v.size(); ++i)
+                        bad[t] += v[i] != b * 100000 + static_cast<int>(i);
                 }
             });
-        for (auto& t : th) t.join();
+        for (auto& t : th)
+            t.join();
         REQUIRE(bad == std::vector<int>(4, 0));
         int x = 0;
         REQUIRE_THROWS_AS(f.read(f.size() - 2, &x, sizeof x), rt::Error);
     }
-    if (old) setenv("TMPDIR", saved.c_str(), 1); else unsetenv("TMPDIR");
+    if (old)
+        setenv("TMPDIR", saved.c_str(), 1);
+    else
+        unsetenv("TMPDIR");
     REQUIRE(entries(dir) == 0);
     rmdir(dir);
     // A folder that cannot take it: a system error naming it.
@@ -69,7 +76,11 @@ TEST_CASE("a spill file gives back what was appended, from any thread, and leave
         FAIL("made a file in a missing folder");
     } catch (const rt::Error& e) {
         REQUIRE(e.kind() == rt::ErrorKind::System);
-        REQUIRE(std::string(e.what()).find("cannot make a temporary file for the test values in /nonexistent/qsr") == 0);
+        REQUIRE(std::string(e.what()).find(
+                    "cannot make a temporary file for the test values in /nonexistent/qsr") == 0);
     }
-    if (old) setenv("TMPDIR", saved.c_str(), 1); else unsetenv("TMPDIR");
+    if (old)
+        setenv("TMPDIR", saved.c_str(), 1);
+    else
+        unsetenv("TMPDIR");
 }

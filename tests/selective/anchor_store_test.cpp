@@ -20,11 +20,13 @@ qsr::AnchorValue value(int cx, int cy, int k) {
 }
 
 // How many values cell (cx, cy) gets: none, one, or (now and then) three.
-int values_in(int cx, int cy) { return (cx + 2 * cy) % 5 == 0 ? 0 : (cx * cy) % 11 == 3 ? 3 : 1; }
+int values_in(int cx, int cy) {
+    return (cx + 2 * cy) % 5 == 0 ? 0 : (cx * cy) % 11 == 3 ? 3 : 1;
+}
 
 bool same(const qsr::AnchorValue& a, const qsr::AnchorValue& b) {
-    return a.p.x == b.p.x && a.p.y == b.p.y && a.p.z == b.p.z && a.surf == b.surf && a.v.r == b.v.r &&
-           a.v.g == b.v.g && a.v.b == b.v.b;
+    return a.p.x == b.p.x && a.p.y == b.p.y && a.p.z == b.p.z && a.surf == b.surf &&
+           a.v.r == b.v.r && a.v.g == b.v.g && a.v.b == b.v.b;
 }
 
 void check_row(qsr::AnchorStore& s, int cy) {
@@ -32,13 +34,15 @@ void check_row(qsr::AnchorStore& s, int cy) {
     for (int cx = 0; cx < s.width(); ++cx) {
         INFO("cell " << cx << "," << cy);
         REQUIRE(r.count(cx) == values_in(cx, cy));
-        for (int k = 0; k < r.count(cx); ++k) REQUIRE(same(r.at(cx)[k], value(cx, cy, k)));
+        for (int k = 0; k < r.count(cx); ++k)
+            REQUIRE(same(r.at(cx)[k], value(cx, cy, k)));
     }
 }
 
 } // namespace
 
-TEST_CASE("anchor values: read back as added, a few rows held however tall the grid", "[anchor_store]") {
+TEST_CASE("anchor values: read back as added, a few rows held however tall the grid",
+          "[anchor_store]") {
     const int cw = 23, ch = 400;
     qsr::AnchorStore s(cw, ch);
     size_t most = 0;
@@ -50,9 +54,11 @@ TEST_CASE("anchor values: read back as added, a few rows held however tall the g
             th.emplace_back([&, t] {
                 for (int cy = b; cy < b + 4; ++cy)
                     for (int cx = t; cx < cw; cx += 2)
-                        for (int k = 0; k < values_in(cx, cy); ++k) s.add(cx, cy, value(cx, cy, k));
+                        for (int k = 0; k < values_in(cx, cy); ++k)
+                            s.add(cx, cy, value(cx, cy, k));
             });
-        for (auto& t : th) t.join();
+        for (auto& t : th)
+            t.join();
         most = std::max(most, s.rows_held());
         s.commit_below(b + 4);
     }
@@ -60,7 +66,8 @@ TEST_CASE("anchor values: read back as added, a few rows held however tall the g
     REQUIRE(s.rows_held() == 0);
     // The second pass: each row with the ones beside it, released behind.
     for (int cy = 0; cy < ch; ++cy) {
-        for (int y = std::max(0, cy - 1); y <= std::min(ch - 1, cy + 1); ++y) check_row(s, y);
+        for (int y = std::max(0, cy - 1); y <= std::min(ch - 1, cy + 1); ++y)
+            check_row(s, y);
         s.release_below(cy - 1);
         most = std::max(most, s.rows_held());
     }
@@ -71,7 +78,8 @@ TEST_CASE("anchor values: read back as added, a few rows held however tall the g
     REQUIRE(s.row(ch).count(0) == 0);
 }
 
-TEST_CASE("anchor values: rows not committed read empty, and take no values once committed", "[anchor_store]") {
+TEST_CASE("anchor values: rows not committed read empty, and take no values once committed",
+          "[anchor_store]") {
     qsr::AnchorStore s(4, 10);
     s.add(1, 2, value(1, 2, 0));
     REQUIRE(s.row(2).count(1) == 0); // not committed yet
