@@ -42,6 +42,15 @@ void AnchorStore::commit_below(int cy) {
 
 const AnchorStore::Row& AnchorStore::row(int cy) {
     std::lock_guard<std::mutex> lk(mu_);
+    return row_locked(cy);
+}
+
+void AnchorStore::rows(int y0, int y1, const Row** out) {
+    std::lock_guard<std::mutex> lk(mu_);
+    for (int y = y0; y <= y1; ++y) out[y - y0] = &row_locked(y);
+}
+
+const AnchorStore::Row& AnchorStore::row_locked(int cy) {
     if (cy < 0 || cy >= committed_) return empty_;
     std::unique_ptr<Row>& r = read_[cy];
     if (r) return *r;

@@ -49,6 +49,8 @@ class AnchorStore {
     // Committed row cy, from memory or the file (a row not committed reads empty). The reference
     // holds until the row is released.
     const Row& row(int cy);
+    // Rows y0 .. y1 (at most 3) into out, under one lock.
+    void rows(int y0, int y1, const Row** out);
     // Rows below cy are not read again for now.
     void release_below(int cy);
     // Rows held in memory (for the tests: a few, whatever the height).
@@ -67,6 +69,7 @@ class AnchorStore {
     std::vector<uint64_t> at_;                 // where each committed row starts (committed_ + 1)
     std::map<int, std::unique_ptr<Row>> read_; // rows read back
     Row empty_;
+    const Row& row_locked(int cy);
 };
 
 } // namespace qsr

@@ -90,7 +90,7 @@ SparseAmbient::Anchors SparseAmbient::gather(const rt::Vec3& p, const rt::Vec3& 
     a.at = p;
     const int y0 = std::max(0, cy - 1), y1 = std::min(ch_ - 1, cy + 1);
     const AnchorStore::Row* rows[3];
-    for (int y = y0; y <= y1; ++y) rows[y - y0] = &store_.row(y);
+    store_.rows(y0, y1, rows);
     for (int y = y0; y <= y1 && a.count < kMaxAnchors; ++y)
         for (int x = std::max(0, cx - 1); x <= std::min(cw_ - 1, cx + 1); ++x)
             for (int k = 0, n = rows[y - y0]->count(x); k < n && a.count < kMaxAnchors; ++k) {
