@@ -48,6 +48,9 @@ class ImageRows {
     int height() const { return height_; }
     // False where the picture is held whole in memory.
     bool banded() const { return kind_ != Kind::Memory; }
+    // Whether the file is checked through (every row read) only by reading its rows: a Radiance
+    // picture in the usual orientation, read on as asked (every other is checked as it is opened).
+    bool checked_by_reading() const { return kind_ == Kind::Radiance; }
     // Rows [r0, r1) (0 <= r0 <= r1 <= height) into out, width floats a row. Any rows may be asked
     // for; a Radiance picture reads on from the last row read, or from its start again.
     void read(int r0, int r1, float* out);

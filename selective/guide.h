@@ -37,6 +37,11 @@ class GuideRows {
     Guide band(int r0, int r1);
     // Reads every row once, a band at a time (for the file's errors and non-finite pixels).
     void scan();
+    // The file's errors now: a Radiance picture cut short is found only by reading it through
+    // (scan); every other guide was checked through as it was opened.
+    void check() {
+        if (rows_ && rows_->checked_by_reading()) scan();
+    }
     // As Guide::nonfinite, once every row has been asked for.
     size_t nonfinite() const { return rows_ ? rows_->nonfinite() : whole_.nonfinite; }
 

@@ -17,6 +17,7 @@ Stage::Stage(const SelectiveOptions& o, int xres, int yres, bool whole) : o_(o) 
     } else {
         rows_ = std::make_unique<rt::GuideRows>(o.guide);
         check_size(rows_->width(), rows_->height(), xres, yres);
+        rows_->check(); // before the scene is read: a damaged guide stops the run at once
     }
     if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_, pictures());
 }

@@ -110,11 +110,13 @@ pgm 64 32 0 > small.pgm
 printf 'P2\n64 32\n255\n1 2 3\n' > short_ascii.pgm
 { printf '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n+X 64 -Y 32\n'; head -c 2000 /dev/zero; } > short_cols.hdr
 { printf 'P5\n64 32\n255\n'; head -c 100 /dev/zero; } > short.pgm
+{ printf '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 64 +X 64\n'; head -c 3000 /dev/zero; } > short_rows.hdr
 echo "not a picture" > words.png
 for c in "small.pgm|small.pgm: guide is 64x32, picture is 64x64" \
 	"short_ascii.pgm|short_ascii.pgm: bad PNM file (truncated)" \
 	"short_cols.hdr|short_cols.hdr: truncated picture: 15 of 64 scanlines" \
-	"short.pgm|short.pgm: bad PNM file (truncated)"; do
+	"short.pgm|short.pgm: bad PNM file (truncated)" \
+	"short_rows.hdr|short_rows.hdr: truncated picture: 11 of 64 scanlines"; do
 	expect 1 "qsrpict: fatal - ${c#*|}" "$q" -vf cornell.vf -x 64 -y 64 -pa 0 -w- -E "${c%%|*}" broken.rad
 done
 "$q" -vf cornell.vf -x 64 -y 64 -pa 0 -w- -E words.png broken.rad > out.hdr 2> err.txt
