@@ -18,6 +18,7 @@ Stage::Stage(const SelectiveOptions& o, int xres, int yres, bool whole) : o_(o) 
     } else {
         rows_ = std::make_unique<rt::GuideRows>(o.guide);
         check_size(rows_->width(), rows_->height(), xres, yres);
+        rows_->check(); // before the scene is read: a damaged guide stops the run at once
     }
     if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_, pictures());
 }
@@ -28,6 +29,18 @@ Stage::Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres, boo
         guide_ = std::move(guide);
     else
         rows_ = std::make_unique<rt::GuideRows>(std::move(guide));
+    if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_, pictures());
+}
+
+Stage::Stage(const SelectiveOptions& o, std::unique_ptr<rt::GuideRows> rows, int xres, int yres, bool whole)
+    : o_(o) {
+    check_size(rows->width(), rows->height(), xres, yres);
+    if (whole_plan(whole)) {
+        guide_ = rows->band(0, rows->height());
+        guide_.nonfinite = rows->nonfinite();
+    } else {
+        rows_ = std::move(rows);
+    }
     if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_, pictures());
 }
 
