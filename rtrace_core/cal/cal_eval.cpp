@@ -567,32 +567,14 @@ inline double operand(const Program::Code& c, const double* chan) {
 
 enum class Posts { None, Mul, MulAdd, Add };
 
-template <int N, Program::CodeOp Op, Posts P>
-double run_shape_as(const Program& p, const Program::Shape& s, Context& ctx) {
-    if (ctx.chan.size() < p.channels()) ctx.chan.resize(p.channels(), 0.0);
-    const double* chan = ctx.chan.data();
-    double x[3];
-    for (int i = 0; i < N; ++i)
-        x[i] = operand<Op>(s.arg[i], chan);
-    double r = s.math(x, s.math_arg);
-    if (!std::isfinite(r)) {
-        PureHost host{ctx};
-        r = host.math(static_cast<Builtin>(s.fn), x); // the warning, and 0
-    }
-    if constexpr (P == Posts::Mul || P == Posts::MulAdd) r = r * s.post[0].num;
-    if constexpr (P == Posts::MulAdd) r = r + s.post[1].num;
-    if constexpr (P == Posts::Add) r = r + s.post[0].num;
-    return entry_result(r, ctx);
-}
-
 template <int N, Program::CodeOp Op>
-void shape_args(const Program::Shape& s, const double* chan, double* x) {
+[[gnu::always_inline]] inline void shape_args(const Program::Shape& s, const double* chan, double* x) {
     for (int i = 0; i < N; ++i)
         x[i] = operand<Op>(s.arg[i], chan);
 }
 
 template <Posts P>
-double shape_finish(const Program::Shape& s, Context& ctx, const double* x) {
+[[gnu::always_inline]] inline double shape_finish(const Program::Shape& s, Context& ctx, const double* x) {
     double r = s.math(x, s.math_arg);
     if (!std::isfinite(r)) {
         PureHost host{ctx};
@@ -602,6 +584,15 @@ double shape_finish(const Program::Shape& s, Context& ctx, const double* x) {
     if constexpr (P == Posts::MulAdd) r = r + s.post[1].num;
     if constexpr (P == Posts::Add) r = r + s.post[0].num;
     return entry_result(r, ctx);
+}
+
+// One call for the shape's arguments and its arithmetic (the two parts inlined: the hot path).
+template <int N, Program::CodeOp Op, Posts P>
+double run_shape_as(const Program& p, const Program::Shape& s, Context& ctx) {
+    if (ctx.chan.size() < p.channels()) ctx.chan.resize(p.channels(), 0.0);
+    double x[3];
+    shape_args<N, Op>(s, ctx.chan.data(), x);
+    return shape_finish<P>(s, ctx, x);
 }
 
 double run_shape_any(const Program& p, const Program::Shape& s, Context& ctx) {

@@ -18,19 +18,6 @@ using qsr_test::temp_path;
 
 namespace {
 
-// Lines, a post and specks: leaves of every size, blocks split to every depth.
-rt::Guide test_guide(int w, int h, uint32_t seed) {
-    rt::Guide g = constant_guide(w, h, 0);
-    std::mt19937 gen(seed);
-    std::uniform_real_distribution<float> u(0, 1);
-    for (int r = 0; r < h; ++r)
-        for (int x = 0; x < w; ++x) {
-            const bool line = (x * 5 + r * 3) % 37 == 0 || (r > h / 3 && r < h / 2 && x == w / 3);
-            g.v[static_cast<size_t>(r) * w + x] = line || u(gen) < 0.01f ? 0.7f : 0.0f;
-        }
-    return g;
-}
-
 std::string bytes_of(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -51,7 +38,7 @@ TEST_CASE("a plan's pictures written as it is made are those of the plan made wh
                     INFO(sz.w << "x" << sz.h << " " << qsr::mode_name(mode) << " -Ex " << max_leaf
                               << " " << ext);
                     const rt::Guide g =
-                        test_guide(sz.w, sz.h, static_cast<uint32_t>(sz.w * 31 + sz.h));
+                        qsr_test::lined_guide(sz.w, sz.h, static_cast<uint32_t>(sz.w * 31 + sz.h));
                     qsr::SelectiveOptions o;
                     o.mode = mode;
                     o.qt.max_leaf = max_leaf;

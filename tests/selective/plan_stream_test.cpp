@@ -17,19 +17,6 @@ using qsr_test::constant_guide;
 
 namespace {
 
-// A guide with lines and specks: leaves of every size, blocks split to every depth.
-rt::Guide test_guide(int w, int h, uint32_t seed) {
-    rt::Guide g = constant_guide(w, h, 0);
-    std::mt19937 gen(seed);
-    std::uniform_real_distribution<float> u(0, 1);
-    for (int r = 0; r < h; ++r)
-        for (int x = 0; x < w; ++x) {
-            const bool line = (x * 7 + r * 3) % 41 == 0 || (r > h / 3 && r < h / 2 && x == w / 3);
-            g.v[static_cast<size_t>(r) * w + x] = line || u(gen) < 0.01f ? u(gen) * 0.5f + 0.2f : 0.0f;
-        }
-    return g;
-}
-
 // Pixel (x, row)'s interpolating cell in a unit, or a cell of -1s where it is traced.
 rt::GridCell cell_at(const qsr::PlanUnit& u, int width, int x, int row) {
     const int32_t k = u.owner[static_cast<size_t>(row - u.row0) * width + x];
@@ -91,7 +78,7 @@ TEST_CASE("a plan made as traced is the plan made whole, unit for unit", "[plan_
                                Opts{qsr::Mode::Full, 1, 8, 0, rt::TileRect{2, 2, 4, 4}}}) {
             INFO(sz.w << "x" << sz.h << " mode " << qsr::mode_name(op.mode) << " -En " << op.min_leaf << " -Ex "
                       << op.max_leaf << " -Ea " << op.anchors << " tile " << op.tile.x0 << " " << op.tile.y0);
-            const rt::Guide g = test_guide(sz.w, sz.h, static_cast<uint32_t>(sz.w * 100 + sz.h));
+            const rt::Guide g = qsr_test::lined_guide(sz.w, sz.h, static_cast<uint32_t>(sz.w * 100 + sz.h));
             qsr::SelectiveOptions o;
             o.mode = op.mode;
             o.qt.min_leaf = op.min_leaf, o.qt.max_leaf = op.max_leaf;
@@ -114,7 +101,7 @@ TEST_CASE("a plan made as traced is the plan made whole, unit for unit", "[plan_
 
 TEST_CASE("a plan made as traced holds a few units, whatever the picture's height", "[plan_stream]") {
     auto most = [](qsr::Mode mode, int h, int anchors) {
-        const rt::Guide g = test_guide(48, h, 9);
+        const rt::Guide g = qsr_test::lined_guide(48, h, 9);
         qsr::SelectiveOptions o;
         o.mode = mode;
         rt::GuideRows rows(g);
@@ -138,7 +125,7 @@ TEST_CASE("a plan made as traced holds a few units, whatever the picture's heigh
 
 TEST_CASE("a plan made as traced renders the picture of the plan made whole", "[plan_stream]") {
     const int W = 61, H = 45;
-    const rt::Guide g = test_guide(W, H, 11);
+    const rt::Guide g = qsr_test::lined_guide(W, H, 11);
     for (qsr::Mode m : {qsr::Mode::Quadtree, qsr::Mode::Adaptive, qsr::Mode::Full}) {
         INFO(qsr::mode_name(m));
         qsr::SelectiveOptions o;

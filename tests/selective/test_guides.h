@@ -2,6 +2,8 @@
 #pragma once
 #include "selective/guide.h"
 
+#include <cstdint>
+#include <random>
 #include <string>
 #include <unistd.h>
 
@@ -11,6 +13,19 @@ inline rt::Guide constant_guide(int w, int h, float v) {
     rt::Guide g;
     g.width = w, g.height = h;
     g.v.assign(static_cast<size_t>(w) * h, v);
+    return g;
+}
+
+// A guide with lines, a post and specks: quadtree leaves of every size, blocks split to every depth.
+inline rt::Guide lined_guide(int w, int h, uint32_t seed) {
+    rt::Guide g = constant_guide(w, h, 0);
+    std::mt19937 gen(seed);
+    std::uniform_real_distribution<float> u(0, 1);
+    for (int r = 0; r < h; ++r)
+        for (int x = 0; x < w; ++x) {
+            const bool line = (x * 7 + r * 3) % 41 == 0 || (r > h / 3 && r < h / 2 && x == w / 3);
+            g.v[static_cast<size_t>(r) * w + x] = line || u(gen) < 0.01f ? u(gen) * 0.5f + 0.2f : 0.0f;
+        }
     return g;
 }
 
