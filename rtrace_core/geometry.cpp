@@ -4,6 +4,7 @@
 
 #include "rtrace_core/hit_ties.h"
 #include "rtrace_core/instance.h"
+#include "rtrace_core/oconv_tree.h"
 #include "rtrace_core/octree_order.h"
 
 #include <algorithm>
@@ -305,11 +306,13 @@ bool Bvh::tie_prefers(const Hit& x, const Hit& c, const Vec3& org, const Vec3& d
     const bool after = tie_second_wins(tx, tc);   // stock tests x, then c
     const bool before = !tie_second_wins(tc, tx); // stock tests c, then x
     if (after == before) return after;
-    if (scene_->octree && ox >= 0 && oc >= 0) {
-        const int64_t first = scene_->octree->first_tested(org, dir, ox, oc);
-        if (first == ox) return after;
-        if (first == oc) return before;
-    }
+    // Only here, where the order decides, is a scene file's tree built (the first time).
+    if (ox >= 0 && oc >= 0)
+        if (const OctreeOrder* tree = voxel_order(*scene_)) {
+            const int64_t first = tree->first_tested(org, dir, ox, oc);
+            if (first == ox) return after;
+            if (first == oc) return before;
+        }
     if (tx.placed != tc.placed && tie_same_distance(x.t, c.t)) return tc.placed;
     return c.t < x.t;
 }

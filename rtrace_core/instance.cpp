@@ -5,6 +5,7 @@
 #include "rtrace_core/error.h"
 #include "rtrace_core/mesh_file.h"
 #include "rtrace_core/octree_file.h"
+#include "rtrace_core/octree_order.h"
 
 #include <climits>
 #include <cstdlib>
@@ -116,6 +117,8 @@ std::shared_ptr<const InstanceObject> load_object(const std::string& path, bool 
     ob->is_mesh = mesh;
     if (mesh) {
         MeshData m = read_mesh(path);
+        ob->cube_min = m.cube_min;
+        ob->cube_size = m.cube_size;
         std::vector<std::string> names;
         for (const auto& r : m.materials)
             names.push_back(r.id);
@@ -131,6 +134,10 @@ std::shared_ptr<const InstanceObject> load_object(const std::string& path, bool 
         if (!is_octree_file(path))
             throw user_error(path + ": not an octree (an instance places an octree made by oconv)");
         ob->scene = read_scene({path}, opt);
+        if (ob->scene.octree) {
+            ob->cube_min = ob->scene.octree->origin();
+            ob->cube_size = ob->scene.octree->size();
+        }
         ob->bvh.build(ob->scene);
         scene_bounds(ob->scene, ob->lo, ob->hi);
         list_frames(*ob);

@@ -26,6 +26,10 @@ struct InstanceObject {
     Scene scene; // its materials and surfaces (a mesh: its materials only)
     Bvh bvh;
     Vec3 lo, hi; // bounds of everything in it (lo > hi when empty)
+    // The cube stock reads with it (an octree's header, a mesh's file): oconv places the
+    // instance's voxels by it (o_instance.c), not by what it holds.
+    Vec3 cube_min;
+    double cube_size = 0;
     bool is_mesh = false;
     TriangleMesh mesh; // a mesh's faces, vertex normals (smooth shading) and (u,v)
     // The frames a hit inside it can carry: those of its instances (each one's own, then the

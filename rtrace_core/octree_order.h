@@ -30,6 +30,9 @@ class OctreeOrder {
     bool empty() const { return nodes_.empty(); }
     const Vec3& origin() const { return origin_; }
     double size() const { return size_; }
+    // The tree as kept (see nodes_ and sets_ below), to compare two trees node by node.
+    const std::vector<int32_t>& nodes() const { return nodes_; }
+    const std::vector<int64_t>& sets() const { return sets_; }
 
   private:
     struct Walk;

@@ -5,6 +5,7 @@
 #include "rtrace_core/error.h"
 #include "rtrace_core/instance.h"
 #include "rtrace_core/mat_func.h"
+#include "rtrace_core/oconv_tree.h"
 #include "rtrace_core/octree_file.h"
 #include "rtrace_core/pattern_mods.h"
 
@@ -643,29 +644,39 @@ Scene read_scene(const std::vector<std::string>& files, const SceneReadOptions& 
     Scene scene;
     Builder b(scene, opt);
     LexOptions lo = lex_options(opt);
+    // Scene files' records numbered as oconv numbers its objects (every record, modifiers
+    // included, in the order read), for the tree it would build (oconv_tree.h).
+    int64_t next_object = 0;
+    bool octree_read = false;
     for (auto& f : files) {
         size_t records = 0;
         RecordSink sink = [&](RawRecord&& r) {
             ++records;
             b.add(std::move(r));
         };
+        RecordSink numbered = [&](RawRecord&& r) {
+            r.object = next_object++;
+            sink(std::move(r));
+        };
         if (!f.empty() && f[0] == '!') { // a command, as oconv takes one: its output is the scene
             std::istringstream line(f + "\n");
-            lex_scene(line, f, lo, sink);
+            lex_scene(line, f, lo, numbered);
         } else if (f != "-" && is_octree_file(f)) {
-            // An octree made by oconv: the records it holds or names, and (as the only input)
-            // its tree, for stock's order of the objects along a ray (ties).
+            // An octree made by oconv: the records it holds or names (numbered by it), and (as
+            // the only input) its tree, for stock's order of the objects along a ray (ties).
             auto tree = files.size() == 1 ? std::make_shared<OctreeOrder>() : nullptr;
             read_octree(f, lo, sink, tree.get());
             scene.octree = tree;
+            octree_read = true;
         } else {
-            lex_scene_file(f, lo, sink);
+            lex_scene_file(f, lo, numbered);
         }
         if (records == 0) // as oconv warns: a wrong file name or a failed generator, likely
             scene.warnings.push_back(printable(f == "-" ? "<stdin>" : f) + ": empty file");
         scene.files.push_back(f);
     }
     finish(scene);
+    if (!octree_read) scene.oconv_tree = std::make_shared<LazyOconvTree>();
     return scene;
 }
 
@@ -677,12 +688,13 @@ Scene read_scene_text(const std::string& text, const std::string& name,
     std::istringstream in(text);
     size_t records = 0;
     lex_scene(in, name, lo, [&](RawRecord&& r) {
-        ++records;
+        r.object = static_cast<int64_t>(records++); // as read_scene numbers a scene file's
         b.add(std::move(r));
     });
     if (records == 0) scene.warnings.push_back(printable(name) + ": empty file");
     scene.files.push_back(name);
     finish(scene);
+    scene.oconv_tree = std::make_shared<LazyOconvTree>();
     return scene;
 }
 

@@ -99,7 +99,7 @@ struct Surface {
     SourceLoc loc;
     const Material* mat = nullptr;
     int index = 0; // position in Scene::surfaces
-    int64_t object = -1; // its object number in the octree read (Scene::octree), -1 for none
+    int64_t object = -1; // its object number as oconv counts them (the octree's, or the order read)
 
     // Polygon: vertices (counter-clockwise seen from the front), unit normal, plane offset
     // (dot(normal, p) = offset), area. Ring: normal, centre p0, radii r0 (inner) r1 (outer).
@@ -124,6 +124,7 @@ struct SceneReadOptions {
 
 struct Instance;    // instance.h
 class OctreeOrder; // octree_order.h
+class LazyOconvTree; // oconv_tree.h
 
 struct Scene {
     std::vector<std::unique_ptr<Material>> materials;
@@ -142,6 +143,9 @@ struct Scene {
     // which stock tests the objects along a ray, for ties between coincident surfaces. Null for
     // scene files.
     std::shared_ptr<const OctreeOrder> octree;
+    // For scene files (no octree read): the tree oconv would build from them, made the first
+    // time a tie needs it (voxel_order() in oconv_tree.h asks for either).
+    std::shared_ptr<const LazyOconvTree> oconv_tree;
 };
 
 // Reads and resolves scene files ("-" = stdin) in order, as oconv would. Throws rt::Error with

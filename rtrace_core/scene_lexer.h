@@ -25,7 +25,8 @@ struct RawRecord {
     std::vector<double> rargs;
     std::vector<std::string> rarg_text;
     SourceLoc loc;
-    // Its object number in the octree it came from (stock's order, for ties); -1 otherwise.
+    // Its object number as oconv counts objects: in the octree it came from, or (scene files)
+    // in the order read, modifiers included (stock's order, for ties); -1 otherwise.
     int64_t object = -1;
     bool is_alias() const { return type == "alias"; }
 };

@@ -19,7 +19,15 @@ same() { if cmp -s <(body "$2") <(body "$3"); then ok "$1"; else bad "$1: pixels
 			echo "FAIL $s: qsrpict failed"
 	done
 )
-for s in box_plastic curved xform_alias; do same "$s frozen octree = .rad" $s.rad.hdr $s.oct.hdr; done
+for s in box_plastic curved; do same "$s frozen octree = .rad" $s.rad.hdr $s.oct.hdr; done
+# xform_alias has coincident faces (its brackets' boxes share faces), decided by the same tree
+# from either input (oconv_tree_test.cpp), but a frozen octree keeps 31 bits of each real: the
+# shared faces' planes lie 3e-11 apart in the .rad and 3e-8 (the other way) in the octree, and a
+# ray leaving one meets the other in the .rad alone (qsrpict's lower limit for a polygon
+# is 1e-12 relative, stock's 1e-6): 2 of 9216 pixels differ by 2-3%.
+if out=$("$bin/pcompare" -m 0.0005 -f 0.001 "$tmp/xform_alias.rad.hdr" "$tmp/xform_alias.oct.hdr"); then
+	ok "xform_alias frozen octree ~ .rad: $(echo "$out" | tail -1)"
+else bad "xform_alias frozen octree against .rad: $(echo "$out" | tr '\n' ' ')"; fi
 
 # --- the Cornell box: unfrozen (its scene file is found in the current folder, as stock) and frozen
 (
@@ -60,6 +68,12 @@ for ab in 0 1; do
 	(cd "$oct" && "$q" -vf instances.vf -x 256 -y 256 -ps 1 -pj 0 -ab $ab instances.oct) > inst$ab.hdr
 	cmpstock "instances -ab $ab" "-m 0.01 -r 0.05" "$oct/instances_ab${ab}_pj0.hdr" inst$ab.hdr
 done
+# Given as its scene file, instances.rad has no tree of its own: qsrpict builds the one oconv
+# would (oconv_tree.h), so its ties, and so its pixels, are those of its octree (before: rRMS4
+# 0.093 against stock, inst_d's plate showing where stock's floor does).
+(cd "$oct" && "$q" -vf instances.vf -x 256 -y 256 -ps 1 -pj 0 -ab 0 instances.rad) > instrad0.hdr
+same "instances.rad = instances.oct (-ab 0)" instrad0.hdr inst0.hdr
+cmpstock "instances.rad -ab 0" "-m 0.01 -r 0.05" "$oct/instances_ab0_pj0.hdr" instrad0.hdr
 for m in mesh.oct mesh_frozen.oct mesh.rad; do
 	(cd "$oct" && "$q" -vf mesh.vf -x 256 -y 256 -ps 1 -pj 0 -ab 0 $m) > $m.hdr
 	cmpstock "$m -ab 0" "-m 0.01 -r 0.05" "$oct/mesh_ab0_pj0.hdr" $m.hdr
