@@ -419,8 +419,11 @@ bool Bvh::traverse_oct(const Vec3& org, const Vec3& dir, double tmin, double tma
     const Surface* surfs = scene_->surfaces.data();
     // hit_surface()'s lower limit for a polygon: a coincident copy of the surface the ray leaves
     // is not hit again (relative epsilon), the same for every polygon the ray meets.
+    // A polygon nearer than stock's FTINY (1e-6, o_face.c) is not hit, as stock: a ray leaving one
+    // of two faces that coincide to within that (a frozen octree's reals move them by 3e-8) does
+    // not meet the other.
     const double tlo_flat =
-        std::max(tmin, 1e-12 * (std::fabs(org.x) + std::fabs(org.y) + std::fabs(org.z) + 1e-3));
+        std::max({tmin, 1e-6, 1e-12 * (std::fabs(org.x) + std::fabs(org.y) + std::fabs(org.z) + 1e-3)});
     const double* order = order_.empty() ? nullptr : order_.data();
     // Children are tested where their parent is visited and pushed with their entry distance; a
     // node popped once the best hit is nearer than its entry is skipped (what testing its box

@@ -19,15 +19,11 @@ same() { if cmp -s <(body "$2") <(body "$3"); then ok "$1"; else bad "$1: pixels
 			echo "FAIL $s: qsrpict failed"
 	done
 )
-for s in box_plastic curved; do same "$s frozen octree = .rad" $s.rad.hdr $s.oct.hdr; done
 # xform_alias has coincident faces (its brackets' boxes share faces), decided by the same tree
-# from either input (oconv_tree_test.cpp), but a frozen octree keeps 31 bits of each real: the
-# shared faces' planes lie 3e-11 apart in the .rad and 3e-8 (the other way) in the octree, and a
-# ray leaving one meets the other in the .rad alone (qsrpict's lower limit for a polygon
-# is 1e-12 relative, stock's 1e-6): 2 of 9216 pixels differ by 2-3%.
-if out=$("$bin/pcompare" -m 0.0005 -f 0.001 "$tmp/xform_alias.rad.hdr" "$tmp/xform_alias.oct.hdr"); then
-	ok "xform_alias frozen octree ~ .rad: $(echo "$out" | tail -1)"
-else bad "xform_alias frozen octree against .rad: $(echo "$out" | tr '\n' ' ')"; fi
+# from either input (oconv_tree_test.cpp); a frozen octree keeps 31 bits of each real, so the
+# shared faces' planes lie 3e-11 apart in the .rad and 3e-8 (the other way) in the octree, which
+# stock's lower limit for a polygon hit (FTINY, 1e-6) makes the same: qsrpict's is that too.
+for s in box_plastic curved xform_alias; do same "$s frozen octree = .rad" $s.rad.hdr $s.oct.hdr; done
 
 # --- the Cornell box: unfrozen (its scene file is found in the current folder, as stock) and frozen
 (
