@@ -116,6 +116,9 @@ ENGINE   ?= parallel
 TILES    ?= 4x4
 SSHLOGIN ?= :
 SBATCH_OPTS ?=
+# EXACT=1: qsrfarm -exact (the tiles again from the completed ambient file), and the one process
+# reads a copy of the farm's file, so that at AB > 0 too the two are to be the same bytes.
+EXACT    ?=
 FARM_DIR := $(OUTROOT)/farm_$(CFG)_$(ENGINE)_$(TILES)
 farm_amb = $(if $(filter 0,$(AB)),,-af $(FARM_DIR)/$(1).amb)
 
@@ -171,7 +174,8 @@ farm: $(BIN)/qsrfarm $(BIN)/qsrpict $(BIN)/qsrmerge $(BIN)/pcompare
 	@set -e; for s in $(SCENES); do \
 	    rm -f $(FARM_DIR)/$$s.hdr $(FARM_DIR)/$$s.one.hdr $(FARM_DIR)/$$s.amb $(FARM_DIR)/$$s.one.amb; \
 	    $(BIN)/qsrfarm -engine $(ENGINE) -tiles $(TILES) -sshlogin "$(SSHLOGIN)" $(if $(SBATCH_OPTS),-sbatch "$(SBATCH_OPTS)") \
-	        -o $(FARM_DIR)/$$s.hdr -- $(call common,$$s) $(call farm_amb,$$s) -w- $$s/$$s.rad; \
+	        $(if $(EXACT),$(if $(filter 0,$(AB)),,-exact)) -o $(FARM_DIR)/$$s.hdr -- $(call common,$$s) $(call farm_amb,$$s) -w- $$s/$$s.rad; \
+	    $(if $(EXACT),$(if $(filter 0,$(AB)),,cp $(FARM_DIR)/$$s.amb $(FARM_DIR)/$$s.one.amb;)) \
 	    $(QSRPICT) $(call common,$$s) $(if $(filter 0,$(AB)),,-af $(FARM_DIR)/$$s.one.amb) -w- -o $(FARM_DIR)/$$s.one.hdr $$s/$$s.rad; \
 	    if cmp -s <(sed '1,/^$$/d' $(FARM_DIR)/$$s.hdr) <(sed '1,/^$$/d' $(FARM_DIR)/$$s.one.hdr); then \
 	        echo "scenes: farm $$s: $(TILES) tiles on $(ENGINE), byte for byte the one-process picture"; \

@@ -39,5 +39,18 @@ elif ! grep -q "scenes: $tmp/bin/snapshot does not exist" "$tmp/make2.log"; then
     echo "scenes_makefile: no clear message for the missing snapshot:"; tail -n 5 "$tmp/make2.log"; fail=1
 fi
 [ -e "$tmp/out2/res32_ab0_pj0/report.md" ] && { echo "scenes_makefile: a report was written without snapshot"; fail=1; }
+# The farm target (GNU parallel on this host): at -ab 0 the tiles are the one process's bytes, and
+# with EXACT=1 at -ab 1 too (one process reading the farm's ambient file).
+if command -v parallel > /dev/null; then
+    for ab in 0 1; do
+        farm=(-C "$SRC/scenes" BIN="$BIN" OUTROOT="$tmp/farm" SCENES=cornell RES=32 AB=$ab ENGINE=parallel TILES=2x2 EXACT=1)
+        if ! make "${farm[@]}" farm > "$tmp/farm$ab.log" 2>&1 ||
+            ! grep -q "^scenes: farm cornell: 2x2 tiles on parallel, byte for byte the one-process picture" "$tmp/farm$ab.log"; then
+            echo "scenes_makefile: make farm AB=$ab EXACT=1:"; tail -n 5 "$tmp/farm$ab.log"; fail=1
+        fi
+    done
+else
+    echo "scenes_makefile: GNU parallel is not installed: the farm target is not checked"
+fi
 [ $fail -eq 0 ] && echo "scenes_makefile: ok"
 exit $fail
