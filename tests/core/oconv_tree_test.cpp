@@ -6,6 +6,8 @@
 #include "rtrace_core/octree_order.h"
 #include "rtrace_core/scene.h"
 
+#include "stock_hits.h"
+
 #include <catch2/catch.hpp>
 
 #include <fstream>
@@ -74,51 +76,8 @@ void same_as_oconv(const std::string& rad, const std::string& oct) {
         CHECK(scene.instances[i]->object == stock.instances[i]->object);
 }
 
-struct StockHit {
-    rt::Vec3 org, dir;
-    std::string name;
-};
-
-std::vector<StockHit> stock_hits(const std::string& file) {
-    std::ifstream in(kOct + file);
-    std::vector<StockHit> out;
-    StockHit h;
-    while (in >> h.org.x >> h.org.y >> h.org.z >> h.dir.x >> h.dir.y >> h.dir.z >> h.name)
-        out.push_back(h);
-    return out;
-}
-
-// rtrace -os's name for a hit (the instance's where it has a modifier of its own).
-std::string hit_name(const rt::Scene& scene, const rt::Hit& h, const rt::Vec3& org,
-                     const rt::Vec3& dir) {
-    if (h.surf < 0) return "*";
-    const int ns = static_cast<int>(scene.surfaces.size());
-    if (h.surf < ns) return scene.surfaces[static_cast<size_t>(h.surf)].name;
-    const rt::Instance& in = *scene.instances[static_cast<size_t>(h.surf - ns)];
-    if (in.mod) return in.name;
-    const rt::Vec3 o = in.inv.point(org), d = in.inv.vector(dir) * in.scale;
-    rt::Hit ih;
-    if (!in.obj->bvh.intersect(o, d, 0.0, 0.0, -1, ih) || ih.surf < 0) return "?";
-    return hit_name(in.obj->scene, ih, o, d);
-}
-
-int mismatches(const rt::Scene& scene, const std::vector<StockHit>& rays) {
-    rt::Bvh bvh;
-    bvh.build(scene);
-    int bad = 0;
-    for (const StockHit& r : rays) {
-        rt::Hit h;
-        bvh.intersect(r.org, r.dir, 0.0, -1, h);
-        const std::string got = hit_name(scene, h, r.org, r.dir);
-        if (got != r.name) {
-            ++bad;
-            UNSCOPED_INFO("ray " << r.org.x << " " << r.org.y << " " << r.org.z << " " << r.dir.x
-                                 << " " << r.dir.y << " " << r.dir.z << ": stock " << r.name
-                                 << ", here " << got);
-        }
-    }
-    return bad;
-}
+using qsr_test::mismatches;
+using qsr_test::stock_hits;
 
 } // namespace
 
@@ -153,7 +112,7 @@ TEST_CASE("ties in scene files follow the tree oconv would build, as stock's fro
         INFO(f);
         rt::Scene scene = rt::read_scene({kOct + f + std::string(".rad")}, options());
         REQUIRE(scene.oconv_tree);
-        const auto rays = stock_hits(f + std::string("_hits.txt"));
+        const auto rays = stock_hits(kOct + f + std::string("_hits.txt"));
         REQUIRE(rays.size() >= 59);
         CHECK(mismatches(scene, rays) == 0);
     }
