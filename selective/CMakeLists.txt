@@ -14,6 +14,7 @@ add_library(qsr_selective STATIC
   plan_render.cpp
   plan_stream.cpp
   refine.cpp
+  refine_bands.cpp
   sampling_plan.cpp
   sparse_ambient.cpp
   stage.cpp

@@ -4,6 +4,7 @@
 #include "rtrace_core/error.h"
 #include "selective/plan_pictures.h"
 #include "selective/refine.h"
+#include "selective/refine_bands.h"
 #include "selective/sparse_ambient.h"
 
 #include <string>
@@ -49,7 +50,7 @@ bool Stage::pictures() const { return !o_.quadtree_image.empty() || !o_.samples_
 bool Stage::whole_plan(bool whole) const {
     // The corners mode plans as it traces, whatever it is asked (and keeps what it traced for
     // the pictures).
-    return !corners() && (whole || o_.refine > 0 || (pictures() && !PlanPictureRows::streams(o_)));
+    return !corners() && (whole || (pictures() && !PlanPictureRows::streams(o_)));
 }
 
 void Stage::check_size(int w, int h, int xres, int yres) const {
@@ -77,7 +78,9 @@ void Stage::make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed, 
     }
     if (rows_) {
         std::unique_ptr<PlanPictureRows> pics;
-        if (pictures()) pics = std::make_unique<PlanPictureRows>(o_, rows_->width(), rows_->height(), software);
+        // -Ed's pictures are the refined plan's, drawn once it is refined (write_pictures).
+        if (pictures() && !refines())
+            pics = std::make_unique<PlanPictureRows>(o_, rows_->width(), rows_->height(), software);
         stream_ = std::make_unique<PlanStream>(*rows_, o_, pj, frame_seed, frame.region(), pics.get());
         plan_ = stream_->plan();
         return;
@@ -95,6 +98,13 @@ UnitSource& Stage::units() {
 }
 
 void Stage::write_pictures(const std::string& software) {
+    if (refined_) {
+        if (pictures()) {
+            PlanPictureRows pics(o_, plan_.width, plan_.height, software);
+            refined_->draw(pics);
+        }
+        return;
+    }
     if (!stream_ && !pictures_) write_plan_pictures(o_, plan_, software);
 }
 
@@ -107,13 +117,22 @@ void Stage::share_ambient() {
 }
 
 void Stage::refine(const rt::FrameRenderer& frame, int threads, SampleHook* hook) {
-    refine_plan(frame, plan_, o_.refine, o_.qt.min_leaf, pj_, seed_, threads, hook);
+    if (!stream_) {
+        refine_plan(frame, plan_, o_.refine, o_.qt.min_leaf, pj_, seed_, threads, hook);
+        return;
+    }
+    refined_ = std::make_unique<RefinedBands>(frame, *stream_, *rows_, o_, pj_, seed_, threads, hook);
+    plan_.samples = refined_->samples();
+    plan_.refined_samples = refined_->refined_samples();
+    plan_.refine_passes = refined_->passes();
 }
 
 void Stage::render(rt::FrameRenderer& frame, int threads, int first_row, const Emit& emit,
                    const std::atomic<bool>* stop, SampleHook* hook) {
     auto traced = [&](const Emit& e) {
-        if (stream_)
+        if (refined_)
+            refined_->emit(first_row, e, stop, &progress_);
+        else if (stream_)
             render_units(frame, *stream_, threads, first_row, e, stop, &progress_, hook);
         else
             render_plan(frame, plan_, threads, first_row, e, stop, &progress_, hook);

@@ -8,6 +8,7 @@
 #include "selective/plan_picture_rows.h"
 #include "selective/plan_render.h"
 #include "selective/plan_stream.h"
+#include "selective/refine_bands.h"
 
 #include <atomic>
 #include <functional>
@@ -22,8 +23,8 @@ class Stage {
     // Opens the guide, which must have the picture's size, pixel for pixel (no resampling behind
     // the user's back): a user error naming it otherwise. The plan is made unit by unit as it is
     // traced, from the guide's rows around each unit (plan_stream.h), unless something needs the
-    // whole plan at once: -Ed on the quadtree, -Eq or -Ep in a format written through OpenImageIO,
-    // or `whole` (the caller's).
+    // whole plan at once: -Eq or -Ep in a format written through OpenImageIO, or `whole` (the
+    // caller's). -Ed on a streamed quadtree is refined band by band (refine_bands.h).
     Stage(const SelectiveOptions& o, int xres, int yres, bool whole = false);
     // A guide made by the caller (the traced guide, -Eg: trace_guide.h), checked the same way.
     Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres, bool whole = false);
@@ -56,8 +57,9 @@ class Stage {
     // The plan's anchors are traced first, for the SparseAmbient that install_ambient puts in
     // place (a whole plan's are chosen there: choose_anchors).
     void share_ambient();
-    // -Ed on the quadtree: traces every sample now (refine.h). The corners mode refines as it
-    // traces, and the other modes do not.
+    // -Ed on the quadtree: traces every sample now (refine.h; a streamed plan band by band,
+    // refine_bands.h, and render() emits its values). The corners mode refines as it traces,
+    // and the other modes do not.
     bool refines() const { return o_.refine > 0 && !corners(); }
     void refine(const rt::FrameRenderer& frame, int threads, SampleHook* hook);
     // Traces the plan and emits rows first_row .. height-1 in order (sampled: null for full
@@ -76,6 +78,7 @@ class Stage {
     std::unique_ptr<rt::GuideRows> rows_; // a guide read by bands, for the plan made as traced
     std::unique_ptr<PlanStream> stream_;
     std::unique_ptr<WholeUnits> whole_units_;
+    std::unique_ptr<RefinedBands> refined_;  // -Ed on a streamed quadtree, once refined
     std::unique_ptr<PlanPictureRows> pictures_; // the corners mode's, drawn as its frame traces
     Plan plan_; // whole, or the stream's mode, size and count
     std::unique_ptr<CornersFill> corners_;
