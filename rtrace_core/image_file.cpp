@@ -560,16 +560,32 @@ void ImageRows::read_row(int r, float* out) {
 void write_image_rows(const std::string& path, ImageRows& rows, const std::string& software) {
     const int w = rows.width(), h = rows.height();
     const Native kind = native_writer(path);
-    if (kind == Native::None || w <= 0 || h <= 0) { // gathered whole
-        std::vector<float> v(static_cast<size_t>(w) * std::max(0, h));
-        if (h > 0) rows.read(0, h, v.data());
+    if (w <= 0 || h <= 0) { // nothing to stream
+        std::vector<float> v;
         write_image_file(path, w, h, 1, v, software);
         return;
     }
     if (file_exists(path)) throw Error(ErrorKind::User, path + ": exists (never overwritten)");
-    // write_native's arithmetic, a band at a time.
     constexpr int kBand = 64;
     std::vector<float> band(static_cast<size_t>(w) * kBand);
+    if (kind == Native::None) { // through OpenImageIO as write_image_file writes it, a band at a time
+        check_image_name(path);
+        OutputFile file(path);
+        ImageMeta meta;
+        if (!software.empty()) meta.attributes.push_back({"Software", software});
+        OiioWriter out;
+        std::string why;
+        bool ok = out.open(file.temp_path(), w, h, 1, PixelType::Auto, -1, meta, why);
+        for (int r0 = 0; ok && r0 < h; r0 += kBand) {
+            const int r1 = std::min(h, r0 + kBand);
+            rows.read(r0, r1, band.data());
+            ok = out.write(r0, r1, band.data(), why);
+        }
+        if (!ok || !out.close(why)) throw Error(ErrorKind::System, path + ": cannot write image (" + why + ")");
+        file.commit(false);
+        return;
+    }
+    // write_native's arithmetic, a band at a time.
     OutputFile file(path);
     {
         std::ofstream out(file.temp_path(), std::ios::binary);

@@ -113,9 +113,9 @@ void write_image_file(const std::string& path, int width, int height, int channe
                       const ImageWriteOptions& options = {});
 
 // Writes a plane of one value a pixel, read from `rows` a band at a time, as write_image_file
-// writes it (the same bytes): Radiance pictures, PGM/PPM and PFM as the bands come, so that
-// memory holds a band whatever the height; a format written through OpenImageIO is gathered
-// whole first.
+// writes it (the same bytes): Radiance pictures, PGM/PPM, PFM and the formats written through
+// OpenImageIO (its scanline writes, rt::OiioWriter) as the bands come, so that memory holds a
+// band whatever the height.
 void write_image_rows(const std::string& path, ImageRows& rows, const std::string& software);
 
 // sRGB's transfer function (IEC 61966-2-1), linear to display value.

@@ -22,6 +22,10 @@ struct OiioModule {
     decltype(&qsr_oiio_open_rows) open_rows = nullptr;
     decltype(&qsr_oiio_read_rows) read_rows = nullptr;
     decltype(&qsr_oiio_close_rows) close_rows = nullptr;
+    decltype(&qsr_oiio_open_write) open_write = nullptr;
+    decltype(&qsr_oiio_write_rows) write_rows = nullptr;
+    decltype(&qsr_oiio_close_write) close_write = nullptr;
+    decltype(&qsr_oiio_abandon_write) abandon_write = nullptr;
     std::string error;
 };
 
@@ -51,8 +55,13 @@ const OiioModule& loaded() {
         bind(h, m.open_rows, "qsr_oiio_open_rows");
         bind(h, m.read_rows, "qsr_oiio_read_rows");
         bind(h, m.close_rows, "qsr_oiio_close_rows");
+        bind(h, m.open_write, "qsr_oiio_open_write");
+        bind(h, m.write_rows, "qsr_oiio_write_rows");
+        bind(h, m.close_write, "qsr_oiio_close_write");
+        bind(h, m.abandon_write, "qsr_oiio_abandon_write");
         if (!abi || abi() != QSR_OIIO_ABI || !m.read || !m.free || !m.writable || !m.write ||
-            !m.push_pull || !m.yee || !m.open_rows || !m.read_rows || !m.close_rows) {
+            !m.push_pull || !m.yee || !m.open_rows || !m.read_rows || !m.close_rows || !m.open_write ||
+            !m.write_rows || !m.close_write || !m.abandon_write) {
             m = OiioModule{};
             m.error = "OpenImageIO module is of another version";
         }
@@ -117,25 +126,69 @@ bool oiio_writable(const std::string& path, std::string& why) {
     return false;
 }
 
+namespace {
+
+// write_oiio_file's pixel type and meta in the module's terms (the strings stay meta's).
+struct ModuleMeta {
+    int type;
+    std::vector<const char*> names, attrs;
+    QsrImageMeta q;
+    ModuleMeta(PixelType t, const ImageMeta& meta) {
+        type = t == PixelType::UInt8    ? QSR_PIXEL_UINT8
+               : t == PixelType::UInt16 ? QSR_PIXEL_UINT16
+               : t == PixelType::Float  ? QSR_PIXEL_FLOAT
+                                        : QSR_PIXEL_AUTO;
+        for (const std::string& n : meta.channel_names)
+            names.push_back(n.c_str());
+        for (const auto& a : meta.attributes)
+            attrs.insert(attrs.end(), {a.first.c_str(), a.second.c_str()});
+        attrs.push_back(nullptr);
+        q = QsrImageMeta{names.empty() ? nullptr : names.data(), attrs.data(), static_cast<float>(meta.pixel_aspect)};
+    }
+};
+
+} // namespace
+
 bool write_oiio_file(const std::string& path, int width, int height, int channels,
                      const float* data, PixelType type, int alpha, const ImageMeta& meta,
                      std::string& why) {
     const OiioModule& m = module_for(path);
-    const int t = type == PixelType::UInt8    ? QSR_PIXEL_UINT8
-                  : type == PixelType::UInt16 ? QSR_PIXEL_UINT16
-                  : type == PixelType::Float  ? QSR_PIXEL_FLOAT
-                                              : QSR_PIXEL_AUTO;
-    std::vector<const char*> names, attrs;
-    for (const std::string& n : meta.channel_names)
-        names.push_back(n.c_str());
-    for (const auto& a : meta.attributes)
-        attrs.insert(attrs.end(), {a.first.c_str(), a.second.c_str()});
-    attrs.push_back(nullptr);
-    QsrImageMeta q{names.empty() ? nullptr : names.data(), attrs.data(),
-                   static_cast<float>(meta.pixel_aspect)};
+    const ModuleMeta mm(type, meta);
     char err[512] = "";
-    if (m.write(path.c_str(), width, height, channels, data, t, alpha, &q, err, sizeof err) == 0)
+    if (m.write(path.c_str(), width, height, channels, data, mm.type, alpha, &mm.q, err, sizeof err) == 0)
         return true;
+    why = err;
+    return false;
+}
+
+bool OiioWriter::open(const std::string& path, int width, int height, int channels, PixelType type, int alpha,
+                      const ImageMeta& meta, std::string& why) {
+    const OiioModule& m = module_for(path);
+    const ModuleMeta mm(type, meta);
+    char err[512] = "";
+    if (m.open_write(path.c_str(), width, height, channels, mm.type, alpha, &mm.q, &out_, err, sizeof err) == 0)
+        return true;
+    out_ = nullptr;
+    why = err;
+    return false;
+}
+
+OiioWriter::~OiioWriter() {
+    if (out_) loaded().abandon_write(out_);
+}
+
+bool OiioWriter::write(int y0, int y1, const float* data, std::string& why) {
+    char err[512] = "";
+    if (loaded().write_rows(out_, y0, y1, data, err, sizeof err) == 0) return true;
+    why = err;
+    return false;
+}
+
+bool OiioWriter::close(std::string& why) {
+    char err[512] = "";
+    ::QsrImageOut* o = out_;
+    out_ = nullptr;
+    if (loaded().close_write(o, err, sizeof err) == 0) return true;
     why = err;
     return false;
 }

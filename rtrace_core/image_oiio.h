@@ -8,6 +8,7 @@
 #include <vector>
 
 struct QsrImageRows; // the qsr_oiio module's (oiio/oiio_module.h)
+struct QsrImageOut;
 
 namespace rt {
 
@@ -49,6 +50,24 @@ bool oiio_writable(const std::string& path, std::string& why);
 bool write_oiio_file(const std::string& path, int width, int height, int channels,
                      const float* data, PixelType type, int alpha, const ImageMeta& meta,
                      std::string& why);
+
+// A file written through OpenImageIO a band of rows at a time, top down: write_oiio_file's bytes
+// once every row is in, in the memory of a band (the format's own buffering aside).
+class OiioWriter {
+  public:
+    // Creates `path` as write_oiio_file would; false with OpenImageIO's reason in `why`. The
+    // caller handles temporaries.
+    bool open(const std::string& path, int width, int height, int channels, PixelType type, int alpha,
+              const ImageMeta& meta, std::string& why);
+    ~OiioWriter(); // a file not closed is left unfinished, for the caller to remove
+    // Rows [y0, y1), y0 the first row not yet written, `channels` floats a pixel.
+    bool write(int y0, int y1, const float* data, std::string& why);
+    // After the last row: the file finished.
+    bool close(std::string& why);
+
+  private:
+    ::QsrImageOut* out_ = nullptr;
+};
 
 // ImageBufAlgo::fillholes_pushpull: `rgba` (4 per pixel; alpha 1 at samples, 0 at holes) filled
 // in; returns 3 floats per pixel. Throws rt::Error (Internal) if OpenImageIO fails.

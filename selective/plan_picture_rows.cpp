@@ -2,6 +2,8 @@
 #include "selective/plan_picture_rows.h"
 
 #include "rtrace_core/error.h"
+#include "rtrace_core/image_file.h"
+#include "rtrace_core/image_oiio.h"
 #include "rtrace_core/picture.h"
 
 #include <algorithm>
@@ -23,11 +25,7 @@ std::string extension(const std::string& path) {
 
 } // namespace
 
-bool PictureRowsFile::streams(const std::string& path) {
-    const std::string e = extension(path);
-    return e == "hdr" || e == "pic" || e == "rgbe" || e == "pgm" || e == "ppm" || e == "pnm" ||
-           e == "pfm";
-}
+bool PictureRowsFile::streams(const std::string&) { return true; }
 
 PictureRowsFile::PictureRowsFile(const std::string& path, int width, int height,
                                  const std::string& software)
@@ -35,9 +33,21 @@ PictureRowsFile::PictureRowsFile(const std::string& path, int width, int height,
     if (rt::file_exists(path))
         throw rt::Error(rt::ErrorKind::User, path + ": exists (never overwritten)");
     const std::string e = extension(path);
-    kind_ = e == "pfm"                                 ? Kind::Pfm
-            : (e == "pgm" || e == "ppm" || e == "pnm") ? Kind::Pgm
-                                                       : Kind::Radiance;
+    kind_ = e == "pfm"                                   ? Kind::Pfm
+            : (e == "pgm" || e == "ppm" || e == "pnm")   ? Kind::Pgm
+            : (e == "hdr" || e == "pic" || e == "rgbe") ? Kind::Radiance
+                                                         : Kind::Oiio;
+    if (kind_ == Kind::Oiio) { // write_image_file's spec: one channel, its own type, the command
+        rt::check_image_name(path); // a name OpenImageIO has no writer for: the user's error
+        rt::ImageMeta meta;
+        if (!software.empty()) meta.attributes.push_back({"Software", software});
+        oiio_ = std::make_unique<rt::OiioWriter>();
+        std::string why;
+        if (!oiio_->open(file_.temp_path(), width, height, 1, rt::PixelType::Auto, -1, meta, why))
+            throw rt::Error(rt::ErrorKind::System, path + ": cannot write image (" + why + ")");
+        rgb_.assign(static_cast<size_t>(width), 0.0f);
+        return;
+    }
     out_.open(file_.temp_path(), std::ios::binary | std::ios::trunc);
     if (!out_) throw rt::system_error(path + ": cannot write image");
     // The headers write_image_file writes for one channel.
@@ -64,6 +74,15 @@ void PictureRowsFile::write_row(const uint8_t* row) {
     if (next_ >= height_)
         throw rt::Error(rt::ErrorKind::Internal, path_ + ": more rows than the picture's");
     const size_t W = static_cast<size_t>(width_);
+    if (kind_ == Kind::Oiio) {
+        for (size_t x = 0; x < W; ++x)
+            rgb_[x] = row[x] ? 1.0f : 0.0f;
+        std::string why;
+        if (!oiio_->write(next_, next_ + 1, rgb_.data(), why))
+            throw rt::Error(rt::ErrorKind::System, path_ + ": cannot write image (" + why + ")");
+        ++next_;
+        return;
+    }
     if (kind_ == Kind::Radiance) {
         for (size_t x = 0; x < W; ++x)
             rgb_[3 * x] = rgb_[3 * x + 1] = rgb_[3 * x + 2] = row[x] ? 1.0f : 0.0f;
@@ -86,6 +105,12 @@ void PictureRowsFile::write_row(const uint8_t* row) {
 
 void PictureRowsFile::commit() {
     if (next_ != height_) throw rt::Error(rt::ErrorKind::Internal, path_ + ": rows missing");
+    if (oiio_) {
+        std::string why;
+        if (!oiio_->close(why)) throw rt::Error(rt::ErrorKind::System, path_ + ": cannot write image (" + why + ")");
+        file_.commit(false);
+        return;
+    }
     out_.flush();
     out_.close();
     if (!out_) throw rt::system_error(path_ + ": cannot write image");

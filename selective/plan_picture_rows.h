@@ -13,16 +13,17 @@
 
 namespace rt {
 class PictureWriter;
+class OiioWriter;
 }
 
 namespace qsr {
 
-// One of the plan's pictures, one channel of 0 and 1, written as its rows are final. The formats
-// qsr writes itself only (Radiance, PGM/PPM, PFM: write_image_file's bytes); others go through
-// OpenImageIO, which takes the picture whole (write_plan_pictures).
+// One of the plan's pictures, one channel of 0 and 1, written as its rows are final, with
+// write_image_file's bytes: the formats qsr writes itself (Radiance, PGM/PPM, PFM) and the others
+// through OpenImageIO's scanline writes (rt::OiioWriter).
 class PictureRowsFile {
   public:
-    // Whether a file of this name can be written row by row.
+    // Whether a file of this name can be written row by row (any name write_image_file takes).
     static bool streams(const std::string& path);
     // Creates the file under a temporary name (output_file.h) and writes its header.
     PictureRowsFile(const std::string& path, int width, int height, const std::string& software);
@@ -33,13 +34,14 @@ class PictureRowsFile {
     void commit();
 
   private:
-    enum class Kind { Radiance, Pgm, Pfm } kind_;
+    enum class Kind { Radiance, Pgm, Pfm, Oiio } kind_;
     std::string path_;
     int width_, height_, next_ = 0;
     rt::OutputFile file_;
     std::ofstream out_;
     std::streamoff data_ = 0; // PFM: where the rows start (stored bottom up)
     std::unique_ptr<rt::PictureWriter> picture_;
+    std::unique_ptr<rt::OiioWriter> oiio_;
     std::vector<float> rgb_;
     std::vector<unsigned char> bytes_;
 };

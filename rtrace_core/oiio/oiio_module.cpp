@@ -10,6 +10,7 @@
 #include <memory>
 #include <cstring>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -112,10 +113,18 @@ int qsr_oiio_writable(const char* path, char* err, size_t errlen) {
     return 0;
 }
 
-int qsr_oiio_write(const char* path, int width, int height, int nchannels, const float* data, int type,
-                   int alpha, const QsrImageMeta* meta, char* err, size_t errlen) {
+} // extern "C"
+
+namespace {
+
+// An ImageOutput for path, opened with qsr_oiio_write's spec; null with the reason in err.
+std::unique_ptr<OIIO::ImageOutput> open_output(const char* path, int width, int height, int nchannels, int type,
+                                               int alpha, const QsrImageMeta* meta, char* err, size_t errlen) {
     auto out = OIIO::ImageOutput::create(path);
-    if (!out) return fail(err, errlen, "no image format for this file name");
+    if (!out) {
+        fail(err, errlen, "no image format for this file name");
+        return nullptr;
+    }
     OIIO::TypeDesc td = OIIO::TypeDesc::UINT8;
     if (type == QSR_PIXEL_UINT16) td = OIIO::TypeDesc::UINT16;
     else if (type == QSR_PIXEL_FLOAT) td = OIIO::TypeDesc::FLOAT;
@@ -133,7 +142,21 @@ int qsr_oiio_write(const char* path, int width, int height, int nchannels, const
     for (const char* const* a = meta ? meta->attributes : nullptr; a && a[0] && a[1]; a += 2)
         spec.attribute(a[0], a[1]);
     if (meta && meta->pixel_aspect > 0) spec.attribute("PixelAspectRatio", meta->pixel_aspect);
-    if (!out->open(path, spec)) return fail(err, errlen, out->geterror());
+    if (!out->open(path, spec)) {
+        fail(err, errlen, out->geterror());
+        return nullptr;
+    }
+    return out;
+}
+
+} // namespace
+
+extern "C" {
+
+int qsr_oiio_write(const char* path, int width, int height, int nchannels, const float* data, int type,
+                   int alpha, const QsrImageMeta* meta, char* err, size_t errlen) {
+    auto out = open_output(path, width, height, nchannels, type, alpha, meta, err, errlen);
+    if (!out) return -1;
     if (!out->write_image(OIIO::TypeDesc::FLOAT, data)) {
         std::string why = out->geterror();
         out->close();
@@ -141,6 +164,48 @@ int qsr_oiio_write(const char* path, int width, int height, int nchannels, const
     }
     if (!out->close()) return fail(err, errlen, out->geterror());
     return 0;
+}
+
+struct QsrImageOut {
+    std::unique_ptr<OIIO::ImageOutput> out;
+    int next = 0; // the first row not yet written
+};
+
+int qsr_oiio_open_write(const char* path, int width, int height, int nchannels, int type, int alpha,
+                        const QsrImageMeta* meta, QsrImageOut** out, char* err, size_t errlen) {
+    auto o = open_output(path, width, height, nchannels, type, alpha, meta, err, errlen);
+    if (!o) return -1;
+    *out = new QsrImageOut{std::move(o)};
+    return 0;
+}
+
+int qsr_oiio_write_rows(QsrImageOut* out, int y0, int y1, const float* data, char* err, size_t errlen) {
+    OIIO::ImageOutput& o = *out->out;
+    const OIIO::ImageSpec& spec = o.spec();
+    if (!o.write_scanlines(spec.y + y0, spec.y + y1, spec.z, OIIO::TypeDesc::FLOAT, data))
+        return fail(err, errlen, o.geterror());
+    out->next = y1;
+    return 0;
+}
+
+int qsr_oiio_close_write(QsrImageOut* out, char* err, size_t errlen) {
+    const bool ok = out->out->close();
+    const std::string why = ok ? "" : out->out->geterror();
+    delete out;
+    return ok ? 0 : fail(err, errlen, why);
+}
+
+void qsr_oiio_abandon_write(QsrImageOut* out) {
+    if (!out) return;
+    // The rest as zeros, so that the format's library closes a whole file quietly (libpng says
+    // "No IDATs written" of one cut short), which the caller then removes.
+    OIIO::ImageOutput& o = *out->out;
+    const OIIO::ImageSpec& spec = o.spec();
+    const std::vector<float> zero(static_cast<size_t>(spec.width) * spec.nchannels, 0.0f);
+    for (int y = out->next; y < spec.height; ++y)
+        if (!o.write_scanline(spec.y + y, spec.z, OIIO::TypeDesc::FLOAT, zero.data())) break;
+    o.close();
+    delete out;
 }
 
 int qsr_oiio_push_pull(int width, int height, const float* rgba, int threads, float* rgb, char* err,

@@ -9,7 +9,7 @@
 extern "C" {
 #endif
 
-#define QSR_OIIO_ABI 4
+#define QSR_OIIO_ABI 5
 
 typedef struct QsrImage {
     int width, height, nchannels;
@@ -38,6 +38,19 @@ void qsr_oiio_free(QsrImage* img);
 int qsr_oiio_writable(const char* path, char* err, size_t errlen);
 int qsr_oiio_write(const char* path, int width, int height, int nchannels, const float* data, int type,
                    int alpha, const QsrImageMeta* meta, char* err, size_t errlen);
+/* An image open for writing a band of rows at a time, top down (a plane larger than memory):
+   what qsr_oiio_write writes, byte for byte, given the rows in order. */
+typedef struct QsrImageOut QsrImageOut;
+/* Creates path as qsr_oiio_write would (the same format, pixel type, alpha and meta). */
+int qsr_oiio_open_write(const char* path, int width, int height, int nchannels, int type, int alpha,
+                        const QsrImageMeta* meta, QsrImageOut** out, char* err, size_t errlen);
+/* Rows [y0, y1), y0 the first row not yet written, nchannels floats a pixel. */
+int qsr_oiio_write_rows(QsrImageOut* out, int y0, int y1, const float* data, char* err, size_t errlen);
+/* Finishes the file (every row written) and frees out, also when it fails. */
+int qsr_oiio_close_write(QsrImageOut* out, char* err, size_t errlen);
+/* Frees out, the file given up (the caller removes it): closed with the rows not written as 0. */
+void qsr_oiio_abandon_write(QsrImageOut* out);
+
 /* An image open for reading a band of rows at a time (a guide larger than memory). */
 typedef struct QsrImageRows QsrImageRows;
 /* Opens path as qsr_oiio_read would read it: *info gets its size, channels, alpha, z and is_float

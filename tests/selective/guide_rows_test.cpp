@@ -249,7 +249,8 @@ TEST_CASE("a plane in a temporary file reads in bands and writes as write_image_
     REQUIRE(g.height() == 300);
     const rt::Guide b = g.band(100, 164);
     REQUIRE(same_bits(b.v, std::vector<float>(v.begin() + 100 * kW, v.begin() + 164 * kW)));
-    for (const char* name : {"w.hdr", "w.pgm", "w.ppm", "w.pfm", "w.png"}) {
+    // (PNG, TIFF and EXR through OpenImageIO's scanline writes, a band at a time.)
+    for (const char* name : {"w.hdr", "w.pgm", "w.ppm", "w.pfm", "w.png", "w.tif", "w.exr"}) {
         INFO(name);
         const std::string a = temp_path(std::string("a") + name), c = temp_path(std::string("c") + name);
         std::remove(a.c_str()), std::remove(c.c_str());
@@ -261,7 +262,7 @@ TEST_CASE("a plane in a temporary file reads in bands and writes as write_image_
             return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
         };
         REQUIRE(bytes(a).size() > 1000);
-        REQUIRE(bytes(a) == bytes(c));
+        REQUIRE(qsr_test::without_dates(bytes(a)) == qsr_test::without_dates(bytes(c)));
         REQUIRE_THROWS_WITH(rt::write_image_rows(c, *rows, "x"), c + ": exists (never overwritten)");
         std::remove(a.c_str()), std::remove(c.c_str());
     }

@@ -1,6 +1,7 @@
 // plan_picture_rows_test.cpp: the plan's pictures (-Eq, -Ep) written row by row as a plan is made
 // from a guide read in bands (qsr::PlanPictureRows in qsr::PlanStream) are, byte for byte, the
-// files write_plan_pictures writes from the plan made whole, in every format qsr writes itself.
+// files write_plan_pictures writes from the plan made whole, in qsr's own formats and in those
+// written through OpenImageIO (PNG, TIFF, EXR: their scanline writes).
 #include "selective/plan_picture_rows.h"
 #include "selective/plan_pictures.h"
 #include "selective/plan_stream.h"
@@ -34,7 +35,7 @@ TEST_CASE("a plan's pictures written as it is made are those of the plan made wh
          {Size{37, 29}, Size{64, 64}, Size{33, 17}, Size{5, 1}, Size{1, 9}, Size{19, 70}})
         for (qsr::Mode mode : {qsr::Mode::Quadtree, qsr::Mode::Adaptive, qsr::Mode::Full})
             for (int max_leaf : {8, 16})
-                for (const char* ext : {".pgm", ".pfm", ".hdr"}) {
+                for (const char* ext : {".pgm", ".pfm", ".hdr", ".png", ".tif", ".exr"}) {
                     INFO(sz.w << "x" << sz.h << " " << qsr::mode_name(mode) << " -Ex " << max_leaf
                               << " " << ext);
                     const rt::Guide g =
@@ -57,21 +58,21 @@ TEST_CASE("a plan's pictures written as it is made are those of the plan made wh
                     const std::string tree = bytes_of(s.quadtree_image),
                                       samples = bytes_of(s.samples_image);
                     REQUIRE(tree.size() > 10);
-                    CHECK(tree == bytes_of(o.quadtree_image));
-                    CHECK(samples == bytes_of(o.samples_image));
+                    CHECK(qsr_test::without_dates(tree) == qsr_test::without_dates(bytes_of(o.quadtree_image)));
+                    CHECK(qsr_test::without_dates(samples) == qsr_test::without_dates(bytes_of(o.samples_image)));
                     for (const std::string& f :
                          {o.quadtree_image, o.samples_image, s.quadtree_image, s.samples_image})
                         std::remove(f.c_str());
                 }
 }
 
-TEST_CASE("only qsr's own formats are written row by row", "[plan_pictures]") {
+TEST_CASE("every format is written row by row", "[plan_pictures]") {
     qsr::SelectiveOptions o;
     REQUIRE_FALSE(qsr::PlanPictureRows::streams(o)); // no pictures asked for
     o.samples_image = "s.PGM";
     REQUIRE(qsr::PlanPictureRows::streams(o));
-    o.quadtree_image = "q.png"; // OpenImageIO takes the picture whole
-    REQUIRE_FALSE(qsr::PlanPictureRows::streams(o));
+    o.quadtree_image = "q.png"; // through OpenImageIO's scanline writes
+    REQUIRE(qsr::PlanPictureRows::streams(o));
     o.quadtree_image = "q.hdr";
     o.mode = qsr::Mode::Corners; // pictured from what its frame traces, band by band
     REQUIRE(qsr::PlanPictureRows::streams(o));

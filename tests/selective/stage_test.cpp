@@ -68,7 +68,7 @@ TEST_CASE("the corners mode: rpict's -ps plan split where the guide has edges", 
     qsr::SelectiveOptions o;
     o.guide = guide_file("corners.pgm", 33, 17);
     o.mode = qsr::Mode::Corners;
-    o.samples_image = "samples.png"; // a plan picture written through OpenImageIO: what was traced kept
+    o.samples_image = qsr_test::temp_path("corners_samples.png"); // written through OpenImageIO, band by band
     qsr_test::Setup s(33, 17);
     qsr::Stage stage(o, 33, 17);
     REQUIRE(stage.corners());
@@ -92,11 +92,15 @@ TEST_CASE("the corners mode: rpict's -ps plan split where the guide has edges", 
     stage.finish(frame);
     const qsr::Plan& p = stage.plan();
     REQUIRE(p.samples == frame.pixels_traced());
-    REQUIRE(static_cast<uint64_t>(std::count(p.sampled.begin(), p.sampled.end(), 1)) == p.samples);
+    REQUIRE(p.sampled.empty()); // the picture written as the rows were, nothing kept
+    std::vector<uint8_t> sampled;
+    for (float v : rt::read_guide(o.samples_image).v) sampled.push_back(v > 0.5f);
+    std::remove(o.samples_image.c_str());
+    REQUIRE(sampled.size() == 33u * 17u);
+    REQUIRE(static_cast<uint64_t>(std::count(sampled.begin(), sampled.end(), 1)) == p.samples);
     // Every pixel of the edge column is traced; a quiet cell is interpolated from its corners.
-    for (int r = 0; r < 17; ++r) REQUIRE(p.sampled[static_cast<size_t>(r) * 33 + 10] == 1);
-    REQUIRE(p.sampled[static_cast<size_t>(4) * 33 + 20] == 0);
-    REQUIRE_FALSE(p.adaptive.cells.empty());
+    for (int r = 0; r < 17; ++r) REQUIRE(sampled[static_cast<size_t>(r) * 33 + 10] == 1);
+    REQUIRE(sampled[static_cast<size_t>(4) * 33 + 20] == 0);
     // A plan picture qsr writes itself is written as the rows are (plan_picture_rows.h), the
     // same flags, and none is kept.
     o.samples_image = qsr_test::temp_path("corners_samples.pgm");
@@ -111,8 +115,8 @@ TEST_CASE("the corners mode: rpict's -ps plan split where the guide has edges", 
         REQUIRE(rows_stage.plan().samples == p.samples);
         REQUIRE(rows_stage.plan().sampled.empty());
         const rt::Guide written = rt::read_guide(o.samples_image);
-        REQUIRE(written.v.size() == p.sampled.size());
-        for (size_t i = 0; i < p.sampled.size(); ++i) REQUIRE(written.v[i] == static_cast<float>(p.sampled[i]));
+        REQUIRE(written.v.size() == sampled.size());
+        for (size_t i = 0; i < sampled.size(); ++i) REQUIRE(written.v[i] == static_cast<float>(sampled[i]));
         std::remove(o.samples_image.c_str());
     }
     // Without plan pictures only the count is kept (no flag per pixel of the picture), and the

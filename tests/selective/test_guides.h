@@ -29,6 +29,23 @@ inline rt::Guide lined_guide(int w, int h, uint32_t seed) {
     return g;
 }
 
+// A file's bytes with every "YYYY:MM:DD hh:mm:ss" (the DateTime OpenImageIO puts in TIFF and
+// EXR files as they are written) made "0000:00:00 00:00:00", so that files written in different
+// seconds compare.
+inline std::string without_dates(std::string s) {
+    const char* pat = "dddd:dd:dd dd:dd:dd";
+    const size_t n = 19;
+    for (size_t i = 0; i + n <= s.size(); ++i) {
+        size_t k = 0;
+        while (k < n && (pat[k] == 'd' ? s[i + k] >= '0' && s[i + k] <= '9' : s[i + k] == pat[k])) ++k;
+        if (k < n) continue;
+        for (k = 0; k < n; ++k)
+            if (pat[k] == 'd') s[i + k] = '0';
+        i += n - 1;
+    }
+    return s;
+}
+
 // A name for a file of this test process under /tmp.
 inline std::string temp_path(const std::string& name) {
     return "/tmp/qsr_selective_test_" + std::to_string(getpid()) + "_" + name;
