@@ -20,8 +20,8 @@ class CornersFill {
     // The frame options of the guided -ps plan: grid, contrast test and the guide's split test.
     void configure(rt::FrameOptions& fo);
     // Keeps what the frame renderer traces, if asked to (call before it renders): drawn into
-    // `pictures` band by band as the rows are written, or without them (a picture written through
-    // OpenImageIO) kept whole for fill(), a flag a pixel and the cells.
+    // `pictures` band by band as the rows are written, or without them kept whole for fill(), a
+    // flag a pixel and the cells (Stage always gives them now: every format is written by rows).
     void attach(rt::FrameRenderer& frame, PlanPictureRows* pictures);
     // Row `row` of the picture is written: the guide's bands above it are let go.
     void written(int row) { edges_.release_below(row - 2 * max_leaf_ - 1); }

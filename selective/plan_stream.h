@@ -1,6 +1,6 @@
 // plan_stream.h: a selective plan in work units, as render_units traces them: made unit by unit
 // from a guide read in bands (PlanStream: the memory of a few units, whatever the picture's
-// height), or taken from a plan made whole (WholeUnits: -Ed, -Eq, -Ep, -Er, -Ec need all of it).
+// height), or taken from a plan made whole (WholeUnits: a Stage asked for the whole plan).
 #pragma once
 #include "selective/guide.h"
 #include "selective/plan.h"

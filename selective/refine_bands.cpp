@@ -30,13 +30,14 @@ bool by_pixel(const rt::Sample& a, const rt::Sample& b) { return a.row != b.row 
 
 } // namespace
 
-// One band in memory: its leaves and samples and, for a sweep, each pixel's value (0 where not
-// sampled), whether it is sampled, the leaf that covers it, and each leaf's sample pixel.
+// One band in memory: its leaves and samples and, for a sweep, each pixel's value (set where
+// sampled only: a leaf's sample pixel always is), whether it is sampled, the leaf that covers
+// it, and each leaf's sample pixel.
 struct RefinedBands::Block {
     int r0 = 0, r1 = 0;
     std::vector<rt::Leaf> leaves;
     std::vector<Px> samples;
-    std::vector<float> rgb;
+    std::unique_ptr<float[]> rgb;
     std::vector<uint8_t> sampled;
     std::vector<int32_t> owner;
     std::vector<size_t> at;
@@ -128,11 +129,11 @@ RefinedBands::Block RefinedBands::read_block(Reader& rd, int b, bool leaves) con
 
 void RefinedBands::prepare(Block& blk) const {
     const size_t W = static_cast<size_t>(width_), n = static_cast<size_t>(blk.r1 - blk.r0) * W;
-    blk.rgb.assign(3 * n, 0.0f);
+    blk.rgb.reset(new float[3 * n]); // not cleared: read at sampled pixels only
     blk.sampled.assign(n, 0);
     for (const Px& p : blk.samples) {
         const size_t i = static_cast<size_t>(p.row - blk.r0) * W + p.x;
-        std::copy(p.rgb, p.rgb + 3, &blk.rgb[3 * i]);
+        std::copy(p.rgb, p.rgb + 3, blk.rgb.get() + 3 * i);
         blk.sampled[i] = 1;
     }
     blk.owner.assign(n, 0);
@@ -165,7 +166,7 @@ bool RefinedBands::sweep() {
             const Block& blk = r < cur.r0 ? prev : r >= cur.r1 ? next : cur;
             const size_t j = static_cast<size_t>(blk.owner[static_cast<size_t>(r - blk.r0) * W + x]);
             if (&blk == &cur && j == i) return false;
-            return rt::bigdiff(&cur.rgb[3 * cur.at[i]], &blk.rgb[3 * blk.at[j]], contrast);
+            return rt::bigdiff(cur.rgb.get() + 3 * cur.at[i], blk.rgb.get() + 3 * blk.at[j], contrast);
         };
         std::vector<rt::Leaf> leaves;
         std::vector<rt::Sample> added_here;

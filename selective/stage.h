@@ -22,9 +22,9 @@ class Stage {
 
     // Opens the guide, which must have the picture's size, pixel for pixel (no resampling behind
     // the user's back): a user error naming it otherwise. The plan is made unit by unit as it is
-    // traced, from the guide's rows around each unit (plan_stream.h), unless something needs the
-    // whole plan at once: -Eq or -Ep in a format written through OpenImageIO, or `whole` (the
-    // caller's). -Ed on a streamed quadtree is refined band by band (refine_bands.h).
+    // traced, from the guide's rows around each unit (plan_stream.h), unless the caller asks for
+    // the whole plan at once (`whole`). -Ed on a streamed quadtree is refined band by band
+    // (refine_bands.h); the plan's pictures are written row by row in every format.
     Stage(const SelectiveOptions& o, int xres, int yres, bool whole = false);
     // A guide made by the caller (the traced guide, -Eg: trace_guide.h), checked the same way.
     Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres, bool whole = false);

@@ -7,8 +7,9 @@
 # kept a flag a pixel, are written as its frame traces. The guide is a pattern of 128 rows
 # repeated: with -pj 0 (samples at the leaves' centres) every output is the small picture's, row
 # for row, repeated (the quadtree's border, and the grid row the adaptive plan's bands share,
-# taken from a picture of two repeats); the small pictures and rays are those of the plan made
-# whole where a picture written through OpenImageIO (.png) makes the plan whole.
+# taken from a picture of two repeats); with one picture written through OpenImageIO (.png,
+# row by row too) the rays and the other picture are the same (selective_tests "[plan_stream]"
+# compares the units with the plan made whole).
 set -u
 . "$(dirname "$0")/lib/qsrpict_test.sh"
 W=2000 N=150 limit=300000 # KB of address space
@@ -37,19 +38,19 @@ sel() {
 # The same under the limit.
 limited() { (ulimit -v $limit && sel "$@"); }
 
-# The small pictures and rays: streamed, and (where OpenImageIO writes .png) from the plan whole.
+# The small pictures and rays, and the same with a .png picture (where OpenImageIO writes one).
 sel 256 -Er s256.rays -Eq s256q.pgm -Ep s256p.pgm && sel 257 -Em adaptive -Er a257.rays -Eq a257q.pgm -Ep a257p.pgm ||
 	bad "small plans"
 # A picture's data and size, without the comment that records the command.
 data() { tail -n +3 "$1"; }
 if sel 256 -Er w256.rays -Eq w256q.png -Ep w256p.pgm 2> /dev/null; then
-	cmp -s s256.rays w256.rays && cmp -s <(data s256p.pgm) <(data w256p.pgm) && ok "small quadtree rays and -Ep: the plan made whole's" ||
-		bad "small quadtree rays or -Ep differ from the plan made whole's"
+	cmp -s s256.rays w256.rays && cmp -s <(data s256p.pgm) <(data w256p.pgm) && ok "small quadtree rays and -Ep: the same with -Eq .png" ||
+		bad "small quadtree rays or -Ep differ with -Eq .png"
 	sel 257 -Em adaptive -Er w257.rays -Ep w257q.png -Eq w257p.pgm &&
-		cmp -s a257.rays w257.rays && cmp -s <(data a257q.pgm) <(data w257p.pgm) && ok "small adaptive rays and -Eq: the plan made whole's" ||
-		bad "small adaptive rays or -Eq differ from the plan made whole's"
+		cmp -s a257.rays w257.rays && cmp -s <(data a257q.pgm) <(data w257p.pgm) && ok "small adaptive rays and -Eq: the same with -Ep .png" ||
+		bad "small adaptive rays or -Eq differ with -Ep .png"
 else
-	echo "skip the plan made whole (no OpenImageIO module to write .png)"
+	echo "skip the .png pictures (no OpenImageIO module to write .png)"
 fi
 
 # The tall pictures' rows against the small ones': rows [0, 128) of the first repeat, then rows
