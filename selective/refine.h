@@ -14,7 +14,8 @@ namespace qsr {
 // render_plan does) and leaves the values in plan.traced_rgb; the plan's leaves, samples and
 // units are those of the refined tree. (The corners mode refines as it traces: corners.h.) The
 // result depends on the guide, the options and the traced values only (not on the thread count,
-// where the values do not).
+// where the values do not). A plan made as it is traced is refined band by band instead, with
+// the same result (refine_bands.h: what qsrpict runs; this is the whole plan's, and the tests').
 void refine_plan(const rt::FrameRenderer& frame, Plan& plan, double contrast, int min_leaf, double pj,
                  uint64_t frame_seed, int threads, SampleHook* hook = nullptr);
 
