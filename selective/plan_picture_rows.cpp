@@ -25,8 +25,6 @@ std::string extension(const std::string& path) {
 
 } // namespace
 
-bool PictureRowsFile::streams(const std::string&) { return true; }
-
 PictureRowsFile::PictureRowsFile(const std::string& path, int width, int height,
                                  const std::string& software)
     : path_(path), width_(width), height_(height), file_(path) {
@@ -118,13 +116,6 @@ void PictureRowsFile::commit() {
 }
 
 // ---------------------------------------------------------------------------------------------
-
-bool PlanPictureRows::streams(const SelectiveOptions& o) {
-    if (o.quadtree_image.empty() && o.samples_image.empty()) return false;
-    for (const std::string& f : {o.quadtree_image, o.samples_image})
-        if (!f.empty() && !PictureRowsFile::streams(f)) return false;
-    return true;
-}
 
 PlanPictureRows::PlanPictureRows(const SelectiveOptions& o, int width, int height,
                                  const std::string& software)

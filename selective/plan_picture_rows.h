@@ -23,8 +23,6 @@ namespace qsr {
 // through OpenImageIO's scanline writes (rt::OiioWriter).
 class PictureRowsFile {
   public:
-    // Whether a file of this name can be written row by row (any name write_image_file takes).
-    static bool streams(const std::string& path);
     // Creates the file under a temporary name (output_file.h) and writes its header.
     PictureRowsFile(const std::string& path, int width, int height, const std::string& software);
     ~PictureRowsFile();
@@ -52,8 +50,6 @@ class PictureRowsFile {
 // the whole plan (quadtree_picture, samples_picture) pixel for pixel.
 class PlanPictureRows {
   public:
-    // Whether the options' pictures (-Eq, -Ep: at least one) can all be written row by row.
-    static bool streams(const SelectiveOptions& o);
     PlanPictureRows(const SelectiveOptions& o, int width, int height, const std::string& software);
     // Quadtree: a leaf's top and left sides (the picture's border is drawn as rows go out).
     void leaf(const rt::Leaf& l);

@@ -21,7 +21,7 @@ Stage::Stage(const SelectiveOptions& o, int xres, int yres, bool whole) : o_(o) 
         check_size(rows_->width(), rows_->height(), xres, yres);
         rows_->check(); // before the scene is read: a damaged guide stops the run at once
     }
-    if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_, pictures());
+    if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_);
 }
 
 Stage::Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres, bool whole) : o_(o) {
@@ -30,7 +30,7 @@ Stage::Stage(const SelectiveOptions& o, rt::Guide guide, int xres, int yres, boo
         guide_ = std::move(guide);
     else
         rows_ = std::make_unique<rt::GuideRows>(std::move(guide));
-    if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_, pictures());
+    if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_);
 }
 
 Stage::Stage(const SelectiveOptions& o, std::unique_ptr<rt::GuideRows> rows, int xres, int yres, bool whole)
@@ -42,15 +42,14 @@ Stage::Stage(const SelectiveOptions& o, std::unique_ptr<rt::GuideRows> rows, int
     } else {
         rows_ = std::move(rows);
     }
-    if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_, pictures());
+    if (corners()) corners_ = std::make_unique<CornersFill>(*rows_, o_);
 }
 
 bool Stage::pictures() const { return !o_.quadtree_image.empty() || !o_.samples_image.empty(); }
 
 bool Stage::whole_plan(bool whole) const {
-    // The corners mode plans as it traces, whatever it is asked (and keeps what it traced for
-    // the pictures).
-    return !corners() && (whole || (pictures() && !PlanPictureRows::streams(o_)));
+    // The corners mode plans as it traces, whatever it is asked (its pictures drawn as it goes).
+    return !corners() && whole;
 }
 
 void Stage::check_size(int w, int h, int xres, int yres) const {
@@ -67,9 +66,10 @@ void Stage::make_plan(rt::FrameRenderer& frame, double pj, uint64_t frame_seed, 
     pj_ = pj;
     seed_ = frame_seed;
     if (corners_) { // nothing to plan before: every row of the guide read, for its errors
-        if (pictures() && PlanPictureRows::streams(o_))
+        if (pictures()) {
             pictures_ = std::make_unique<PlanPictureRows>(o_, rows_->width(), rows_->height(), software);
-        corners_->attach(frame, pictures_.get());
+            corners_->attach(frame, *pictures_);
+        }
         rows_->scan();
         plan_ = Plan();
         plan_.mode = o_.mode;

@@ -7,22 +7,12 @@
 # interrupted once rows are out; the plan's sample count in the header is the one a small
 # picture of the same pattern gives, times the pattern's repeats.
 set -u
+guide=$(cd "$(dirname "$0")/lib" && pwd)/tall_guide.py # the pattern below, 128 rows
 . "$(dirname "$0")/lib/qsrpict_test.sh"
 W=2000 P=128 N=1600 H=$((128 * 1600))
 limit=1000000 # KB of address space
 # The pattern, P rows: a line across, then posts every 128 columns, then nothing.
-cat > guide.py << 'EOF'
-import sys
-W, H, P = int(sys.argv[1]), int(sys.argv[2]), 128
-line, zero = b'\xff' * W, bytes(W)
-posts = bytes(255 if x % 128 == 0 else 0 for x in range(W))
-block = line + posts * 63 + zero * 64
-out = sys.stdout.buffer
-out.write(b'P5\n%d %d\n255\n' % (W, H))
-for _ in range(H // P):
-    out.write(block)
-EOF
-python3 guide.py $W $H > big.pgm && python3 guide.py $W $P > small.pgm || { bad "guides not made"; exit 1; }
+python3 "$guide" $W $H 0 > big.pgm && python3 "$guide" $W $P 0 > small.pgm || { bad "guides not made"; exit 1; }
 # The small picture's count, from a plan made whole (-Ep needs the whole plan) and as traced.
 small=$("$q" -vf cornell.vf -x $W -y $P -pa 0 -E small.pgm -Ep small_samples.pgm -w- cornell.rad | sed -n 's/^SAMPLED_PIXELS= //p;/^$/q')
 streamed=$("$q" -vf cornell.vf -x $W -y $P -pa 0 -E small.pgm -w- cornell.rad | sed -n 's/^SAMPLED_PIXELS= //p;/^$/q')

@@ -11,24 +11,13 @@
 # row by row too) the rays and the other picture are the same (selective_tests "[plan_stream]"
 # compares the units with the plan made whole).
 set -u
+guide=$(cd "$(dirname "$0")/lib" && pwd)/tall_guide.py # the pattern below, 128 rows
 . "$(dirname "$0")/lib/qsrpict_test.sh"
 W=2000 N=150 limit=300000 # KB of address space
 # The pattern, 128 rows: a line across, then posts every 128 columns, then nothing; H rows of it
 # (and, with a row more, its first row again).
-cat > guide.py << 'EOF'
-import sys
-W, H = int(sys.argv[1]), int(sys.argv[2])
-line, zero = b'\xff' * W, bytes(W)
-posts = bytes(255 if x % 128 == 5 else 0 for x in range(W))
-block = line + posts * 63 + zero * 64
-out = sys.stdout.buffer
-out.write(b'P5\n%d %d\n255\n' % (W, H))
-for i in range(H // 128):
-    out.write(block)
-out.write(block[:W * (H % 128)])
-EOF
 H=$((128 * N))
-for h in 128 256 257 $H $((H + 1)); do python3 guide.py $W $h > g$h.pgm || { bad "guide $h not made"; exit 1; }; done
+for h in 128 256 257 $H $((H + 1)); do python3 "$guide" $W $h > g$h.pgm || { bad "guide $h not made"; exit 1; }; done
 # Runs qsrpict on a W x $1 picture from guide g$1.pgm; the rest of the arguments are qsrpict's.
 sel() {
 	local h=$1

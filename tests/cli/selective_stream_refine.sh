@@ -7,24 +7,13 @@
 # -Ep .tif, -Eo .exr) are written band by band: a tall picture's resident memory is a small one's
 # (OpenImageIO's libraries alone take some 130 MB, so no address-space limit measures them).
 set -u
+guide=$(cd "$(dirname "$0")/lib" && pwd)/tall_guide.py # the pattern below, 128 rows
 . "$(dirname "$0")/lib/qsrpict_test.sh"
 # glibc reserves 64 MB of address space for each thread's malloc arena, which ulimit -v counts.
 export MALLOC_ARENA_MAX=1
 limit=100000 # KB
 # The pattern of selective_stream_plan.sh: 128 rows, a line across, posts every 128 columns, nothing.
-cat > guide.py << 'EOF'
-import sys
-W, H = int(sys.argv[1]), int(sys.argv[2])
-line, zero = b'\xff' * W, bytes(W)
-posts = bytes(255 if x % 128 == 5 else 0 for x in range(W))
-block = line + posts * 63 + zero * 64
-out = sys.stdout.buffer
-out.write(b'P5\n%d %d\n255\n' % (W, H))
-for i in range(H // 128):
-    out.write(block)
-out.write(block[:W * (H % 128)])
-EOF
-for s in 1000x9600 2000x9600 2000x256; do python3 guide.py ${s%x*} ${s#*x} > g$s.pgm || { bad "guide $s not made"; exit 1; }; done
+for s in 1000x9600 2000x9600 2000x256; do python3 "$guide" ${s%x*} ${s#*x} > g$s.pgm || { bad "guide $s not made"; exit 1; }; done
 # The 1s of a binary PGM (the -Ep picture: the sampled pixels).
 ones() { python3 -c 'import sys
 d = open(sys.argv[1], "rb").read()

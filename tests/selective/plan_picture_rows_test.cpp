@@ -49,7 +49,6 @@ TEST_CASE("a plan's pictures written as it is made are those of the plan made wh
                     qsr::SelectiveOptions s = o;
                     s.quadtree_image = temp_path(std::string("rows_tree") + ext);
                     s.samples_image = temp_path(std::string("rows_samples") + ext);
-                    REQUIRE(qsr::PlanPictureRows::streams(s));
                     {
                         rt::GuideRows rows(g);
                         qsr::PlanPictureRows pictures(s, sz.w, sz.h, "made whole");
@@ -64,16 +63,4 @@ TEST_CASE("a plan's pictures written as it is made are those of the plan made wh
                          {o.quadtree_image, o.samples_image, s.quadtree_image, s.samples_image})
                         std::remove(f.c_str());
                 }
-}
-
-TEST_CASE("every format is written row by row", "[plan_pictures]") {
-    qsr::SelectiveOptions o;
-    REQUIRE_FALSE(qsr::PlanPictureRows::streams(o)); // no pictures asked for
-    o.samples_image = "s.PGM";
-    REQUIRE(qsr::PlanPictureRows::streams(o));
-    o.quadtree_image = "q.png"; // through OpenImageIO's scanline writes
-    REQUIRE(qsr::PlanPictureRows::streams(o));
-    o.quadtree_image = "q.hdr";
-    o.mode = qsr::Mode::Corners; // pictured from what its frame traces, band by band
-    REQUIRE(qsr::PlanPictureRows::streams(o));
 }
