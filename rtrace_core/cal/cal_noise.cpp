@@ -206,21 +206,38 @@ template <bool Avx2>
     PerlinCell cell;
     perlin_cell(floor_int(p[0]), floor_int(p[1]), floor_int(p[2]), cell);
     // Lane 0 the point's place in the cube, lane 1 + i its step back along axis i.
-    LaneArray lp;
+    double place[3], back[3];
     bool inside[3]; // the step back stays in the cube (and in the plain range)
     for (int i = 0; i < 3; ++i) {
-        const double place = p[i] - cell.floor[i];
+        place[i] = p[i] - cell.floor[i];
         const double q = p[i] - kStep;
         inside[i] = std::fabs(q) < 1e9 && floor_int(q) == cell.floor[i];
-        for (int l = 0; l < 4; ++l)
-            lp[i][l] = place;
-        lp[i][1 + i] = q - cell.floor[i];
+        back[i] = q - cell.floor[i];
     }
     double v[4];
-    if constexpr (Avx2)
-        blend4_arrays(cell.hash, lp, v);
-    else
+    if constexpr (Avx2) {
+        // The lanes built in registers: through an array, two 16-byte stores read back as one
+        // 32-byte load, which the processor cannot forward from the stores (it waits for them).
+        Lanes lp[3], lf[3];
+        for (int i = 0; i < 3; ++i) {
+            Lanes t = {place[i], place[i], place[i], place[i]};
+            t[1 + i] = back[i];
+            lp[i] = t;
+            lf[i] = t * t * t * (t * (t * 6. - 15.) + 10.); // fade(), lane by lane
+        }
+        Lanes out;
+        blend4(cell.hash, lp, lf, out);
+        for (int l = 0; l < 4; ++l)
+            v[l] = out[l];
+    } else {
+        LaneArray lp;
+        for (int i = 0; i < 3; ++i) {
+            for (int l = 0; l < 4; ++l)
+                lp[i][l] = place[i];
+            lp[i][1 + i] = back[i];
+        }
         blend4_plain(cell.hash, lp, v);
+    }
     for (int axis = 0; axis < 3; ++axis) {
         double b = v[1 + axis];
         if (!inside[axis]) {
@@ -367,6 +384,18 @@ __attribute__((target("avx2"))) void seed_randoms_avx2(const SeedArray& s, Rando
 }
 // Set while the program starts (a static initializer: hence __builtin_cpu_init first).
 const bool kHaveAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
+// With AVX-512, the same loop sixteen seeds a vector: half the instructions. Only integer
+// arithmetic, exact conversions, 1 - h 2^-30 (h 2^-30 exact, so fused or not the same) and one
+// product: the same values.
+__attribute__((target("avx512f,avx512dq,avx512vl,prefer-vector-width=512"))) [[gnu::noinline]] void
+seed_randoms_avx512(const SeedArray& s, RandomArray& r) {
+    for (int i = 0; i < kSeeds; ++i)
+        r[i] = kSeedScale.s[i] * seed_random(s[i]);
+}
+const bool kHaveAvx512 =
+    (__builtin_cpu_init(), __builtin_cpu_supports("avx512f") != 0 &&
+                               __builtin_cpu_supports("avx512dq") != 0 &&
+                               __builtin_cpu_supports("avx512vl") != 0);
 #endif
 
 
@@ -443,8 +472,12 @@ template <bool Avx2>
     seeds[kSeeds - 2] = seeds[kSeeds - 1] = 0;
     RandomArray rnd;
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
-    if constexpr (Avx2)
-        seed_randoms_avx2(seeds, rnd);
+    if constexpr (Avx2) {
+        if (kHaveAvx512)
+            seed_randoms_avx512(seeds, rnd);
+        else
+            seed_randoms_avx2(seeds, rnd);
+    }
     else
 #endif
         seed_randoms_plain(seeds, rnd);
