@@ -548,12 +548,8 @@ namespace {
 // and the arithmetic after are constants, so nothing is dispatched per operation.
 template <Builtin B>
 double math_of(const double* x, int) {
-    if constexpr (B == Builtin::Fnoise3) return fractal_noise(x[0], x[1], x[2]);
     if constexpr (B == Builtin::Noise3) return perlin_noise(x[0], x[1], x[2]);
     return builtin_value(B, x);
-}
-double slope_of(const double* x, int axis) {
-    return perlin_noise_slope(x[0], x[1], x[2], axis);
 }
 
 template <Program::CodeOp Op>
@@ -674,10 +670,12 @@ void shape_runner(Program::Shape& s) {
     case Builtin::Noise3x:
     case Builtin::Noise3y:
     case Builtin::Noise3z:
-        s.math = slope_of;
+        s.math = perlin_noise_slope_at;
         s.math_arg = s.fn - static_cast<int>(Builtin::Noise3x);
         break;
-        QSR_MATH(Fnoise3)
+    case Builtin::Fnoise3:
+        s.math = fractal_noise_at(); // the processor's build, chosen here once
+        break;
 #undef QSR_MATH
     default:
         return; // not a built-in of its arguments alone

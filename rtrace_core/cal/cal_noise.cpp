@@ -588,9 +588,15 @@ template <bool Avx2>
 double fractal_noise_plain(double x, double y, double z) {
     return fractal_lookup<false>(x, y, z);
 }
+double fractal_noise_plain_at(const double* x, int) {
+    return fractal_lookup<false>(x[0], x[1], x[2]);
+}
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
 __attribute__((target("avx2"))) double fractal_noise_avx2(double x, double y, double z) {
     return fractal_lookup<true>(x, y, z);
+}
+__attribute__((target("avx2"))) double fractal_noise_avx2_at(const double* x, int) {
+    return fractal_lookup<true>(x[0], x[1], x[2]);
 }
 #endif
 
@@ -601,6 +607,17 @@ double fractal_noise(double x, double y, double z) {
     if (kHaveAvx2) return fractal_noise_avx2(x, y, z);
 #endif
     return fractal_noise_plain(x, y, z);
+}
+
+NoiseAt fractal_noise_at() {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
+    if (kHaveAvx2) return fractal_noise_avx2_at;
+#endif
+    return fractal_noise_plain_at;
+}
+
+double perlin_noise_slope_at(const double* x, int axis) {
+    return perlin_noise_slope(x[0], x[1], x[2], axis);
 }
 
 double cal_rand(double x) {

@@ -13,6 +13,11 @@ double perlin_noise_slope(double x, double y, double z, int axis);
 // fnoise3: fractal noise by midpoint subdivision of a lattice cube of side 1 down to 1/2000,
 // with Radiance's integer hash at each lattice point.
 double fractal_noise(double x, double y, double z);
+// The two as a compiled pattern calls them, fixed once when it is compiled (no choice of the
+// processor's build, nor a wrapper, at each call): of x[0..2], the axis for the slope.
+using NoiseAt = double (*)(const double* x, int axis);
+NoiseAt fractal_noise_at(); // the build for this processor (AVX2 where it has it)
+double perlin_noise_slope_at(const double* x, int axis);
 // rand(x): Radiance's pseudo-random function of x, in [0,1).
 double cal_rand(double x);
 
