@@ -218,11 +218,13 @@ template <bool Avx2>
     if constexpr (Avx2) {
         // The lanes built in registers: through an array, two 16-byte stores read back as one
         // 32-byte load, which the processor cannot forward from the stores (it waits for them).
-        Lanes lp[3], lf[3];
+        // Each lane named (a lane set by a variable index goes through memory too).
+        const Lanes lp[3] = {{place[0], back[0], place[0], place[0]},
+                             {place[1], place[1], back[1], place[1]},
+                             {place[2], place[2], place[2], back[2]}};
+        Lanes lf[3];
         for (int i = 0; i < 3; ++i) {
-            Lanes t = {place[i], place[i], place[i], place[i]};
-            t[1 + i] = back[i];
-            lp[i] = t;
+            const Lanes t = lp[i];
             lf[i] = t * t * t * (t * (t * 6. - 15.) + 10.); // fade(), lane by lane
         }
         Lanes out;
