@@ -611,6 +611,18 @@ double fractal_noise(double x, double y, double z) {
     return fractal_noise_plain(x, y, z);
 }
 
+double fractal_noise_portable(double x, double y, double z) {
+    if (!(std::fabs(x) < kHuge && std::fabs(y) < kHuge && std::fabs(z) < kHuge)) return 0;
+    const double side = static_cast<double>(static_cast<std::int64_t>(1.0 / kStep));
+    const std::int64_t target[3] = {static_cast<std::int64_t>(side * x),
+                                    static_cast<std::int64_t>(side * y),
+                                    static_cast<std::int64_t>(side * z)};
+    const std::int64_t lo[3] = {static_cast<std::int64_t>(side * floor_small(x)),
+                                static_cast<std::int64_t>(side * floor_small(y)),
+                                static_cast<std::int64_t>(side * floor_small(z))};
+    return fractal_cell_plain(target, lo);
+}
+
 NoiseAt fractal_noise_at() {
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(QSR_PORTABLE_NOISE)
     if (kHaveAvx2) return fractal_noise_avx2_at;

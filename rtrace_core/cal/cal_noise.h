@@ -13,6 +13,9 @@ double perlin_noise_slope(double x, double y, double z, int axis);
 // fnoise3: fractal noise by midpoint subdivision of a lattice cube of side 1 down to 1/2000,
 // with Radiance's integer hash at each lattice point.
 double fractal_noise(double x, double y, double z);
+// fnoise3 by the plain build (no vector instructions, no memo of cells): the same values as
+// fractal_noise, whatever the processor; what the tests hold the AVX2 and AVX-512 builds to.
+double fractal_noise_portable(double x, double y, double z);
 // The two as a compiled pattern calls them, fixed once when it is compiled (no choice of the
 // processor's build, nor a wrapper, at each call): of x[0..2], the axis for the slope.
 using NoiseAt = double (*)(const double* x, int axis);

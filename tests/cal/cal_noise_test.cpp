@@ -83,6 +83,23 @@ TEST_CASE("fnoise3 is constant on cells of 1/2000 and the same when asked again"
         CHECK(close(fractal_noise(r.x, r.y, r.x * .37 + r.y * 1.3), r.fnoise3));
 }
 
+// fractal_noise takes the processor's build (AVX2, its seeds hashed 16 a vector with AVX-512) and
+// keeps cells; each must give the plain build's value to the last bit, and so must the entries a
+// compiled pattern calls.
+TEST_CASE("fnoise3's builds and entries agree to the bit", "[cal][noise]") {
+    const NoiseAt at = fractal_noise_at();
+    for (int i = 0; i < 3000; ++i) {
+        const double p[3] = {i * 0.00731 - 4.1, 7.3 - i * 0.00377, i * 0.0119 - 11.7};
+        INFO("at " << p[0] << " " << p[1] << " " << p[2]);
+        const double want = fractal_noise_portable(p[0], p[1], p[2]);
+        REQUIRE(fractal_noise(p[0], p[1], p[2]) == want);
+        REQUIRE(at(p, 0) == want);
+        for (int axis = 0; axis < 3; ++axis)
+            REQUIRE(perlin_noise_slope_at(p, axis) == perlin_noise_slope(p[0], p[1], p[2], axis));
+    }
+    CHECK(fractal_noise_portable(1e16, 0, 0) == 0); // beyond the lattice's range, as fnoise3
+}
+
 // Both are documented as -1 to 1; improved noise peaks a little above 1 in theory (about
 // 1.04), and the fractal's perturbations can add a few percent.
 TEST_CASE("noise3 is zero on the integer lattice and bounded", "[cal][noise]") {
