@@ -388,8 +388,14 @@ __attribute__((target("avx2"))) void seed_randoms_avx2(const SeedArray& s, Rando
 const bool kHaveAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
 // With AVX-512, the same loop sixteen seeds a vector: half the instructions. Only integer
 // arithmetic, exact conversions, 1 - h 2^-30 (h 2^-30 exact, so fused or not the same) and one
-// product: the same values.
-__attribute__((target("avx512f,avx512dq,avx512vl,prefer-vector-width=512"))) [[gnu::noinline]] void
+// product: the same values. GCC is told to use the full width (clang does, and has no such
+// option in a target).
+#if defined(__clang__)
+#define QSR_AVX512_TARGET "avx512f,avx512dq,avx512vl"
+#else
+#define QSR_AVX512_TARGET "avx512f,avx512dq,avx512vl,prefer-vector-width=512"
+#endif
+[[gnu::noinline]] __attribute__((target(QSR_AVX512_TARGET))) void
 seed_randoms_avx512(const SeedArray& s, RandomArray& r) {
     for (int i = 0; i < kSeeds; ++i)
         r[i] = kSeedScale.s[i] * seed_random(s[i]);
