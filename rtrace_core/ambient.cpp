@@ -7,6 +7,7 @@
 #include "rtrace_core/ambient_file.h"
 #include "rtrace_core/ambient_hemi.h"
 #include "rtrace_core/ambient_hessian.h"
+#include "rtrace_core/ambient_strata.h"
 #include "rtrace_core/error.h"
 
 #include <algorithm>
@@ -449,11 +450,15 @@ HemisphereResult IrradianceCache::sample_hemisphere(Ray& r, const Vec3& n, const
     std::vector<Cell> cells(static_cast<size_t>(ncell));
     Rng& rng = *r.rng;
     const double far = 10 * ren_.scene().cube_size + 1000;
+    // Each sample's place in its cell: uniform there, but spread across the cells of this
+    // hemisphere by its key (ambient_strata.h), which leaves less noise than independent jitter.
+    const uint32_t key = static_cast<uint32_t>(rng.next_u64() >> 33);
     auto sample = [&](int i) -> bool {
         Ray ar;
         if (!ren_.spawn(ar, r, kAmbientRay, rc)) return false;
         ar.amb_level = r.amb_level + 1;
-        const double ja = rng.next(), jb = rng.next();
+        double ja, jb;
+        strata_offset(key, i, cells[static_cast<size_t>(i)].n, rng, ja, jb);
         const Vec3 d = lay.direction(i, ja, jb);
         ar.dir = normalized(u * d.x + v * d.y + n * d.z);
         ren_.trace(ar);
