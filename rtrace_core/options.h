@@ -22,7 +22,9 @@ struct RenderOptions {
     Color av{0, 0, 0};
     int aw = 0, ab = 0, ar = 64, ad = 512, as = 128;
     double aa = 0.2;
-    bool ah = false; // -aH: Hessian-based anisotropic record radii (docs/ambient.md)
+    // -aH: Hessian-based anisotropic record radii, as stock 6.1 (docs/ambient.md); -aH- gives the
+    // split-sphere radii.
+    bool ah = true;
     std::string af;
     std::vector<std::string> ae, ai; // excluded / included modifiers (only one list may be used)
     // limits

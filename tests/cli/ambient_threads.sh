@@ -34,6 +34,7 @@ same ab1-quadtree-cache -ab 1 -E guide.pgm -Ea 0
 same ab1-refined -ab 1 -E guide.pgm -Ed 0.1
 same ab1-adaptive -ab 1 -E guide.pgm -Em adaptive
 same ab1-aw -ab 1 -ps 1 -aw 10
+same ab1-split -ab 1 -ps 1 -aH- # the split-sphere radii (the default is -aH+)
 # The test can fail: the pictures are not trivially equal (the cache changes them).
 cmp -s <(body ab1-ps1.1.hdr) <(body ab2-ps1.1.hdr) && bad "-ab 1 and -ab 2 give the same picture" || ok "-ab 1 and -ab 2 differ"
 

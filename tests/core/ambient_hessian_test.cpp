@@ -206,14 +206,16 @@ TEST_CASE("limit_by_occluders: a wall limits the radius toward it", "[ambient][h
 TEST_CASE("ambient hessian: -aH parses as Radiance's switches do and shows in -defaults",
           "[ambient][hessian][options]") {
     RenderOptions r;
-    REQUIRE_FALSE(r.ah);
-    const Args a = {"-aH+", "-aH-", "-aH"};
-    CHECK(parse_render_option(r, a, 0) == 0);
-    CHECK(r.ah);
+    REQUIRE(r.ah); // the default, as stock 6.1's
     CHECK(defaults_text(r, PictureOptions())
               .find("-aH+\t\t\t\t# Hessian (anisotropic) ambient radii\n") != std::string::npos);
-    CHECK(parse_render_option(r, a, 1) == 0);
+    const Args a = {"-aH-", "-aH+", "-aH"};
+    CHECK(parse_render_option(r, a, 0) == 0);
     CHECK_FALSE(r.ah);
-    CHECK(parse_render_option(r, a, 2) == 0); // a bare switch toggles
+    CHECK(defaults_text(r, PictureOptions())
+              .find("-aH-\t\t\t\t# split-sphere ambient radii\n") != std::string::npos);
+    CHECK(parse_render_option(r, a, 1) == 0);
     CHECK(r.ah);
+    CHECK(parse_render_option(r, a, 2) == 0); // a bare switch toggles
+    CHECK_FALSE(r.ah);
 }

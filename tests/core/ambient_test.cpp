@@ -411,6 +411,7 @@ TEST_CASE("ambient: gradients agree with finite differences of the irradiance", 
     ro.ad = 4096;
     ro.as = 0;
     ro.ar = 0; // no radius limits
+    ro.ah = false; // the cells' gradients (-aH+ takes the triangles' positional one, capped)
     Renderer ren(sc, ro);
     auto& ic = dynamic_cast<IrradianceCache&>(ren.ambient());
     auto irradiance = [&](double x, const Vec3& n, int seeds, Vec3* gpos, Vec3* gdir) {
@@ -531,8 +532,8 @@ TEST_CASE("ambient: the error figures hold for 1 and 3 threads", "[ambient][refe
     RenderOptions ro;
     ro.ab = 1;
     Picture ref = read_picture_file(kRef + "indirect_ab1.hdr");
-    for (int threads : {1, 3, -1}) { // -1: -aH+ (Hessian radii) on 2 threads
-        ro.ah = threads < 0;
+    for (int threads : {1, 3, -1}) { // -1: -aH- (split-sphere radii) on 2 threads
+        ro.ah = threads > 0;
         RefComparison c =
             compare_to_reference(ref, render(sc, v, ro, 128, threads < 0 ? 2 : threads).pic);
         INFO(threads << " threads: mean " << c.mean_rel_diff[1] << ", rrms4_clamped "
@@ -544,7 +545,7 @@ TEST_CASE("ambient: the error figures hold for 1 and 3 threads", "[ambient][refe
 }
 
 TEST_CASE("ambient: with the cache, 1, 2 and 3 threads give the same picture, and so does every "
-          "run (-ab 1 and 2, -ps 1 and 4, -aw, -aH+)",
+          "run (-ab 1 and 2, -ps 1 and 4, -aw, -aH-)",
           "[ambient]") {
     // 136 pixels across: three chunks a band (64, 64, 8), so chunks share the cache sideways.
     Scene sc = ref_scene("indirect");
@@ -555,10 +556,10 @@ TEST_CASE("ambient: with the cache, 1, 2 and 3 threads give the same picture, an
         bool ah;
     };
     for (const Case& c :
-         {Case{"-ab 1 -ps 1", 1, 1, 0, false}, Case{"-ab 1 -ps 4", 1, 4, 0, false},
-          Case{"-ab 2 -ps 1", 2, 1, 0, false}, Case{"-ab 2 -ps 4", 2, 4, 0, false},
-          Case{"-ab 1 -ps 1 -aw 10", 1, 1, 10, false}, Case{"-ab 1 -ps 1 -aH+", 1, 1, 0, true},
-          Case{"-ab 2 -ps 4 -aH+", 2, 4, 0, true}}) {
+         {Case{"-ab 1 -ps 1", 1, 1, 0, true}, Case{"-ab 1 -ps 4", 1, 4, 0, true},
+          Case{"-ab 2 -ps 1", 2, 1, 0, true}, Case{"-ab 2 -ps 4", 2, 4, 0, true},
+          Case{"-ab 1 -ps 1 -aw 10", 1, 1, 10, true}, Case{"-ab 1 -ps 1 -aH-", 1, 1, 0, false},
+          Case{"-ab 2 -ps 4 -aH-", 2, 4, 0, false}}) {
         RenderOptions ro;
         ro.ab = c.ab;
         ro.aw = c.aw;
