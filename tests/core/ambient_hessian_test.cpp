@@ -212,8 +212,8 @@ TEST_CASE("ambient hessian: -aH parses as Radiance's switches do and shows in -d
     const Args a = {"-aH-", "-aH+", "-aH"};
     CHECK(parse_render_option(r, a, 0) == 0);
     CHECK_FALSE(r.ah);
-    CHECK(defaults_text(r, PictureOptions())
-              .find("-aH-\t\t\t\t# split-sphere ambient radii\n") != std::string::npos);
+    CHECK(defaults_text(r, PictureOptions()).find("-aH-\t\t\t\t# split-sphere ambient radii\n") !=
+          std::string::npos);
     CHECK(parse_render_option(r, a, 1) == 0);
     CHECK(r.ah);
     CHECK(parse_render_option(r, a, 2) == 0); // a bare switch toggles

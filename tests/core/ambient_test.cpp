@@ -410,7 +410,7 @@ TEST_CASE("ambient: gradients agree with finite differences of the irradiance", 
     ro.ab = 1;
     ro.ad = 4096;
     ro.as = 0;
-    ro.ar = 0; // no radius limits
+    ro.ar = 0;     // no radius limits
     ro.ah = false; // the cells' gradients (-aH+ takes the triangles' positional one, capped)
     Renderer ren(sc, ro);
     auto& ic = dynamic_cast<IrradianceCache&>(ren.ambient());
