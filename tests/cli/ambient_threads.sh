@@ -11,7 +11,9 @@ body() { sed '1,/^$/d' "$1"; } # pixels (and the resolution line), or an -af fil
 # 144 pixels across: three chunks a band (64, 64, 16). A guide with lines and a circle.
 awk 'BEGIN{w=144;h=144;print "P2"; print w, h; print 255; for(r=0;r<h;r++){l=""; for(x=0;x<w;x++){v=0;
 	if (x==int(r*0.9)||x==30||r==100) v=255; dx=x-90;dy=r-45; d=sqrt(dx*dx+dy*dy); if (d>21.5&&d<22.5) v=200; l=l" "v}; print l}}' > guide.pgm
-V="-vf cornell.vf -x 144 -y 144 -w- -ad 128 -as 32"
+# -ar 8: the records no finer than an eighth of the box, so that the Hessian radii (small in this
+# millimetre scene: 74k records at -ab 2 with the default -ar 64) keep the test quick.
+V="-vf cornell.vf -x 144 -y 144 -w- -ad 128 -as 32 -ar 8"
 
 # same NAME OPTIONS...: renders with -n 1, 2, 3 and 2 again; all four must have the same pixels.
 same() {
