@@ -60,6 +60,13 @@ void check_options(Options& o) {
         usage_error(std::string(kTool) + ": -Ed refines the plan by the traced values: not with -Er or -Ec");
     if (selective && o.sel.refine > 0 && o.sel.mode != qsr::Mode::Quadtree && o.sel.mode != qsr::Mode::Corners)
         usage_error(std::string(kTool) + ": -Ed refines quadtree leaves: it needs -Em quadtree or -Em corners");
+    // -Eb cuts the -pt test's splits short: it needs a -ps grid whose cells that test splits.
+    if (o.sel.predict > 0 && selective && o.sel.mode != qsr::Mode::Corners)
+        usage_error(std::string(kTool) + ": -Eb tests the -ps plan's split cells: with a guide it needs -Em corners");
+    if (o.sel.predict > 0 && selective && o.sel.refine <= 0)
+        usage_error(std::string(kTool) + ": -Eb with -Em corners cuts -Ed's contrast test short: it needs -Ed");
+    if (o.sel.predict > 0 && !selective && o.pic.ps <= 1)
+        usage_error(std::string(kTool) + ": -Eb tests the -ps plan's split cells: it needs -ps 2 or more");
     if (o.rays_out != "" && o.rays_out != "-" && file_exists(o.rays_out))
         usage_error(std::string(kTool) + ": output file \"" + o.rays_out + "\" exists (qsrpict never overwrites)");
     if (!o.tile.empty() && o.grid_index >= 0)

@@ -75,6 +75,7 @@ rt::FrameOptions frame_options(const Options& o, int xres, int yres) {
     fo.pj = o.pic.pj;
     fo.ps = o.pic.ps;
     fo.pt = o.pic.pt;
+    fo.predict = o.sel.predict;
     fo.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     fo.seed = o.render.uncorrelated ? static_cast<uint64_t>(std::time(nullptr)) ^ (static_cast<uint64_t>(getpid()) << 32) : 0;
     return fo;

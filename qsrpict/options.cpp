@@ -34,6 +34,9 @@ rt::OptionTable selective_table(qsr::SelectiveOptions& s) {
     {"-Ed", &s.refine,
      "-Ed %-22g# split leaves whose samples differ by this, as rpict's -pt does (0 = off)\n", "", "",
      nullptr, 0, HUGE_VAL, "contrast"},
+    {"-Eb", &s.predict,
+     "-Eb %-22g# -ps plan: interpolate a split cell whose new samples its corners predict within this (0 = off)\n",
+     "", "", nullptr, 0, HUGE_VAL, "threshold"},
     };
 }
 
@@ -60,7 +63,8 @@ Options parse(const std::vector<std::string>& args, bool& done) {
         size_t first = i;
         int n = rt::parse_picture_option(o.pic, args, i);
         if (n < 0) n = rt::parse_render_option(o.render, args, i);
-        if (n < 0 && (n = rt::parse_table_option(selective_table(o.sel), args, i)) >= 0)
+        // -Eb tests rpict's own -ps plan too: it needs no guide.
+        if (n < 0 && (n = rt::parse_table_option(selective_table(o.sel), args, i)) >= 0 && a != "-Eb")
             o.sel.any_given = true;
         if (n < 0) {
             auto need = [&](int k) -> const std::string& { return rt::arg_value(args, i, k); };

@@ -4,11 +4,13 @@
 #include "rtrace_core/frame.h"
 
 #include "rtrace_core/ambient.h"
+#include "rtrace_core/predict_split.h"
 
 #include <algorithm>
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <initializer_list>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -105,37 +107,52 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
             sample(x, r0);
             sample(x, rlast);
         }
-        const double md = fo_.pt;
-        std::function<void(int, int, int, int)> fill = [&](int xa, int xb, int ra, int rb) {
+        const double md = fo_.pt, mp = fo_.predict;
+        // smooth: the parent's new samples agreed with its corners' bilinear prediction (-Eb), so
+        // this cell is interpolated unless the guide (split()) marks it.
+        std::function<void(int, int, int, int, bool)> fill = [&](int xa, int xb, int ra, int rb, bool smooth) {
             if (xb - xa <= 1 && rb - ra <= 1) return;
             const float *c00 = at(xa, ra), *c10 = at(xb, ra), *c01 = at(xa, rb),
                         *c11 = at(xb, rb);
             // As rpict: only samples next to each other along a row or a column are compared.
-            bool split = fo_.contrast && (bigdiff(c00, c10, md) || bigdiff(c01, c11, md) ||
-                                          bigdiff(c00, c01, md) || bigdiff(c10, c11, md));
+            bool split = !smooth && fo_.contrast && (bigdiff(c00, c10, md) || bigdiff(c01, c11, md) ||
+                                                     bigdiff(c00, c01, md) || bigdiff(c10, c11, md));
             if (!split && fo_.split) split = fo_.split(xa, ra, xb, rb);
             if (split) {
                 int xm = (xa + xb) / 2, rm = (ra + rb) / 2;
+                // The new samples against the corners' prediction: where all agree, the sub-cells
+                // are smooth.
+                auto agrees = [&](std::initializer_list<std::pair<int, int>> pts) {
+                    if (!(mp > 0)) return false;
+                    for (const auto& q : pts)
+                        if (mispredicted(c00, c10, c01, c11, xa, ra, xb, rb, q.first, q.second,
+                                         at(q.first, q.second), mp))
+                            return false;
+                    return true;
+                };
                 if (xb - xa > 1 && rb - ra > 1) {
                     sample(xm, ra);
                     sample(xm, rb);
                     sample(xa, rm);
                     sample(xb, rm);
                     sample(xm, rm);
-                    fill(xa, xm, ra, rm);
-                    fill(xm, xb, ra, rm);
-                    fill(xa, xm, rm, rb);
-                    fill(xm, xb, rm, rb);
+                    const bool s = agrees({{xm, ra}, {xm, rb}, {xa, rm}, {xb, rm}, {xm, rm}});
+                    fill(xa, xm, ra, rm, s);
+                    fill(xm, xb, ra, rm, s);
+                    fill(xa, xm, rm, rb, s);
+                    fill(xm, xb, rm, rb, s);
                 } else if (xb - xa > 1) {
                     sample(xm, ra);
                     sample(xm, rb);
-                    fill(xa, xm, ra, rb);
-                    fill(xm, xb, ra, rb);
+                    const bool s = agrees({{xm, ra}, {xm, rb}});
+                    fill(xa, xm, ra, rb, s);
+                    fill(xm, xb, ra, rb, s);
                 } else {
                     sample(xa, rm);
                     sample(xb, rm);
-                    fill(xa, xb, ra, rm);
-                    fill(xa, xb, rm, rb);
+                    const bool s = agrees({{xa, rm}, {xb, rm}});
+                    fill(xa, xb, ra, rm, s);
+                    fill(xa, xb, rm, rb, s);
                 }
                 return;
             }
@@ -156,7 +173,7 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
             }
         };
         for (size_t k = 0; k + 1 < cols.size(); ++k)
-            fill(cols[k], cols[k + 1], r0, rlast);
+            fill(cols[k], cols[k + 1], r0, rlast, false);
     }
     traced_.fetch_add(n);
     if (bottom && rlast > r1) // this chunk's own columns of the band below's first row

@@ -35,6 +35,12 @@ struct FrameOptions {
     // is split whatever its corners show; with contrast false only split() splits (no -pt test).
     std::function<bool(int, int, int, int)> split;
     bool contrast = true;
+    // The prediction test (qsrpict -Eb, 0 = off, rpict's plan): a cell split by the -pt test (or
+    // by split()) compares its new samples (edge midpoints and centre) with the bilinear
+    // interpolation of its corners; where every one agrees within `predict` (bigdiff), its
+    // sub-cells are interpolated, not tested again (split() still splits them), so that a smooth
+    // gradient is not refined down to single pixels (predict_split.h).
+    double predict = 0;
     // The sampling spacing over a rectangle of pixels (columns xa..xb-1, rows ra..rb-1 from the
     // top): sources narrower than it where they lie are painted in after sampling (rpict: its
     // -ps everywhere; empty: ps). A guided plan is finer where its guide has edges.

@@ -24,6 +24,7 @@ struct SelectiveOptions {
     rt::QuadtreeOptions qt;     // -Et -En -Ex (the threshold also drives the adaptive mode)
     int anchors = 16;           // -Ea: ambient anchor spacing in pixels (0 = the cache at every sample)
     double refine = 0.0;        // -Ed: split leaves (corners: cells) whose samples differ (0 = off)
+    double predict = 0.0;       // -Eb: the -ps plan's prediction test (rt::FrameOptions::predict; 0 = off)
     std::string quadtree_image; // -Eq: leaf outlines (Figure 3 of the paper)
     std::string samples_image;  // -Ep: 1 where a ray was traced
     bool any_given = false;     // an -E* option other than -E was given
