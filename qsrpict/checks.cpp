@@ -60,7 +60,7 @@ void check_options(Options& o) {
         usage_error(std::string(kTool) + ": -Ed refines the plan by the traced values: not with -Er or -Ec");
     if (selective && o.sel.refine > 0 && o.sel.mode != qsr::Mode::Quadtree && o.sel.mode != qsr::Mode::Corners)
         usage_error(std::string(kTool) + ": -Ed refines quadtree leaves: it needs -Em quadtree or -Em corners");
-    // -Eb cuts the -pt test's splits short: it needs a -ps grid whose cells that test splits.
+    // -Eb cuts the contrast test's splits short: it needs a -ps grid and that test on its cells.
     if (o.sel.predict > 0 && selective && o.sel.mode != qsr::Mode::Corners)
         usage_error(std::string(kTool) + ": -Eb tests the -ps plan's split cells: with a guide it needs -Em corners");
     if (o.sel.predict > 0 && selective && o.sel.refine <= 0)
