@@ -13,11 +13,12 @@ W=2000 P=128 N=1600 H=$((128 * 1600))
 limit=1000000 # KB of address space
 # The pattern, P rows: a line across, then posts every 128 columns, then nothing.
 python3 "$guide" $W $H 0 > big.pgm && python3 "$guide" $W $P 0 > small.pgm || { bad "guides not made"; exit 1; }
-# The small picture's count, from a plan made whole (-Ep needs the whole plan) and as traced.
+# The small picture's count, with its -Ep picture drawn and without (the units against the whole
+# plan: selective_tests "[plan_stream]").
 small=$("$q" -vf cornell.vf -x $W -y $P -pa 0 -E small.pgm -Ep small_samples.pgm -w- cornell.rad | sed -n 's/^SAMPLED_PIXELS= //p;/^$/q')
 streamed=$("$q" -vf cornell.vf -x $W -y $P -pa 0 -E small.pgm -w- cornell.rad | sed -n 's/^SAMPLED_PIXELS= //p;/^$/q')
-[ -n "$small" ] && [ "$small" = "$streamed" ] && ok "small pattern: $small samples, whole plan or streamed" ||
-	bad "small pattern: $small samples whole, $streamed streamed"
+[ -n "$small" ] && [ "$small" = "$streamed" ] && ok "small pattern: $small samples, with -Ep or without" ||
+	bad "small pattern: $small samples with -Ep, $streamed without"
 
 # Runs qsrpict on the big guide under the limit and interrupts it once 2 MB of rows are out (or
 # after two minutes): sets rc, rows (scanlines written) and size.

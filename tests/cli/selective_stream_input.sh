@@ -35,11 +35,11 @@ run_limited $limit tall.hdr -x 1000 -y 25600 -E empty25600.pgm $amb
 n=$(hval tall.hdr SAMPLED_PIXELS)
 [ $rc -eq 0 ] && [ "$n" = 6400 ] && ok "-ab 1 -Ea 4 at 1000x25600 under $limit KB: $n samples" ||
 	bad "-ab 1 -Ea 4 at 1000x25600: rc $rc, $n samples: $(tail -n 1 run.err)"
-# A small picture: the plan made as it is traced and the whole plan (-Ep) give the same bytes.
+# A small picture: the same bytes with its -Ep picture drawn and without.
 "$q" -vf cornell.vf -pa 0 -n 2 -w- -x 1000 -y 256 -E empty256.pgm $amb cornell.rad > small_stream.hdr 2> /dev/null
 "$q" -vf cornell.vf -pa 0 -n 2 -w- -x 1000 -y 256 -E empty256.pgm $amb -Ep small_samples.pgm cornell.rad > small_whole.hdr 2> /dev/null
-[ -s small_stream.hdr ] && same_body small_stream.hdr small_whole.hdr && ok "-ab 1 -Ea 4 at 1000x256: streamed as the whole plan" ||
-	bad "-ab 1 -Ea 4 at 1000x256: streamed and whole plans differ"
+[ -s small_stream.hdr ] && same_body small_stream.hdr small_whole.hdr && ok "-ab 1 -Ea 4 at 1000x256: the same with -Ep" ||
+	bad "-ab 1 -Ea 4 at 1000x256: -Ep changes the picture"
 
 # --- the traced guide: 600 x 24000 pixels (200 MB of grid and guide whole); -Eo writes it as it is
 # made (PFM: its floats as they are), and the picture from that file is the -Eg picture
