@@ -158,19 +158,12 @@ void FrameRenderer::render_chunk(int r0, int r1, int rlast, int x0, int x1, int 
             }
             if (cells_out) cells.push_back(GridCell{xa, ra, xb, rb});
             // Bilinear interpolation of every pixel of the cell not traced.
-            for (int r = ra; r <= rb; ++r) {
-                double v = rb > ra ? static_cast<double>(r - ra) / (rb - ra) : 0.0;
+            for (int r = ra; r <= rb; ++r)
                 for (int x = xa; x <= xb; ++x) {
                     if (st(x, r) != 0) continue;
-                    double u = xb > xa ? static_cast<double>(x - xa) / (xb - xa) : 0.0;
-                    float* p = at(x, r);
-                    for (int i = 0; i < 3; ++i)
-                        p[i] = static_cast<float>((1 - u) * (1 - v) * c00[i] +
-                                                  u * (1 - v) * c10[i] + (1 - u) * v * c01[i] +
-                                                  u * v * c11[i]);
+                    bilinear_at(c00, c10, c01, c11, xa, ra, xb, rb, x, r, at(x, r));
                     st(x, r) = 1;
                 }
-            }
         };
         for (size_t k = 0; k + 1 < cols.size(); ++k)
             fill(cols[k], cols[k + 1], r0, rlast, false);
